@@ -1,0 +1,9 @@
+#version 450
+// Benchmark baseline: the material's diffuse colour, unlit.
+#include "interface.glsl"
+
+layout(location = 0) out vec4 out_color;
+
+void main() {
+    out_color = vec4(materials[object.material].diffuse, 1.0);
+}

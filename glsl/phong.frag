@@ -1,0 +1,19 @@
+#version 450
+// Phong: the interpolated normal is renormalised and the model evaluated per fragment.
+// Twin: src/reference/stages.rs (phong_fragment).
+#include "interface.glsl"
+#include "shading.glsl"
+
+layout(location = 0) in vec3 in_p_world;
+layout(location = 1) in vec3 in_n_world;
+layout(location = 0) out vec4 out_color;
+
+void main() {
+    vec3 n = normalize(in_n_world);
+    if (has_flag(FLAG_TWO_SIDED) && !gl_FrontFacing) {
+        n = -n;
+    }
+    vec3 v = view_vector(in_p_world);
+    Material m = materials[object.material];
+    out_color = vec4(saturate(shade(m, in_p_world, n, v)), 1.0);
+}

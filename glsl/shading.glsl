@@ -1,0 +1,92 @@
+// The shading equation, per RGB channel:
+//
+//   I = k_e + k_a·I_La + Σ_j f_att,j · f_spot,j · [ k_a·I_a,j + B_j·( k_d·I_d,j·(N·L_j) + k_s·I_s,j·S_j ) ]
+//
+// Twin: src/shading.rs. Same functions, same term names, same order of operations (the CPU
+// reference is held to this file bit for bit on lavapipe, so an edit here is an edit there).
+// All vectors are in world space; n, v are unit vectors.
+
+// x^e for x >= 0, with 0^0 = 1 (GLSL leaves pow(0, 0) undefined).
+float power(float x, float e) {
+    return e == 0.0 ? 1.0 : pow(x, e);
+}
+
+// f_att: 1/(a + b·d + c·d²) for point and spot lights, 1 for directional lights.
+float attenuation(Light light, float d) {
+    if (light.kind == LIGHT_DIRECTIONAL) {
+        return 1.0;
+    }
+    vec3 k = light.attenuation;
+    return 1.0 / (k.x + k.y * d + k.z * d * d);
+}
+
+// f_spot: max(-L·D, 0)^e inside the cone, 0 outside; 1 for other lights.
+float spot(Light light, vec3 l) {
+    if (light.kind != LIGHT_SPOT) {
+        return 1.0;
+    }
+    float cos_angle = dot(-l, light.direction);
+    if (cos_angle < light.cos_cutoff) {
+        return 0.0;
+    }
+    return power(max(cos_angle, 0.0), light.exponent);
+}
+
+// S_j: Blinn-Phong max(N·H, 0)^n_s, or Phong max(V·R, 0)^n_s with R = 2(N·L)N - L.
+float specular_factor(vec3 n, vec3 l, vec3 v, float n_dot_l, float shininess) {
+    if (has_flag(FLAG_SPECULAR_PHONG)) {
+        vec3 r = (2.0 * n_dot_l) * n - l;
+        float v_dot_r = dot(v, r);
+        return power(max(v_dot_r, 0.0), shininess);
+    }
+    vec3 h = normalize(l + v);
+    float n_dot_h = dot(n, h);
+    return power(max(n_dot_h, 0.0), shininess);
+}
+
+// V: towards the viewer, from the point (local) or the camera's backward axis (infinite).
+vec3 view_vector(vec3 p) {
+    if (has_flag(FLAG_VIEWER_INFINITE)) {
+        return frame.view_back.xyz;
+    }
+    return normalize(frame.eye.xyz - p);
+}
+
+// The unclamped intensity I at point p with unit normal n and unit view vector v.
+vec3 shade(Material m, vec3 p, vec3 n, vec3 v) {
+    vec3 emissive = has_flag(TERM_EMISSIVE) ? m.emissive : vec3(0.0);
+    vec3 ambient = has_flag(TERM_AMBIENT) ? m.ambient * frame.ambient.rgb : vec3(0.0);
+    vec3 color = emissive + ambient;
+    for (uint j = 0u; j < frame.light_count; ++j) {
+        Light light = lights[j];
+        vec3 l;
+        float d = 0.0;
+        if (light.kind == LIGHT_DIRECTIONAL) {
+            l = -light.direction;
+        } else {
+            vec3 to_light = light.position - p;
+            d = length(to_light);
+            l = to_light / d;
+        }
+        float n_dot_l = dot(n, l);
+        vec3 light_ambient = has_flag(TERM_AMBIENT) ? m.ambient * light.ambient : vec3(0.0);
+        vec3 diffuse = vec3(0.0);
+        vec3 specular = vec3(0.0);
+        if (n_dot_l > 0.0) { // B_j
+            if (has_flag(TERM_DIFFUSE)) {
+                diffuse = m.diffuse * light.diffuse * n_dot_l;
+            }
+            if (has_flag(TERM_SPECULAR)) {
+                specular = m.specular * light.specular * specular_factor(n, l, v, n_dot_l, m.shininess);
+            }
+        }
+        float f = attenuation(light, d) * spot(light, l);
+        color += f * (light_ambient + (diffuse + specular));
+    }
+    return color;
+}
+
+// The final clamp to [0, 1], skipped for unclamped float output.
+vec3 saturate(vec3 color) {
+    return has_flag(FLAG_CLAMP) ? clamp(color, 0.0, 1.0) : color;
+}

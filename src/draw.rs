@@ -1,0 +1,140 @@
+//! What gets drawn: the vertex and index data of every mesh and one draw per (object,
+//! material group). Both renderers — the Vulkan one and the CPU reference — draw exactly
+//! this list, so they see identical bytes.
+
+use std::collections::HashMap;
+use std::sync::Arc;
+
+use glam::Vec3;
+
+use crate::gpu_types::{FacetedVertex, FrameUniforms, ObjectPush, SmoothVertex};
+use crate::mesh::Mesh;
+use crate::scene::Scene;
+use crate::shading::{Environment, Interpolation};
+
+/// The vertex data of one mesh, as uploaded.
+#[derive(Debug, Clone)]
+pub struct Geometry {
+    /// Indexed vertices for the Gouraud and Phong pipelines.
+    pub vertices: Vec<SmoothVertex>,
+    /// Three per triangle. Re-wound (second and third swapped) for mirroring transforms.
+    pub indices: Vec<u32>,
+    /// One vertex per index, for the faceted pipeline: `faceted[i]` is `indices[i]`'s vertex
+    /// with its triangle's centroid and face normal. Empty unless drawing faceted.
+    pub faceted: Vec<FacetedVertex>,
+}
+
+/// One draw call: a range of a geometry's indices (or faceted vertices) with push constants.
+#[derive(Debug, Clone, Copy)]
+pub struct Draw {
+    pub geometry: usize,
+    /// First index (= first faceted vertex) and count; multiples of 3.
+    pub first: u32,
+    pub count: u32,
+    pub push: ObjectPush,
+}
+
+/// Every draw of a scene, in scene order.
+#[derive(Debug, Clone)]
+pub struct DrawList {
+    pub interpolation: Interpolation,
+    pub geometries: Vec<Geometry>,
+    pub draws: Vec<Draw>,
+}
+
+impl DrawList {
+    /// The draw list of `scene` in `interpolation` mode.
+    pub fn new(scene: &Scene, interpolation: Interpolation) -> DrawList {
+        let mut geometries = Vec::new();
+        let mut by_mesh: HashMap<(*const Mesh, bool), usize> = HashMap::new();
+        let mut draws = Vec::new();
+        for object in &scene.objects {
+            let mirrored = object.transform.mirrors();
+            let key = (Arc::as_ptr(&object.mesh), mirrored);
+            let geometry = *by_mesh.entry(key).or_insert_with(|| {
+                geometries.push(Geometry::new(&object.mesh, mirrored, interpolation));
+                geometries.len() - 1
+            });
+            let model = object.transform.matrix();
+            let normal_matrix = object.transform.normal_matrix();
+            for (group, &material) in object.mesh.groups.iter().zip(&object.materials) {
+                draws.push(Draw {
+                    geometry,
+                    first: group.first,
+                    count: group.count,
+                    push: ObjectPush::new(model, normal_matrix, material),
+                });
+            }
+        }
+        DrawList { interpolation, geometries, draws }
+    }
+}
+
+impl Geometry {
+    /// Vertex data of `mesh`; faceted vertices only when `interpolation` is faceted.
+    pub fn new(mesh: &Mesh, mirrored: bool, interpolation: Interpolation) -> Geometry {
+        let vertices = mesh
+            .positions
+            .iter()
+            .zip(&mesh.normals)
+            .map(|(p, n)| SmoothVertex { position: p.to_array(), normal: n.to_array() })
+            .collect();
+        let mut indices = mesh.indices.clone();
+        if mirrored {
+            indices.chunks_exact_mut(3).for_each(|t| t.swap(1, 2));
+        }
+        let faceted = if interpolation == Interpolation::Faceted {
+            faceted_vertices(mesh, &indices)
+        } else {
+            Vec::new()
+        };
+        Geometry { vertices, indices, faceted }
+    }
+}
+
+/// One vertex per index with the triangle's centroid and geometric normal. The normal is
+/// taken from the mesh's own winding (counter-clockwise = front), before any re-winding, so
+/// that the normal matrix maps it to the outward world normal.
+fn faceted_vertices(mesh: &Mesh, indices: &[u32]) -> Vec<FacetedVertex> {
+    let mut out = Vec::with_capacity(indices.len());
+    for (original, drawn) in mesh.indices.chunks_exact(3).zip(indices.chunks_exact(3)) {
+        let [p0, p1, p2] = [0, 1, 2].map(|k| mesh.positions[original[k] as usize]);
+        let centroid = ((p0 + p1 + p2) / 3.0).to_array();
+        let mut face_normal = (p1 - p0).cross(p2 - p0);
+        if face_normal == Vec3::ZERO || !face_normal.is_finite() {
+            face_normal = Vec3::Z; // zero-area triangle: never rasterised, keep the maths finite
+        }
+        for &i in drawn {
+            out.push(FacetedVertex {
+                position: mesh.positions[i as usize].to_array(),
+                centroid,
+                face_normal: face_normal.to_array(),
+            });
+        }
+    }
+    out
+}
+
+/// Per-frame constants of `scene`, as the shaders read them.
+pub fn frame_uniforms(scene: &Scene, clamp: bool) -> FrameUniforms {
+    FrameUniforms::new(
+        scene.camera.view_proj(scene.aspect()),
+        scene.camera.eye,
+        scene.camera.backward(),
+        scene.ambient,
+        scene.lights.len(),
+        scene.shading.flags(),
+        clamp,
+    )
+}
+
+/// The shading environment of `scene`: the CPU twin of the frame block and `lights[]`.
+pub fn environment(scene: &Scene) -> Environment<'_> {
+    Environment {
+        ambient: scene.ambient,
+        lights: &scene.lights,
+        flags: scene.shading.flags(),
+        eye: scene.camera.eye,
+        view_back: scene.camera.backward(),
+    }
+}

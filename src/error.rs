@@ -1,0 +1,150 @@
+//! The one error type of the library, and the one-line messages a user acts on.
+//!
+//! Bad input (a scene key, an OBJ line, a CLI flag) is an [`InputError`] naming where it came
+//! from. A Vulkan failure names the call that failed. Bugs panic; inputs never do.
+
+use std::fmt;
+use std::path::PathBuf;
+
+use ash::vk;
+
+/// `Result` with [`Error`] as the default error.
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// Everything that can go wrong in vkshade.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A scene, mesh, material file or command-line value is wrong.
+    #[error("{0}")]
+    Input(#[from] InputError),
+    /// A file could not be read or written.
+    #[error("{}: {source}", path.display())]
+    Io {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    /// An image could not be encoded.
+    #[error("{}: cannot encode image: {message}", path.display())]
+    Encode { path: PathBuf, message: String },
+    /// No Vulkan loader (`libvulkan.so.1`) could be loaded.
+    #[error(
+        "no Vulkan loader found ({detail}); install one with \
+         `apt-get install mesa-vulkan-drivers libvulkan1`"
+    )]
+    NoVulkanLoader { detail: String },
+    /// The loader works but no device (driver) is installed.
+    #[error(
+        "no Vulkan device found ({detail}); install a driver with \
+         `apt-get install mesa-vulkan-drivers libvulkan1`"
+    )]
+    NoVulkanDevice { detail: String },
+    /// `--device` matched nothing.
+    #[error("no Vulkan device matches `{selector}`; available: {available}")]
+    DeviceNotFound { selector: String, available: String },
+    /// Validation was asked for but `VK_LAYER_KHRONOS_validation` is not installed.
+    #[error(
+        "the validation layer VK_LAYER_KHRONOS_validation is not installed; install it with \
+         `apt-get install vulkan-validationlayers`"
+    )]
+    NoValidationLayer,
+    /// The device cannot do what the scene asks (image size, sample count).
+    #[error("{0}")]
+    Unsupported(String),
+    /// The device ran out of memory.
+    #[error("out of device memory allocating {what} ({} MiB) on {device}", bytes / (1 << 20))]
+    OutOfDeviceMemory { what: String, bytes: u64, device: String },
+    /// A Vulkan call failed.
+    #[error("{call} failed: {result}")]
+    Vulkan { call: &'static str, result: vk::Result },
+}
+
+impl Error {
+    /// An [`Error::Io`] for `path`.
+    pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
+        Error::Io { path: path.into(), source }
+    }
+}
+
+/// Maps a failed Vulkan call to [`Error::Vulkan`]: `.map_err(vk_err("vkCreateImage"))`.
+pub fn vk_err(call: &'static str) -> impl Fn(vk::Result) -> Error {
+    move |result| Error::Vulkan { call, result }
+}
+
+/// Bad input, with where it came from: `file:line:column: key: message`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InputError {
+    /// The file the input came from; `None` for command-line values and built-in data.
+    pub file: Option<PathBuf>,
+    /// 1-based line, where known.
+    pub line: Option<usize>,
+    /// 1-based column, where known.
+    pub column: Option<usize>,
+    /// The key or flag (`lights[2].cutoff`, `--size`), where there is one.
+    pub key: Option<String>,
+    /// What is wrong, in words.
+    pub message: String,
+}
+
+impl InputError {
+    /// An error with only a message.
+    pub fn new(message: impl Into<String>) -> Self {
+        InputError { file: None, line: None, column: None, key: None, message: message.into() }
+    }
+
+    /// Sets the file.
+    pub fn in_file(mut self, file: impl Into<PathBuf>) -> Self {
+        self.file = Some(file.into());
+        self
+    }
+
+    /// Sets the 1-based line (and column, if known).
+    pub fn at(mut self, line: usize, column: Option<usize>) -> Self {
+        self.line = Some(line);
+        self.column = column;
+        self
+    }
+
+    /// Sets the key or flag.
+    pub fn key(mut self, key: impl Into<String>) -> Self {
+        self.key = Some(key.into());
+        self
+    }
+}
+
+impl fmt::Display for InputError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if let Some(file) = &self.file {
+            write!(f, "{}", file.display())?;
+            if let Some(line) = self.line {
+                write!(f, ":{line}")?;
+                if let Some(column) = self.column {
+                    write!(f, ":{column}")?;
+                }
+            }
+            f.write_str(": ")?;
+        }
+        if let Some(key) = &self.key {
+            write!(f, "{key}: ")?;
+        }
+        // One line, whatever the source said.
+        let message = self.message.replace('\n', " ");
+        f.write_str(message.trim())
+    }
+}
+
+impl std::error::Error for InputError {}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn input_error_is_one_line_with_location() {
+        let e = InputError::new("must be in 0..=90\n(got 120)")
+            .in_file("scene.toml")
+            .at(12, Some(5))
+            .key("lights[1].cutoff");
+        assert_eq!(e.to_string(), "scene.toml:12:5: lights[1].cutoff: must be in 0..=90 (got 120)");
+    }
+}

@@ -1,0 +1,183 @@
+//! The bytes the shaders read. Twin: `glsl/interface.glsl` (same fields, same order; std140
+//! for `Frame`, std430 for the storage buffers and push constants). The sizes are asserted
+//! below so a field added on one side only fails the build.
+
+use bytemuck::{Pod, Zeroable};
+use glam::{Mat3, Mat4, Vec3};
+
+use crate::light::{Light, LightKind};
+use crate::material::Material;
+use crate::shader_defines::{FLAG_CLAMP, LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT};
+
+/// The `Frame` uniform block.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+pub struct FrameUniforms {
+    pub view_proj: [[f32; 4]; 4],
+    pub eye: [f32; 4],
+    pub view_back: [f32; 4],
+    pub ambient: [f32; 4],
+    pub light_count: u32,
+    pub flags: u32,
+    pub pad: [u32; 2],
+}
+
+/// One element of `lights[]`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+pub struct GpuLight {
+    pub position: [f32; 3],
+    pub kind: u32,
+    pub direction: [f32; 3],
+    pub cos_cutoff: f32,
+    pub ambient: [f32; 3],
+    pub exponent: f32,
+    pub diffuse: [f32; 3],
+    pub pad0: f32,
+    pub specular: [f32; 3],
+    pub pad1: f32,
+    pub attenuation: [f32; 3],
+    pub pad2: f32,
+}
+
+/// One element of `materials[]`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+pub struct GpuMaterial {
+    pub emissive: [f32; 3],
+    pub shininess: f32,
+    pub ambient: [f32; 3],
+    pub pad0: f32,
+    pub diffuse: [f32; 3],
+    pub pad1: f32,
+    pub specular: [f32; 3],
+    pub pad2: f32,
+}
+
+/// The `Object` push constants of one draw.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct ObjectPush {
+    pub model: [[f32; 4]; 4],
+    /// Columns of the 3×3 normal matrix, each padded to 16 bytes (std430 `mat3`).
+    pub normal_matrix: [[f32; 4]; 3],
+    pub material: u32,
+}
+
+/// A vertex of the Gouraud, Phong and constant pipelines.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct SmoothVertex {
+    pub position: [f32; 3],
+    pub normal: [f32; 3],
+}
+
+/// A vertex of the faceted pipeline: its triangle's centroid and face normal ride along.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct FacetedVertex {
+    pub position: [f32; 3],
+    pub centroid: [f32; 3],
+    pub face_normal: [f32; 3],
+}
+
+const _: () = {
+    assert!(size_of::<FrameUniforms>() == 128);
+    assert!(size_of::<GpuLight>() == 96);
+    assert!(size_of::<GpuMaterial>() == 64);
+    assert!(size_of::<ObjectPush>() == 116);
+    assert!(size_of::<SmoothVertex>() == 24);
+    assert!(size_of::<FacetedVertex>() == 36);
+};
+
+impl FrameUniforms {
+    /// The frame block; `clamp` sets `FLAG_CLAMP` (off only for unclamped float output).
+    pub fn new(
+        view_proj: Mat4,
+        eye: Vec3,
+        view_back: Vec3,
+        ambient: Vec3,
+        lights: usize,
+        flags: u32,
+        clamp: bool,
+    ) -> Self {
+        FrameUniforms {
+            view_proj: view_proj.to_cols_array_2d(),
+            eye: eye.extend(1.0).to_array(),
+            view_back: view_back.extend(0.0).to_array(),
+            ambient: ambient.extend(0.0).to_array(),
+            light_count: lights as u32,
+            flags: flags | if clamp { FLAG_CLAMP } else { 0 },
+            pad: [0; 2],
+        }
+    }
+}
+
+impl From<&Light> for GpuLight {
+    fn from(light: &Light) -> Self {
+        let mut g = GpuLight {
+            ambient: light.ambient.to_array(),
+            diffuse: light.diffuse.to_array(),
+            specular: light.specular.to_array(),
+            attenuation: [1.0, 0.0, 0.0],
+            ..Zeroable::zeroed()
+        };
+        match light.kind {
+            LightKind::Directional { direction } => {
+                g.kind = LIGHT_DIRECTIONAL;
+                g.direction = direction.to_array();
+            }
+            LightKind::Point { position, attenuation: a } => {
+                g.kind = LIGHT_POINT;
+                g.position = position.to_array();
+                g.attenuation = [a.a, a.b, a.c];
+            }
+            LightKind::Spot { position, direction, attenuation: a, cone } => {
+                g.kind = LIGHT_SPOT;
+                g.position = position.to_array();
+                g.direction = direction.to_array();
+                g.attenuation = [a.a, a.b, a.c];
+                g.cos_cutoff = cone.cos_cutoff;
+                g.exponent = cone.exponent;
+            }
+        }
+        g
+    }
+}
+
+impl From<&Material> for GpuMaterial {
+    fn from(m: &Material) -> Self {
+        GpuMaterial {
+            emissive: m.emissive.to_array(),
+            shininess: m.shininess,
+            ambient: m.ambient.to_array(),
+            diffuse: m.diffuse.to_array(),
+            specular: m.specular.to_array(),
+            ..Zeroable::zeroed()
+        }
+    }
+}
+
+impl ObjectPush {
+    /// Push constants for a draw with `model`, `normal_matrix` and material index `material`.
+    pub fn new(model: Mat4, normal_matrix: Mat3, material: usize) -> Self {
+        let c = normal_matrix.to_cols_array_2d();
+        let pad = |v: [f32; 3]| [v[0], v[1], v[2], 0.0];
+        ObjectPush {
+            model: model.to_cols_array_2d(),
+            normal_matrix: [pad(c[0]), pad(c[1]), pad(c[2])],
+            material: material as u32,
+        }
+    }
+
+    /// The model matrix.
+    pub fn model(&self) -> Mat4 {
+        Mat4::from_cols_array_2d(&self.model)
+    }
+
+    /// The normal matrix.
+    pub fn normal_matrix(&self) -> Mat3 {
+        let c = |i: usize| Vec3::from_slice(&self.normal_matrix[i][..3]);
+        Mat3::from_cols(c(0), c(1), c(2))
+    }
+}

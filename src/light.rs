@@ -1,0 +1,125 @@
+//! Lights: directional, point and spot, with OpenGL's per-light ambient, diffuse and specular
+//! intensities and distance attenuation `1/(a + b·d + c·d²)`.
+
+use glam::Vec3;
+
+/// What kind of light, with the geometry that kind needs. All in world space.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum LightKind {
+    /// Light from infinitely far away, travelling along the unit vector `direction`.
+    Directional { direction: Vec3 },
+    /// Light from `position` in all directions.
+    Point { position: Vec3, attenuation: Attenuation },
+    /// Light from `position` in a cone about the unit axis `direction`.
+    Spot { position: Vec3, direction: Vec3, attenuation: Attenuation, cone: SpotCone },
+}
+
+/// One light.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Light {
+    /// Kind and geometry.
+    pub kind: LightKind,
+    /// `I_a,j`: the light's ambient intensity (default 0).
+    pub ambient: Vec3,
+    /// `I_d,j`: the light's diffuse intensity (default: the light's `intensity`).
+    pub diffuse: Vec3,
+    /// `I_s,j`: the light's specular intensity (default: the light's `intensity`).
+    pub specular: Vec3,
+}
+
+/// The coefficients of `f_att = 1/(a + b·d + c·d²)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Attenuation {
+    pub a: f32,
+    pub b: f32,
+    pub c: f32,
+}
+
+/// A spot light's cone.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpotCone {
+    /// Half angle of the cone, degrees, in 0..=90.
+    pub cutoff_degrees: f32,
+    /// `cos(cutoff)`, computed once so that every renderer compares against the same value.
+    pub cos_cutoff: f32,
+    /// `e` of `max(-L·D, 0)^e`.
+    pub exponent: f32,
+}
+
+impl Attenuation {
+    /// No attenuation: `1/(1 + 0·d + 0·d²)`.
+    pub const NONE: Attenuation = Attenuation { a: 1.0, b: 0.0, c: 0.0 };
+
+    /// Checks that `a + b·d + c·d²` is positive for every distance `d >= 0`, so `f_att` is
+    /// finite and positive everywhere. Returns a description of the failure.
+    pub fn check(&self) -> Result<(), String> {
+        let Attenuation { a, b, c } = *self;
+        if ![a, b, c].iter().all(|k| k.is_finite()) {
+            return Err("attenuation coefficients must be finite".into());
+        }
+        if a <= 0.0 {
+            return Err(format!("a + b·d + c·d² is {a} at d = 0; `a` must be positive"));
+        }
+        if c < 0.0 {
+            return Err("c < 0 makes a + b·d + c·d² negative at large distances".into());
+        }
+        if c == 0.0 {
+            if b < 0.0 {
+                return Err(format!("a + b·d is zero at d = {}", a / -b));
+            }
+            return Ok(());
+        }
+        // c > 0: the minimum over d >= 0 is at d* = -b / 2c when b < 0.
+        if b < 0.0 {
+            let d = -b / (2.0 * c);
+            let min = a + b * d + c * d * d;
+            if min <= 0.0 {
+                return Err(format!("a + b·d + c·d² is {min} at d = {d}"));
+            }
+        }
+        Ok(())
+    }
+}
+
+impl SpotCone {
+    /// A cone of half angle `cutoff_degrees` (0..=90) and exponent `exponent` (>= 0).
+    pub fn new(cutoff_degrees: f32, exponent: f32) -> SpotCone {
+        SpotCone { cutoff_degrees, cos_cutoff: cutoff_degrees.to_radians().cos(), exponent }
+    }
+}
+
+impl Light {
+    /// A light whose ambient is 0 and whose diffuse and specular intensities are `intensity`.
+    pub fn new(kind: LightKind, intensity: Vec3) -> Light {
+        Light { kind, ambient: Vec3::ZERO, diffuse: intensity, specular: intensity }
+    }
+
+    /// The light's position, for point and spot lights.
+    pub fn position(&self) -> Option<Vec3> {
+        match self.kind {
+            LightKind::Directional { .. } => None,
+            LightKind::Point { position, .. } | LightKind::Spot { position, .. } => Some(position),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn att(a: f32, b: f32, c: f32) -> Attenuation {
+        Attenuation { a, b, c }
+    }
+
+    #[test]
+    fn attenuation_must_stay_positive_at_every_distance() {
+        assert!(att(1.0, 0.0, 0.0).check().is_ok());
+        assert!(att(1.0, 0.5, 0.25).check().is_ok());
+        assert!(att(1.0, -1.0, 1.0).check().is_ok()); // 1 - d + d² > 0 everywhere
+        assert!(att(0.0, 1.0, 0.0).check().is_err()); // zero at d = 0
+        assert!(att(1.0, -0.5, 0.0).check().is_err()); // zero at d = 2
+        assert!(att(1.0, -3.0, 1.0).check().is_err()); // negative near d = 1.5
+        assert!(att(1.0, 0.0, -0.1).check().is_err());
+        assert!(att(f32::NAN, 0.0, 0.0).check().is_err());
+    }
+}

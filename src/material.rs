@@ -1,0 +1,135 @@
+//! Materials: the coefficients `k_e`, `k_a`, `k_d`, `k_s`, `n_s` of the shading model, the
+//! lecture's presets, and the mapping from Wavefront MTL.
+
+use glam::Vec3;
+
+/// The coefficients of one surface, per RGB channel.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Material {
+    /// Name, for messages (`[materials.NAME]`, an MTL `newmtl`).
+    pub name: String,
+    /// `k_e`, light the surface emits.
+    pub emissive: Vec3,
+    /// `k_a`, reflectance for ambient light.
+    pub ambient: Vec3,
+    /// `k_d`, Lambertian reflectance.
+    pub diffuse: Vec3,
+    /// `k_s`, specular reflectance.
+    pub specular: Vec3,
+    /// `n_s >= 0`, the specular exponent; 0 makes `S_j = 1`.
+    pub shininess: f32,
+}
+
+/// The lecture's material table. Each is a function of a base colour `c`; every preset keeps
+/// `k_a` small (0.1·c) and `k_d + k_s < 1`:
+///
+/// | preset    | `k_a`  | `k_d`  | `k_s`           | `n_s` |
+/// |-----------|--------|--------|-----------------|-------|
+/// | `metal`   | 0.1·c  | 0.2·c  | 0.7·c (coloured) | 100   |
+/// | `plastic` | 0.1·c  | 0.6·c  | 0.3 (white)      | 20    |
+/// | `planet`  | 0.1·c  | 0.9·c  | 0                | 0     |
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Preset {
+    /// Large `n_s`, small `k_d` and large `k_s`, both of the metal's colour.
+    Metal,
+    /// Medium `n_s`, medium `k_d` of the plastic's colour, medium white `k_s`.
+    Plastic,
+    /// `n_s = 0`, `k_s = 0`: a matte, Lambertian body.
+    Planet,
+}
+
+impl Preset {
+    /// Parses a preset name.
+    pub fn from_name(name: &str) -> Option<Preset> {
+        match name {
+            "metal" => Some(Preset::Metal),
+            "plastic" => Some(Preset::Plastic),
+            "planet" => Some(Preset::Planet),
+            _ => None,
+        }
+    }
+
+    /// The preset's material for base colour `color`.
+    pub fn material(self, name: &str, color: Vec3) -> Material {
+        let (diffuse, specular, shininess) = match self {
+            Preset::Metal => (0.2 * color, 0.7 * color, 100.0),
+            Preset::Plastic => (0.6 * color, Vec3::splat(0.3), 20.0),
+            Preset::Planet => (0.9 * color, Vec3::ZERO, 0.0),
+        };
+        Material {
+            name: name.to_string(),
+            emissive: Vec3::ZERO,
+            ambient: 0.1 * color,
+            diffuse,
+            specular,
+            shininess,
+        }
+    }
+}
+
+impl Material {
+    /// The material of a surface with no material given: grey plastic.
+    pub fn default_grey() -> Material {
+        Preset::Plastic.material("default", Vec3::splat(0.8))
+    }
+
+    /// Maps a Wavefront MTL material: Ka→k_a, Kd→k_d, Ks→k_s, Ke→k_e, Ns→n_s; a missing field
+    /// takes [`Material::default_grey`]'s value. `illum 0` is Kd as a constant colour (it
+    /// becomes `k_e`, everything else 0), `illum 1` drops the specular term, `illum 2` and above
+    /// use the full model.
+    pub fn from_mtl(mtl: &tobj::Material) -> Material {
+        let default = Material::default_grey();
+        let rgb = |v: Option<[f32; 3]>, d: Vec3| v.map(Vec3::from_array).unwrap_or(d);
+        let diffuse = rgb(mtl.diffuse, default.diffuse);
+        let mut m = Material {
+            name: mtl.name.clone(),
+            emissive: rgb(mtl.emissive, default.emissive),
+            ambient: rgb(mtl.ambient, default.ambient),
+            diffuse,
+            specular: rgb(mtl.specular, default.specular),
+            shininess: mtl.shininess.unwrap_or(default.shininess),
+        };
+        match mtl.illumination_model {
+            Some(0) => {
+                m.emissive = diffuse;
+                m.ambient = Vec3::ZERO;
+                m.diffuse = Vec3::ZERO;
+                m.specular = Vec3::ZERO;
+            }
+            Some(1) => m.specular = Vec3::ZERO,
+            _ => {}
+        }
+        m
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn presets_keep_k_d_plus_k_s_below_one() {
+        for preset in [Preset::Metal, Preset::Plastic, Preset::Planet] {
+            let m = preset.material("x", Vec3::ONE);
+            assert!((m.diffuse + m.specular).max_element() < 1.0, "{preset:?}");
+            assert!(m.ambient.max_element() <= 0.1 + 1e-6, "{preset:?}");
+        }
+    }
+
+    #[test]
+    fn mtl_illum_models() {
+        let mut mtl = tobj::Material {
+            diffuse: Some([0.5, 0.25, 1.0]),
+            specular: Some([1.0; 3]),
+            illumination_model: Some(0),
+            ..Default::default()
+        };
+        let m = Material::from_mtl(&mtl);
+        assert_eq!(m.emissive, Vec3::new(0.5, 0.25, 1.0));
+        assert_eq!(m.diffuse + m.ambient + m.specular, Vec3::ZERO);
+        mtl.illumination_model = Some(1);
+        assert_eq!(Material::from_mtl(&mtl).specular, Vec3::ZERO);
+        mtl.illumination_model = Some(2);
+        assert_eq!(Material::from_mtl(&mtl).specular, Vec3::ONE);
+    }
+}

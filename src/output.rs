@@ -1,0 +1,117 @@
+//! Writing images: PNG (8-bit) or OpenEXR (linear float), always atomically — the bytes go to
+//! a temporary file in the same directory, which is then renamed over the target, so a
+//! failed render never leaves a broken file or destroys an existing one.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU32, Ordering};
+
+use image::codecs::png::{CompressionType, FilterType, PngEncoder};
+use image::{ExtendedColorType, ImageEncoder};
+
+use crate::error::{Error, InputError, Result};
+use crate::frame::{PixelFormat, Pixels};
+
+/// The kinds of file vkshade writes, by extension.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum OutputKind {
+    /// `.png`: 8-bit RGBA.
+    Png,
+    /// `.exr`: 32-bit float RGBA, linear and unclamped.
+    Exr,
+}
+
+impl OutputKind {
+    /// The kind for `path`'s extension.
+    pub fn for_path(path: &Path) -> std::result::Result<OutputKind, InputError> {
+        match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
+            Some("png") => Ok(OutputKind::Png),
+            Some("exr") => Ok(OutputKind::Exr),
+            _ => Err(InputError::new(format!(
+                "{}: unsupported output type (use .png for 8-bit or .exr for linear float)",
+                path.display()
+            ))),
+        }
+    }
+
+    /// The pixel format a render for this kind of file needs.
+    pub fn pixel_format(self) -> PixelFormat {
+        match self {
+            OutputKind::Png => PixelFormat::Rgba8,
+            OutputKind::Exr => PixelFormat::Rgba32Float,
+        }
+    }
+}
+
+/// Encodes `pixels` for `path` (PNG for 8-bit pixels, EXR for float) and writes atomically.
+pub fn save(pixels: &Pixels, path: &Path) -> Result<()> {
+    let bytes = encode(pixels, path)?;
+    write_atomic(path, &bytes)
+}
+
+/// The encoded file: PNG for 8-bit pixels, OpenEXR for float pixels.
+pub fn encode(pixels: &Pixels, path: &Path) -> Result<Vec<u8>> {
+    let mut bytes = Vec::new();
+    let fail = |e: image::ImageError| Error::Encode { path: path.to_path_buf(), message: e.to_string() };
+    match pixels {
+        Pixels::Rgba8(img) => {
+            // Fast deflate with the Sub filter: a 1920×1080 render encodes in a few tens of
+            // milliseconds, files about 1.5× the size of the slowest setting.
+            PngEncoder::new_with_quality(&mut bytes, CompressionType::Fast, FilterType::Sub)
+                .write_image(img.as_raw(), img.width(), img.height(), ExtendedColorType::Rgba8)
+                .map_err(fail)?;
+        }
+        Pixels::Rgba32F(img) => {
+            image::DynamicImage::ImageRgba32F(img.clone())
+                .write_to(&mut std::io::Cursor::new(&mut bytes), image::ImageFormat::OpenExr)
+                .map_err(fail)?;
+        }
+    }
+    Ok(bytes)
+}
+
+/// Writes `bytes` to `path` through a temporary file in the same directory and a rename.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    static COUNTER: AtomicU32 = AtomicU32::new(0);
+    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let name = path.file_name().ok_or_else(|| Error::io(path, std::io::Error::other("not a file name")))?;
+    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+    let temp: PathBuf = dir.join(format!(".{}.{}.{n}.tmp", name.to_string_lossy(), std::process::id()));
+    let result = (|| {
+        let mut file = std::fs::OpenOptions::new().write(true).create_new(true).open(&temp)?;
+        file.write_all(bytes)?;
+        file.sync_all()?;
+        std::fs::rename(&temp, path)
+    })();
+    result.map_err(|e| {
+        let _ = std::fs::remove_file(&temp);
+        Error::io(path, e)
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn atomic_write_replaces_and_leaves_no_temp() {
+        let dir = std::env::temp_dir().join(format!("vkshade-out-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("a.bin");
+        write_atomic(&path, b"one").unwrap();
+        write_atomic(&path, b"two").unwrap();
+        assert_eq!(std::fs::read(&path).unwrap(), b"two");
+        let entries: Vec<_> = std::fs::read_dir(&dir).unwrap().collect();
+        assert_eq!(entries.len(), 1, "no temporary file left behind");
+        let missing = dir.join("no-such-dir").join("b.bin");
+        assert!(write_atomic(&missing, b"x").is_err());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn output_kind_from_extension() {
+        assert_eq!(OutputKind::for_path(Path::new("a.PNG")).unwrap(), OutputKind::Png);
+        assert_eq!(OutputKind::for_path(Path::new("a.exr")).unwrap(), OutputKind::Exr);
+        assert!(OutputKind::for_path(Path::new("a.jpg")).is_err());
+    }
+}

@@ -1,0 +1,183 @@
+//! A scene: image settings, camera, shading options, lights, materials and objects.
+//!
+//! Scenes come from TOML files ([`Scene::load`], format in the README and [`parse`]), from a
+//! bare mesh ([`Scene::from_mesh`]: auto-framed and lit by [`default_lights`]), or from the
+//! built-in demo ([`Scene::demo`]). Every value has been checked by the time a `Scene`
+//! exists, so renderers never see NaNs, zero-length directions or impossible attenuation.
+
+pub mod locate;
+pub mod parse;
+pub mod schema;
+
+use std::path::Path;
+use std::sync::Arc;
+
+use glam::{Mat3, Mat4, Vec3, Vec4};
+
+use crate::camera::Camera;
+use crate::error::Result;
+use crate::light::{Light, LightKind};
+use crate::material::Material;
+use crate::mesh::Mesh;
+use crate::shading::Shading;
+
+/// The built-in demo scene: the lecture's three materials side by side.
+pub const DEMO_TOML: &str = include_str!("demo.toml");
+
+/// Everything a renderer needs to draw one image.
+#[derive(Debug, Clone)]
+pub struct Scene {
+    pub image: ImageSettings,
+    pub camera: Camera,
+    pub shading: Shading,
+    /// `I_La`, the global ambient intensity.
+    pub ambient: Vec3,
+    /// Summed in order.
+    pub lights: Vec<Light>,
+    /// Every material an object uses; [`Object::materials`] indexes this.
+    pub materials: Vec<Material>,
+    pub objects: Vec<Object>,
+    /// Things that are not errors but that a user should hear about (an unresolved
+    /// `usemtl`, a missing MTL file).
+    pub warnings: Vec<String>,
+}
+
+/// The output image.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ImageSettings {
+    pub width: u32,
+    pub height: u32,
+    /// 1 or 4 samples per pixel.
+    pub samples: u32,
+    /// Clear colour, linear RGBA (encoded like every other colour).
+    pub background: Vec4,
+    pub color: ColorEncoding,
+}
+
+/// How computed values become 8-bit pixels.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ColorEncoding {
+    /// Values are linear; the sRGB curve encodes them on output (an `_SRGB` attachment).
+    Srgb,
+    /// Values are written as computed, as OpenGL 1.x did (a `_UNORM` attachment).
+    Linear,
+}
+
+/// One mesh placed in the world.
+#[derive(Debug, Clone)]
+pub struct Object {
+    pub mesh: Arc<Mesh>,
+    pub transform: Transform,
+    /// One entry per [`Mesh::groups`]: the index into [`Scene::materials`] it is drawn with.
+    pub materials: Vec<usize>,
+}
+
+/// Object → world: scale, then rotate about x, then y, then z (degrees), then translate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Transform {
+    pub translate: Vec3,
+    pub rotate_degrees: Vec3,
+    pub scale: Vec3,
+}
+
+impl Default for Transform {
+    fn default() -> Self {
+        Transform { translate: Vec3::ZERO, rotate_degrees: Vec3::ZERO, scale: Vec3::ONE }
+    }
+}
+
+impl Transform {
+    /// The model matrix `T · Rz · Ry · Rx · S`.
+    pub fn matrix(&self) -> Mat4 {
+        let r = self.rotate_degrees;
+        Mat4::from_translation(self.translate)
+            * Mat4::from_rotation_z(r.z.to_radians())
+            * Mat4::from_rotation_y(r.y.to_radians())
+            * Mat4::from_rotation_x(r.x.to_radians())
+            * Mat4::from_scale(self.scale)
+    }
+
+    /// The normal matrix: the inverse transpose of the model matrix's upper 3×3, so that
+    /// normals stay perpendicular to surfaces under non-uniform scale.
+    pub fn normal_matrix(&self) -> Mat3 {
+        Mat3::from_mat4(self.matrix()).inverse().transpose()
+    }
+
+    /// Whether the transform mirrors (negative determinant): such objects have their
+    /// triangles re-wound for rasterisation so that outside faces stay front-facing.
+    pub fn mirrors(&self) -> bool {
+        self.scale.x * self.scale.y * self.scale.z < 0.0
+    }
+}
+
+impl Scene {
+    /// Loads a TOML scene file; meshes are resolved relative to its directory.
+    pub fn load(path: &Path) -> Result<Scene> {
+        let text = std::fs::read_to_string(path).map_err(|e| crate::Error::io(path, e))?;
+        parse::parse(&text, Some(path))
+    }
+
+    /// The built-in demo scene.
+    pub fn demo() -> Scene {
+        parse::parse(DEMO_TOML, None).expect("the built-in demo scene is valid")
+    }
+
+    /// A scene of one mesh (OBJ path or built-in name), auto-framed and lit by
+    /// [`default_lights`], at `width`×`height`.
+    pub fn from_mesh(mesh: &str, width: u32, height: u32) -> Result<Scene> {
+        let text = format!(
+            "[image]\nwidth = {width}\nheight = {height}\n[[objects]]\nmesh = {}\n",
+            toml_string(mesh)
+        );
+        let base = if crate::mesh::builtin::builtin(mesh).is_some() { None } else { Some(Path::new(mesh)) };
+        parse::parse_with_base(&text, None, base.and_then(Path::parent))
+    }
+
+    /// Bounding sphere of every object in world space.
+    pub fn bounding_sphere(&self) -> (Vec3, f32) {
+        crate::mesh::bounding_sphere(self.objects.iter().flat_map(|o| {
+            let m = o.transform.matrix();
+            o.mesh.positions.iter().map(move |&p| m.transform_point3(p))
+        }))
+    }
+
+    /// `width / height`.
+    pub fn aspect(&self) -> f32 {
+        self.image.width as f32 / self.image.height as f32
+    }
+
+    /// Total triangles over all objects.
+    pub fn triangle_count(&self) -> usize {
+        self.objects.iter().map(|o| o.mesh.triangle_count()).sum()
+    }
+}
+
+/// The light rig of a scene that names none: a key light from the upper left and a dimmer
+/// fill from the right, both directional and fixed relative to the camera, so a model is
+/// never black from any view. Key: intensity 0.8 from (−1, 1, 1) in camera space
+/// (left, up, towards the viewer); fill: 0.3 from (1, 0.2, 1).
+pub fn default_lights(camera: &Camera) -> Vec<Light> {
+    let back = (camera.eye - camera.target).normalize();
+    let right = camera.up.cross(back).normalize();
+    let up = back.cross(right);
+    let from_camera = |x: f32, y: f32, z: f32| (x * right + y * up + z * back).normalize();
+    let directional = |towards_light: Vec3, intensity: f32| {
+        Light::new(LightKind::Directional { direction: -towards_light }, Vec3::splat(intensity))
+    };
+    vec![directional(from_camera(-1.0, 1.0, 1.0), 0.8), directional(from_camera(1.0, 0.2, 1.0), 0.3)]
+}
+
+/// `s` as a TOML basic string.
+fn toml_string(s: &str) -> String {
+    let mut out = String::from("\"");
+    for c in s.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            c if c.is_control() => out.push_str(&format!("\\u{:04X}", c as u32)),
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    out
+}

@@ -1,0 +1,461 @@
+//! Scene files: TOML text → a checked [`Scene`]. The schema is in [`super::schema`]; this
+//! module fills in defaults, loads meshes, and checks every value, naming the file, line and
+//! key of anything wrong.
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use glam::{Vec3, Vec4};
+
+use super::locate::{KeyPath, line_column, locate};
+use super::schema::*;
+use super::{ColorEncoding, ImageSettings, Object, Scene, Transform, default_lights};
+use crate::camera::{Camera, Projection};
+use crate::error::{Error, InputError, Result};
+use crate::light::{Attenuation, Light, LightKind, SpotCone};
+use crate::material::{Material, Preset};
+use crate::mesh::{Mesh, builtin, obj};
+use crate::shading::{Cull, Interpolation, Shading, SpecularModel, Terms, Viewer};
+
+/// Image size when a scene gives none.
+pub const DEFAULT_SIZE: (u32, u32) = (800, 600);
+/// Vertical field of view, degrees, when a scene gives none.
+pub const DEFAULT_FOV_Y: f32 = 30.0;
+/// `I_La` when a scene gives none: OpenGL's `GL_LIGHT_MODEL_AMBIENT`.
+pub const DEFAULT_AMBIENT: f32 = 0.2;
+/// Crease angle, degrees, for meshes whose normals are computed.
+pub const DEFAULT_CREASE_ANGLE: f32 = 60.0;
+/// Background when a scene gives none: dark grey, opaque (linear values).
+pub const DEFAULT_BACKGROUND: Vec4 = Vec4::new(0.02, 0.02, 0.025, 1.0);
+
+/// Parses a scene; `file` names it in errors and meshes resolve relative to its directory.
+pub fn parse(text: &str, file: Option<&Path>) -> Result<Scene> {
+    parse_with_base(text, file, file.and_then(Path::parent))
+}
+
+/// Parses a scene whose mesh paths resolve relative to `base`.
+pub fn parse_with_base(text: &str, file: Option<&Path>, base: Option<&Path>) -> Result<Scene> {
+    let raw: RawScene = toml::from_str(text).map_err(|e| syntax_error(&e, text, file))?;
+    let mut resolver = Resolver {
+        text,
+        file,
+        base: base.map(Path::to_path_buf).unwrap_or_default(),
+        meshes: HashMap::new(),
+        warnings: Vec::new(),
+    };
+    resolver.scene(raw)
+}
+
+fn syntax_error(e: &toml::de::Error, text: &str, file: Option<&Path>) -> Error {
+    let mut err = InputError::new(e.message());
+    if let Some(span) = e.span() {
+        let (line, column) = line_column(text, span.start);
+        err = err.at(line, Some(column));
+    }
+    if let Some(file) = file {
+        err = err.in_file(file);
+    }
+    err.into()
+}
+
+struct Resolver<'a> {
+    text: &'a str,
+    file: Option<&'a Path>,
+    base: PathBuf,
+    /// Loaded meshes by (resolved path or built-in name, crease angle bits).
+    meshes: HashMap<(String, u32), Arc<Mesh>>,
+    warnings: Vec<String>,
+}
+
+type R<T> = Result<T>;
+
+impl Resolver<'_> {
+    /// An error at `path`, located in the text.
+    fn fail(&self, path: &KeyPath, message: impl Into<String>) -> Error {
+        let mut err = InputError::new(message).key(path.to_string());
+        if let Some(file) = self.file {
+            err = err.in_file(file);
+        }
+        if let Some((line, column)) = locate(self.text, path) {
+            err = err.at(line, Some(column));
+        }
+        err.into()
+    }
+
+    fn scene(&mut self, raw: RawScene) -> R<Scene> {
+        let image = self.image(raw.image.unwrap_or_default())?;
+        let shading = self.shading(raw.shading.unwrap_or_default())?;
+        let ambient = match raw.ambient.and_then(|a| a.intensity) {
+            Some(rgb) => self.rgb(&KeyPath::root("ambient").key("intensity"), rgb)?,
+            None => Vec3::splat(DEFAULT_AMBIENT),
+        };
+        let mut materials = Vec::new();
+        let mut named = HashMap::new();
+        for (name, m) in &raw.materials {
+            named.insert(name.clone(), materials.len());
+            materials.push(self.material(name, m)?);
+        }
+        if raw.objects.is_empty() {
+            return Err(self.fail(&KeyPath::root("objects"), "the scene has no [[objects]]"));
+        }
+        let mut objects = Vec::new();
+        for (i, o) in raw.objects.iter().enumerate() {
+            objects.push(self.object(&KeyPath::root("objects").index(i), o, &named, &mut materials)?);
+        }
+        let mut scene = Scene {
+            image,
+            camera: Camera::framing(Vec3::ZERO, 1.0, 1.0),
+            shading,
+            ambient,
+            lights: Vec::new(),
+            materials,
+            objects,
+            warnings: Vec::new(),
+        };
+        scene.camera = self.camera(raw.camera.unwrap_or_default(), &scene)?;
+        scene.lights = match &raw.lights {
+            Some(lights) => lights
+                .iter()
+                .enumerate()
+                .map(|(i, l)| self.light(&KeyPath::root("lights").index(i), l))
+                .collect::<R<_>>()?,
+            None => default_lights(&scene.camera),
+        };
+        scene.warnings = std::mem::take(&mut self.warnings);
+        Ok(scene)
+    }
+
+    fn image(&self, raw: RawImage) -> R<ImageSettings> {
+        let path = KeyPath::root("image");
+        let width = raw.width.unwrap_or(DEFAULT_SIZE.0);
+        let height = raw.height.unwrap_or(DEFAULT_SIZE.1);
+        for (key, v) in [("width", width), ("height", height)] {
+            if v == 0 {
+                return Err(self.fail(&path.key(key), "must be at least 1"));
+            }
+        }
+        let samples = raw.samples.unwrap_or(1);
+        if samples != 1 && samples != 4 {
+            return Err(self.fail(&path.key("samples"), format!("must be 1 or 4 (got {samples})")));
+        }
+        let background = match raw.background {
+            Some(Rgba(c)) => {
+                let v = Vec4::from_array(c);
+                if !v.is_finite() || v.min_element() < 0.0 || v.max_element() > 1.0 {
+                    return Err(self.fail(&path.key("background"), "components must be in 0..=1"));
+                }
+                v
+            }
+            None => DEFAULT_BACKGROUND,
+        };
+        let color = match raw.color {
+            Some(RawColorEncoding::Linear) => ColorEncoding::Linear,
+            _ => ColorEncoding::Srgb,
+        };
+        Ok(ImageSettings { width, height, samples, background, color })
+    }
+
+    fn shading(&self, raw: RawShading) -> R<Shading> {
+        let mut s = Shading::default();
+        if let Some(i) = raw.interpolation {
+            s.interpolation = match i {
+                RawInterpolation::Faceted => Interpolation::Faceted,
+                RawInterpolation::Gouraud => Interpolation::Gouraud,
+                RawInterpolation::Phong => Interpolation::Phong,
+            };
+        }
+        if let Some(RawSpecular::Phong) = raw.specular {
+            s.specular = SpecularModel::Phong;
+        }
+        if let Some(RawViewer::Infinite) = raw.viewer {
+            s.viewer = Viewer::Infinite;
+        }
+        s.two_sided = raw.two_sided.unwrap_or(false);
+        if let Some(RawCull::Back) = raw.cull {
+            s.cull = Cull::Back;
+        }
+        if let Some(terms) = raw.terms {
+            s.terms = Terms::NONE;
+            for (i, name) in terms.iter().enumerate() {
+                if !s.terms.enable(name) {
+                    let path = KeyPath::root("shading").key("terms").index(i);
+                    let known = Terms::NAMES.join(", ");
+                    return Err(self.fail(&path, format!("unknown term `{name}` (known: {known})")));
+                }
+            }
+        }
+        Ok(s)
+    }
+
+    fn camera(&self, raw: RawCamera, scene: &Scene) -> R<Camera> {
+        let path = KeyPath::root("camera");
+        let (center, radius) = scene.bounding_sphere();
+        let aspect = scene.aspect();
+        let framed = Camera::framing(center, radius, aspect);
+        let orthographic = raw.projection == Some(RawProjection::Orthographic);
+        if orthographic && raw.fov_y.is_some() {
+            return Err(self.fail(&path.key("fov_y"), "fov_y is for perspective cameras; use height"));
+        }
+        if !orthographic && raw.height.is_some() {
+            return Err(self.fail(&path.key("height"), "height is for orthographic cameras; use fov_y"));
+        }
+        let eye = self.point_or(&path.key("eye"), raw.eye, framed.eye)?;
+        let target = self.point_or(&path.key("target"), raw.target, framed.target)?;
+        let up = self.point_or(&path.key("up"), raw.up, Vec3::Y)?;
+        // Near and far default to the scene's bounding sphere as seen from the eye.
+        let distance = eye.distance(center);
+        let near = raw.near.unwrap_or(((distance - 1.5 * radius).max(1e-3 * distance.max(radius))).max(1e-4));
+        let far = raw.far.unwrap_or((distance + 1.5 * radius).max(near * 2.0));
+        let projection = if orthographic {
+            let height = raw.height.unwrap_or(2.2 * radius.max(1e-3) / aspect.min(1.0));
+            Projection::Orthographic { height }
+        } else {
+            Projection::Perspective { fov_y_degrees: raw.fov_y.unwrap_or(DEFAULT_FOV_Y) }
+        };
+        let camera = Camera { projection, eye, target, up, near, far };
+        for (key, v) in [("fov_y", raw.fov_y), ("height", raw.height), ("near", raw.near), ("far", raw.far)] {
+            if v.is_some_and(|v| !v.is_finite()) {
+                return Err(self.fail(&path.key(key), "must be a finite number"));
+            }
+        }
+        camera.check().map_err(|(key, message)| self.fail(&path.key(key), message))?;
+        Ok(camera)
+    }
+
+    fn light(&self, path: &KeyPath, raw: &RawLight) -> R<Light> {
+        let kind_name = match raw.kind {
+            RawLightKind::Directional => "directional",
+            RawLightKind::Point => "point",
+            RawLightKind::Spot => "spot",
+        };
+        let has_position = raw.kind != RawLightKind::Directional;
+        let has_direction = raw.kind != RawLightKind::Point;
+        let is_spot = raw.kind == RawLightKind::Spot;
+        let inapplicable = [
+            ("position", raw.position.is_some() && !has_position),
+            ("direction", raw.direction.is_some() && !has_direction),
+            ("attenuation", raw.attenuation.is_some() && !has_position),
+            ("cutoff", raw.cutoff.is_some() && !is_spot),
+            ("exponent", raw.exponent.is_some() && !is_spot),
+        ];
+        if let Some((key, _)) = inapplicable.iter().find(|(_, bad)| *bad) {
+            return Err(self.fail(&path.key(key), format!("a {kind_name} light has no {key}")));
+        }
+        let required = |key: &str, v: Option<[f32; 3]>| {
+            v.ok_or_else(|| self.fail(&path.key(key), format!("a {kind_name} light needs a {key}")))
+        };
+        let attenuation = match raw.attenuation {
+            Some([a, b, c]) => {
+                let att = Attenuation { a, b, c };
+                att.check().map_err(|m| self.fail(&path.key("attenuation"), m))?;
+                att
+            }
+            None => Attenuation::NONE,
+        };
+        let kind = match raw.kind {
+            RawLightKind::Directional => LightKind::Directional {
+                direction: self.direction(&path.key("direction"), required("direction", raw.direction)?)?,
+            },
+            RawLightKind::Point => LightKind::Point {
+                position: self.point(&path.key("position"), required("position", raw.position)?)?,
+                attenuation,
+            },
+            RawLightKind::Spot => {
+                let cutoff = raw
+                    .cutoff
+                    .ok_or_else(|| self.fail(&path.key("cutoff"), "a spot light needs a cutoff (degrees)"))?;
+                if !(0.0..=90.0).contains(&cutoff) {
+                    let m = format!("must be in 0..=90 degrees (got {cutoff})");
+                    return Err(self.fail(&path.key("cutoff"), m));
+                }
+                let exponent = raw.exponent.unwrap_or(0.0);
+                if !(exponent.is_finite() && exponent >= 0.0) {
+                    let m = format!("must be a finite number >= 0 (got {exponent})");
+                    return Err(self.fail(&path.key("exponent"), m));
+                }
+                LightKind::Spot {
+                    position: self.point(&path.key("position"), required("position", raw.position)?)?,
+                    direction: self
+                        .direction(&path.key("direction"), required("direction", raw.direction)?)?,
+                    attenuation,
+                    cone: SpotCone::new(cutoff, exponent),
+                }
+            }
+        };
+        let intensity = match raw.intensity {
+            Some(rgb) => self.rgb(&path.key("intensity"), rgb)?,
+            None => Vec3::ONE,
+        };
+        let or = |key: &str, v: Option<Rgb>, default: Vec3| match v {
+            Some(rgb) => self.rgb(&path.key(key), rgb),
+            None => Ok(default),
+        };
+        Ok(Light {
+            kind,
+            ambient: or("ambient", raw.ambient, Vec3::ZERO)?,
+            diffuse: or("diffuse", raw.diffuse, intensity)?,
+            specular: or("specular", raw.specular, intensity)?,
+        })
+    }
+
+    fn material(&self, name: &str, raw: &RawMaterial) -> R<Material> {
+        let path = KeyPath::root("materials").key(name);
+        let mut m = match &raw.preset {
+            Some(preset) => {
+                let preset = Preset::from_name(preset).ok_or_else(|| {
+                    let msg = format!("unknown preset `{preset}` (known: metal, plastic, planet)");
+                    self.fail(&path.key("preset"), msg)
+                })?;
+                let color = match raw.color {
+                    Some(c) => self.rgb(&path.key("color"), c)?,
+                    None => Vec3::splat(0.8),
+                };
+                preset.material(name, color)
+            }
+            None if raw.color.is_some() => {
+                let msg = "color is the base colour of a preset; set preset or give diffuse";
+                return Err(self.fail(&path.key("color"), msg));
+            }
+            None => Material { name: name.to_string(), ..Material::default_grey() },
+        };
+        let fields = [
+            ("emissive", raw.emissive, &mut m.emissive),
+            ("ambient", raw.ambient, &mut m.ambient),
+            ("diffuse", raw.diffuse, &mut m.diffuse),
+            ("specular", raw.specular, &mut m.specular),
+        ];
+        for (key, value, slot) in fields {
+            if let Some(rgb) = value {
+                *slot = self.rgb(&path.key(key), rgb)?;
+            }
+        }
+        if let Some(n) = raw.shininess {
+            if !(n.is_finite() && n >= 0.0) {
+                let msg = format!("must be a finite number >= 0 (got {n})");
+                return Err(self.fail(&path.key("shininess"), msg));
+            }
+            m.shininess = n;
+        }
+        Ok(m)
+    }
+
+    fn object(
+        &mut self,
+        path: &KeyPath,
+        raw: &RawObject,
+        named: &HashMap<String, usize>,
+        materials: &mut Vec<Material>,
+    ) -> R<Object> {
+        let crease = raw.crease_angle.unwrap_or(DEFAULT_CREASE_ANGLE);
+        if !(0.0..=180.0).contains(&crease) {
+            let msg = format!("must be in 0..=180 degrees (got {crease})");
+            return Err(self.fail(&path.key("crease_angle"), msg));
+        }
+        let translate = self.point_or(&path.key("translate"), raw.translate, Vec3::ZERO)?;
+        let rotate_degrees = self.point_or(&path.key("rotate"), raw.rotate, Vec3::ZERO)?;
+        let scale = match raw.scale {
+            Some(Rgb(s)) => {
+                let s = Vec3::from_array(s);
+                if !s.is_finite() || s.x * s.y * s.z == 0.0 {
+                    return Err(self.fail(&path.key("scale"), "must be finite and non-zero"));
+                }
+                s
+            }
+            None => Vec3::ONE,
+        };
+        let mesh = self.mesh(&path.key("mesh"), &raw.mesh, crease)?;
+        let group_materials = match &raw.material {
+            Some(name) => {
+                let &index = named.get(name).ok_or_else(|| {
+                    let known: Vec<&str> = named.keys().map(String::as_str).collect();
+                    let msg = format!("no material `{name}` in [materials] (defined: {})", known.join(", "));
+                    self.fail(&path.key("material"), msg)
+                })?;
+                vec![index; mesh.groups.len()]
+            }
+            None => mesh_materials(&mesh, materials),
+        };
+        Ok(Object {
+            mesh,
+            transform: Transform { translate, rotate_degrees, scale },
+            materials: group_materials,
+        })
+    }
+
+    fn mesh(&mut self, path: &KeyPath, name: &str, crease: f32) -> R<Arc<Mesh>> {
+        let (key, loaded) = if let Some(mesh) = builtin::builtin(name) {
+            ((name.to_string(), 0), Some(mesh))
+        } else {
+            let file = self.base.join(name);
+            ((file.display().to_string(), crease.to_bits()), None)
+        };
+        if let Some(mesh) = self.meshes.get(&key) {
+            return Ok(mesh.clone());
+        }
+        let mesh = match loaded {
+            Some(mesh) => mesh,
+            None => {
+                let file = self.base.join(name);
+                if !file.is_file() {
+                    let known = builtin::BUILTIN_NAMES.join(", ");
+                    let msg =
+                        format!("cannot read `{}`: no such file (built-in meshes: {known})", file.display());
+                    return Err(self.fail(path, msg));
+                }
+                let loaded = obj::load_obj(&file, crease)?;
+                self.warnings.extend(loaded.warnings);
+                loaded.mesh
+            }
+        };
+        let mesh = Arc::new(mesh);
+        self.meshes.insert(key, mesh.clone());
+        Ok(mesh)
+    }
+
+    fn rgb(&self, path: &KeyPath, Rgb(c): Rgb) -> R<Vec3> {
+        let v = Vec3::from_array(c);
+        if !v.is_finite() || v.min_element() < 0.0 {
+            return Err(self.fail(path, format!("components must be finite and >= 0 (got {c:?})")));
+        }
+        Ok(v)
+    }
+
+    fn point(&self, path: &KeyPath, c: [f32; 3]) -> R<Vec3> {
+        let v = Vec3::from_array(c);
+        if !v.is_finite() {
+            return Err(self.fail(path, format!("components must be finite (got {c:?})")));
+        }
+        Ok(v)
+    }
+
+    fn point_or(&self, path: &KeyPath, c: Option<[f32; 3]>, default: Vec3) -> R<Vec3> {
+        c.map_or(Ok(default), |c| self.point(path, c))
+    }
+
+    fn direction(&self, path: &KeyPath, c: [f32; 3]) -> R<Vec3> {
+        let v = self.point(path, c)?;
+        if v.length_squared() == 0.0 || !v.length_squared().is_finite() {
+            return Err(self.fail(path, "must not be a zero-length vector"));
+        }
+        Ok(v.normalize())
+    }
+}
+
+/// Appends the mesh's own (MTL) materials to `materials` and returns, per group, the index
+/// it is drawn with; groups with no material get one shared default grey.
+fn mesh_materials(mesh: &Mesh, materials: &mut Vec<Material>) -> Vec<usize> {
+    let first = materials.len();
+    materials.extend(mesh.materials.iter().cloned());
+    let mut default = None;
+    mesh.groups
+        .iter()
+        .map(|g| match g.material {
+            Some(m) => first + m,
+            None => *default.get_or_insert_with(|| {
+                materials.push(Material::default_grey());
+                materials.len() - 1
+            }),
+        })
+        .collect()
+}

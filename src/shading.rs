@@ -1,0 +1,367 @@
+//! The shading equation, per RGB channel:
+//!
+//! ```text
+//! I = k_e + k_a·I_La + Σ_j f_att,j · f_spot,j · [ k_a·I_a,j + B_j·( k_d·I_d,j·(N·L_j) + k_s·I_s,j·S_j ) ]
+//! ```
+//!
+//! Twin: `glsl/shading.glsl`. Same functions, same term names, same order of floating-point
+//! operations: the CPU reference evaluates this file and is held to the GPU's output, so an edit
+//! here is an edit there. All vectors are in world space; `n` and `v` are unit vectors.
+
+use glam::Vec3;
+
+use crate::light::{Attenuation, Light, LightKind};
+use crate::material::Material;
+use crate::shader_defines::{
+    FLAG_SPECULAR_PHONG, FLAG_TWO_SIDED, FLAG_VIEWER_INFINITE, TERM_AMBIENT, TERM_DIFFUSE, TERM_EMISSIVE,
+    TERM_SPECULAR,
+};
+
+/// How the model is evaluated: which terms, which specular, which viewer.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shading {
+    /// Where the model is evaluated: per triangle, per vertex or per pixel.
+    pub interpolation: Interpolation,
+    /// Blinn-Phong `(N·H)^n_s` (default) or Phong `(V·R)^n_s`.
+    pub specular: SpecularModel,
+    /// Where V points: to the eye from each point (default) or along the camera's back axis.
+    pub viewer: Viewer,
+    /// Light back faces with the flipped normal.
+    pub two_sided: bool,
+    /// Which faces are discarded before rasterisation.
+    pub cull: Cull,
+    /// Which terms are summed.
+    pub terms: Terms,
+}
+
+/// The three interpolation modes, one graphics pipeline each.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Interpolation {
+    /// Each triangle lit once, at its centroid, with its geometric normal: one colour per
+    /// triangle.
+    Faceted,
+    /// Lit per vertex with the vertex normal; clamped colours interpolated perspective-correctly.
+    Gouraud,
+    /// Position and normal interpolated, the normal renormalised and the model evaluated per
+    /// fragment.
+    Phong,
+}
+
+/// The specular factor `S_j`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SpecularModel {
+    /// `max(N·H, 0)^n_s`, `H = normalize(L + V)`.
+    BlinnPhong,
+    /// `max(V·R, 0)^n_s`, `R = 2(N·L)N − L`.
+    Phong,
+}
+
+/// The view vector `V`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Viewer {
+    /// From the shaded point to the eye.
+    Local,
+    /// The camera's backward axis, the same at every point (OpenGL's default).
+    Infinite,
+}
+
+/// Face culling.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Cull {
+    None,
+    Back,
+}
+
+/// Which terms of the equation are summed (the lecture builds the model up term by term).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Terms {
+    /// `k_e`.
+    pub emissive: bool,
+    /// `k_a·I_La` and every light's `k_a·I_a,j`.
+    pub ambient: bool,
+    /// `k_d·I_d,j·(N·L_j)`.
+    pub diffuse: bool,
+    /// `k_s·I_s,j·S_j`.
+    pub specular: bool,
+}
+
+impl Terms {
+    /// All four terms.
+    pub const ALL: Terms = Terms { emissive: true, ambient: true, diffuse: true, specular: true };
+    /// No term: everything is black.
+    pub const NONE: Terms = Terms { emissive: false, ambient: false, diffuse: false, specular: false };
+
+    /// Names as in a scene file's `terms`.
+    pub const NAMES: [&'static str; 4] = ["emissive", "ambient", "diffuse", "specular"];
+
+    /// Turns on the term called `name`; false if there is no such term.
+    pub fn enable(&mut self, name: &str) -> bool {
+        match name {
+            "emissive" => self.emissive = true,
+            "ambient" => self.ambient = true,
+            "diffuse" => self.diffuse = true,
+            "specular" => self.specular = true,
+            _ => return false,
+        }
+        true
+    }
+}
+
+impl Default for Shading {
+    fn default() -> Self {
+        Shading {
+            interpolation: Interpolation::Phong,
+            specular: SpecularModel::BlinnPhong,
+            viewer: Viewer::Local,
+            two_sided: false,
+            cull: Cull::None,
+            terms: Terms::ALL,
+        }
+    }
+}
+
+impl Shading {
+    /// The `TERM_*` and `FLAG_*` bits the shaders read (without `FLAG_CLAMP`, which belongs to
+    /// the output format).
+    pub fn flags(&self) -> u32 {
+        let bit = |on: bool, b: u32| if on { b } else { 0 };
+        bit(self.terms.emissive, TERM_EMISSIVE)
+            | bit(self.terms.ambient, TERM_AMBIENT)
+            | bit(self.terms.diffuse, TERM_DIFFUSE)
+            | bit(self.terms.specular, TERM_SPECULAR)
+            | bit(self.specular == SpecularModel::Phong, FLAG_SPECULAR_PHONG)
+            | bit(self.viewer == Viewer::Infinite, FLAG_VIEWER_INFINITE)
+            | bit(self.two_sided, FLAG_TWO_SIDED)
+    }
+}
+
+/// Everything the equation reads besides the surface: the twin of GLSL's `Frame` + `lights[]`.
+#[derive(Debug, Clone, Copy)]
+pub struct Environment<'a> {
+    /// `I_La`.
+    pub ambient: Vec3,
+    /// The lights, summed in order.
+    pub lights: &'a [Light],
+    /// `TERM_*` / `FLAG_*` bits, as [`Shading::flags`].
+    pub flags: u32,
+    /// Eye position, for the local viewer.
+    pub eye: Vec3,
+    /// Unit vector towards the viewer, for the infinite viewer.
+    pub view_back: Vec3,
+}
+
+impl Environment<'_> {
+    fn has_flag(&self, flag: u32) -> bool {
+        self.flags & flag != 0
+    }
+
+    /// `V`: towards the viewer, from the point (local) or the camera's backward axis (infinite).
+    pub fn view_vector(&self, p: Vec3) -> Vec3 {
+        if self.has_flag(FLAG_VIEWER_INFINITE) {
+            return self.view_back;
+        }
+        normalize(self.eye - p)
+    }
+
+    /// The unclamped intensity `I` at point `p` with unit normal `n` and unit view vector `v`.
+    pub fn shade(&self, m: &Material, p: Vec3, n: Vec3, v: Vec3) -> Vec3 {
+        let emissive = if self.has_flag(TERM_EMISSIVE) { m.emissive } else { Vec3::ZERO };
+        let ambient = if self.has_flag(TERM_AMBIENT) { m.ambient * self.ambient } else { Vec3::ZERO };
+        let mut color = emissive + ambient;
+        for light in self.lights {
+            let (l, d) = match light.kind {
+                LightKind::Directional { direction } => (-direction, 0.0),
+                LightKind::Point { position, .. } | LightKind::Spot { position, .. } => {
+                    let to_light = position - p;
+                    let d = length(to_light);
+                    (to_light / d, d)
+                }
+            };
+            let n_dot_l = dot(n, l);
+            let light_ambient =
+                if self.has_flag(TERM_AMBIENT) { m.ambient * light.ambient } else { Vec3::ZERO };
+            let mut diffuse = Vec3::ZERO;
+            let mut specular = Vec3::ZERO;
+            if n_dot_l > 0.0 {
+                // B_j
+                if self.has_flag(TERM_DIFFUSE) {
+                    diffuse = m.diffuse * light.diffuse * n_dot_l;
+                }
+                if self.has_flag(TERM_SPECULAR) {
+                    specular =
+                        m.specular * light.specular * self.specular_factor(n, l, v, n_dot_l, m.shininess);
+                }
+            }
+            let f = attenuation(light, d) * spot(light, l);
+            color += f * (light_ambient + (diffuse + specular));
+        }
+        color
+    }
+
+    /// `S_j`: Blinn-Phong `max(N·H, 0)^n_s`, or Phong `max(V·R, 0)^n_s`, `R = 2(N·L)N − L`.
+    pub fn specular_factor(&self, n: Vec3, l: Vec3, v: Vec3, n_dot_l: f32, shininess: f32) -> f32 {
+        if self.has_flag(FLAG_SPECULAR_PHONG) {
+            let r = (2.0 * n_dot_l) * n - l;
+            let v_dot_r = dot(v, r);
+            return power(v_dot_r.max(0.0), shininess);
+        }
+        let h = normalize(l + v);
+        let n_dot_h = dot(n, h);
+        power(n_dot_h.max(0.0), shininess)
+    }
+
+    /// Whether back faces get their own, flipped-normal colour.
+    pub fn two_sided(&self) -> bool {
+        self.has_flag(FLAG_TWO_SIDED)
+    }
+}
+
+/// `f_att`: `1/(a + b·d + c·d²)` for point and spot lights, 1 for directional lights.
+pub fn attenuation(light: &Light, d: f32) -> f32 {
+    let k: Attenuation = match light.kind {
+        LightKind::Directional { .. } => return 1.0,
+        LightKind::Point { attenuation, .. } | LightKind::Spot { attenuation, .. } => attenuation,
+    };
+    1.0 / (k.a + k.b * d + k.c * d * d)
+}
+
+/// `f_spot`: `max(−L·D, 0)^e` inside the cone, 0 outside; 1 for other lights.
+pub fn spot(light: &Light, l: Vec3) -> f32 {
+    let LightKind::Spot { direction, cone, .. } = light.kind else {
+        return 1.0;
+    };
+    let cos_angle = dot(-l, direction);
+    if cos_angle < cone.cos_cutoff {
+        return 0.0;
+    }
+    power(cos_angle.max(0.0), cone.exponent)
+}
+
+/// `x^e` for `x >= 0`, with `0^0 = 1` (GLSL leaves `pow(0, 0)` undefined).
+pub fn power(x: f32, e: f32) -> f32 {
+    if e == 0.0 { 1.0 } else { pow(x, e) }
+}
+
+/// GLSL `pow`, as the reference evaluates it.
+fn pow(x: f32, e: f32) -> f32 {
+    x.powf(e)
+}
+
+/// GLSL `dot` in the order drivers evaluate it: `(x·x' + y·y') + z·z'`.
+pub fn dot(a: Vec3, b: Vec3) -> f32 {
+    a.x * b.x + a.y * b.y + a.z * b.z
+}
+
+/// GLSL `length`: `sqrt(dot(v, v))`.
+pub fn length(v: Vec3) -> f32 {
+    dot(v, v).sqrt()
+}
+
+/// GLSL `normalize`: `v / sqrt(dot(v, v))`, three true divisions (not glam's `v * (1/len)`).
+pub fn normalize(v: Vec3) -> Vec3 {
+    v / length(v)
+}
+
+/// The final clamp of every channel to [0, 1].
+pub fn saturate(color: Vec3) -> Vec3 {
+    color.clamp(Vec3::ZERO, Vec3::ONE)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::light::{Attenuation, SpotCone};
+
+    fn material() -> Material {
+        Material {
+            name: "m".into(),
+            emissive: Vec3::new(0.1, 0.0, 0.0),
+            ambient: Vec3::splat(0.2),
+            diffuse: Vec3::new(0.5, 0.6, 0.7),
+            specular: Vec3::splat(0.3),
+            shininess: 10.0,
+        }
+    }
+
+    fn env<'a>(lights: &'a [Light], flags: u32) -> Environment<'a> {
+        Environment {
+            ambient: Vec3::splat(0.5),
+            lights,
+            flags,
+            eye: Vec3::new(0.0, 0.0, 10.0),
+            view_back: Vec3::Z,
+        }
+    }
+
+    const ALL: u32 = TERM_EMISSIVE | TERM_AMBIENT | TERM_DIFFUSE | TERM_SPECULAR;
+
+    #[test]
+    fn light_behind_the_surface_adds_only_its_ambient() {
+        let mut light = Light::new(LightKind::Directional { direction: Vec3::Z }, Vec3::ONE);
+        light.ambient = Vec3::splat(0.25);
+        let lights = [light];
+        let e = env(&lights, ALL);
+        let c = e.shade(&material(), Vec3::ZERO, Vec3::Z, Vec3::Z);
+        // k_e + k_a·I_La + k_a·I_a: N·L = -1, so B = 0 gates diffuse and specular.
+        assert_eq!(c, Vec3::new(0.1, 0.0, 0.0) + Vec3::splat(0.1) + Vec3::splat(0.05));
+    }
+
+    #[test]
+    fn head_on_light_gives_every_term() {
+        let lights = [Light::new(LightKind::Directional { direction: -Vec3::Z }, Vec3::ONE)];
+        let m = material();
+        let c = env(&lights, ALL).shade(&m, Vec3::ZERO, Vec3::Z, Vec3::Z);
+        let expected = m.emissive + m.ambient * 0.5 + m.diffuse + m.specular;
+        assert!((c - expected).abs().max_element() < 1e-6, "{c} vs {expected}");
+        let only_diffuse = env(&lights, TERM_DIFFUSE).shade(&m, Vec3::ZERO, Vec3::Z, Vec3::Z);
+        assert_eq!(only_diffuse, m.diffuse);
+    }
+
+    #[test]
+    fn shininess_zero_is_full_specular_where_lit() {
+        let lights = [Light::new(LightKind::Directional { direction: -Vec3::X }, Vec3::ONE)];
+        let mut m = material();
+        m.shininess = 0.0;
+        // Light grazing at 60 degrees from the normal, viewer on the other side.
+        let n = Vec3::new(0.5, 0.0, 0.75f32.sqrt());
+        let c = env(&lights, TERM_SPECULAR).shade(&m, Vec3::ZERO, n, -Vec3::X);
+        assert_eq!(c, m.specular);
+    }
+
+    #[test]
+    fn point_light_attenuates_with_distance() {
+        let att = Attenuation { a: 1.0, b: 0.5, c: 0.25 };
+        let kind = LightKind::Point { position: Vec3::new(0.0, 0.0, 2.0), attenuation: att };
+        let lights = [Light::new(kind, Vec3::ONE)];
+        let m = material();
+        let c = env(&lights, TERM_DIFFUSE).shade(&m, Vec3::ZERO, Vec3::Z, Vec3::Z);
+        // d = 2: 1/(1 + 1 + 1) = 1/3.
+        assert!((c - m.diffuse / 3.0).abs().max_element() < 1e-6);
+    }
+
+    #[test]
+    fn spot_is_zero_outside_its_cone() {
+        let cone = SpotCone::new(30.0, 2.0);
+        let kind = LightKind::Spot {
+            position: Vec3::new(0.0, 0.0, 1.0),
+            direction: -Vec3::Z,
+            attenuation: Attenuation::NONE,
+            cone,
+        };
+        let light = Light::new(kind, Vec3::ONE);
+        assert_eq!(spot(&light, Vec3::Z), 1.0);
+        let inside = Vec3::new(0.3, 0.0, 1.0).normalize(); // 16.7 degrees off axis
+        assert!((spot(&light, inside) - inside.z * inside.z).abs() < 1e-6);
+        let outside = Vec3::new(1.0, 0.0, 1.0).normalize(); // 45 degrees
+        assert_eq!(spot(&light, outside), 0.0);
+    }
+
+    #[test]
+    fn phong_and_blinn_agree_at_the_mirror_direction() {
+        let lights = [Light::new(LightKind::Directional { direction: -Vec3::Z }, Vec3::ONE)];
+        for flags in [TERM_SPECULAR, TERM_SPECULAR | FLAG_SPECULAR_PHONG] {
+            let c = env(&lights, flags).shade(&material(), Vec3::ZERO, Vec3::Z, Vec3::Z);
+            assert!((c - Vec3::splat(0.3)).abs().max_element() < 1e-6, "{flags}");
+        }
+    }
+}

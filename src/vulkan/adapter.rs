@@ -1,0 +1,162 @@
+//! Physical devices ("adapters"): what each one is and can do, and which one to use.
+
+use std::fmt;
+
+use ash::vk;
+
+use super::instance::Instance;
+use crate::error::{Error, Result};
+
+/// What vkshade needs to know about a physical device.
+#[derive(Debug, Clone)]
+pub struct AdapterInfo {
+    /// Position in the loader's list; what `--device N` selects.
+    pub index: usize,
+    pub name: String,
+    pub device_type: vk::PhysicalDeviceType,
+    pub api_version: u32,
+    pub driver_version: u32,
+    pub vendor_id: u32,
+    pub device_id: u32,
+    pub pipeline_cache_uuid: [u8; 16],
+    pub max_image_dimension_2d: u32,
+    pub max_framebuffer: (u32, u32),
+    pub color_sample_counts: vk::SampleCountFlags,
+    pub depth_sample_counts: vk::SampleCountFlags,
+    pub sub_pixel_precision_bits: u32,
+    /// Size of the largest device-local heap, bytes.
+    pub device_local_bytes: u64,
+    /// A queue family with graphics support, if any.
+    pub graphics_queue_family: Option<u32>,
+    pub(crate) raw: vk::PhysicalDevice,
+}
+
+impl AdapterInfo {
+    /// Reads everything about `raw`, number `index` in the loader's list.
+    pub(crate) fn query(instance: &Instance, raw: vk::PhysicalDevice, index: usize) -> AdapterInfo {
+        // SAFETY: `raw` comes from this instance's enumeration.
+        let (props, memory, families) = unsafe {
+            (
+                instance.raw.get_physical_device_properties(raw),
+                instance.raw.get_physical_device_memory_properties(raw),
+                instance.raw.get_physical_device_queue_family_properties(raw),
+            )
+        };
+        let limits = props.limits;
+        let heaps = &memory.memory_heaps[..memory.memory_heap_count as usize];
+        let device_local_bytes = heaps
+            .iter()
+            .filter(|h| h.flags.contains(vk::MemoryHeapFlags::DEVICE_LOCAL))
+            .map(|h| h.size)
+            .max()
+            .unwrap_or(0);
+        let graphics_queue_family =
+            families.iter().position(|f| f.queue_flags.contains(vk::QueueFlags::GRAPHICS)).map(|i| i as u32);
+        AdapterInfo {
+            index,
+            name: props.device_name_as_c_str().map_or("?".into(), |n| n.to_string_lossy().into_owned()),
+            device_type: props.device_type,
+            api_version: props.api_version,
+            driver_version: props.driver_version,
+            vendor_id: props.vendor_id,
+            device_id: props.device_id,
+            pipeline_cache_uuid: props.pipeline_cache_uuid,
+            max_image_dimension_2d: limits.max_image_dimension2_d,
+            max_framebuffer: (limits.max_framebuffer_width, limits.max_framebuffer_height),
+            color_sample_counts: limits.framebuffer_color_sample_counts,
+            depth_sample_counts: limits.framebuffer_depth_sample_counts,
+            sub_pixel_precision_bits: limits.sub_pixel_precision_bits,
+            device_local_bytes,
+            graphics_queue_family,
+            raw,
+        }
+    }
+
+    /// The devices of `instance`. No device at all is [`Error::NoVulkanDevice`].
+    pub fn enumerate(instance: &Instance) -> Result<Vec<AdapterInfo>> {
+        let devices = instance.physical_devices()?;
+        if devices.is_empty() {
+            return Err(Error::NoVulkanDevice { detail: "the loader lists no physical device".into() });
+        }
+        Ok(devices.into_iter().enumerate().map(|(i, d)| AdapterInfo::query(instance, d, i)).collect())
+    }
+
+    /// Whether this is Mesa's CPU driver (lavapipe, which reports itself as llvmpipe).
+    pub fn is_lavapipe(&self) -> bool {
+        self.name.starts_with("llvmpipe")
+    }
+
+    /// Whether `samples` per pixel work for both colour and depth.
+    pub fn supports_samples(&self, samples: u32) -> bool {
+        let flag = vk::SampleCountFlags::from_raw(samples);
+        self.color_sample_counts.contains(flag) && self.depth_sample_counts.contains(flag)
+    }
+
+    /// The largest image side this device renders.
+    pub fn max_image_side(&self) -> u32 {
+        self.max_image_dimension_2d.min(self.max_framebuffer.0).min(self.max_framebuffer.1)
+    }
+
+    fn preference(&self) -> u32 {
+        match self.device_type {
+            vk::PhysicalDeviceType::DISCRETE_GPU => 0,
+            vk::PhysicalDeviceType::INTEGRATED_GPU => 1,
+            vk::PhysicalDeviceType::VIRTUAL_GPU => 2,
+            vk::PhysicalDeviceType::CPU => 3,
+            _ => 4,
+        }
+    }
+}
+
+impl fmt::Display for AdapterInfo {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let kind = match self.device_type {
+            vk::PhysicalDeviceType::DISCRETE_GPU => "discrete GPU",
+            vk::PhysicalDeviceType::INTEGRATED_GPU => "integrated GPU",
+            vk::PhysicalDeviceType::VIRTUAL_GPU => "virtual GPU",
+            vk::PhysicalDeviceType::CPU => "CPU",
+            _ => "other",
+        };
+        let v = self.api_version;
+        write!(
+            f,
+            "{}: {} ({kind}, Vulkan {}.{}.{}, max image {}, samples {:?})",
+            self.index,
+            self.name,
+            vk::api_version_major(v),
+            vk::api_version_minor(v),
+            vk::api_version_patch(v),
+            self.max_image_side(),
+            sample_counts(self.color_sample_counts & self.depth_sample_counts),
+        )
+    }
+}
+
+fn sample_counts(flags: vk::SampleCountFlags) -> Vec<u32> {
+    (0..7).map(|b| 1u32 << b).filter(|&n| flags.contains(vk::SampleCountFlags::from_raw(n))).collect()
+}
+
+/// Picks a device: by index (`"1"`), by case-insensitive name substring (`"nvidia"`;
+/// `"lavapipe"` also matches llvmpipe), or — with no selector — the first discrete GPU, else
+/// integrated, virtual, then CPU device. Devices without a graphics queue never match.
+pub fn select<'a>(adapters: &'a [AdapterInfo], selector: Option<&str>) -> Result<&'a AdapterInfo> {
+    let usable = || adapters.iter().filter(|a| a.graphics_queue_family.is_some());
+    let found = match selector {
+        None => usable().min_by_key(|a| (a.preference(), a.index)),
+        Some(s) => match s.trim().parse::<usize>() {
+            Ok(index) => usable().find(|a| a.index == index),
+            Err(_) => {
+                let needle = s.to_lowercase();
+                let needle = if needle == "lavapipe" { "llvmpipe".to_string() } else { needle };
+                usable().find(|a| a.name.to_lowercase().contains(&needle))
+            }
+        },
+    };
+    found.ok_or_else(|| {
+        let available: Vec<String> = adapters.iter().map(|a| format!("{} = {}", a.index, a.name)).collect();
+        match selector {
+            Some(s) => Error::DeviceNotFound { selector: s.to_string(), available: available.join(", ") },
+            None => Error::NoVulkanDevice { detail: "no device has a graphics queue".into() },
+        }
+    })
+}

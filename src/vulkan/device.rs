@@ -1,0 +1,108 @@
+//! The logical device: one graphics queue, a memory allocator, and debug names for objects.
+
+use std::ffi::CString;
+use std::mem::ManuallyDrop;
+use std::sync::{Arc, Mutex, MutexGuard};
+
+use ash::vk;
+use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
+
+use super::adapter::AdapterInfo;
+use super::instance::Instance;
+use crate::error::{Error, Result, vk_err};
+
+/// Device memory is sub-allocated from blocks of this size; larger resources (render targets,
+/// big meshes) get blocks of their own.
+const MEMORY_BLOCK_BYTES: u64 = 16 << 20;
+
+/// A logical device and its queue. Every object made on it holds an `Arc<Device>`.
+pub struct Device {
+    allocator: ManuallyDrop<Mutex<Allocator>>,
+    debug_utils: Option<ash::ext::debug_utils::Device>,
+    pub(crate) raw: ash::Device,
+    pub(crate) queue: vk::Queue,
+    pub(crate) queue_family: u32,
+    pub info: AdapterInfo,
+    pub(crate) instance: Arc<Instance>,
+}
+
+impl Device {
+    /// Opens `adapter` (from `instance`) with one graphics queue.
+    pub fn new(instance: &Arc<Instance>, adapter: &AdapterInfo) -> Result<Arc<Device>> {
+        let queue_family = adapter
+            .graphics_queue_family
+            .ok_or_else(|| Error::Unsupported(format!("{} has no graphics queue", adapter.name)))?;
+        let priorities = [1.0];
+        let queues = [vk::DeviceQueueCreateInfo::default()
+            .queue_family_index(queue_family)
+            .queue_priorities(&priorities)];
+        let info = vk::DeviceCreateInfo::default().queue_create_infos(&queues);
+        // SAFETY: `adapter.raw` belongs to `instance`; `info` points at live locals.
+        let raw = unsafe { instance.raw.create_device(adapter.raw, &info, None) }
+            .map_err(vk_err("vkCreateDevice"))?;
+        // SAFETY: the family and index were requested above.
+        let queue = unsafe { raw.get_device_queue(queue_family, 0) };
+        let allocator = Allocator::new(&AllocatorCreateDesc {
+            instance: instance.raw.clone(),
+            device: raw.clone(),
+            physical_device: adapter.raw,
+            debug_settings: Default::default(),
+            buffer_device_address: false,
+            allocation_sizes: gpu_allocator::AllocationSizes::new(MEMORY_BLOCK_BYTES, MEMORY_BLOCK_BYTES),
+        });
+        let allocator = match allocator {
+            Ok(a) => a,
+            Err(e) => {
+                // SAFETY: nothing has been created on the device yet.
+                unsafe { raw.destroy_device(None) };
+                return Err(Error::Unsupported(format!("memory allocator: {e}")));
+            }
+        };
+        let debug_utils =
+            instance.debug_utils().then(|| ash::ext::debug_utils::Device::new(&instance.raw, &raw));
+        let device = Arc::new(Device {
+            allocator: ManuallyDrop::new(Mutex::new(allocator)),
+            debug_utils,
+            raw,
+            queue,
+            queue_family,
+            info: adapter.clone(),
+            instance: instance.clone(),
+        });
+        device.set_name(device.queue, "graphics queue");
+        Ok(device)
+    }
+
+    /// The allocator, locked.
+    pub(crate) fn allocator(&self) -> MutexGuard<'_, Allocator> {
+        self.allocator.lock().unwrap_or_else(|e| e.into_inner())
+    }
+
+    /// Gives `handle` a debug name (shown in validation messages), when debug utils is on.
+    pub(crate) fn set_name<H: vk::Handle>(&self, handle: H, name: &str) {
+        let Some(utils) = &self.debug_utils else { return };
+        let Ok(name) = CString::new(name) else { return };
+        let info = vk::DebugUtilsObjectNameInfoEXT::default().object_handle(handle).object_name(&name);
+        // SAFETY: `handle` is a live object of this device. Naming is best effort: a failure
+        // only loses the name.
+        let _ = unsafe { utils.set_debug_utils_object_name(&info) };
+    }
+
+    /// Waits until the queue is idle.
+    pub fn wait_idle(&self) -> Result<()> {
+        // SAFETY: the device is alive.
+        unsafe { self.raw.device_wait_idle() }.map_err(vk_err("vkDeviceWaitIdle"))
+    }
+}
+
+impl Drop for Device {
+    fn drop(&mut self) {
+        // SAFETY: every object made on the device holds an `Arc<Device>`, so all are gone;
+        // the allocator frees its memory blocks before the device goes.
+        unsafe {
+            let _ = self.raw.device_wait_idle();
+            ManuallyDrop::drop(&mut self.allocator);
+            self.raw.destroy_device(None);
+        }
+    }
+}

@@ -1,0 +1,248 @@
+//! Buffers and images with their memory (sub-allocated by `gpu-allocator`), described first
+//! and then created; each frees itself on drop.
+
+use std::sync::Arc;
+
+use ash::vk;
+use gpu_allocator::MemoryLocation;
+use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme};
+
+use super::device::Device;
+use crate::error::{Error, Result, vk_err};
+
+/// Where a buffer lives, by what it is for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MemoryUse {
+    /// Read by the GPU only; filled through a staging buffer.
+    GpuOnly,
+    /// Written by the CPU, read by the GPU (staging, uniforms).
+    Upload,
+    /// Written by the GPU, read back by the CPU.
+    Readback,
+}
+
+/// A buffer to create.
+#[derive(Debug, Clone, Copy)]
+pub struct BufferDesc<'a> {
+    pub name: &'a str,
+    pub size: u64,
+    pub usage: vk::BufferUsageFlags,
+    pub memory: MemoryUse,
+}
+
+impl<'a> BufferDesc<'a> {
+    /// A host-visible source of transfers.
+    pub fn staging(name: &'a str, size: u64) -> Self {
+        BufferDesc { name, size, usage: vk::BufferUsageFlags::TRANSFER_SRC, memory: MemoryUse::Upload }
+    }
+
+    /// A device-local buffer of `usage`, filled by a transfer.
+    pub fn gpu_only(name: &'a str, size: u64, usage: vk::BufferUsageFlags) -> Self {
+        let usage = usage | vk::BufferUsageFlags::TRANSFER_DST;
+        BufferDesc { name, size, usage, memory: MemoryUse::GpuOnly }
+    }
+
+    /// A host-visible destination of transfers.
+    pub fn readback(name: &'a str, size: u64) -> Self {
+        BufferDesc { name, size, usage: vk::BufferUsageFlags::TRANSFER_DST, memory: MemoryUse::Readback }
+    }
+}
+
+/// A buffer and its memory.
+pub struct Buffer {
+    allocation: Option<Allocation>,
+    pub(crate) raw: vk::Buffer,
+    pub size: u64,
+    device: Arc<Device>,
+}
+
+impl Buffer {
+    /// Creates and binds a buffer.
+    pub fn new(device: &Arc<Device>, desc: &BufferDesc) -> Result<Buffer> {
+        let info = vk::BufferCreateInfo::default()
+            .size(desc.size.max(4))
+            .usage(desc.usage)
+            .sharing_mode(vk::SharingMode::EXCLUSIVE);
+        // SAFETY: the device is alive and `info` is complete.
+        let raw = unsafe { device.raw.create_buffer(&info, None) }.map_err(oom_or(
+            device,
+            desc.name,
+            desc.size,
+            "vkCreateBuffer",
+        ))?;
+        let mut buffer = Buffer { allocation: None, raw, size: desc.size, device: device.clone() };
+        // SAFETY: `raw` was just created on this device.
+        let requirements = unsafe { device.raw.get_buffer_memory_requirements(raw) };
+        let scheme = AllocationScheme::GpuAllocatorManaged;
+        let allocation = allocate(device, desc.name, requirements, location(desc.memory), true, scheme)?;
+        // SAFETY: the memory is only bound here and freed in `Drop`, after the buffer.
+        let (memory, offset) = (unsafe { allocation.memory() }, allocation.offset());
+        buffer.allocation = Some(allocation);
+        // SAFETY: the allocation satisfies `requirements` and is not bound elsewhere.
+        unsafe { device.raw.bind_buffer_memory(raw, memory, offset) }
+            .map_err(vk_err("vkBindBufferMemory"))?;
+        device.set_name(raw, desc.name);
+        Ok(buffer)
+    }
+
+    /// The mapped bytes of an `Upload` or `Readback` buffer.
+    pub fn mapped(&self) -> &[u8] {
+        let slice = self.allocation.as_ref().and_then(Allocation::mapped_slice);
+        &slice.expect("only host-visible buffers are mapped")[..self.size as usize]
+    }
+
+    /// Copies `bytes` to the start of an `Upload` buffer.
+    pub fn write(&mut self, bytes: &[u8]) {
+        let slice = self.allocation.as_mut().and_then(Allocation::mapped_slice_mut);
+        slice.expect("only host-visible buffers are mapped")[..bytes.len()].copy_from_slice(bytes);
+    }
+}
+
+impl Drop for Buffer {
+    fn drop(&mut self) {
+        // SAFETY: the owner waits for the GPU before dropping resources it used.
+        unsafe { self.device.raw.destroy_buffer(self.raw, None) };
+        if let Some(a) = self.allocation.take() {
+            let _ = self.device.allocator().free(a);
+        }
+    }
+}
+
+/// A 2D image to create, with one view of all of it.
+#[derive(Debug, Clone, Copy)]
+pub struct ImageDesc<'a> {
+    pub name: &'a str,
+    pub width: u32,
+    pub height: u32,
+    pub format: vk::Format,
+    pub samples: u32,
+    pub usage: vk::ImageUsageFlags,
+    pub aspect: vk::ImageAspectFlags,
+}
+
+/// A device-local image, its memory and a view.
+pub struct Image {
+    pub(crate) view: vk::ImageView,
+    allocation: Option<Allocation>,
+    pub(crate) raw: vk::Image,
+    pub format: vk::Format,
+    device: Arc<Device>,
+}
+
+impl Image {
+    /// Creates an image with dedicated memory, and its view.
+    pub fn new(device: &Arc<Device>, desc: &ImageDesc) -> Result<Image> {
+        let info = vk::ImageCreateInfo::default()
+            .image_type(vk::ImageType::TYPE_2D)
+            .format(desc.format)
+            .extent(vk::Extent3D { width: desc.width, height: desc.height, depth: 1 })
+            .mip_levels(1)
+            .array_layers(1)
+            .samples(vk::SampleCountFlags::from_raw(desc.samples))
+            .tiling(vk::ImageTiling::OPTIMAL)
+            .usage(desc.usage)
+            .sharing_mode(vk::SharingMode::EXCLUSIVE)
+            .initial_layout(vk::ImageLayout::UNDEFINED);
+        let estimate = u64::from(desc.width) * u64::from(desc.height) * u64::from(desc.samples) * 16;
+        // SAFETY: the device is alive and `info` is complete.
+        let raw = unsafe { device.raw.create_image(&info, None) }.map_err(oom_or(
+            device,
+            desc.name,
+            estimate,
+            "vkCreateImage",
+        ))?;
+        let mut image = Image {
+            view: vk::ImageView::null(),
+            allocation: None,
+            raw,
+            format: desc.format,
+            device: device.clone(),
+        };
+        // SAFETY: `raw` was just created on this device.
+        let requirements = unsafe { device.raw.get_image_memory_requirements(raw) };
+        let scheme = AllocationScheme::DedicatedImage(raw);
+        let allocation = allocate(device, desc.name, requirements, MemoryLocation::GpuOnly, false, scheme)?;
+        // SAFETY: the memory is only bound here and freed in `Drop`, after the image.
+        let (memory, offset) = (unsafe { allocation.memory() }, allocation.offset());
+        image.allocation = Some(allocation);
+        // SAFETY: the allocation satisfies `requirements` and is not bound elsewhere.
+        unsafe { device.raw.bind_image_memory(raw, memory, offset) }.map_err(vk_err("vkBindImageMemory"))?;
+        let view_info = vk::ImageViewCreateInfo::default()
+            .image(raw)
+            .view_type(vk::ImageViewType::TYPE_2D)
+            .format(desc.format)
+            .subresource_range(subresource_range(desc.aspect));
+        // SAFETY: `raw` is bound to memory; the range covers its one level and layer.
+        image.view =
+            unsafe { device.raw.create_image_view(&view_info, None) }.map_err(vk_err("vkCreateImageView"))?;
+        device.set_name(raw, desc.name);
+        device.set_name(image.view, &format!("{} view", desc.name));
+        Ok(image)
+    }
+}
+
+impl Drop for Image {
+    fn drop(&mut self) {
+        // SAFETY: the owner waits for the GPU before dropping resources it used.
+        unsafe {
+            self.device.raw.destroy_image_view(self.view, None);
+            self.device.raw.destroy_image(self.raw, None);
+        }
+        if let Some(a) = self.allocation.take() {
+            let _ = self.device.allocator().free(a);
+        }
+    }
+}
+
+/// The whole of a one-level, one-layer image.
+pub fn subresource_range(aspect: vk::ImageAspectFlags) -> vk::ImageSubresourceRange {
+    vk::ImageSubresourceRange {
+        aspect_mask: aspect,
+        base_mip_level: 0,
+        level_count: 1,
+        base_array_layer: 0,
+        layer_count: 1,
+    }
+}
+
+fn location(memory: MemoryUse) -> MemoryLocation {
+    match memory {
+        MemoryUse::GpuOnly => MemoryLocation::GpuOnly,
+        MemoryUse::Upload => MemoryLocation::CpuToGpu,
+        MemoryUse::Readback => MemoryLocation::GpuToCpu,
+    }
+}
+
+fn allocate(
+    device: &Device,
+    name: &str,
+    requirements: vk::MemoryRequirements,
+    location: MemoryLocation,
+    linear: bool,
+    allocation_scheme: AllocationScheme,
+) -> Result<Allocation> {
+    let desc = AllocationCreateDesc { name, requirements, location, linear, allocation_scheme };
+    device.allocator().allocate(&desc).map_err(|e| match e {
+        gpu_allocator::AllocationError::OutOfMemory => Error::OutOfDeviceMemory {
+            what: name.to_string(),
+            bytes: requirements.size,
+            device: device.info.name.clone(),
+        },
+        e => Error::Unsupported(format!("allocating {name}: {e}")),
+    })
+}
+
+/// Maps a creation failure: out-of-memory results become [`Error::OutOfDeviceMemory`].
+fn oom_or<'a>(
+    device: &'a Device,
+    what: &'a str,
+    bytes: u64,
+    call: &'static str,
+) -> impl Fn(vk::Result) -> Error + 'a {
+    move |result| match result {
+        vk::Result::ERROR_OUT_OF_DEVICE_MEMORY | vk::Result::ERROR_OUT_OF_HOST_MEMORY => {
+            Error::OutOfDeviceMemory { what: what.to_string(), bytes, device: device.info.name.clone() }
+        }
+        result => Error::Vulkan { call, result },
+    }
+}

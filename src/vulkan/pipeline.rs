@@ -1,0 +1,192 @@
+//! The pipeline layout (one descriptor set: frame uniforms, lights, materials; push constants
+//! per object) and the graphics pipelines, one per [`PipelineKind`], built state by state.
+
+use std::sync::Arc;
+
+use ash::vk;
+
+use super::conv::{map_cull, map_samples};
+use super::device::Device;
+use super::pipeline_cache::PipelineCache;
+use super::render_pass::{RenderPass, RenderPassDesc};
+use super::shader::{PipelineKind, ShaderModule};
+use crate::error::{Result, vk_err};
+use crate::gpu_types::{FacetedVertex, ObjectPush, SmoothVertex};
+use crate::shader_defines::{BINDING_FRAME, BINDING_LIGHTS, BINDING_MATERIALS};
+use crate::shading::Cull;
+
+/// The descriptor set layout and pipeline layout every pipeline shares.
+pub struct PipelineLayout {
+    pub(crate) raw: vk::PipelineLayout,
+    pub(crate) set_layout: vk::DescriptorSetLayout,
+    device: Arc<Device>,
+}
+
+impl PipelineLayout {
+    /// Set 0: `Frame` (uniform), `lights[]` and `materials[]` (storage); `Object` push constants.
+    pub fn new(device: &Arc<Device>) -> Result<PipelineLayout> {
+        let stages = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
+        let binding = |binding, ty| {
+            vk::DescriptorSetLayoutBinding::default()
+                .binding(binding)
+                .descriptor_type(ty)
+                .descriptor_count(1)
+                .stage_flags(stages)
+        };
+        let bindings = [
+            binding(BINDING_FRAME, vk::DescriptorType::UNIFORM_BUFFER),
+            binding(BINDING_LIGHTS, vk::DescriptorType::STORAGE_BUFFER),
+            binding(BINDING_MATERIALS, vk::DescriptorType::STORAGE_BUFFER),
+        ];
+        let set_info = vk::DescriptorSetLayoutCreateInfo::default().bindings(&bindings);
+        // SAFETY: the device is alive; `set_info` points at live locals.
+        let set_layout = unsafe { device.raw.create_descriptor_set_layout(&set_info, None) }
+            .map_err(vk_err("vkCreateDescriptorSetLayout"))?;
+        let mut layout =
+            PipelineLayout { raw: vk::PipelineLayout::null(), set_layout, device: device.clone() };
+        let push =
+            [vk::PushConstantRange { stage_flags: stages, offset: 0, size: size_of::<ObjectPush>() as u32 }];
+        let set_layouts = [set_layout];
+        let info =
+            vk::PipelineLayoutCreateInfo::default().set_layouts(&set_layouts).push_constant_ranges(&push);
+        // SAFETY: as above.
+        layout.raw = unsafe { device.raw.create_pipeline_layout(&info, None) }
+            .map_err(vk_err("vkCreatePipelineLayout"))?;
+        device.set_name(set_layout, "scene descriptor set layout");
+        device.set_name(layout.raw, "pipeline layout");
+        Ok(layout)
+    }
+}
+
+impl Drop for PipelineLayout {
+    fn drop(&mut self) {
+        // SAFETY: pipelines and descriptor sets using it are dropped first.
+        unsafe {
+            self.device.raw.destroy_pipeline_layout(self.raw, None);
+            self.device.raw.destroy_descriptor_set_layout(self.set_layout, None);
+        }
+    }
+}
+
+/// What varies between pipelines.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct PipelineDesc {
+    pub kind: PipelineKind,
+    pub cull: Cull,
+    pub pass: RenderPassDesc,
+}
+
+/// A graphics pipeline.
+pub struct Pipeline {
+    pub(crate) raw: vk::Pipeline,
+    pub desc: PipelineDesc,
+    device: Arc<Device>,
+}
+
+impl Pipeline {
+    /// Compiles the pipeline for `desc` (through `cache`).
+    pub fn new(
+        device: &Arc<Device>,
+        layout: &PipelineLayout,
+        pass: &RenderPass,
+        cache: &PipelineCache,
+        desc: &PipelineDesc,
+    ) -> Result<Pipeline> {
+        let name = format!("{:?}", desc.kind).to_lowercase();
+        let (vert_spv, frag_spv) = desc.kind.spirv();
+        let vert = ShaderModule::new(device, vert_spv, &format!("{name}.vert"))?;
+        let frag = ShaderModule::new(device, frag_spv, &format!("{name}.frag"))?;
+        let stages = [
+            vk::PipelineShaderStageCreateInfo::default()
+                .stage(vk::ShaderStageFlags::VERTEX)
+                .module(vert.raw)
+                .name(c"main"),
+            vk::PipelineShaderStageCreateInfo::default()
+                .stage(vk::ShaderStageFlags::FRAGMENT)
+                .module(frag.raw)
+                .name(c"main"),
+        ];
+        let (bindings, attributes) = vertex_layout(desc.kind);
+        let vertex_input = vk::PipelineVertexInputStateCreateInfo::default()
+            .vertex_binding_descriptions(&bindings)
+            .vertex_attribute_descriptions(&attributes);
+        let input_assembly = vk::PipelineInputAssemblyStateCreateInfo::default()
+            .topology(vk::PrimitiveTopology::TRIANGLE_LIST);
+        let viewport = vk::PipelineViewportStateCreateInfo::default().viewport_count(1).scissor_count(1);
+        let rasterization = rasterization_state(desc.cull);
+        let multisample = vk::PipelineMultisampleStateCreateInfo::default()
+            .rasterization_samples(map_samples(desc.pass.samples));
+        let depth_stencil = depth_stencil_state();
+        let blend_attachments =
+            [vk::PipelineColorBlendAttachmentState::default()
+                .color_write_mask(vk::ColorComponentFlags::RGBA)];
+        let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);
+        let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
+        let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
+        let info = vk::GraphicsPipelineCreateInfo::default()
+            .stages(&stages)
+            .vertex_input_state(&vertex_input)
+            .input_assembly_state(&input_assembly)
+            .viewport_state(&viewport)
+            .rasterization_state(&rasterization)
+            .multisample_state(&multisample)
+            .depth_stencil_state(&depth_stencil)
+            .color_blend_state(&blend)
+            .dynamic_state(&dynamic)
+            .layout(layout.raw)
+            .render_pass(pass.raw)
+            .subpass(0);
+        // SAFETY: every referenced object is alive; the layouts match the shaders' interface.
+        let raw = unsafe { device.raw.create_graphics_pipelines(cache.raw, &[info], None) }
+            .map_err(|(_, result)| crate::Error::Vulkan { call: "vkCreateGraphicsPipelines", result })?[0];
+        device.set_name(raw, &format!("{name} pipeline"));
+        Ok(Pipeline { raw, desc: *desc, device: device.clone() })
+    }
+}
+
+impl Drop for Pipeline {
+    fn drop(&mut self) {
+        // SAFETY: the owner waits for the GPU before dropping pipelines.
+        unsafe { self.device.raw.destroy_pipeline(self.raw, None) };
+    }
+}
+
+/// Binding 0, per vertex: `SmoothVertex` (position, normal) or `FacetedVertex` (position,
+/// centroid, face normal), all `vec3`.
+fn vertex_layout(
+    kind: PipelineKind,
+) -> ([vk::VertexInputBindingDescription; 1], Vec<vk::VertexInputAttributeDescription>) {
+    let stride = if kind.faceted_vertices() { size_of::<FacetedVertex>() } else { size_of::<SmoothVertex>() };
+    let binding = vk::VertexInputBindingDescription {
+        binding: 0,
+        stride: stride as u32,
+        input_rate: vk::VertexInputRate::VERTEX,
+    };
+    let count = if kind.faceted_vertices() { 3 } else { 2 };
+    let attributes = (0..count)
+        .map(|location| vk::VertexInputAttributeDescription {
+            location,
+            binding: 0,
+            format: vk::Format::R32G32B32_SFLOAT,
+            offset: location * 12,
+        })
+        .collect();
+    ([binding], attributes)
+}
+
+/// Filled triangles, counter-clockwise front (see `camera.rs` for why), culling as asked.
+fn rasterization_state(cull: Cull) -> vk::PipelineRasterizationStateCreateInfo<'static> {
+    vk::PipelineRasterizationStateCreateInfo::default()
+        .polygon_mode(vk::PolygonMode::FILL)
+        .cull_mode(map_cull(cull))
+        .front_face(vk::FrontFace::COUNTER_CLOCKWISE)
+        .line_width(1.0)
+}
+
+/// Depth test LESS with writes, against a buffer cleared to 1.0.
+fn depth_stencil_state() -> vk::PipelineDepthStencilStateCreateInfo<'static> {
+    vk::PipelineDepthStencilStateCreateInfo::default()
+        .depth_test_enable(true)
+        .depth_write_enable(true)
+        .depth_compare_op(vk::CompareOp::LESS)
+}

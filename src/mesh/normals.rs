@@ -1,0 +1,276 @@
+//! Vertex normals computed from the triangles, for meshes whose file has none.
+//!
+//! The algorithm, [`smooth_normals`]:
+//!
+//! 1. Face normal `n_f = (p1 − p0) × (p2 − p0)`. Counter-clockwise is front, and `|n_f|` is
+//!    twice the face's area, so summing unnormalised face normals weights them by area. A
+//!    degenerate (zero-area) face has `n_f = 0` and so contributes nothing.
+//! 2. Each corner of face `f`, at position `p`, sums `n_g` over the faces `g` around `p` whose
+//!    unit normal is within the crease angle of `f`'s (`u_f · u_g ≥ cos crease`; `f` itself
+//!    always counts) and normalises the sum. Faces meeting at more than the crease angle thus
+//!    get separate normals: a hard edge.
+//! 3. Fallbacks, so that no NaN escapes: a zero or non-finite sum takes `u_f`, and a corner of
+//!    a degenerate face takes +Z. A degenerate face has no direction to compare, so its corners
+//!    sum every face around `p` (as if the crease were 180°) before falling back.
+//! 4. Corners at one position whose normals are equal share one output vertex; the others
+//!    become separate vertices at that position. Exact equality suffices because corners that
+//!    include the same faces sum them in the same order (`==` also takes −0 for +0, which a
+//!    bitwise comparison would split).
+//!
+//! A crease angle of 180° or more is fully smooth (one vertex per position); 0° splits wherever
+//! face normals differ by more than rounding (`COS_ROUNDING`); NaN behaves like 0°. The cost is
+//! linear in the corners plus, below 180°, the square of each position's valence.
+
+use glam::Vec3;
+
+/// Slack in the crease test `u_f · u_g ≥ cos crease`: the unit normals of two coplanar faces,
+/// normalised from different lengths, have a dot product below 1 by a few ulp (1e-6 is ~17 ulp
+/// of 1.0, about 0.08°), and a crease of 0° must not split a plane.
+const COS_ROUNDING: f32 = 1e-6;
+
+/// An indexed triangle list with one normal per vertex.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Vertices {
+    pub positions: Vec<Vec3>,
+    /// Unit length, one per position.
+    pub normals: Vec<Vec3>,
+    /// Three per triangle, counter-clockwise.
+    pub indices: Vec<u32>,
+}
+
+/// The unnormalised face normal `(p1 − p0) × (p2 − p0)`: front is counter-clockwise, and its
+/// length is twice the triangle's area.
+pub fn face_normal(p0: Vec3, p1: Vec3, p2: Vec3) -> Vec3 {
+    (p1 - p0).cross(p2 - p0)
+}
+
+/// Area-weighted vertex normals, split where faces meet at more than `crease_angle_degrees`
+/// (see the module documentation). `triangles` index `positions`; out-of-range indices panic.
+/// Positions no triangle uses are dropped.
+pub fn smooth_normals(positions: &[Vec3], triangles: &[[u32; 3]], crease_angle_degrees: f32) -> Vertices {
+    let area_normals: Vec<Vec3> = triangles
+        .iter()
+        .map(|t| face_normal(positions[t[0] as usize], positions[t[1] as usize], positions[t[2] as usize]))
+        .collect();
+    let by_position = CornersByPosition::new(positions.len(), triangles);
+    let corner_normals = corner_normals(&by_position, &area_normals, crease_angle_degrees);
+    weld(positions, &by_position, &corner_normals, |_, _| true)
+}
+
+/// The normal of every corner (3 per triangle), steps 2 and 3 of the algorithm.
+fn corner_normals(by_position: &CornersByPosition, area_normals: &[Vec3], crease_degrees: f32) -> Vec<Vec3> {
+    let unit_normals: Vec<Vec3> = area_normals.iter().map(|n| n.normalize_or_zero()).collect();
+    let smooth_all = crease_degrees >= 180.0;
+    let cos_crease = crease_degrees.to_radians().cos() - COS_ROUNDING;
+    let mut normals = vec![Vec3::Z; area_normals.len() * 3];
+    // (face, unit normal, area normal) of each corner at the current position: copied once so
+    // that the valence² loop below reads contiguous memory. Reused, not reallocated.
+    let mut around: Vec<(usize, Vec3, Vec3)> = Vec::new();
+    for p in 0..by_position.position_count() {
+        let corners = by_position.at(p);
+        around.clear();
+        around.extend(corners.iter().map(|&c| c as usize / 3).map(|f| (f, unit_normals[f], area_normals[f])));
+        let sum_all = around.iter().map(|&(_, _, area)| area).sum::<Vec3>();
+        for (&c, &(f, u_f, _)) in corners.iter().zip(&around) {
+            let sum = if smooth_all || u_f == Vec3::ZERO {
+                sum_all
+            } else {
+                around
+                    .iter()
+                    .filter(|&&(g, u_g, _)| g == f || u_f.dot(u_g) >= cos_crease)
+                    .map(|&(_, _, area)| area)
+                    .sum()
+            };
+            normals[c as usize] =
+                sum.try_normalize().unwrap_or(if u_f == Vec3::ZERO { Vec3::Z } else { u_f });
+        }
+    }
+    normals
+}
+
+/// The corners (3 per triangle, numbered `3 * triangle + k`) around each position, as a
+/// compressed sparse row table: two allocations however many positions there are.
+pub(crate) struct CornersByPosition {
+    /// `offsets[p]..offsets[p + 1]` is position `p`'s range of `corners`.
+    offsets: Vec<u32>,
+    corners: Vec<u32>,
+}
+
+impl CornersByPosition {
+    /// Panics if a triangle indexes past `position_count`.
+    pub(crate) fn new(position_count: usize, triangles: &[[u32; 3]]) -> Self {
+        let corner_positions = triangles.as_flattened();
+        let mut offsets = vec![0u32; position_count + 1];
+        for &p in corner_positions {
+            offsets[p as usize + 1] += 1;
+        }
+        for p in 0..position_count {
+            offsets[p + 1] += offsets[p];
+        }
+        let mut next = offsets[..position_count].to_vec();
+        let mut corners = vec![0u32; corner_positions.len()];
+        for (c, &p) in corner_positions.iter().enumerate() {
+            let slot = &mut next[p as usize];
+            corners[*slot as usize] = c as u32;
+            *slot += 1;
+        }
+        CornersByPosition { offsets, corners }
+    }
+
+    pub(crate) fn position_count(&self) -> usize {
+        self.offsets.len() - 1
+    }
+
+    /// The corners at position `p`, in triangle order.
+    pub(crate) fn at(&self, p: usize) -> &[u32] {
+        &self.corners[self.offsets[p] as usize..self.offsets[p + 1] as usize]
+    }
+}
+
+/// Gives every corner an output vertex (step 4). Corners at one position share a vertex when
+/// their normals are equal and `same_source(a, b)` holds for their corner numbers (the OBJ
+/// loader uses it to keep different `vn` indices apart). Vertices come out in position order.
+pub(crate) fn weld(
+    positions: &[Vec3],
+    by_position: &CornersByPosition,
+    corner_normals: &[Vec3],
+    same_source: impl Fn(usize, usize) -> bool,
+) -> Vertices {
+    let mut out = Vertices {
+        positions: Vec::with_capacity(positions.len()),
+        normals: Vec::with_capacity(positions.len()),
+        indices: vec![0; corner_normals.len()],
+    };
+    // The corner each vertex was made from, to compare later corners with.
+    let mut vertex_corner: Vec<usize> = Vec::with_capacity(positions.len());
+    for (p, &position) in positions.iter().enumerate().take(by_position.position_count()) {
+        let first_here = vertex_corner.len();
+        for &c in by_position.at(p) {
+            let c = c as usize;
+            let found = vertex_corner[first_here..]
+                .iter()
+                .position(|&v| corner_normals[v] == corner_normals[c] && same_source(v, c));
+            let vertex = match found {
+                Some(i) => first_here + i,
+                None => {
+                    vertex_corner.push(c);
+                    out.positions.push(position);
+                    out.normals.push(corner_normals[c]);
+                    vertex_corner.len() - 1
+                }
+            };
+            out.indices[c] = vertex as u32;
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The cube [-1,1]³ on 8 shared positions (bit i of the index is the sign of axis i). Each
+    /// face is split along the diagonal joining its two even-parity corners, so every cube corner
+    /// gets the same number of triangles (and area) from each of its three faces and the
+    /// area-weighted smooth normal is exactly diagonal.
+    fn shared_cube() -> (Vec<Vec3>, Vec<[u32; 3]>) {
+        let positions = (0..8).map(|i| Vec3::new(sign(i, 0), sign(i, 1), sign(i, 2))).collect();
+        // Each face as a counter-clockwise quad (seen from outside) starting at an even corner.
+        let quads = [[0, 4, 6, 2], [5, 1, 3, 7], [0, 1, 5, 4], [3, 2, 6, 7], [0, 2, 3, 1], [5, 7, 6, 4]];
+        let triangles = quads.iter().flat_map(|&[a, b, c, d]| [[a, b, c], [a, c, d]]).collect();
+        (positions, triangles)
+    }
+
+    fn sign(i: u32, axis: u32) -> f32 {
+        if i >> axis & 1 == 1 { 1.0 } else { -1.0 }
+    }
+
+    fn assert_faces_agree_with_normals(v: &Vertices) {
+        for t in v.indices.chunks(3) {
+            let [a, b, c] = [0, 1, 2].map(|k| t[k] as usize);
+            let geometric = face_normal(v.positions[a], v.positions[b], v.positions[c]);
+            for i in [a, b, c] {
+                assert!(geometric.dot(v.normals[i]) > 0.0, "triangle {t:?} faces away from its normals");
+            }
+        }
+    }
+
+    #[test]
+    fn cube_below_its_90_degree_edges_splits_into_24_axis_vertices() {
+        let (positions, triangles) = shared_cube();
+        let v = smooth_normals(&positions, &triangles, 60.0);
+        assert_eq!(v.positions.len(), 24);
+        for n in &v.normals {
+            assert_eq!(n.abs().max_element(), 1.0, "{n} is not an axis");
+            assert_eq!(n.abs().element_sum(), 1.0, "{n} is not an axis");
+        }
+        assert_faces_agree_with_normals(&v);
+    }
+
+    #[test]
+    fn cube_at_180_degrees_is_8_vertices_with_diagonal_normals() {
+        // Normalising a sum with three equal components may be off by an ulp or two.
+        const TOLERANCE: f32 = 1e-6;
+        let (positions, triangles) = shared_cube();
+        let v = smooth_normals(&positions, &triangles, 180.0);
+        assert_eq!(v.positions.len(), 8);
+        for (p, n) in v.positions.iter().zip(&v.normals) {
+            assert!(n.abs_diff_eq(*p / 3f32.sqrt(), TOLERANCE), "{n} at {p}");
+        }
+    }
+
+    #[test]
+    fn flat_grid_is_plus_z_everywhere() {
+        // `n * (1 / |n|)` is 1 only to within an ulp or so.
+        const NORMALIZE_ROUNDING: f32 = 1e-6;
+        let (w, h) = (5u32, 4u32);
+        let positions: Vec<Vec3> = (0..h)
+            .flat_map(|y| (0..w).map(move |x| Vec3::new(x as f32 * 0.3, y as f32 * 0.7, 2.0)))
+            .collect();
+        let at = |x: u32, y: u32| y * w + x;
+        let triangles: Vec<[u32; 3]> = (0..h - 1)
+            .flat_map(|y| (0..w - 1).map(move |x| (x, y)))
+            .flat_map(|(x, y)| {
+                [[at(x, y), at(x + 1, y), at(x + 1, y + 1)], [at(x, y), at(x + 1, y + 1), at(x, y + 1)]]
+            })
+            .collect();
+        for crease in [0.0, 30.0, 180.0] {
+            let v = smooth_normals(&positions, &triangles, crease);
+            assert_eq!(v.positions.len(), positions.len(), "crease {crease}");
+            assert!(v.normals.iter().all(|n| n.abs_diff_eq(Vec3::Z, NORMALIZE_ROUNDING)), "{:?}", v.normals);
+        }
+    }
+
+    #[test]
+    fn degenerate_triangles_give_unit_normals_not_nan() {
+        let positions = [Vec3::ZERO, Vec3::X, 2.0 * Vec3::X, Vec3::Y];
+        // A lone zero-area triangle, then one beside a proper triangle.
+        for triangles in [vec![[0, 1, 2]], vec![[0, 1, 2], [0, 1, 3]]] {
+            for crease in [0.0, 45.0, 180.0, f32::NAN] {
+                let v = smooth_normals(&positions, &triangles, crease);
+                for n in &v.normals {
+                    assert!((n.length() - 1.0).abs() < 1e-6, "{n} for {triangles:?}, crease {crease}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn unused_positions_are_dropped() {
+        let positions = [Vec3::ZERO, Vec3::splat(9.0), Vec3::X, Vec3::Y];
+        let v = smooth_normals(&positions, &[[0, 2, 3]], 180.0);
+        assert_eq!(v.positions, [Vec3::ZERO, Vec3::X, Vec3::Y]);
+        assert_eq!(v.indices, [0, 1, 2]);
+    }
+
+    #[test]
+    fn fandisk_at_30_degrees_splits_its_sharp_edges() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/meshes/fandisk.obj");
+        let mesh = super::super::obj::load_obj(path.as_ref(), 30.0).unwrap().mesh;
+        let file_positions = 6475;
+        assert!(mesh.positions.len() > file_positions, "{} vertices", mesh.positions.len());
+        assert_eq!(mesh.triangle_count(), 12946);
+        let smooth = super::super::obj::load_obj(path.as_ref(), 180.0).unwrap().mesh;
+        assert_eq!(smooth.positions.len(), file_positions);
+    }
+}

@@ -1,9 +1,171 @@
-//! `vkshade bench` (placeholder).
-use crate::error::Result;
+//! `vkshade bench`: times each stage of rendering a mesh, per interpolation mode, in one run
+//! (so ratios between stages are meaningful on a noisy machine). Medians over `--runs`.
+//!
+//! Stages: setup (instance + device), pipeline creation with a cold and a warm pipeline
+//! cache, mesh load (OBJ parse + normals), upload, steady-state frame (render + readback) next
+//! to an unlit constant-colour pipeline drawing the same mesh, PNG encode, and the whole
+//! `vkshade render` command as a child process.
 
-#[derive(Debug, clap::Args)]
-pub struct BenchArgs {}
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::{Duration, Instant};
 
-pub fn run(_args: &BenchArgs) -> Result<()> {
+use crate::error::{Error, Result};
+use crate::frame::RenderOptions;
+use crate::output;
+use crate::renderer::{Renderer, RendererDesc};
+use crate::scene::Scene;
+use crate::shading::Interpolation;
+use crate::vulkan::pipeline_cache::CacheLocation;
+use crate::vulkan::shader::PipelineKind;
+
+/// Arguments of `vkshade bench`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct BenchArgs {
+    /// Mesh to render (.obj or a built-in name).
+    #[arg(default_value = "tests/data/meshes/stanford-bunny.obj")]
+    pub mesh: String,
+    /// Image size, WIDTHxHEIGHT.
+    #[arg(long, value_parser = crate::cli::parse_size, default_value = "1920x1080")]
+    pub size: (u32, u32),
+    /// Repetitions of each timed stage (the median is reported).
+    #[arg(long, default_value_t = 10)]
+    pub runs: usize,
+    /// Only these modes (default: all three).
+    #[arg(long, value_enum)]
+    pub mode: Vec<crate::cli::Mode>,
+    #[command(flatten)]
+    pub device: crate::cli::DeviceArgs,
+}
+
+const MODES: [Interpolation; 3] = [Interpolation::Faceted, Interpolation::Gouraud, Interpolation::Phong];
+
+/// Runs the benchmark with this executable as the `vkshade` for the whole-command timing.
+pub fn run(args: &BenchArgs) -> Result<()> {
+    let exe = std::env::current_exe().map_err(|e| Error::io("current executable", e))?;
+    run_with(args, &exe)
+}
+
+/// Runs the benchmark, timing `exe render ...` for the whole command.
+pub fn run_with(args: &BenchArgs, exe: &Path) -> Result<()> {
+    let runs = args.runs.max(1);
+    let desc = RendererDesc { pipeline_cache: CacheLocation::Off, ..args.device.renderer_desc() };
+    let scratch = std::env::temp_dir().join(format!("vkshade-bench-{}", std::process::id()));
+    std::fs::create_dir_all(&scratch).map_err(|e| Error::io(&scratch, e))?;
+    let (w, h) = args.size;
+
+    let setup = median(runs, || Renderer::new(&desc).map(drop))?;
+    let load = median(runs, || Scene::from_mesh(&args.mesh, w, h).map(drop))?;
+    let mut scene = Scene::from_mesh(&args.mesh, w, h)?;
+    let mut renderer = Renderer::new(&desc)?;
+    println!(
+        "vkshade bench: {} ({} triangles) at {w}x{h}, {} runs per stage, median; device: {}",
+        args.mesh,
+        scene.triangle_count(),
+        runs,
+        renderer.adapter().name
+    );
+    println!("setup (instance + device)        {}", ms(setup));
+    println!("mesh load (OBJ + normals)        {}", ms(load));
+
+    let options = RenderOptions::default();
+    let modes: Vec<Interpolation> =
+        if args.mode.is_empty() { MODES.to_vec() } else { args.mode.iter().map(|&m| m.into()).collect() };
+    for mode in modes {
+        scene.shading.interpolation = mode;
+        let upload = median(runs, || renderer.prepare(&scene).map(drop))?;
+        let mut gpu = renderer.prepare(&scene)?;
+        let (cold, warm) = pipeline_times(&desc, &scene, &options, &scratch.join(format!("{mode:?}")), runs)?;
+        renderer.draw(&mut gpu, &options)?;
+        let frame = median(runs, || renderer.draw(&mut gpu, &options).map(drop))?;
+        let frame_constant = if mode == Interpolation::Faceted {
+            None
+        } else {
+            renderer.draw_with(&mut gpu, &options, PipelineKind::Constant)?;
+            Some(median(runs, || renderer.draw_with(&mut gpu, &options, PipelineKind::Constant).map(drop))?)
+        };
+        let pixels = renderer.draw(&mut gpu, &options)?.color;
+        let png = scratch.join("frame.png");
+        let encode = median(runs, || output::encode(&pixels, &png).map(drop))?;
+        let whole = median(runs, || whole_command(exe, args, mode, &scratch))?;
+        let name = format!("{mode:?}").to_lowercase();
+        println!("{name}:");
+        println!("  pipeline, cold cache           {}", ms(cold));
+        println!("  pipeline, warm cache           {}", ms(warm));
+        println!("  upload                         {}", ms(upload));
+        match frame_constant {
+            Some(c) => println!(
+                "  frame (render + readback)      {}   constant-colour pipeline {}   ratio {:.2}",
+                ms(frame),
+                ms(c),
+                frame.as_secs_f64() / c.as_secs_f64()
+            ),
+            None => println!("  frame (render + readback)      {}", ms(frame)),
+        }
+        println!("  PNG encode                     {}", ms(encode));
+        println!("  whole `vkshade render`         {}", ms(whole));
+    }
+    let _ = std::fs::remove_dir_all(&scratch);
     Ok(())
+}
+
+/// Median pipeline-creation time with an empty cache directory, then with the one it filled.
+fn pipeline_times(
+    desc: &RendererDesc,
+    scene: &Scene,
+    options: &RenderOptions,
+    dir: &Path,
+    runs: usize,
+) -> Result<(Duration, Duration)> {
+    let kind = PipelineKind::from(scene.shading.interpolation);
+    let desc = RendererDesc { pipeline_cache: CacheLocation::Dir(dir.to_path_buf()), ..desc.clone() };
+    let time_once = |clear: bool| -> Result<Duration> {
+        if clear {
+            let _ = std::fs::remove_dir_all(dir);
+        }
+        let mut renderer = Renderer::new(&desc)?;
+        let gpu = renderer.prepare(scene)?;
+        let start = Instant::now();
+        renderer.warm(&gpu, options, kind)?;
+        Ok(start.elapsed())
+    };
+    let cold = median_of((0..runs).map(|_| time_once(true)).collect::<Result<_>>()?);
+    time_once(false)?; // fill the cache
+    let warm = median_of((0..runs).map(|_| time_once(false)).collect::<Result<_>>()?);
+    Ok((cold, warm))
+}
+
+fn whole_command(exe: &Path, args: &BenchArgs, mode: Interpolation, scratch: &Path) -> Result<()> {
+    let out: PathBuf = scratch.join("whole.png");
+    let mut cmd = Command::new(exe);
+    cmd.arg("render").arg(&args.mesh).arg("-o").arg(&out);
+    cmd.arg("--size").arg(format!("{}x{}", args.size.0, args.size.1));
+    cmd.arg("--mode").arg(format!("{mode:?}").to_lowercase());
+    if let Some(d) = &args.device.device {
+        cmd.arg("--device").arg(d);
+    }
+    let status = cmd.stderr(std::process::Stdio::null()).status().map_err(|e| Error::io(exe, e))?;
+    if !status.success() {
+        return Err(Error::Unsupported(format!("`{} render` failed during the benchmark", exe.display())));
+    }
+    Ok(())
+}
+
+fn median(runs: usize, mut f: impl FnMut() -> Result<()>) -> Result<Duration> {
+    let mut times = Vec::with_capacity(runs);
+    for _ in 0..runs {
+        let start = Instant::now();
+        f()?;
+        times.push(start.elapsed());
+    }
+    Ok(median_of(times))
+}
+
+fn median_of(mut times: Vec<Duration>) -> Duration {
+    times.sort();
+    times[times.len() / 2]
+}
+
+fn ms(d: Duration) -> String {
+    format!("{:8.2} ms", d.as_secs_f64() * 1e3)
 }

@@ -88,17 +88,17 @@ impl Camera {
         if forward.normalize().cross(self.up.normalize()).length() < 1e-6 {
             return Err(("up", "up is parallel to the viewing direction (target - eye)".into()));
         }
-        if !(self.near > 0.0) {
+        if !self.near.is_finite() || self.near <= 0.0 {
             return Err(("near", format!("near must be positive (got {})", self.near)));
         }
-        if !(self.far > self.near) {
+        if !self.far.is_finite() || self.far <= self.near {
             return Err(("far", format!("far ({}) must be beyond near ({})", self.far, self.near)));
         }
         match self.projection {
-            Projection::Perspective { fov_y_degrees: fov } if !(fov > 0.0 && fov < 180.0) => {
+            Projection::Perspective { fov_y_degrees: fov } if fov.is_nan() || fov <= 0.0 || fov >= 180.0 => {
                 Err(("fov_y", format!("fov_y must be in (0, 180) degrees (got {fov})")))
             }
-            Projection::Orthographic { height } if !(height > 0.0) => {
+            Projection::Orthographic { height } if !height.is_finite() || height <= 0.0 => {
                 Err(("height", format!("height must be positive (got {height})")))
             }
             _ => Ok(()),

@@ -1,9 +1,21 @@
 //! The `vkshade` binary: parse the command line, run it, print any error on one line.
+//! Exit status: 0 success, 1 failure, 2 a malformed command line.
 
 use clap::Parser;
+use clap::error::ErrorKind;
 
 fn main() {
-    let cli = vkshade::cli::Cli::parse();
+    let cli = match vkshade::cli::Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) => e.exit(),
+        Err(e) if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => e.exit(),
+        Err(e) => {
+            // clap's first line says what is wrong; the rest is a pointer to --help.
+            let text = e.render().to_string();
+            eprintln!("{}", text.lines().next().unwrap_or("error: invalid command line"));
+            std::process::exit(2);
+        }
+    };
     if let Err(e) = vkshade::cli::run(cli) {
         eprintln!("error: {e}");
         std::process::exit(1);

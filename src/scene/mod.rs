@@ -129,8 +129,8 @@ impl Scene {
             "[image]\nwidth = {width}\nheight = {height}\n[[objects]]\nmesh = {}\n",
             toml_string(mesh)
         );
-        let base = if crate::mesh::builtin::builtin(mesh).is_some() { None } else { Some(Path::new(mesh)) };
-        parse::parse_with_base(&text, None, base.and_then(Path::parent))
+        // The mesh path is relative to the working directory, like any command-line path.
+        parse::parse_with_base(&text, None, None)
     }
 
     /// Bounding sphere of every object in world space.

@@ -73,6 +73,17 @@ impl Device {
         Ok(device)
     }
 
+    /// The `ash` device, for calls vkshade does not wrap. Objects made with it are the
+    /// caller's to destroy before the last `Arc<Device>` goes.
+    pub fn raw(&self) -> &ash::Device {
+        &self.raw
+    }
+
+    /// The graphics queue and its family index.
+    pub fn queue(&self) -> (vk::Queue, u32) {
+        (self.queue, self.queue_family)
+    }
+
     /// The allocator, locked.
     pub(crate) fn allocator(&self) -> MutexGuard<'_, Allocator> {
         self.allocator.lock().unwrap_or_else(|e| e.into_inner())

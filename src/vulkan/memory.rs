@@ -85,6 +85,11 @@ impl Buffer {
         Ok(buffer)
     }
 
+    /// The `VkBuffer`.
+    pub fn raw(&self) -> vk::Buffer {
+        self.raw
+    }
+
     /// The mapped bytes of an `Upload` or `Readback` buffer.
     pub fn mapped(&self) -> &[u8] {
         let slice = self.allocation.as_ref().and_then(Allocation::mapped_slice);
@@ -178,6 +183,13 @@ impl Image {
         device.set_name(raw, desc.name);
         device.set_name(image.view, &format!("{} view", desc.name));
         Ok(image)
+    }
+}
+
+impl Image {
+    /// The `VkImage` and its `VkImageView`.
+    pub fn raw(&self) -> (vk::Image, vk::ImageView) {
+        (self.raw, self.view)
     }
 }
 

@@ -1,0 +1,347 @@
+//! End-to-end tests of the `vkshade` binary: it renders what it is given, and bad input gets a
+//! one-line error naming the file, line or key, a non-zero exit, no panic, and leaves an
+//! existing output file untouched.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn vkshade(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_vkshade"))
+        .args(args)
+        .current_dir(dir)
+        .env("VKSHADE_DEVICE", common::test_device())
+        .env("VKSHADE_CACHE_DIR", dir.join("cache"))
+        .output()
+        .expect("vkshade runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Runs a successful render with validation on; returns the decoded PNG.
+fn render_ok(args: &[&str], dir: &Path, out: &str) -> image::RgbaImage {
+    let mut all = vec!["render", "--validate", "-o", out];
+    all.extend_from_slice(args);
+    let o = vkshade(&all, dir);
+    assert!(o.status.success(), "vkshade {all:?} failed: {}", stderr(&o));
+    assert!(!stderr(&o).contains("vulkan:"), "validation messages: {}", stderr(&o));
+    image::open(dir.join(out)).expect("a readable PNG").to_rgba8()
+}
+
+#[test]
+fn renders_the_demo_scene_with_no_input() {
+    let dir = common::scratch("cli-demo");
+    let img = render_ok(&[], &dir, "demo.png");
+    assert_eq!(img.dimensions(), (960, 540));
+    let distinct: std::collections::HashSet<_> = img.pixels().map(|p| p.0).collect();
+    assert!(distinct.len() > 1000, "a real picture, not a flat fill");
+}
+
+#[test]
+fn renders_a_mesh_in_each_mode_at_the_requested_size() {
+    let dir = common::scratch("cli-mesh");
+    let bunny = common::data("meshes/stanford-bunny.obj");
+    let bunny = bunny.to_str().unwrap();
+    let mut images = Vec::new();
+    for mode in ["faceted", "gouraud", "phong"] {
+        let img =
+            render_ok(&[bunny, "--mode", mode, "--size", "160x120", "--samples", "4"], &dir, "bunny.png");
+        assert_eq!(img.dimensions(), (160, 120));
+        images.push(img);
+    }
+    assert!(images[0] != images[1] && images[1] != images[2], "the modes differ");
+}
+
+#[test]
+fn renders_a_scene_file_with_meshes_relative_to_it() {
+    let dir = common::scratch("cli-scene");
+    let sub = dir.join("scenes");
+    std::fs::create_dir_all(&sub).unwrap();
+    std::fs::copy(common::data("obj/two_materials.obj"), sub.join("two.obj")).unwrap();
+    std::fs::copy(common::data("obj/two_materials.mtl"), sub.join("two_materials.mtl")).unwrap();
+    std::fs::write(sub.join("s.toml"), "[image]\nwidth = 40\nheight = 20\n[[objects]]\nmesh = \"two.obj\"\n")
+        .unwrap();
+    let img = render_ok(&["scenes/s.toml"], &dir, "s.png");
+    assert_eq!(img.dimensions(), (40, 20));
+}
+
+#[test]
+fn exr_output_is_linear_and_unclamped() {
+    let dir = common::scratch("cli-exr");
+    std::fs::write(
+        dir.join("bright.toml"),
+        "[image]\nwidth = 9\nheight = 9\n[camera]\neye = [0, 0, 3]\ntarget = [0, 0, 0]\n\
+         [materials.hot]\nemissive = [2.5, 0.5, 0.25]\nambient = 0\ndiffuse = 0\nspecular = 0\n\
+         [[objects]]\nmesh = \"plane\"\nmaterial = \"hot\"\nscale = 4\n",
+    )
+    .unwrap();
+    let o = vkshade(&["render", "bright.toml", "-o", "bright.exr", "--validate"], &dir);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let img = image::open(dir.join("bright.exr")).unwrap().to_rgba32f();
+    assert_eq!(img.get_pixel(4, 4).0, [2.5, 0.5, 0.25, 1.0]);
+}
+
+#[test]
+fn lists_devices_and_prints_the_demo_scene() {
+    let dir = common::scratch("cli-devices");
+    let o = vkshade(&["devices"], &dir);
+    assert!(o.status.success());
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(out.contains("llvmpipe") && out.contains('*'), "{out}");
+    let o = vkshade(&["demo-scene"], &dir);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(vkshade::scene::parse::parse(&text, None).is_ok());
+}
+
+// ---- bad input -------------------------------------------------------------------------
+
+/// Runs `render` with `args` over an existing `out.png`, expects failure with one line
+/// containing every `needle`, and checks the output file is untouched and no temp file left.
+fn fails(dir: &Path, args: &[&str], needles: &[&str]) {
+    fails_with_env(dir, args, needles, &[]);
+}
+
+fn fails_with_env(dir: &Path, args: &[&str], needles: &[&str], env: &[(&str, &str)]) {
+    let out = dir.join("out.png");
+    std::fs::write(&out, b"precious").unwrap();
+    let mut all = vec!["render", "-o", "out.png"];
+    all.extend_from_slice(args);
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_vkshade"));
+    cmd.args(&all)
+        .current_dir(dir)
+        .env("VKSHADE_DEVICE", common::test_device())
+        .env("VKSHADE_CACHE_DIR", dir.join("cache"));
+    for (k, v) in env {
+        cmd.env(k, v);
+    }
+    let o = cmd.output().unwrap();
+    let err = stderr(&o);
+    // 1 for a failed run, 2 for a malformed command line.
+    assert!(matches!(o.status.code(), Some(1 | 2)), "vkshade {all:?} must fail: {err}");
+    assert!(!err.contains("panicked"), "panic: {err}");
+    let lines: Vec<&str> = err.lines().filter(|l| !l.starts_with("warning:")).collect();
+    assert_eq!(lines.len(), 1, "one line: {err}");
+    assert!(lines[0].starts_with("error: "), "{err}");
+    for n in needles {
+        assert!(lines[0].contains(n), "`{n}` missing from: {}", lines[0]);
+    }
+    assert_eq!(std::fs::read(&out).unwrap(), b"precious", "the existing output is untouched");
+    let leftovers: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.file_name().unwrap().to_string_lossy().ends_with(".tmp"))
+        .collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
+}
+
+/// A scratch dir holding `scene.toml` with `text`.
+fn with_scene(name: &str, text: &str) -> PathBuf {
+    let dir = common::scratch(name);
+    std::fs::write(dir.join("scene.toml"), text).unwrap();
+    dir
+}
+
+const OBJECT: &str = "[[objects]]\nmesh = \"sphere\"\n";
+
+#[test]
+fn missing_scene_file() {
+    let dir = common::scratch("bad-missing");
+    fails(&dir, &["nope.toml"], &["nope.toml", "No such file"]);
+}
+
+#[test]
+fn missing_mesh_file() {
+    let dir = common::scratch("bad-missing-mesh");
+    fails(&dir, &["nope.obj"], &["nope.obj", "no such file"]);
+    std::fs::write(dir.join("scene.toml"), "[[objects]]\nmesh = \"gone.obj\"\n").unwrap();
+    fails(&dir, &["scene.toml"], &["scene.toml:2:8", "objects[0].mesh", "gone.obj"]);
+}
+
+#[test]
+fn unreadable_file() {
+    let dir = common::scratch("bad-unreadable");
+    std::fs::create_dir_all(dir.join("dir.toml")).unwrap();
+    fails(&dir, &["dir.toml"], &["dir.toml"]);
+}
+
+#[test]
+fn malformed_obj() {
+    let dir = common::scratch("bad-obj");
+    std::fs::write(dir.join("m.obj"), "v 0 0 0\nv 1 0 0\nv 0 one 0\nf 1 2 3\n").unwrap();
+    fails(&dir, &["m.obj"], &["m.obj:3"]);
+}
+
+#[test]
+fn out_of_range_face_index() {
+    let dir = common::scratch("bad-face");
+    std::fs::write(dir.join("m.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 9\n").unwrap();
+    fails(&dir, &["m.obj"], &["m.obj:5", "9"]);
+}
+
+#[test]
+fn empty_mesh() {
+    let dir = common::scratch("bad-empty");
+    std::fs::write(dir.join("m.obj"), "# nothing\nv 0 0 0\n").unwrap();
+    fails(&dir, &["m.obj"], &["m.obj", "no triangles"]);
+}
+
+#[test]
+fn malformed_mtl_and_the_single_value_kd_that_tobj_panics_on() {
+    let dir = common::scratch("bad-mtl");
+    std::fs::write(dir.join("m.obj"), "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\nf 1 2 3\n")
+        .unwrap();
+    std::fs::write(dir.join("m.mtl"), "newmtl a\nKd 0.5\n").unwrap();
+    let o = vkshade(&["render", "m.obj", "-o", "ok.png", "--size", "8x8"], &dir);
+    assert!(o.status.success(), "Kd 0.5 is legal MTL: {}", stderr(&o));
+    std::fs::write(dir.join("m.mtl"), "newmtl a\nKd spectral file.rfl\n").unwrap();
+    fails(&dir, &["m.obj"], &["m.mtl:2"]);
+}
+
+#[test]
+fn toml_syntax_error_names_line_and_column() {
+    let dir = with_scene("bad-syntax", "[image]\nwidth = = 3\n");
+    fails(&dir, &["scene.toml"], &["scene.toml:2:"]);
+}
+
+#[test]
+fn toml_type_error_names_line_and_column() {
+    let dir = with_scene("bad-type", &format!("[image]\nwidth = \"big\"\n{OBJECT}"));
+    fails(&dir, &["scene.toml"], &["scene.toml:2:9", "string"]);
+}
+
+#[test]
+fn unknown_key_is_an_error() {
+    let dir = with_scene("bad-key", &format!("[image]\nwidht = 3\n{OBJECT}"));
+    fails(&dir, &["scene.toml"], &["scene.toml:2:1", "widht"]);
+    let dir = with_scene(
+        "bad-key-light",
+        &format!("[[lights]]\nkind = \"point\"\nposition = [0, 1, 0]\ncolour = 1\n{OBJECT}"),
+    );
+    fails(&dir, &["scene.toml"], &["scene.toml:4:", "colour"]);
+}
+
+#[test]
+fn nan_and_infinity_are_rejected() {
+    let dir = with_scene("bad-nan", &format!("[materials.m]\nshininess = nan\n{OBJECT}"));
+    fails(&dir, &["scene.toml"], &["scene.toml:2:13", "materials.m.shininess"]);
+    let dir =
+        with_scene("bad-inf", &format!("[[lights]]\nkind = \"point\"\nposition = [0, inf, 0]\n{OBJECT}"));
+    fails(&dir, &["scene.toml"], &["scene.toml:3:12", "lights[0].position", "finite"]);
+}
+
+#[test]
+fn negative_shininess() {
+    let dir = with_scene("bad-shininess", &format!("[materials.m]\nshininess = -4\n{OBJECT}"));
+    fails(&dir, &["scene.toml"], &["scene.toml:2:13", "materials.m.shininess", ">= 0"]);
+}
+
+#[test]
+fn cutoff_outside_0_to_90() {
+    let dir = with_scene(
+        "bad-cutoff",
+        &format!(
+            "[[lights]]\nkind = \"spot\"\nposition = [0, 2, 0]\ndirection = [0, -1, 0]\ncutoff = 120\n{OBJECT}"
+        ),
+    );
+    fails(&dir, &["scene.toml"], &["scene.toml:5:10", "lights[0].cutoff", "0..=90"]);
+}
+
+#[test]
+fn attenuation_zero_or_negative_at_some_distance() {
+    for (att, line) in [("[0, 0, 1]", "d = 0"), ("[1, -0.5, 0]", "zero at d = 2"), ("[1, -3, 1]", "negative")]
+    {
+        let dir = with_scene(
+            "bad-attenuation",
+            &format!("[[lights]]\nkind = \"point\"\nposition = [0, 2, 0]\nattenuation = {att}\n{OBJECT}"),
+        );
+        let needle = if line == "negative" { "is -" } else { line };
+        fails(&dir, &["scene.toml"], &["scene.toml:4:15", "lights[0].attenuation", needle]);
+    }
+}
+
+#[test]
+fn zero_length_direction() {
+    let dir = with_scene(
+        "bad-direction",
+        &format!("[[lights]]\nkind = \"directional\"\ndirection = [0, 0, 0]\n{OBJECT}"),
+    );
+    fails(&dir, &["scene.toml"], &["scene.toml:3:13", "lights[0].direction", "zero-length"]);
+}
+
+#[test]
+fn eye_equal_to_target() {
+    let dir = with_scene("bad-eye", &format!("[camera]\neye = [1, 2, 3]\ntarget = [1, 2, 3]\n{OBJECT}"));
+    fails(&dir, &["scene.toml"], &["scene.toml:2:7", "camera.eye", "same point"]);
+}
+
+#[test]
+fn zero_width_or_height() {
+    let dir = with_scene("bad-zero", &format!("[image]\nheight = 0\n{OBJECT}"));
+    fails(&dir, &["scene.toml"], &["scene.toml:2:10", "image.height", "at least 1"]);
+    fails(&dir, &["sphere", "--size", "0x10"], &["--size", "width must be at least 1"]);
+}
+
+#[test]
+fn size_above_the_devices_max_image_dimension() {
+    let dir = common::scratch("bad-size");
+    fails(&dir, &["sphere", "--size", "20000x100"], &["--size", "20000x100", "16384", "maxImageDimension2D"]);
+}
+
+#[test]
+fn size_above_the_devices_memory() {
+    let dir = common::scratch("bad-memory");
+    fails(
+        &dir,
+        &["sphere", "--size", "16384x16384", "--samples", "4"],
+        &["out of device memory", "16384x16384", "MiB"],
+    );
+}
+
+#[test]
+fn no_vulkan_loader() {
+    let dir = common::scratch("bad-loader");
+    let env = [("VKSHADE_VULKAN_LOADER", "/nonexistent/libvulkan.so.1")];
+    fails_with_env(
+        &dir,
+        &["sphere"],
+        &["no Vulkan loader", "apt-get install mesa-vulkan-drivers libvulkan1"],
+        &env,
+    );
+}
+
+#[test]
+fn no_vulkan_driver() {
+    let dir = common::scratch("bad-driver");
+    let none = dir.join("none.json");
+    let none = none.to_str().unwrap();
+    let env = [("VK_ICD_FILENAMES", none), ("VK_DRIVER_FILES", none)];
+    fails_with_env(
+        &dir,
+        &["sphere"],
+        &["no Vulkan device", "apt-get install mesa-vulkan-drivers libvulkan1"],
+        &env,
+    );
+}
+
+#[test]
+fn unknown_device_selector() {
+    let dir = common::scratch("bad-device");
+    fails(&dir, &["sphere", "--device", "voodoo"], &["voodoo", "llvmpipe"]);
+}
+
+#[test]
+fn unknown_output_type() {
+    let dir = common::scratch("bad-ext");
+    let o = vkshade(&["render", "-o", "out.jpg"], &dir);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("out.jpg: unsupported output type"), "{}", stderr(&o));
+}
+
+#[test]
+fn unknown_input_type() {
+    let dir = common::scratch("bad-input");
+    fails(&dir, &["model.stl"], &["model.stl", "not a scene"]);
+}

@@ -17,7 +17,9 @@ float attenuation(Light light, float d) {
         return 1.0;
     }
     vec3 k = light.attenuation;
-    return 1.0 / (k.x + k.y * d + k.z * d * d);
+    // Written in the Horner form NIR would factor `a + b·d + c·d²` into anyway, so that this
+    // file and its twin read the same.
+    return 1.0 / (k.x + d * (k.y + k.z * d));
 }
 
 // f_spot: max(-L·D, 0)^e inside the cone, 0 outside; 1 for other lights.

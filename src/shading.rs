@@ -222,7 +222,10 @@ pub fn attenuation(light: &Light, d: f32) -> f32 {
         LightKind::Directional { .. } => return 1.0,
         LightKind::Point { attenuation, .. } | LightKind::Spot { attenuation, .. } => attenuation,
     };
-    1.0 / (k.a + k.b * d + k.c * d * d)
+    // The Horner form, as in the GLSL. Written `a + b·d + c·d²`, NIR's `a·b + a·c → a·(b + c)`
+    // rule (nir_opt_algebraic) factors out `d` anyway; this form is what lavapipe evaluates
+    // (measured: bit-exact; the literal form differs in the last bits).
+    1.0 / (k.a + d * (k.b + k.c * d))
 }
 
 /// `f_spot`: `max(−L·D, 0)^e` inside the cone, 0 outside; 1 for other lights.
@@ -242,9 +245,9 @@ pub fn power(x: f32, e: f32) -> f32 {
     if e == 0.0 { 1.0 } else { pow(x, e) }
 }
 
-/// GLSL `pow`, as the reference evaluates it.
+/// GLSL `pow`, as the reference evaluates it: llvmpipe's `exp2(log2(x)·e)` polynomials.
 fn pow(x: f32, e: f32) -> f32 {
-    x.powf(e)
+    crate::reference::fmath::pow(x, e)
 }
 
 /// GLSL `dot` in the order drivers evaluate it: `(x·x' + y·y') + z·z'`.

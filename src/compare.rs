@@ -1,0 +1,311 @@
+//! Image comparison of a GPU frame against the CPU reference: coverage inside and outside
+//! the edge band, colour error in 8-bit steps (LSB), the gates each mode is held to, and a
+//! heat map for failures.
+//!
+//! *Covered* means a triangle wrote the pixel. The reference knows its coverage
+//! ([`crate::reference::Rendered::coverage`]); for the GPU frame, unless told, a pixel is
+//! covered when it differs from the background (read off a pixel the reference left
+//! uncovered) or equals the reference's pixel. A covered pixel that differs from the
+//! reference but happens to equal the background then counts as uncovered: that can only add
+//! mismatches, never hide one.
+
+use std::fmt;
+
+use image::{Rgba, RgbaImage};
+
+use crate::frame::{Frame, Pixels};
+use crate::reference::{Mask, Rendered};
+use crate::shading::Interpolation;
+
+/// What a comparison knows besides the two images.
+#[derive(Debug, Clone, Copy)]
+pub struct Masks<'a> {
+    /// Pixels the reference covered.
+    pub expected_coverage: &'a Mask,
+    /// Pixels the GPU covered, if known (else: differs from the background).
+    pub actual_coverage: Option<&'a Mask>,
+    /// Pixels whose centre is near a triangle edge, where coverage may differ.
+    pub edge_band: Option<&'a Mask>,
+}
+
+impl<'a> Masks<'a> {
+    /// The masks of a reference render.
+    pub fn of(reference: &'a Rendered) -> Masks<'a> {
+        Masks {
+            expected_coverage: &reference.coverage,
+            actual_coverage: None,
+            edge_band: Some(&reference.edge_band),
+        }
+    }
+}
+
+/// The distance between two frames.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Metrics {
+    pub pixels: usize,
+    /// Pixels covered in one image and not the other, inside the edge band.
+    pub coverage_mismatch_in_band: usize,
+    /// Pixels covered in one image and not the other, outside the edge band.
+    pub coverage_mismatch_outside_band: usize,
+    /// RGB channels compared: pixels covered in both, outside the band.
+    pub channels: usize,
+    /// Largest per-channel difference, in 8-bit steps (float frames: `|Δ|·255`).
+    pub max_lsb: f64,
+    /// Mean per-channel difference, in 8-bit steps.
+    pub mean_lsb: f64,
+    /// Fractions of the compared channels that differ by at least 1, 2 and 3 steps.
+    pub at_least: [f64; 3],
+}
+
+/// An acceptance bound on [`Metrics`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Gate {
+    /// Largest allowed per-channel difference, in 8-bit steps.
+    pub max_lsb: f64,
+    /// Largest allowed fraction of channels at 3 steps or more.
+    pub max_fraction_at_3: f64,
+    /// Largest allowed mean difference, in 8-bit steps.
+    pub max_mean_lsb: f64,
+    /// Largest allowed number of coverage mismatches outside the edge band.
+    pub max_coverage_outside_band: usize,
+}
+
+/// Faceted: one colour per triangle, computed in the vertex stage with the same operations in
+/// the same order and converted with the same rounding: exact.
+pub const FACETED: Gate =
+    Gate { max_lsb: 0.0, max_fraction_at_3: 0.0, max_mean_lsb: 0.0, max_coverage_outside_band: 0 };
+
+/// Gouraud: one LSB — an interpolated colour that differs from the GPU's by a few hundred ULP
+/// (reordered sums, FMA mismatch) can land on the other side of a rounding boundary.
+pub const GOURAUD: Gate =
+    Gate { max_lsb: 1.0, max_fraction_at_3: 0.0, max_mean_lsb: 1.0, max_coverage_outside_band: 0 };
+
+/// Phong: two LSB, with at most 1e-4 of channels at three — per-fragment `pow` at high
+/// shininess amplifies ULP-level differences in `N·H` into specular peaks; the mean bound
+/// (0.05 LSB) catches systematic shifts that stay under the per-channel bound, such as a
+/// wrong ambient term.
+pub const PHONG: Gate =
+    Gate { max_lsb: 3.0, max_fraction_at_3: 1e-4, max_mean_lsb: 0.05, max_coverage_outside_band: 0 };
+
+/// The gate of an interpolation mode.
+pub fn gate(interpolation: Interpolation) -> Gate {
+    match interpolation {
+        Interpolation::Faceted => FACETED,
+        Interpolation::Gouraud => GOURAUD,
+        Interpolation::Phong => PHONG,
+    }
+}
+
+impl Metrics {
+    /// Whether the metrics pass `gate`; the error names every bound that failed.
+    pub fn check(&self, gate: &Gate) -> Result<(), String> {
+        let mut failures = Vec::new();
+        if self.coverage_mismatch_outside_band > gate.max_coverage_outside_band {
+            failures.push(format!(
+                "{} coverage mismatches outside the edge band (allowed {})",
+                self.coverage_mismatch_outside_band, gate.max_coverage_outside_band
+            ));
+        }
+        if self.max_lsb > gate.max_lsb {
+            failures.push(format!("max |Δ| {} LSB (allowed {})", self.max_lsb, gate.max_lsb));
+        }
+        if self.at_least[2] > gate.max_fraction_at_3 {
+            failures.push(format!(
+                "{:.2e} of channels ≥ 3 LSB (allowed {:.0e})",
+                self.at_least[2], gate.max_fraction_at_3
+            ));
+        }
+        if self.mean_lsb > gate.max_mean_lsb {
+            failures.push(format!("mean |Δ| {:.4} LSB (allowed {})", self.mean_lsb, gate.max_mean_lsb));
+        }
+        if failures.is_empty() { Ok(()) } else { Err(failures.join("; ")) }
+    }
+}
+
+impl fmt::Display for Metrics {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "coverage mismatches: {} in band, {} outside; colour over {} channels: max {} LSB, \
+             mean {:.5} LSB, ≥1: {:.2e}, ≥2: {:.2e}, ≥3: {:.2e}",
+            self.coverage_mismatch_in_band,
+            self.coverage_mismatch_outside_band,
+            self.channels,
+            self.max_lsb,
+            self.mean_lsb,
+            self.at_least[0],
+            self.at_least[1],
+            self.at_least[2]
+        )
+    }
+}
+
+/// One pixel of either kind of frame, as floats in 8-bit steps (so 8-bit frames are exact).
+fn pixel_lsb(p: &Pixels, x: u32, y: u32) -> [f64; 4] {
+    match p {
+        Pixels::Rgba8(i) => i.get_pixel(x, y).0.map(|c| c as f64),
+        Pixels::Rgba32F(i) => i.get_pixel(x, y).0.map(|c| c as f64 * 255.0),
+    }
+}
+
+/// What each pixel of a comparison is.
+enum PixelClass {
+    /// Covered in exactly one image; `in_band` says whether that is allowed.
+    CoverageMismatch { in_band: bool },
+    /// Covered in both, outside the band: the largest RGB difference, in LSB.
+    Compared { deltas: [f64; 3] },
+    /// Uncovered in both, or covered in both inside the band.
+    Ignored,
+}
+
+/// Walks every pixel of the two frames and classifies it.
+fn classify<'a>(
+    expected: &'a Frame,
+    actual: &'a Frame,
+    masks: &'a Masks<'a>,
+) -> impl Iterator<Item = (u32, u32, PixelClass)> + 'a {
+    let (w, h) = expected.color.dimensions();
+    assert_eq!((w, h), actual.color.dimensions(), "frames of different sizes");
+    let cov = masks.expected_coverage;
+    let background =
+        cov.bits.iter().position(|&c| !c).map(|i| pixel_lsb(&expected.color, i as u32 % w, i as u32 / w));
+    (0..h).flat_map(move |y| (0..w).map(move |x| (x, y))).map(move |(x, y)| {
+        let e = pixel_lsb(&expected.color, x, y);
+        let a = pixel_lsb(&actual.color, x, y);
+        let expected_covered = cov.get(x, y);
+        let actual_covered = match masks.actual_coverage {
+            Some(m) => m.get(x, y),
+            // A pixel equal to the reference's cannot be told apart from it, whatever it is.
+            None => (expected_covered && a == e) || background.is_none_or(|b| a != b),
+        };
+        let in_band = masks.edge_band.is_some_and(|b| b.get(x, y));
+        let class = if expected_covered != actual_covered {
+            PixelClass::CoverageMismatch { in_band }
+        } else if expected_covered && !in_band {
+            PixelClass::Compared { deltas: [0, 1, 2].map(|c| (e[c] - a[c]).abs()) }
+        } else {
+            PixelClass::Ignored
+        };
+        (x, y, class)
+    })
+}
+
+/// Compares a GPU frame (`actual`) with the reference (`expected`).
+pub fn compare(expected: &Frame, actual: &Frame, masks: &Masks) -> Metrics {
+    let mut m = Metrics::default();
+    let mut sum = 0.0;
+    let mut counts = [0usize; 3];
+    for (_, _, class) in classify(expected, actual, masks) {
+        m.pixels += 1;
+        match class {
+            PixelClass::CoverageMismatch { in_band: true } => m.coverage_mismatch_in_band += 1,
+            PixelClass::CoverageMismatch { in_band: false } => m.coverage_mismatch_outside_band += 1,
+            PixelClass::Compared { deltas } => {
+                for d in deltas {
+                    m.channels += 1;
+                    sum += d;
+                    m.max_lsb = m.max_lsb.max(d);
+                    for (k, count) in counts.iter_mut().enumerate() {
+                        if d >= (k + 1) as f64 {
+                            *count += 1;
+                        }
+                    }
+                }
+            }
+            PixelClass::Ignored => {}
+        }
+    }
+    if m.channels > 0 {
+        m.mean_lsb = sum / m.channels as f64;
+        m.at_least = counts.map(|c| c as f64 / m.channels as f64);
+    }
+    m
+}
+
+/// Colours of the heat map.
+pub mod heat {
+    /// Coverage differs outside the edge band: a failure.
+    pub const COVERAGE_OUTSIDE_BAND: [u8; 4] = [255, 0, 255, 255];
+    /// Coverage differs inside the edge band: allowed.
+    pub const COVERAGE_IN_BAND: [u8; 4] = [110, 0, 110, 255];
+    /// Colour differences of 1, 2, 3 and ≥ 4 LSB.
+    pub const DELTA: [[u8; 4]; 4] =
+        [[0, 90, 255, 255], [0, 200, 0, 255], [255, 230, 0, 255], [255, 0, 0, 255]];
+}
+
+/// A picture of where the frames differ: equal pixels as a dim grey copy of the reference,
+/// colour differences on a blue–green–yellow–red ramp (1, 2, 3, ≥ 4 LSB), coverage mismatches
+/// in magenta (bright outside the band, dark inside).
+pub fn heat_map(expected: &Frame, actual: &Frame, masks: &Masks) -> RgbaImage {
+    let (w, h) = expected.color.dimensions();
+    let mut out = RgbaImage::new(w, h);
+    for (x, y, class) in classify(expected, actual, masks) {
+        let color = match class {
+            PixelClass::CoverageMismatch { in_band: false } => heat::COVERAGE_OUTSIDE_BAND,
+            PixelClass::CoverageMismatch { in_band: true } => heat::COVERAGE_IN_BAND,
+            PixelClass::Compared { deltas } if deltas.iter().any(|&d| d >= 1.0) => {
+                let worst = deltas.iter().copied().fold(0.0, f64::max);
+                heat::DELTA[(worst.min(4.0) as usize).clamp(1, 4) - 1]
+            }
+            _ => {
+                let e = pixel_lsb(&expected.color, x, y);
+                let grey = ((e[0] + e[1] + e[2]) / 12.0).clamp(0.0, 255.0) as u8;
+                [grey, grey, grey, 255]
+            }
+        };
+        out.put_pixel(x, y, Rgba(color));
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn frame(pixels: &[[u8; 4]], w: u32) -> Frame {
+        let h = pixels.len() as u32 / w;
+        let raw = pixels.iter().flatten().copied().collect();
+        Frame { color: Pixels::Rgba8(RgbaImage::from_raw(w, h, raw).unwrap()), depth: None }
+    }
+
+    fn mask(bits: &[bool], w: u32) -> Mask {
+        Mask { width: w, height: bits.len() as u32 / w, bits: bits.to_vec() }
+    }
+
+    const BG: [u8; 4] = [0, 0, 0, 255];
+
+    #[test]
+    fn identical_frames_have_zero_distance() {
+        let f = frame(&[BG, [10, 20, 30, 255], [40, 50, 60, 255], BG], 2);
+        let cov = mask(&[false, true, true, false], 2);
+        let m = compare(&f, &f, &Masks { expected_coverage: &cov, actual_coverage: None, edge_band: None });
+        assert_eq!(m.channels, 6);
+        assert_eq!(m.max_lsb, 0.0);
+        assert!(m.check(&FACETED).is_ok());
+    }
+
+    #[test]
+    fn colour_and_coverage_differences_are_counted_where_they_fall() {
+        let cov = mask(&[false, true, true, true], 2);
+        let band = mask(&[true, false, false, false], 2);
+        let e = frame(&[BG, [10, 20, 30, 255], [40, 50, 60, 255], [1, 1, 1, 255]], 2);
+        // Pixel 0: covered on the GPU only, in the band. Pixel 1: +1 in one channel.
+        // Pixel 2: +3 in one channel. Pixel 3: the GPU left it background, outside the band.
+        let a = frame(&[[9, 9, 9, 255], [11, 20, 30, 255], [40, 53, 60, 255], BG], 2);
+        let masks = Masks { expected_coverage: &cov, actual_coverage: None, edge_band: Some(&band) };
+        let m = compare(&e, &a, &masks);
+        assert_eq!(m.coverage_mismatch_in_band, 1);
+        assert_eq!(m.coverage_mismatch_outside_band, 1);
+        assert_eq!(m.channels, 6);
+        assert_eq!(m.max_lsb, 3.0);
+        assert_eq!(m.at_least, [2.0 / 6.0, 1.0 / 6.0, 1.0 / 6.0]);
+        assert!((m.mean_lsb - 4.0 / 6.0).abs() < 1e-12);
+        let err = m.check(&PHONG).unwrap_err();
+        assert!(err.contains("coverage") && err.contains("≥ 3") && err.contains("mean"), "{err}");
+        let heat = heat_map(&e, &a, &masks);
+        assert_eq!(heat.get_pixel(0, 0).0, heat::COVERAGE_IN_BAND);
+        assert_eq!(heat.get_pixel(1, 0).0, heat::DELTA[0]);
+        assert_eq!(heat.get_pixel(0, 1).0, heat::DELTA[2]);
+        assert_eq!(heat.get_pixel(1, 1).0, heat::COVERAGE_OUTSIDE_BAND);
+    }
+}

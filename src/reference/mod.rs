@@ -1,0 +1,272 @@
+//! The CPU reference renderer: the same pipeline as the Vulkan path, from the same
+//! [`Scene`] to the same [`Frame`], written to be read as a specification of what lavapipe
+//! (Mesa 22.3 llvmpipe) computes, and held to its output bit for bit where that is possible.
+//!
+//! The stages, one module each, in pipeline order:
+//!
+//! 1. **vertex** ([`stages`]): `faceted.vert`, `gouraud.vert`, `phong.vert`, mirrored line by
+//!    line, lighting through [`crate::shading`] (the twin of `shading.glsl`);
+//! 2. **clipping** ([`clip`]) against `−w ≤ x, y ≤ w`, `0 ≤ z ≤ w`, a port of the draw
+//!    module's clipper;
+//! 3. **viewport transform, triangle setup, rasterisation** ([`raster`]): window coordinates
+//!    snapped to 1/256 pixel (round-half-even), int64 edge functions with the top-left rule in
+//!    Vulkan's y-down framebuffer, zero-area triangles dropped after snapping, facing and
+//!    culling from the snapped area's sign, pixel centres at +0.5, the standard 4x sample
+//!    positions;
+//! 4. **interpolation** ([`interp`]): llvmpipe's float plane equations from the unsnapped
+//!    positions, perspective-correct, the first vertex provoking;
+//! 5. **fragment** ([`stages`]): `faceted.frag`, `gouraud.frag`, `phong.frag` (with
+//!    `gl_FrontFacing` for two-sided lighting), once per pixel at its centre, also with MSAA;
+//! 6. **depth test** D32, LESS, cleared to 1.0, depth clamped to [0, 1];
+//! 7. **output** ([`output`]): UNORM8 or sRGB8 or float, the MSAA resolve.
+//!
+//! The rules it follows to match lavapipe (`shared/research/lavapipe-conformance.md`):
+//! every float operation in the order and rounding llvmpipe uses (vtn-order `M·v`,
+//! `v / sqrt(dot)`, `dot` as `(x + y) + z`), FMA exactly at llvmpipe's `llvm.fmuladd` sites
+//! and only when the host has FMA ([`fmath::mad`]), llvmpipe's polynomial `pow`
+//! ([`fmath::pow`]), NIR's rewrites where it makes them (see `shading::attenuation`), and
+//! llvmpipe's own output encoders. Measured against lavapipe 22.3.6 on this machine, with and
+//! without FMA (`GALLIUM_OVERRIDE_CPU_CAPS=sse4.1`): identical colour and depth bits in every
+//! scene tried, unclipped and clipped, UNORM, sRGB and float, 1 and 4 samples
+//! (`examples/ref_vs_gpu.rs`). The gates of [`crate::compare`] stay tolerant all the same:
+//! a Mesa upgrade, a shader edit or another CPU (`rsqrtps` differs between vendors) can move
+//! single LSBs. Known residual difference: denormals (llvmpipe's fragment threads flush
+//! them, the reference does not).
+//!
+//! Work is split into 64×64-pixel tiles rendered in parallel (rayon); every tile sees the
+//! triangles in submission order, so the result does not depend on the thread count. The
+//! depth test only records which triangle is visible at each sample; the fragment stage then
+//! runs once per visible (pixel, triangle), which gives the same colours as shading every
+//! fragment that passes the test, because the shaders have no side effects.
+
+pub mod clip;
+pub mod fmath;
+pub mod interp;
+pub mod output;
+pub mod raster;
+pub mod stages;
+mod tiles;
+
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use rayon::prelude::*;
+
+use crate::draw::{self, Draw, DrawList};
+use crate::frame::{Frame, Pixels, RenderOptions};
+use crate::scene::Scene;
+use crate::shading::Interpolation;
+
+use clip::{clip_mask, clip_triangle};
+use output::Target;
+use raster::{PostVertex, SetupState, Triangle, Viewport, setup_triangle};
+use stages::{Uniforms, VertexOut};
+
+/// A per-pixel yes/no image, row 0 at the top.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Mask {
+    pub width: u32,
+    pub height: u32,
+    /// Row-major.
+    pub bits: Vec<bool>,
+}
+
+impl Mask {
+    /// An all-false mask.
+    pub fn new(width: u32, height: u32) -> Mask {
+        Mask { width, height, bits: vec![false; (width * height) as usize] }
+    }
+
+    /// The bit of pixel `(x, y)`.
+    pub fn get(&self, x: u32, y: u32) -> bool {
+        self.bits[(y * self.width + x) as usize]
+    }
+
+    /// Number of set pixels.
+    pub fn count(&self) -> usize {
+        self.bits.iter().filter(|&&b| b).count()
+    }
+}
+
+/// A reference render with what a comparison needs to know about it.
+#[derive(Debug, Clone)]
+pub struct Rendered {
+    pub frame: Frame,
+    /// Pixels where at least one sample was written by a triangle.
+    pub coverage: Mask,
+    /// Pixels with a sample point (single-sample: the centre) within [`EDGE_BAND_PX`] of an
+    /// edge of a drawn triangle.
+    pub edge_band: Mask,
+    /// Whether any triangle was clipped (its coverage is then only held to the band).
+    pub clipped: bool,
+}
+
+/// Half-width of the edge band, in pixels: coverage may legitimately differ where a pixel
+/// centre is this close to an edge (2 sub-pixel steps of llvmpipe's 1/256 grid).
+pub const EDGE_BAND_PX: f64 = 2.0 / 256.0;
+
+/// Renders `scene` as lavapipe would.
+pub fn render(scene: &Scene, options: &RenderOptions) -> Frame {
+    render_pipeline(scene, options, false).frame
+}
+
+/// Renders `scene` and also returns its coverage mask and edge band.
+pub fn render_with_masks(scene: &Scene, options: &RenderOptions) -> Rendered {
+    render_pipeline(scene, options, true)
+}
+
+fn render_pipeline(scene: &Scene, options: &RenderOptions, with_band: bool) -> Rendered {
+    let image = &scene.image;
+    let target = Target::new(options.format, image.color);
+    let clamp = target != Target::Float32;
+    let interpolation = scene.shading.interpolation;
+    let list = DrawList::new(scene, interpolation);
+    let uniforms = Uniforms {
+        view_proj: glam::Mat4::from_cols_array_2d(&draw::frame_uniforms(scene, clamp).view_proj),
+        env: draw::environment(scene),
+        materials: &scene.materials,
+        clamp,
+    };
+    let state = SetupState {
+        viewport: Viewport::full(image.width, image.height),
+        samples: image.samples,
+        cull: scene.shading.cull,
+        flat: interpolation == Interpolation::Faceted,
+        varyings: stages::varying_count(interpolation),
+    };
+    let (triangles, clipped) = geometry(&list, &uniforms, &state);
+    let tiles = tiles::Raster {
+        state: &state,
+        uniforms: &uniforms,
+        list: &list,
+        triangles: &triangles,
+        target,
+        background: image.background,
+        with_band,
+        read_depth: options.read_depth && image.samples == 1,
+    };
+    let out = tiles.run();
+    let color = match target {
+        Target::Float32 => Pixels::Rgba32F(out.color_f32.expect("float target")),
+        _ => Pixels::Rgba8(out.color_u8.expect("8-bit target")),
+    };
+    Rendered {
+        frame: Frame { color, depth: out.depth },
+        coverage: out.coverage,
+        edge_band: out.edge_band,
+        clipped,
+    }
+}
+
+/// A vertex after the vertex stage, the viewport transform and the clip test.
+#[derive(Debug, Clone, Copy)]
+struct ShadedVertex {
+    post: PostVertex,
+    clip_mask: u8,
+}
+
+impl ShadedVertex {
+    fn new(out: VertexOut, viewport: &Viewport) -> ShadedVertex {
+        ShadedVertex {
+            post: PostVertex { clip: out.clip, window: viewport.window(out.clip), varyings: out.varyings },
+            clip_mask: clip_mask(out.clip),
+        }
+    }
+}
+
+/// Vertex stage, primitive assembly, clipping and triangle setup of every draw, in order.
+/// Also says whether any triangle needed clipping.
+fn geometry(list: &DrawList, u: &Uniforms, state: &SetupState) -> (Vec<Triangle>, bool) {
+    let mut triangles = Vec::new();
+    let any_clipped = AtomicBool::new(false);
+    for (draw_index, d) in list.draws.iter().enumerate() {
+        let (vertices, corners) = vertex_stage(list, d, u, &state.viewport);
+        let assembled = corners.par_chunks_exact(3).flat_map_iter(|t| {
+            assemble(state, [&vertices[t[0]], &vertices[t[1]], &vertices[t[2]]], draw_index as u32)
+        });
+        triangles.par_extend(assembled.map(|(t, was_clipped)| {
+            if was_clipped {
+                any_clipped.store(true, Ordering::Relaxed);
+            }
+            t
+        }));
+    }
+    (triangles, any_clipped.load(Ordering::Relaxed))
+}
+
+/// The vertex stage of draw `d`, once per vertex it reads, and the triangles' corners as
+/// indices into the result.
+fn vertex_stage(
+    list: &DrawList,
+    d: &Draw,
+    u: &Uniforms,
+    viewport: &Viewport,
+) -> (Vec<ShadedVertex>, Vec<usize>) {
+    let geometry = &list.geometries[d.geometry];
+    let range = d.first as usize..(d.first + d.count) as usize;
+    if list.interpolation == Interpolation::Faceted {
+        // Lit once per triangle: its three vertices carry the same centroid and normal, so
+        // the vertex stage gives each of them the same colours.
+        let vertices = geometry.faceted[range]
+            .par_chunks_exact(3)
+            .flat_map_iter(|t| {
+                let shared =
+                    t.iter().all(|v| v.centroid == t[0].centroid && v.face_normal == t[0].face_normal);
+                let colors = shared.then(|| stages::faceted_colors(u, &d.push, &t[0]));
+                t.iter().map(move |v| {
+                    let varyings = colors.unwrap_or_else(|| stages::faceted_colors(u, &d.push, v));
+                    let out = VertexOut { clip: stages::faceted_position(u, &d.push, v), varyings };
+                    ShadedVertex::new(out, viewport)
+                })
+            })
+            .collect();
+        return (vertices, (0..d.count as usize).collect());
+    }
+    let indices = &geometry.indices[range];
+    let lo = *indices.iter().min().expect("draws are not empty") as usize;
+    let hi = *indices.iter().max().expect("draws are not empty") as usize;
+    let stage = match list.interpolation {
+        Interpolation::Gouraud => stages::gouraud_vertex,
+        _ => stages::phong_vertex,
+    };
+    let vertices = geometry.vertices[lo..=hi]
+        .par_iter()
+        .map(|v| ShadedVertex::new(stage(u, &d.push, v), viewport))
+        .collect();
+    (vertices, indices.iter().map(|&i| i as usize - lo).collect())
+}
+
+/// The triangles one input triangle becomes, each with whether it is a piece of a clipped
+/// one. (An iterator rather than a `Vec`, so that the common case allocates nothing.)
+struct Assembled {
+    unclipped: Option<Triangle>,
+    clipped: std::vec::IntoIter<Triangle>,
+}
+
+impl Iterator for Assembled {
+    type Item = (Triangle, bool);
+
+    fn next(&mut self) -> Option<(Triangle, bool)> {
+        match self.unclipped.take() {
+            Some(t) => Some((t, false)),
+            None => self.clipped.next().map(|t| (t, true)),
+        }
+    }
+}
+
+/// Trivial accept or reject, else clip; then set up what is left.
+fn assemble(state: &SetupState, v: [&ShadedVertex; 3], draw: u32) -> Assembled {
+    let masks = v.map(|s| s.clip_mask);
+    let mut out = Assembled { unclipped: None, clipped: Vec::new().into_iter() };
+    if masks.iter().all(|&m| m == 0) {
+        out.unclipped = setup_triangle(state, v.map(|s| &s.post), draw);
+    } else if masks[0] & masks[1] & masks[2] == 0 {
+        // Not entirely outside one plane: clip.
+        let pieces = clip_triangle(&state.viewport, state.flat, v.map(|s| &s.post), masks);
+        let setup = pieces.iter().filter_map(|[a, b, c]| setup_triangle(state, [a, b, c], draw));
+        out.clipped = setup.collect::<Vec<_>>().into_iter();
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests;

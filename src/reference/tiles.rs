@@ -1,0 +1,306 @@
+//! The per-pixel back end, tile by tile: coverage and depth test (a visibility buffer per
+//! sample), then the fragment stage once per visible (pixel, triangle), output conversion and
+//! the MSAA resolve. Tiles run in parallel; inside a tile, triangles go in submission order.
+
+use glam::Vec4;
+use image::{Rgba32FImage, RgbaImage};
+use rayon::prelude::*;
+
+use super::output::{Target, Texel};
+use super::raster::{FIXED_ONE, PixelRect, SAMPLE_POSITIONS_4X, SetupState, Triangle, sample_positions};
+use super::stages::{self, Uniforms};
+use super::{EDGE_BAND_PX, Mask};
+use crate::draw::DrawList;
+use crate::shading::Interpolation;
+
+/// Tile edge in pixels (llvmpipe bins into 64×64 tiles too; here it only splits the work).
+const TILE: i32 = 64;
+
+/// No triangle at this sample.
+const NONE: u32 = u32::MAX;
+
+/// Everything the back end reads.
+pub(super) struct Raster<'a> {
+    pub state: &'a SetupState,
+    pub uniforms: &'a Uniforms<'a>,
+    pub list: &'a DrawList,
+    pub triangles: &'a [Triangle],
+    pub target: Target,
+    pub background: Vec4,
+    pub with_band: bool,
+    pub read_depth: bool,
+}
+
+/// The assembled images.
+pub(super) struct Output {
+    pub color_u8: Option<RgbaImage>,
+    pub color_f32: Option<Rgba32FImage>,
+    pub depth: Option<Vec<f32>>,
+    pub coverage: Mask,
+    pub edge_band: Mask,
+}
+
+/// One tile's results, row-major inside the tile.
+struct TileOut {
+    rect: PixelRect,
+    texels: Vec<Texel>,
+    depth: Vec<f32>,
+    coverage: Vec<bool>,
+    band: Vec<bool>,
+}
+
+impl Raster<'_> {
+    pub fn run(&self) -> Output {
+        let (width, height) = (self.state.viewport.width, self.state.viewport.height);
+        let tiles_x = (width as i32 + TILE - 1) / TILE;
+        let tiles_y = (height as i32 + TILE - 1) / TILE;
+        let bins = self.bin(tiles_x, tiles_y);
+        let tiles: Vec<TileOut> = (0..tiles_x * tiles_y)
+            .into_par_iter()
+            .map(|i| {
+                let (tx, ty) = (i % tiles_x, i / tiles_x);
+                let rect = PixelRect {
+                    x0: tx * TILE,
+                    y0: ty * TILE,
+                    x1: ((tx + 1) * TILE).min(width as i32) - 1,
+                    y1: ((ty + 1) * TILE).min(height as i32) - 1,
+                };
+                self.tile(rect, &bins[i as usize])
+            })
+            .collect();
+        self.assemble(width, height, &tiles)
+    }
+
+    /// The pixels a triangle can touch: its bounding box, one pixel wider for the band.
+    fn reach(&self, t: &Triangle) -> PixelRect {
+        if !self.with_band {
+            return t.bbox;
+        }
+        let (w, h) = (self.state.viewport.width as i32, self.state.viewport.height as i32);
+        PixelRect {
+            x0: (t.bbox.x0 - 1).max(0),
+            y0: (t.bbox.y0 - 1).max(0),
+            x1: (t.bbox.x1 + 1).min(w - 1),
+            y1: (t.bbox.y1 + 1).min(h - 1),
+        }
+    }
+
+    /// Triangle indices per tile, in submission order.
+    fn bin(&self, tiles_x: i32, tiles_y: i32) -> Vec<Vec<u32>> {
+        let mut bins = vec![Vec::new(); (tiles_x * tiles_y) as usize];
+        for (i, t) in self.triangles.iter().enumerate() {
+            let r = self.reach(t);
+            for ty in r.y0 / TILE..=r.y1 / TILE {
+                for tx in r.x0 / TILE..=r.x1 / TILE {
+                    bins[(ty * tiles_x + tx) as usize].push(i as u32);
+                }
+            }
+        }
+        bins
+    }
+
+    fn tile(&self, rect: PixelRect, bin: &[u32]) -> TileOut {
+        let samples = self.state.samples as usize;
+        let tw = (rect.x1 - rect.x0 + 1) as usize;
+        let th = (rect.y1 - rect.y0 + 1) as usize;
+        let mut depth = vec![1.0f32; tw * th * samples];
+        let mut visible = vec![NONE; tw * th * samples];
+        for &ti in bin {
+            let t = &self.triangles[ti as usize];
+            if let Some(r) = t.bbox.intersect(&rect) {
+                self.depth_test(t, ti, &r, &rect, tw, &mut depth, &mut visible);
+            }
+        }
+        let clear = self.target.clear(self.background);
+        let mut texels = Vec::with_capacity(tw * th);
+        let mut coverage = vec![false; tw * th];
+        let mut sample_texels = vec![clear; samples];
+        for py in rect.y0..=rect.y1 {
+            for px in rect.x0..=rect.x1 {
+                let p = (py - rect.y0) as usize * tw + (px - rect.x0) as usize;
+                let ids = &visible[p * samples..(p + 1) * samples];
+                let mut last: Option<(u32, Texel)> = None;
+                for (s, &id) in ids.iter().enumerate() {
+                    sample_texels[s] = match (id, last) {
+                        (NONE, _) => clear,
+                        (id, Some((prev, texel))) if prev == id => texel,
+                        (id, _) => {
+                            let texel = self.target.store(self.fragment(id, px, py));
+                            last = Some((id, texel));
+                            texel
+                        }
+                    };
+                }
+                coverage[p] = ids.iter().any(|&id| id != NONE);
+                texels.push(if samples == 1 {
+                    sample_texels[0]
+                } else {
+                    self.target.resolve(&sample_texels)
+                });
+            }
+        }
+        let band = if self.with_band { self.band(&rect, bin, tw, th) } else { Vec::new() };
+        let depth = if self.read_depth { depth } else { Vec::new() };
+        TileOut { rect, texels, depth, coverage, band }
+    }
+
+    /// Coverage and the depth test (LESS, write on) of one triangle over `r` ⊂ `tile`.
+    #[allow(clippy::too_many_arguments, clippy::needless_range_loop)]
+    fn depth_test(
+        &self,
+        t: &Triangle,
+        id: u32,
+        r: &PixelRect,
+        tile: &PixelRect,
+        tw: usize,
+        depth: &mut [f32],
+        visible: &mut [u32],
+    ) {
+        let samples = self.state.samples as usize;
+        if samples == 1 {
+            return self.depth_test_1x(t, id, r, tile, tw, depth, visible);
+        }
+        for py in r.y0..=r.y1 {
+            for px in r.x0..=r.x1 {
+                let p = (py - tile.y0) as usize * tw + (px - tile.x0) as usize;
+                for s in 0..samples {
+                    let (x, y) = self.state.sample_point(px, py, s);
+                    if !t.covers(x, y) {
+                        continue;
+                    }
+                    // The depth plane has a0 at pixel (0,0)'s centre (1x) or corner (4x,
+                    // evaluated at the sample's offset).
+                    let z = if samples == 1 {
+                        t.interpolants.depth(px as f32, py as f32)
+                    } else {
+                        let [sx, sy] = SAMPLE_POSITIONS_4X[s];
+                        t.interpolants.depth(px as f32 + sx, py as f32 + sy)
+                    };
+                    let i = p * samples + s;
+                    if z < depth[i] {
+                        depth[i] = z;
+                        visible[i] = id;
+                    }
+                }
+            }
+        }
+    }
+
+    /// [`Self::depth_test`] for single-sample targets, stepping the edge functions along
+    /// each row (`E(x + 1) = E(x) − dcdx·256`) instead of evaluating them afresh.
+    #[allow(clippy::too_many_arguments)]
+    fn depth_test_1x(
+        &self,
+        t: &Triangle,
+        id: u32,
+        r: &PixelRect,
+        tile: &PixelRect,
+        tw: usize,
+        depth: &mut [f32],
+        visible: &mut [u32],
+    ) {
+        let step = t.edges.map(|e| e.dcdx * FIXED_ONE);
+        for py in r.y0..=r.y1 {
+            let (x, y) = self.state.sample_point(r.x0, py, 0);
+            let mut e = t.edges.map(|edge| edge.at(x, y));
+            let row = (py - tile.y0) as usize * tw;
+            for px in r.x0..=r.x1 {
+                if e[0] > 0 && e[1] > 0 && e[2] > 0 {
+                    let z = t.interpolants.depth(px as f32, py as f32);
+                    let i = row + (px - tile.x0) as usize;
+                    if z < depth[i] {
+                        depth[i] = z;
+                        visible[i] = id;
+                    }
+                }
+                for k in 0..3 {
+                    e[k] -= step[k];
+                }
+            }
+        }
+    }
+
+    /// The fragment stage of triangle `id` at pixel `(px, py)`: interpolated at the pixel
+    /// centre (1x: the integer grid point; 4x: a0 is at the corner, so +0.5).
+    fn fragment(&self, id: u32, px: i32, py: i32) -> Vec4 {
+        let t = &self.triangles[id as usize];
+        let centre = if self.state.samples == 1 { 0.0 } else { 0.5 };
+        let varyings = t.interpolants.varyings(px as f32 + centre, py as f32 + centre);
+        match self.list.interpolation {
+            Interpolation::Faceted | Interpolation::Gouraud => {
+                stages::color_fragment(&varyings, t.front_facing)
+            }
+            Interpolation::Phong => {
+                let material = self.list.draws[t.draw as usize].push.material as usize;
+                let material = &self.uniforms.materials[material];
+                stages::phong_fragment(self.uniforms, material, &varyings, t.front_facing)
+            }
+        }
+    }
+
+    /// Pixels of the tile with a sample point (1x: the centre) within [`EDGE_BAND_PX`] of a
+    /// triangle's edge.
+    fn band(&self, rect: &PixelRect, bin: &[u32], tw: usize, th: usize) -> Vec<bool> {
+        let mut band = vec![false; tw * th];
+        let positions = sample_positions(self.state.samples);
+        for &ti in bin {
+            let t = &self.triangles[ti as usize];
+            let Some(r) = self.reach(t).intersect(rect) else { continue };
+            let v = t.window_xy.map(|p| [p[0] as f64, p[1] as f64]);
+            for py in r.y0..=r.y1 {
+                for px in r.x0..=r.x1 {
+                    let near = positions.iter().any(|[sx, sy]| {
+                        let c = [px as f64 + *sx as f64, py as f64 + *sy as f64];
+                        (0..3).any(|i| segment_distance(c, v[i], v[(i + 1) % 3]) <= EDGE_BAND_PX)
+                    });
+                    if near {
+                        band[(py - rect.y0) as usize * tw + (px - rect.x0) as usize] = true;
+                    }
+                }
+            }
+        }
+        band
+    }
+
+    fn assemble(&self, width: u32, height: u32, tiles: &[TileOut]) -> Output {
+        let (w, n) = (width as usize, (width * height) as usize);
+        let mut coverage = Mask::new(width, height);
+        let mut edge_band = Mask::new(width, height);
+        let mut depth = self.read_depth.then(|| vec![1.0f32; n]);
+        let mut u8s = vec![0u8; if self.target == Target::Float32 { 0 } else { 4 * n }];
+        let mut f32s = vec![0f32; if self.target == Target::Float32 { 4 * n } else { 0 }];
+        for t in tiles {
+            let (x0, tw) = (t.rect.x0 as usize, (t.rect.x1 - t.rect.x0 + 1) as usize);
+            for (row, y) in (t.rect.y0 as usize..=t.rect.y1 as usize).enumerate() {
+                let (local, global) = (row * tw..(row + 1) * tw, y * w + x0..y * w + x0 + tw);
+                coverage.bits[global.clone()].copy_from_slice(&t.coverage[local.clone()]);
+                if self.with_band {
+                    edge_band.bits[global.clone()].copy_from_slice(&t.band[local.clone()]);
+                }
+                if let Some(d) = depth.as_mut() {
+                    d[global.clone()].copy_from_slice(&t.depth[local.clone()]);
+                }
+                for (i, texel) in global.zip(&t.texels[local]) {
+                    match texel {
+                        Texel::U8(b) => u8s[4 * i..4 * i + 4].copy_from_slice(b),
+                        Texel::F32(f) => f32s[4 * i..4 * i + 4].copy_from_slice(f),
+                    }
+                }
+            }
+        }
+        let (color_u8, color_f32) = match self.target {
+            Target::Float32 => (None, Rgba32FImage::from_raw(width, height, f32s)),
+            _ => (RgbaImage::from_raw(width, height, u8s), None),
+        };
+        Output { color_u8, color_f32, depth, coverage, edge_band }
+    }
+}
+
+/// Euclidean distance from point `p` to the segment `a`–`b`.
+fn segment_distance(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+    let len2 = dx * dx + dy * dy;
+    let t = if len2 > 0.0 { (((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / len2).clamp(0.0, 1.0) } else { 0.0 };
+    let (qx, qy) = (a[0] + t * dx - p[0], a[1] + t * dy - p[1]);
+    (qx * qx + qy * qy).sqrt()
+}

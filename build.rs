@@ -64,15 +64,14 @@ fn compile(source: &Path, output: &Path) {
 
 #[cfg(feature = "shaderc")]
 fn compile(source: &Path, output: &Path) {
-    let text = std::fs::read_to_string(source)
-        .unwrap_or_else(|e| fail(&format!("{}: {e}", source.display())));
+    let text =
+        std::fs::read_to_string(source).unwrap_or_else(|e| fail(&format!("{}: {e}", source.display())));
     let kind = match source.extension().and_then(|e| e.to_str()) {
         Some("vert") => shaderc::ShaderKind::Vertex,
         _ => shaderc::ShaderKind::Fragment,
     };
     let compiler = shaderc::Compiler::new().unwrap_or_else(|e| fail(&format!("shaderc: {e}")));
-    let mut options =
-        shaderc::CompileOptions::new().unwrap_or_else(|e| fail(&format!("shaderc: {e}")));
+    let mut options = shaderc::CompileOptions::new().unwrap_or_else(|e| fail(&format!("shaderc: {e}")));
     options.set_target_env(shaderc::TargetEnv::Vulkan, shaderc::EnvVersion::Vulkan1_0 as u32);
     options.set_optimization_level(shaderc::OptimizationLevel::Performance);
     options.set_warnings_as_errors();

@@ -133,23 +133,11 @@ pub fn run(cli: Cli) -> Result<()> {
 
 /// Loads what the `render` input names, with the flags' overrides applied.
 pub fn load_input(input: Option<&str>, size: Option<(u32, u32)>) -> Result<Scene> {
-    let Some(input) = input else {
-        let mut scene = Scene::demo();
-        if let Some((w, h)) = size {
-            (scene.image.width, scene.image.height) = (w, h);
-        }
-        return Ok(scene);
-    };
+    let Some(input) = input else { return Ok(Scene::demo_sized(size)) };
     let path = Path::new(input);
     let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
     match ext.as_deref() {
-        Some("toml") => {
-            let mut scene = Scene::load(path)?;
-            if let Some((w, h)) = size {
-                (scene.image.width, scene.image.height) = (w, h);
-            }
-            Ok(scene)
-        }
+        Some("toml") => Scene::load_sized(path, size),
         _ if ext.as_deref() == Some("obj") || crate::mesh::builtin::builtin(input).is_some() => {
             if !path.exists() && ext.is_some() {
                 return Err(InputError::new("cannot read: no such file").in_file(path).into());

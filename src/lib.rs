@@ -1,5 +1,50 @@
-//! vkshade (placeholder lib.rs, being written)
+//! # vkshade
+//!
+//! The classic local shading model — emissive, ambient, Lambertian diffuse, Phong and
+//! Blinn-Phong specular, many lights with distance attenuation and spotlights, per RGB
+//! channel — rendered offscreen on Vulkan in three interpolation modes (faceted, Gouraud,
+//! Phong), with a CPU reference implementation of the same pipeline to hold it to.
+//!
+//! ```no_run
+//! use vkshade::frame::RenderOptions;
+//! use vkshade::renderer::{Renderer, RendererDesc};
+//! use vkshade::scene::Scene;
+//!
+//! # fn main() -> vkshade::Result<()> {
+//! let mut scene = Scene::from_mesh("tests/data/meshes/teapot.obj", 640, 480)?;
+//! scene.shading.interpolation = vkshade::shading::Interpolation::Gouraud;
+//! let mut renderer = Renderer::new(&RendererDesc::default())?;
+//! let frame = renderer.render(&scene, &RenderOptions::default())?;
+//! vkshade::output::save(&frame.color, "teapot.png".as_ref())?;
+//! # Ok(())
+//! # }
+//! ```
+//!
+//! ## Design decisions
+//!
+//! - **The equation exists twice, as twins**: [`shading`] in Rust and `glsl/shading.glsl`,
+//!   term by term under the same names and in the same floating-point order. Lighting happens
+//!   in **world space**.
+//! - **One clip convention**, stated in [`camera`]: Vulkan's, y down and z in 0..1;
+//!   counter-clockwise triangles (as seen) are front faces.
+//! - **Both renderers draw the same bytes**: [`draw::DrawList`] is built once from a
+//!   [`scene::Scene`] and read by the Vulkan path ([`renderer`]) and by the CPU reference
+//!   ([`mod@reference`]); the GPU-visible layouts are in [`gpu_types`], twin of
+//!   `glsl/interface.glsl`.
+//! - **The Vulkan objects are visible**: [`vulkan`] has one file per object in lifecycle order;
+//!   every wrapper destroys its handle on drop and holds an `Arc` of its parent. All `unsafe`
+//!   lives there; the rest of the API is safe.
+//! - **Inputs are checked once, at the door**: a [`scene::Scene`] that exists is valid, and
+//!   bad input is an [`InputError`] naming its file, line and key. Vulkan failures name the
+//!   call that failed. Bugs panic; inputs never do.
+//! - **Outputs are written atomically** ([`output`]).
+
+#![deny(unsafe_op_in_unsafe_fn)]
+
+pub mod bench;
 pub mod camera;
+pub mod cli;
+pub mod compare;
 pub mod draw;
 pub mod error;
 pub mod frame;
@@ -7,13 +52,17 @@ pub mod gpu_types;
 pub mod light;
 pub mod material;
 pub mod mesh;
+pub mod output;
+pub mod reference;
+pub mod renderer;
 pub mod scene;
 pub mod shader_defines;
 pub mod shading;
+pub mod vulkan;
 
 pub use error::{Error, InputError, Result};
-pub mod bench;
-pub mod cli;
-pub mod output;
-pub mod renderer;
-pub mod vulkan;
+
+/// The README's Rust examples, compiled as doc tests so they cannot drift.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

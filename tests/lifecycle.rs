@@ -40,7 +40,7 @@ fn a_prepared_scene_draws_many_times_in_every_format() {
             scene.image.samples = 1;
             let mut single = r.prepare(&scene).unwrap();
             let d = r.draw(&mut single, &depth).unwrap().depth.expect("depth read back");
-            assert!(d.iter().any(|&z| z < 1.0) && d.iter().any(|&z| z == 1.0), "sphere over cleared depth");
+            assert!(d.iter().any(|&z| z < 1.0) && d.contains(&1.0), "sphere over cleared depth");
             scene.image.samples = 4;
         }
     });

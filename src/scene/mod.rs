@@ -113,13 +113,24 @@ impl Transform {
 impl Scene {
     /// Loads a TOML scene file; meshes are resolved relative to its directory.
     pub fn load(path: &Path) -> Result<Scene> {
+        Scene::load_sized(path, None)
+    }
+
+    /// Loads a TOML scene file at `size` instead of its `[image]` size, if given.
+    pub fn load_sized(path: &Path, size: Option<(u32, u32)>) -> Result<Scene> {
         let text = std::fs::read_to_string(path).map_err(|e| crate::Error::io(path, e))?;
-        parse::parse(&text, Some(path))
+        parse::parse_with(&text, Some(path), &parse::ParseOptions { base: path.parent(), size })
     }
 
     /// The built-in demo scene.
     pub fn demo() -> Scene {
-        parse::parse(DEMO_TOML, None).expect("the built-in demo scene is valid")
+        Scene::demo_sized(None)
+    }
+
+    /// The built-in demo scene at `size` instead of its own, if given.
+    pub fn demo_sized(size: Option<(u32, u32)>) -> Scene {
+        parse::parse_with(DEMO_TOML, None, &parse::ParseOptions { base: None, size })
+            .expect("the built-in demo scene is valid")
     }
 
     /// A scene of one mesh (OBJ path or built-in name), auto-framed and lit by
@@ -154,8 +165,8 @@ impl Scene {
 
 /// The light rig of a scene that names none: a key light from the upper left and a dimmer
 /// fill from the right, both directional and fixed relative to the camera, so a model is
-/// never black from any view. Key: intensity 0.8 from (−1, 1, 1) in camera space
-/// (left, up, towards the viewer); fill: 0.3 from (1, 0.2, 1).
+/// never black from any view. Key: intensity 0.9 from (−1, 1.2, 0.6) in camera space (left,
+/// up, towards the viewer); fill: 0.25 from (1, −0.3, 0.8).
 pub fn default_lights(camera: &Camera) -> Vec<Light> {
     let back = (camera.eye - camera.target).normalize();
     let right = camera.up.cross(back).normalize();
@@ -164,7 +175,7 @@ pub fn default_lights(camera: &Camera) -> Vec<Light> {
     let directional = |towards_light: Vec3, intensity: f32| {
         Light::new(LightKind::Directional { direction: -towards_light }, Vec3::splat(intensity))
     };
-    vec![directional(from_camera(-1.0, 1.0, 1.0), 0.8), directional(from_camera(1.0, 0.2, 1.0), 0.3)]
+    vec![directional(from_camera(-1.0, 1.2, 0.6), 0.9), directional(from_camera(1.0, -0.3, 0.8), 0.25)]
 }
 
 /// `s` as a TOML basic string.

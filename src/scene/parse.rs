@@ -36,11 +36,29 @@ pub fn parse(text: &str, file: Option<&Path>) -> Result<Scene> {
 
 /// Parses a scene whose mesh paths resolve relative to `base`.
 pub fn parse_with_base(text: &str, file: Option<&Path>, base: Option<&Path>) -> Result<Scene> {
-    let raw: RawScene = toml::from_str(text).map_err(|e| syntax_error(&e, text, file))?;
+    parse_with(text, file, &ParseOptions { base, size: None })
+}
+
+/// What a caller may decide over a scene file's head.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct ParseOptions<'a> {
+    /// Directory mesh paths are relative to (default: the working directory).
+    pub base: Option<&'a Path>,
+    /// Image size replacing `[image] width, height` (before the camera is framed).
+    pub size: Option<(u32, u32)>,
+}
+
+/// Parses a scene with `options`.
+pub fn parse_with(text: &str, file: Option<&Path>, options: &ParseOptions) -> Result<Scene> {
+    let mut raw: RawScene = toml::from_str(text).map_err(|e| syntax_error(&e, text, file))?;
+    if let Some((width, height)) = options.size {
+        let image = raw.image.get_or_insert_with(Default::default);
+        (image.width, image.height) = (Some(width), Some(height));
+    }
     let mut resolver = Resolver {
         text,
         file,
-        base: base.map(Path::to_path_buf).unwrap_or_default(),
+        base: options.base.map(Path::to_path_buf).unwrap_or_default(),
         meshes: HashMap::new(),
         warnings: Vec::new(),
     };

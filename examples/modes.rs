@@ -22,8 +22,8 @@ fn main() -> vkshade::Result<()> {
         [Interpolation::Faceted, Interpolation::Gouraud, Interpolation::Phong].into_iter().enumerate()
     {
         scene.shading.interpolation = mode;
-        let mut gpu = renderer.prepare(&scene)?;
-        let frame = renderer.draw(&mut gpu, &RenderOptions::default())?;
+        let gpu = renderer.prepare(&scene)?;
+        let frame = renderer.draw(&gpu, &RenderOptions::default())?;
         strip.copy_from(frame.color.as_rgba8().expect("8-bit"), w * i as u32, 0).expect("fits");
     }
     vkshade::output::save(&vkshade::frame::Pixels::Rgba8(strip), "modes.png".as_ref())?;

@@ -180,9 +180,9 @@ fn main() {
             let t_gpu = best(&mut || {
                 gpu.render(&s, &rgba8).unwrap();
             });
-            let mut prepared = gpu.prepare(&s).unwrap();
+            let prepared = gpu.prepare(&s).unwrap();
             let t_draw = best(&mut || {
-                gpu.draw(&mut prepared, &rgba8).unwrap();
+                gpu.draw(&prepared, &rgba8).unwrap();
             });
             let t_ref = best(&mut || {
                 reference::render(&s, &rgba8);

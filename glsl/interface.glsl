@@ -1,5 +1,8 @@
-// The data every pipeline sees: one uniform block, two storage buffers and the push constants.
-// Twin: src/gpu_types.rs (#[repr(C)] structs with the same fields, in the same order).
+#extension GL_EXT_control_flow_attributes : require
+
+// The data every pipeline sees: specialisation constants, one uniform block, two storage
+// buffers and the push constants. Twin: src/gpu_types.rs (#[repr(C)] structs with the same
+// fields, in the same order, and `ShaderConstants`).
 // The constants (TERM_*, FLAG_*, LIGHT_*, BINDING_*) come from src/shader_defines.rs via -D.
 //
 // Space: all lighting happens in world space. Clip space is Vulkan's (y down, z in 0..1).
@@ -9,10 +12,6 @@ layout(set = 0, binding = BINDING_FRAME, std140) uniform Frame {
     vec4 eye;            // xyz: eye position (world)
     vec4 view_back;      // xyz: unit vector towards the viewer, used when FLAG_VIEWER_INFINITE
     vec4 ambient;        // rgb: global ambient intensity I_La
-    uint light_count;
-    uint flags;          // TERM_* | FLAG_*
-    uint pad0;
-    uint pad1;
 } frame;
 
 struct Light {
@@ -55,6 +54,13 @@ layout(push_constant, std430) uniform Object {
     uint material;       // index into materials[]
 } object;
 
+// Fixed when a pipeline is created. lavapipe executes both sides of every branch, so a
+// scene's options and light kinds are compiled in: each pipeline keeps only the code its scene
+// needs (measured: Phong frames 2.4x -> 1.5x the unlit baseline on the bunny).
+layout(constant_id = 0) const uint FLAGS = 0u;        // TERM_* | FLAG_*
+layout(constant_id = 1) const uint LIGHT_COUNT = 0u;  // length of lights[]
+layout(constant_id = 2) const uint LIGHT_KINDS = 0u;  // LIGHT_* of lights 0..15, 2 bits each
+
 bool has_flag(uint flag) {
-    return (frame.flags & flag) != 0u;
+    return (FLAGS & flag) != 0u;
 }

@@ -12,8 +12,8 @@ float power(float x, float e) {
 }
 
 // f_att: 1/(a + b·d + c·d²) for point and spot lights, 1 for directional lights.
-float attenuation(Light light, float d) {
-    if (light.kind == LIGHT_DIRECTIONAL) {
+float attenuation(Light light, uint kind, float d) {
+    if (kind == LIGHT_DIRECTIONAL) {
         return 1.0;
     }
     vec3 k = light.attenuation;
@@ -23,8 +23,8 @@ float attenuation(Light light, float d) {
 }
 
 // f_spot: max(-L·D, 0)^e inside the cone, 0 outside; 1 for other lights.
-float spot(Light light, vec3 l) {
-    if (light.kind != LIGHT_SPOT) {
+float spot(Light light, uint kind, vec3 l) {
+    if (kind != LIGHT_SPOT) {
         return 1.0;
     }
     float cos_angle = dot(-l, light.direction);
@@ -54,36 +54,51 @@ vec3 view_vector(vec3 p) {
     return normalize(frame.eye.xyz - p);
 }
 
+// Light j's term: f_att·f_spot·[k_a·I_a,j + B_j·(k_d·I_d,j·(N·L_j) + k_s·I_s,j·S_j)].
+// `kind` is passed apart from the light so that it can be a constant.
+vec3 light_term(Light light, uint kind, Material m, vec3 p, vec3 n, vec3 v) {
+    vec3 l;
+    float d = 0.0;
+    if (kind == LIGHT_DIRECTIONAL) {
+        l = -light.direction;
+    } else {
+        vec3 to_light = light.position - p;
+        d = length(to_light);
+        l = to_light / d;
+    }
+    float n_dot_l = dot(n, l);
+    vec3 light_ambient = has_flag(TERM_AMBIENT) ? m.ambient * light.ambient : vec3(0.0);
+    vec3 diffuse = vec3(0.0);
+    vec3 specular = vec3(0.0);
+    if (n_dot_l > 0.0) { // B_j
+        if (has_flag(TERM_DIFFUSE)) {
+            diffuse = m.diffuse * light.diffuse * n_dot_l;
+        }
+        if (has_flag(TERM_SPECULAR)) {
+            specular = m.specular * light.specular * specular_factor(n, l, v, n_dot_l, m.shininess);
+        }
+    }
+    float f = attenuation(light, kind, d) * spot(light, kind, l);
+    return f * (light_ambient + (diffuse + specular));
+}
+
+// Lights whose kind is a specialisation constant (see LIGHT_KINDS).
+const uint SPECIALISED_LIGHTS = 16u;
+
 // The unclamped intensity I at point p with unit normal n and unit view vector v.
 vec3 shade(Material m, vec3 p, vec3 n, vec3 v) {
     vec3 emissive = has_flag(TERM_EMISSIVE) ? m.emissive : vec3(0.0);
     vec3 ambient = has_flag(TERM_AMBIENT) ? m.ambient * frame.ambient.rgb : vec3(0.0);
     vec3 color = emissive + ambient;
-    for (uint j = 0u; j < frame.light_count; ++j) {
-        Light light = lights[j];
-        vec3 l;
-        float d = 0.0;
-        if (light.kind == LIGHT_DIRECTIONAL) {
-            l = -light.direction;
-        } else {
-            vec3 to_light = light.position - p;
-            d = length(to_light);
-            l = to_light / d;
+    // The first lights unrolled, each reading its light at a constant offset with its kind
+    // known; any further ones in a plain loop. Either way summed in order, j = 0, 1, 2, ...
+    [[unroll]] for (uint j = 0u; j < SPECIALISED_LIGHTS; ++j) {
+        if (j < LIGHT_COUNT) {
+            color += light_term(lights[j], (LIGHT_KINDS >> (2u * j)) & 3u, m, p, n, v);
         }
-        float n_dot_l = dot(n, l);
-        vec3 light_ambient = has_flag(TERM_AMBIENT) ? m.ambient * light.ambient : vec3(0.0);
-        vec3 diffuse = vec3(0.0);
-        vec3 specular = vec3(0.0);
-        if (n_dot_l > 0.0) { // B_j
-            if (has_flag(TERM_DIFFUSE)) {
-                diffuse = m.diffuse * light.diffuse * n_dot_l;
-            }
-            if (has_flag(TERM_SPECULAR)) {
-                specular = m.specular * light.specular * specular_factor(n, l, v, n_dot_l, m.shininess);
-            }
-        }
-        float f = attenuation(light, d) * spot(light, l);
-        color += f * (light_ambient + (diffuse + specular));
+    }
+    for (uint j = SPECIALISED_LIGHTS; j < LIGHT_COUNT; ++j) {
+        color += light_term(lights[j], lights[j].kind, m, p, n, v);
     }
     return color;
 }

@@ -74,17 +74,16 @@ pub fn run_with(args: &BenchArgs, exe: &Path) -> Result<()> {
     for mode in modes {
         scene.shading.interpolation = mode;
         let upload = median(runs, || renderer.prepare(&scene).map(drop))?;
-        let mut gpu = renderer.prepare(&scene)?;
+        let gpu = renderer.prepare(&scene)?;
         let (cold, warm) = pipeline_times(&desc, &scene, &options, &scratch.join(format!("{mode:?}")), runs)?;
-        renderer.draw(&mut gpu, &options)?;
-        let frame = median(runs, || renderer.draw(&mut gpu, &options).map(drop))?;
-        let frame_constant = if mode == Interpolation::Faceted {
-            None
+        let (frame, frame_constant) = if mode == Interpolation::Faceted {
+            renderer.draw(&gpu, &options)?;
+            (median(runs, || renderer.draw(&gpu, &options).map(drop))?, None)
         } else {
-            renderer.draw_with(&mut gpu, &options, PipelineKind::Constant)?;
-            Some(median(runs, || renderer.draw_with(&mut gpu, &options, PipelineKind::Constant).map(drop))?)
+            let (shaded, constant) = interleaved(runs, &mut renderer, &gpu, &options)?;
+            (shaded, Some(constant))
         };
-        let pixels = renderer.draw(&mut gpu, &options)?.color;
+        let pixels = renderer.draw(&gpu, &options)?.color;
         let png = scratch.join("frame.png");
         let encode = median(runs, || output::encode(&pixels, &png).map(drop))?;
         let whole = median(runs, || whole_command(exe, args, mode, &scratch))?;
@@ -107,6 +106,28 @@ pub fn run_with(args: &BenchArgs, exe: &Path) -> Result<()> {
     }
     let _ = std::fs::remove_dir_all(&scratch);
     Ok(())
+}
+
+/// Median frame times of the scene's pipeline and of the constant-colour one, drawn
+/// alternately so that a change in the machine's load affects both alike.
+fn interleaved(
+    runs: usize,
+    renderer: &mut Renderer,
+    gpu: &crate::renderer::GpuScene,
+    options: &RenderOptions,
+) -> Result<(Duration, Duration)> {
+    let kind = PipelineKind::from(gpu.interpolation);
+    renderer.draw_with(gpu, options, kind)?;
+    renderer.draw_with(gpu, options, PipelineKind::Constant)?;
+    let (mut shaded, mut constant) = (Vec::new(), Vec::new());
+    for _ in 0..runs {
+        for (k, times) in [(kind, &mut shaded), (PipelineKind::Constant, &mut constant)] {
+            let start = Instant::now();
+            renderer.draw_with(gpu, options, k)?;
+            times.push(start.elapsed());
+        }
+    }
+    Ok((median_of(shaded), median_of(constant)))
 }
 
 /// Median pipeline-creation time with an empty cache directory, then with the one it filled.

@@ -7,7 +7,7 @@ use std::sync::Arc;
 
 use glam::Vec3;
 
-use crate::gpu_types::{FacetedVertex, FrameUniforms, ObjectPush, SmoothVertex};
+use crate::gpu_types::{FacetedVertex, FrameUniforms, GpuLight, ObjectPush, ShaderConstants, SmoothVertex};
 use crate::mesh::Mesh;
 use crate::scene::Scene;
 use crate::shading::{Environment, Interpolation};
@@ -116,16 +116,23 @@ fn faceted_vertices(mesh: &Mesh, indices: &[u32]) -> Vec<FacetedVertex> {
 }
 
 /// Per-frame constants of `scene`, as the shaders read them.
-pub fn frame_uniforms(scene: &Scene, clamp: bool) -> FrameUniforms {
+pub fn frame_uniforms(scene: &Scene) -> FrameUniforms {
     FrameUniforms::new(
         scene.camera.view_proj(scene.aspect()),
         scene.camera.eye,
         scene.camera.backward(),
         scene.ambient,
-        scene.lights.len(),
-        scene.shading.flags(),
-        clamp,
     )
+}
+
+/// `lights[]` of `scene`, as the shaders read it.
+pub fn gpu_lights(scene: &Scene) -> Vec<GpuLight> {
+    scene.lights.iter().map(GpuLight::from).collect()
+}
+
+/// The specialisation constants of `scene`'s pipelines; `clamp` as for [`ShaderConstants::new`].
+pub fn shader_constants(scene: &Scene, clamp: bool) -> ShaderConstants {
+    ShaderConstants::new(scene.shading.flags(), &gpu_lights(scene), clamp)
 }
 
 /// The shading environment of `scene`: the CPU twin of the frame block and `lights[]`.

@@ -1,6 +1,7 @@
 //! The bytes the shaders read. Twin: `glsl/interface.glsl` (same fields, same order; std140
-//! for `Frame`, std430 for the storage buffers and push constants). The sizes are asserted
-//! below so a field added on one side only fails the build.
+//! for `Frame`, std430 for the storage buffers and push constants; [`ShaderConstants`] for the
+//! specialisation constants). The sizes are asserted below so a field added on one side only
+//! fails the build.
 
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat3, Mat4, Vec3};
@@ -17,10 +18,23 @@ pub struct FrameUniforms {
     pub eye: [f32; 4],
     pub view_back: [f32; 4],
     pub ambient: [f32; 4],
-    pub light_count: u32,
-    pub flags: u32,
-    pub pad: [u32; 2],
 }
+
+/// The specialisation constants, `constant_id` 0, 1, 2: fixed per pipeline, so lavapipe
+/// compiles only the branches a scene takes (it executes both sides of any other branch).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Pod, Zeroable)]
+pub struct ShaderConstants {
+    /// `TERM_*` | `FLAG_*`.
+    pub flags: u32,
+    /// Number of lights in `lights[]`.
+    pub light_count: u32,
+    /// `LIGHT_*` of the first [`SPECIALISED_LIGHTS`] lights, 2 bits each, light 0 lowest.
+    pub light_kinds: u32,
+}
+
+/// Lights whose kind is compiled into the pipeline (`SPECIALISED_LIGHTS` in the GLSL).
+pub const SPECIALISED_LIGHTS: usize = 16;
 
 /// One element of `lights[]`.
 #[repr(C)]
@@ -82,7 +96,8 @@ pub struct FacetedVertex {
 }
 
 const _: () = {
-    assert!(size_of::<FrameUniforms>() == 128);
+    assert!(size_of::<FrameUniforms>() == 112);
+    assert!(size_of::<ShaderConstants>() == 12);
     assert!(size_of::<GpuLight>() == 96);
     assert!(size_of::<GpuMaterial>() == 64);
     assert!(size_of::<ObjectPush>() == 116);
@@ -91,35 +106,42 @@ const _: () = {
 };
 
 impl FrameUniforms {
-    /// The frame block; `clamp` sets `FLAG_CLAMP` (off only for unclamped float output).
-    pub fn new(
-        view_proj: Mat4,
-        eye: Vec3,
-        view_back: Vec3,
-        ambient: Vec3,
-        lights: usize,
-        flags: u32,
-        clamp: bool,
-    ) -> Self {
+    /// The frame block.
+    pub fn new(view_proj: Mat4, eye: Vec3, view_back: Vec3, ambient: Vec3) -> Self {
         FrameUniforms {
             view_proj: view_proj.to_cols_array_2d(),
             eye: eye.extend(1.0).to_array(),
             view_back: view_back.extend(0.0).to_array(),
             ambient: ambient.extend(0.0).to_array(),
-            light_count: lights as u32,
+        }
+    }
+}
+
+impl ShaderConstants {
+    /// The constants for `flags` (`TERM_*` | `FLAG_*` of the shading options) and `lights`;
+    /// `clamp` sets `FLAG_CLAMP` (off only for unclamped float output).
+    pub fn new(flags: u32, lights: &[GpuLight], clamp: bool) -> Self {
+        let light_kinds = lights
+            .iter()
+            .take(SPECIALISED_LIGHTS)
+            .enumerate()
+            .fold(0, |kinds, (i, light)| kinds | light.kind << (2 * i));
+        ShaderConstants {
             flags: flags | if clamp { FLAG_CLAMP } else { 0 },
-            pad: [0; 2],
+            light_count: lights.len() as u32,
+            light_kinds,
         }
     }
 }
 
 impl From<&Light> for GpuLight {
     fn from(light: &Light) -> Self {
+        let a = light.attenuation;
         let mut g = GpuLight {
             ambient: light.ambient.to_array(),
             diffuse: light.diffuse.to_array(),
             specular: light.specular.to_array(),
-            attenuation: [1.0, 0.0, 0.0],
+            attenuation: [a.a, a.b, a.c],
             ..Zeroable::zeroed()
         };
         match light.kind {
@@ -127,16 +149,14 @@ impl From<&Light> for GpuLight {
                 g.kind = LIGHT_DIRECTIONAL;
                 g.direction = direction.to_array();
             }
-            LightKind::Point { position, attenuation: a } => {
+            LightKind::Point { position } => {
                 g.kind = LIGHT_POINT;
                 g.position = position.to_array();
-                g.attenuation = [a.a, a.b, a.c];
             }
-            LightKind::Spot { position, direction, attenuation: a, cone } => {
+            LightKind::Spot { position, direction, cone } => {
                 g.kind = LIGHT_SPOT;
                 g.position = position.to_array();
                 g.direction = direction.to_array();
-                g.attenuation = [a.a, a.b, a.c];
                 g.cos_cutoff = cone.cos_cutoff;
                 g.exponent = cone.exponent;
             }

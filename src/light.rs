@@ -9,9 +9,9 @@ pub enum LightKind {
     /// Light from infinitely far away, travelling along the unit vector `direction`.
     Directional { direction: Vec3 },
     /// Light from `position` in all directions.
-    Point { position: Vec3, attenuation: Attenuation },
+    Point { position: Vec3 },
     /// Light from `position` in a cone about the unit axis `direction`.
-    Spot { position: Vec3, direction: Vec3, attenuation: Attenuation, cone: SpotCone },
+    Spot { position: Vec3, direction: Vec3, cone: SpotCone },
 }
 
 /// One light.
@@ -25,6 +25,9 @@ pub struct Light {
     pub diffuse: Vec3,
     /// `I_s,j`: the light's specular intensity (default: the light's `intensity`).
     pub specular: Vec3,
+    /// `f_att`'s coefficients. Every light has them, as in OpenGL; directional lights ignore
+    /// them (`f_att = 1`).
+    pub attenuation: Attenuation,
 }
 
 /// The coefficients of `f_att = 1/(a + b·d + c·d²)`.
@@ -91,7 +94,13 @@ impl SpotCone {
 impl Light {
     /// A light whose ambient is 0 and whose diffuse and specular intensities are `intensity`.
     pub fn new(kind: LightKind, intensity: Vec3) -> Light {
-        Light { kind, ambient: Vec3::ZERO, diffuse: intensity, specular: intensity }
+        Light {
+            kind,
+            ambient: Vec3::ZERO,
+            diffuse: intensity,
+            specular: intensity,
+            attenuation: Attenuation::NONE,
+        }
     }
 
     /// The light's position, for point and spot lights.

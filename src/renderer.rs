@@ -12,10 +12,10 @@ use std::sync::Arc;
 
 use ash::vk;
 
-use crate::draw::{Draw, DrawList, frame_uniforms};
+use crate::draw::{Draw, DrawList, frame_uniforms, gpu_lights};
 use crate::error::{Error, Result};
 use crate::frame::{Frame, PixelFormat, RenderOptions};
-use crate::gpu_types::{GpuLight, GpuMaterial};
+use crate::gpu_types::{GpuLight, GpuMaterial, ShaderConstants};
 use crate::scene::{ImageSettings, Scene};
 use crate::shading::{Cull, Interpolation};
 use crate::vulkan::adapter::{self, AdapterInfo};
@@ -25,7 +25,7 @@ use crate::vulkan::debug::ValidationLog;
 use crate::vulkan::descriptors::SceneDescriptors;
 use crate::vulkan::device::Device;
 use crate::vulkan::instance::{Instance, InstanceDesc};
-use crate::vulkan::memory::{Buffer, BufferDesc, MemoryUse};
+use crate::vulkan::memory::{Buffer, BufferDesc};
 use crate::vulkan::pipeline::{Pipeline, PipelineDesc, PipelineLayout};
 use crate::vulkan::pipeline_cache::{CacheLocation, PipelineCache};
 use crate::vulkan::readback;
@@ -83,11 +83,12 @@ pub struct Renderer {
 pub struct GpuScene {
     descriptors: SceneDescriptors,
     geometries: Vec<GpuGeometry>,
-    frame: Buffer,
+    _frame: Buffer,
     _lights: Buffer,
     _materials: Buffer,
     draws: Vec<Draw>,
-    uniforms: crate::gpu_types::FrameUniforms,
+    /// With `FLAG_CLAMP` set; [`shader_constants`] clears it for float output.
+    constants: ShaderConstants,
     /// The mode it was prepared for (faceted needs its own vertex data).
     pub interpolation: Interpolation,
     pub image: ImageSettings,
@@ -147,8 +148,8 @@ impl Renderer {
 
     /// Uploads `scene` and renders it.
     pub fn render(&mut self, scene: &Scene, options: &RenderOptions) -> Result<Frame> {
-        let mut gpu = self.prepare(scene)?;
-        self.draw(&mut gpu, options)
+        let gpu = self.prepare(scene)?;
+        self.draw(&gpu, options)
     }
 
     /// Checks that the device can render `image` into `format`.
@@ -184,7 +185,9 @@ impl Renderer {
     /// Uploads `scene`'s geometry, lights and materials.
     pub fn prepare(&mut self, scene: &Scene) -> Result<GpuScene> {
         let list = DrawList::new(scene, scene.shading.interpolation);
-        let lights: Vec<GpuLight> = scene.lights.iter().map(GpuLight::from).collect();
+        let lights = gpu_lights(scene);
+        let constants = ShaderConstants::new(scene.shading.flags(), &lights, true);
+        let frame = frame_uniforms(scene);
         let materials: Vec<GpuMaterial> = scene.materials.iter().map(GpuMaterial::from).collect();
         // A storage buffer cannot be empty: zero lights still get one (unread) element.
         let lights_bytes = if lights.is_empty() {
@@ -199,6 +202,11 @@ impl Renderer {
         };
         let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
         let mut uploads = vec![
+            Upload {
+                name: "frame uniforms",
+                bytes: bytemuck::bytes_of(&frame),
+                usage: vk::BufferUsageFlags::UNIFORM_BUFFER,
+            },
             Upload { name: "lights", bytes: &lights_bytes, usage: storage },
             Upload { name: "materials", bytes: &materials_bytes, usage: storage },
         ];
@@ -222,6 +230,7 @@ impl Renderer {
             }
         }
         let mut buffers = upload(&self.device, &mut self.commands, &uploads)?.into_iter();
+        let frame = buffers.next().expect("uploaded");
         let lights = buffers.next().expect("uploaded");
         let materials = buffers.next().expect("uploaded");
         let geometries = list
@@ -233,22 +242,15 @@ impl Renderer {
                 faceted: if g.faceted.is_empty() { None } else { buffers.next() },
             })
             .collect();
-        let frame_desc = BufferDesc {
-            name: "frame uniforms",
-            size: size_of::<crate::gpu_types::FrameUniforms>() as u64,
-            usage: vk::BufferUsageFlags::UNIFORM_BUFFER,
-            memory: MemoryUse::Upload,
-        };
-        let frame = Buffer::new(&self.device, &frame_desc)?;
         let descriptors = SceneDescriptors::new(&self.device, &self.layout, &frame, &lights, &materials)?;
         Ok(GpuScene {
             descriptors,
             geometries,
-            frame,
+            _frame: frame,
             _lights: lights,
             _materials: materials,
             draws: list.draws,
-            uniforms: frame_uniforms(scene, true),
+            constants,
             interpolation: scene.shading.interpolation,
             image: scene.image,
             cull: scene.shading.cull,
@@ -267,7 +269,8 @@ impl Renderer {
             self.target = None;
             self.target = Some(RenderTarget::new(&self.device, &self.passes[&pass], &target)?);
         }
-        let pipeline = PipelineDesc { kind, cull: scene.cull, pass };
+        let pipeline =
+            PipelineDesc { kind, cull: scene.cull, constants: shader_constants(scene, options), pass };
         if !self.pipelines.contains_key(&pipeline) {
             let p = Pipeline::new(&self.device, &self.layout, &self.passes[&pass], &self.cache, &pipeline)?;
             self.pipelines.insert(pipeline, p);
@@ -291,14 +294,14 @@ impl Renderer {
     }
 
     /// Renders a prepared scene in the mode it was prepared for.
-    pub fn draw(&mut self, scene: &mut GpuScene, options: &RenderOptions) -> Result<Frame> {
+    pub fn draw(&mut self, scene: &GpuScene, options: &RenderOptions) -> Result<Frame> {
         self.draw_with(scene, options, scene.interpolation.into())
     }
 
     /// Renders a prepared scene with pipeline `kind` (faceted only if prepared faceted).
     pub fn draw_with(
         &mut self,
-        scene: &mut GpuScene,
+        scene: &GpuScene,
         options: &RenderOptions,
         kind: PipelineKind,
     ) -> Result<Frame> {
@@ -307,14 +310,10 @@ impl Renderer {
             "the faceted pipeline needs a scene prepared for faceted interpolation"
         );
         self.warm(scene, options, kind)?;
-        let mut uniforms = scene.uniforms;
-        if options.format == PixelFormat::Rgba32Float {
-            uniforms.flags &= !crate::shader_defines::FLAG_CLAMP;
-        }
-        // Host-visible, and no submission is in flight: every `run` waits for completion.
-        scene.frame.write(bytemuck::bytes_of(&uniforms));
+
         let pass = pass_desc(&scene.image, options);
-        let pipeline = self.pipelines[&PipelineDesc { kind, cull: scene.cull, pass }].raw;
+        let constants = shader_constants(scene, options);
+        let pipeline = self.pipelines[&PipelineDesc { kind, cull: scene.cull, constants, pass }].raw;
         let render_pass = self.passes[&pass].raw;
         let target = self.target.as_ref().expect("warmed");
         let color = self.readback.as_ref().expect("warmed");
@@ -339,6 +338,15 @@ impl Drop for Renderer {
     fn drop(&mut self) {
         let _ = self.device.wait_idle();
     }
+}
+
+/// The pipeline's specialisation constants for drawing `scene` into `options.format`.
+fn shader_constants(scene: &GpuScene, options: &RenderOptions) -> ShaderConstants {
+    let mut constants = scene.constants;
+    if options.format == PixelFormat::Rgba32Float {
+        constants.flags &= !crate::shader_defines::FLAG_CLAMP;
+    }
+    constants
 }
 
 fn pass_desc(image: &ImageSettings, options: &RenderOptions) -> RenderPassDesc {

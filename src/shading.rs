@@ -168,34 +168,38 @@ impl Environment<'_> {
         let emissive = if self.has_flag(TERM_EMISSIVE) { m.emissive } else { Vec3::ZERO };
         let ambient = if self.has_flag(TERM_AMBIENT) { m.ambient * self.ambient } else { Vec3::ZERO };
         let mut color = emissive + ambient;
+        // Summed in order; the GLSL unrolls the first lights, which changes nothing here.
         for light in self.lights {
-            let (l, d) = match light.kind {
-                LightKind::Directional { direction } => (-direction, 0.0),
-                LightKind::Point { position, .. } | LightKind::Spot { position, .. } => {
-                    let to_light = position - p;
-                    let d = length(to_light);
-                    (to_light / d, d)
-                }
-            };
-            let n_dot_l = dot(n, l);
-            let light_ambient =
-                if self.has_flag(TERM_AMBIENT) { m.ambient * light.ambient } else { Vec3::ZERO };
-            let mut diffuse = Vec3::ZERO;
-            let mut specular = Vec3::ZERO;
-            if n_dot_l > 0.0 {
-                // B_j
-                if self.has_flag(TERM_DIFFUSE) {
-                    diffuse = m.diffuse * light.diffuse * n_dot_l;
-                }
-                if self.has_flag(TERM_SPECULAR) {
-                    specular =
-                        m.specular * light.specular * self.specular_factor(n, l, v, n_dot_l, m.shininess);
-                }
-            }
-            let f = attenuation(light, d) * spot(light, l);
-            color += f * (light_ambient + (diffuse + specular));
+            color += self.light_term(light, m, p, n, v);
         }
         color
+    }
+
+    /// Light j's term: `f_att·f_spot·[k_a·I_a,j + B_j·(k_d·I_d,j·(N·L_j) + k_s·I_s,j·S_j)]`.
+    pub fn light_term(&self, light: &Light, m: &Material, p: Vec3, n: Vec3, v: Vec3) -> Vec3 {
+        let (l, d) = match light.kind {
+            LightKind::Directional { direction } => (-direction, 0.0),
+            LightKind::Point { position } | LightKind::Spot { position, .. } => {
+                let to_light = position - p;
+                let d = length(to_light);
+                (to_light / d, d)
+            }
+        };
+        let n_dot_l = dot(n, l);
+        let light_ambient = if self.has_flag(TERM_AMBIENT) { m.ambient * light.ambient } else { Vec3::ZERO };
+        let mut diffuse = Vec3::ZERO;
+        let mut specular = Vec3::ZERO;
+        if n_dot_l > 0.0 {
+            // B_j
+            if self.has_flag(TERM_DIFFUSE) {
+                diffuse = m.diffuse * light.diffuse * n_dot_l;
+            }
+            if self.has_flag(TERM_SPECULAR) {
+                specular = m.specular * light.specular * self.specular_factor(n, l, v, n_dot_l, m.shininess);
+            }
+        }
+        let f = attenuation(light, d) * spot(light, l);
+        f * (light_ambient + (diffuse + specular))
     }
 
     /// `S_j`: Blinn-Phong `max(N·H, 0)^n_s`, or Phong `max(V·R, 0)^n_s`, `R = 2(N·L)N − L`.
@@ -218,10 +222,10 @@ impl Environment<'_> {
 
 /// `f_att`: `1/(a + b·d + c·d²)` for point and spot lights, 1 for directional lights.
 pub fn attenuation(light: &Light, d: f32) -> f32 {
-    let k: Attenuation = match light.kind {
-        LightKind::Directional { .. } => return 1.0,
-        LightKind::Point { attenuation, .. } | LightKind::Spot { attenuation, .. } => attenuation,
-    };
+    if let LightKind::Directional { .. } = light.kind {
+        return 1.0;
+    }
+    let k: Attenuation = light.attenuation;
     // The Horner form, as in the GLSL. Written `a + b·d + c·d²`, NIR's `a·b + a·c → a·(b + c)`
     // rule (nir_opt_algebraic) factors out `d` anyway; this form is what lavapipe evaluates
     // (measured: bit-exact; the literal form differs in the last bits).
@@ -333,9 +337,10 @@ mod tests {
 
     #[test]
     fn point_light_attenuates_with_distance() {
-        let att = Attenuation { a: 1.0, b: 0.5, c: 0.25 };
-        let kind = LightKind::Point { position: Vec3::new(0.0, 0.0, 2.0), attenuation: att };
-        let lights = [Light::new(kind, Vec3::ONE)];
+        let kind = LightKind::Point { position: Vec3::new(0.0, 0.0, 2.0) };
+        let mut light = Light::new(kind, Vec3::ONE);
+        light.attenuation = Attenuation { a: 1.0, b: 0.5, c: 0.25 };
+        let lights = [light];
         let m = material();
         let c = env(&lights, TERM_DIFFUSE).shade(&m, Vec3::ZERO, Vec3::Z, Vec3::Z);
         // d = 2: 1/(1 + 1 + 1) = 1/3.
@@ -343,14 +348,16 @@ mod tests {
     }
 
     #[test]
+    fn directional_lights_ignore_their_attenuation() {
+        let mut light = Light::new(LightKind::Directional { direction: -Vec3::Z }, Vec3::ONE);
+        light.attenuation = Attenuation { a: 0.5, b: 1.0, c: 1.0 };
+        assert_eq!(attenuation(&light, 3.0), 1.0);
+    }
+
+    #[test]
     fn spot_is_zero_outside_its_cone() {
         let cone = SpotCone::new(30.0, 2.0);
-        let kind = LightKind::Spot {
-            position: Vec3::new(0.0, 0.0, 1.0),
-            direction: -Vec3::Z,
-            attenuation: Attenuation::NONE,
-            cone,
-        };
+        let kind = LightKind::Spot { position: Vec3::new(0.0, 0.0, 1.0), direction: -Vec3::Z, cone };
         let light = Light::new(kind, Vec3::ONE);
         assert_eq!(spot(&light, Vec3::Z), 1.0);
         let inside = Vec3::new(0.3, 0.0, 1.0).normalize(); // 16.7 degrees off axis

@@ -345,3 +345,21 @@ fn unknown_input_type() {
     let dir = common::scratch("bad-input");
     fails(&dir, &["model.stl"], &["model.stl", "not a scene"]);
 }
+
+#[test]
+fn attenuation_on_a_directional_light_is_a_warning_and_an_error_with_strict() {
+    let dir = with_scene(
+        "warn-directional-attenuation",
+        &format!(
+            "[[lights]]\nkind = \"directional\"\ndirection = [0, -1, 0]\nattenuation = [1, 0.5, 0]\n{OBJECT}"
+        ),
+    );
+    let o = vkshade(&["render", "scene.toml", "-o", "ok.png", "--size", "8x8"], &dir);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("warning: scene.toml:4:15: lights[0].attenuation: has no effect"),
+        "{}",
+        stderr(&o)
+    );
+    fails(&dir, &["scene.toml", "--strict"], &["--strict"]);
+}

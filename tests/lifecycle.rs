@@ -28,18 +28,18 @@ fn a_prepared_scene_draws_many_times_in_every_format() {
         let mut scene = small_scene();
         for mode in [vkshade::shading::Interpolation::Faceted, vkshade::shading::Interpolation::Phong] {
             scene.shading.interpolation = mode;
-            let mut gpu = r.prepare(&scene).unwrap();
+            let gpu = r.prepare(&scene).unwrap();
             let png = RenderOptions::default();
             let exr = RenderOptions { format: PixelFormat::Rgba32Float, read_depth: false };
             let depth = RenderOptions { read_depth: true, ..png };
-            let first = r.draw(&mut gpu, &png).unwrap();
+            let first = r.draw(&gpu, &png).unwrap();
             for _ in 0..5 {
-                assert_eq!(r.draw(&mut gpu, &png).unwrap(), first);
-                assert!(r.draw(&mut gpu, &exr).unwrap().color.as_rgba8().is_none());
+                assert_eq!(r.draw(&gpu, &png).unwrap(), first);
+                assert!(r.draw(&gpu, &exr).unwrap().color.as_rgba8().is_none());
             }
             scene.image.samples = 1;
-            let mut single = r.prepare(&scene).unwrap();
-            let d = r.draw(&mut single, &depth).unwrap().depth.expect("depth read back");
+            let single = r.prepare(&scene).unwrap();
+            let d = r.draw(&single, &depth).unwrap().depth.expect("depth read back");
             assert!(d.iter().any(|&z| z < 1.0) && d.contains(&1.0), "sphere over cleared depth");
             scene.image.samples = 4;
         }

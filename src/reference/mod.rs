@@ -121,7 +121,7 @@ fn render_pipeline(scene: &Scene, options: &RenderOptions, with_band: bool) -> R
     let interpolation = scene.shading.interpolation;
     let list = DrawList::new(scene, interpolation);
     let uniforms = Uniforms {
-        view_proj: glam::Mat4::from_cols_array_2d(&draw::frame_uniforms(scene, clamp).view_proj),
+        view_proj: glam::Mat4::from_cols_array_2d(&draw::frame_uniforms(scene).view_proj),
         env: draw::environment(scene),
         materials: &scene.materials,
         clamp,

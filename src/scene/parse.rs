@@ -91,6 +91,15 @@ type R<T> = Result<T>;
 impl Resolver<'_> {
     /// An error at `path`, located in the text.
     fn fail(&self, path: &KeyPath, message: impl Into<String>) -> Error {
+        self.input_error(path, message).into()
+    }
+
+    /// A warning at `path`, located in the text like an error.
+    fn located(&self, path: &KeyPath, message: impl Into<String>) -> String {
+        self.input_error(path, message).to_string()
+    }
+
+    fn input_error(&self, path: &KeyPath, message: impl Into<String>) -> InputError {
         let mut err = InputError::new(message).key(path.to_string());
         if let Some(file) = self.file {
             err = err.in_file(file);
@@ -98,7 +107,7 @@ impl Resolver<'_> {
         if let Some((line, column)) = locate(self.text, path) {
             err = err.at(line, Some(column));
         }
-        err.into()
+        err
     }
 
     fn scene(&mut self, raw: RawScene) -> R<Scene> {
@@ -241,7 +250,7 @@ impl Resolver<'_> {
         Ok(camera)
     }
 
-    fn light(&self, path: &KeyPath, raw: &RawLight) -> R<Light> {
+    fn light(&mut self, path: &KeyPath, raw: &RawLight) -> R<Light> {
         let kind_name = match raw.kind {
             RawLightKind::Directional => "directional",
             RawLightKind::Point => "point",
@@ -253,12 +262,17 @@ impl Resolver<'_> {
         let inapplicable = [
             ("position", raw.position.is_some() && !has_position),
             ("direction", raw.direction.is_some() && !has_direction),
-            ("attenuation", raw.attenuation.is_some() && !has_position),
             ("cutoff", raw.cutoff.is_some() && !is_spot),
             ("exponent", raw.exponent.is_some() && !is_spot),
         ];
         if let Some((key, _)) = inapplicable.iter().find(|(_, bad)| *bad) {
             return Err(self.fail(&path.key(key), format!("a {kind_name} light has no {key}")));
+        }
+        if raw.attenuation.is_some() && !has_position {
+            // OpenGL keeps attenuation on every light and ignores it for directional ones; so
+            // does vkshade, but says so.
+            let message = "has no effect on a directional light (f_att = 1)";
+            self.warnings.push(self.located(&path.key("attenuation"), message));
         }
         let required = |key: &str, v: Option<[f32; 3]>| {
             v.ok_or_else(|| self.fail(&path.key(key), format!("a {kind_name} light needs a {key}")))
@@ -277,7 +291,6 @@ impl Resolver<'_> {
             },
             RawLightKind::Point => LightKind::Point {
                 position: self.point(&path.key("position"), required("position", raw.position)?)?,
-                attenuation,
             },
             RawLightKind::Spot => {
                 let cutoff = raw
@@ -296,7 +309,6 @@ impl Resolver<'_> {
                     position: self.point(&path.key("position"), required("position", raw.position)?)?,
                     direction: self
                         .direction(&path.key("direction"), required("direction", raw.direction)?)?,
-                    attenuation,
                     cone: SpotCone::new(cutoff, exponent),
                 }
             }
@@ -314,6 +326,7 @@ impl Resolver<'_> {
             ambient: or("ambient", raw.ambient, Vec3::ZERO)?,
             diffuse: or("diffuse", raw.diffuse, intensity)?,
             specular: or("specular", raw.specular, intensity)?,
+            attenuation,
         })
     }
 

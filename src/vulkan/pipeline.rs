@@ -11,7 +11,7 @@ use super::pipeline_cache::PipelineCache;
 use super::render_pass::{RenderPass, RenderPassDesc};
 use super::shader::{PipelineKind, ShaderModule};
 use crate::error::{Result, vk_err};
-use crate::gpu_types::{FacetedVertex, ObjectPush, SmoothVertex};
+use crate::gpu_types::{FacetedVertex, ObjectPush, ShaderConstants, SmoothVertex};
 use crate::shader_defines::{BINDING_FRAME, BINDING_LIGHTS, BINDING_MATERIALS};
 use crate::shading::Cull;
 
@@ -73,6 +73,8 @@ impl Drop for PipelineLayout {
 pub struct PipelineDesc {
     pub kind: PipelineKind,
     pub cull: Cull,
+    /// The scene's options and light kinds, compiled in.
+    pub constants: ShaderConstants,
     pub pass: RenderPassDesc,
 }
 
@@ -96,16 +98,19 @@ impl Pipeline {
         let (vert_spv, frag_spv) = desc.kind.spirv();
         let vert = ShaderModule::new(device, vert_spv, &format!("{name}.vert"))?;
         let frag = ShaderModule::new(device, frag_spv, &format!("{name}.frag"))?;
-        let stages = [
+        let entries =
+            [0, 1, 2].map(|id| vk::SpecializationMapEntry { constant_id: id, offset: 4 * id, size: 4 });
+        let constants = bytemuck::bytes_of(&desc.constants);
+        let spec = vk::SpecializationInfo::default().map_entries(&entries).data(constants);
+        let stage = |stage, module| {
             vk::PipelineShaderStageCreateInfo::default()
-                .stage(vk::ShaderStageFlags::VERTEX)
-                .module(vert.raw)
-                .name(c"main"),
-            vk::PipelineShaderStageCreateInfo::default()
-                .stage(vk::ShaderStageFlags::FRAGMENT)
-                .module(frag.raw)
-                .name(c"main"),
-        ];
+                .stage(stage)
+                .module(module)
+                .name(c"main")
+                .specialization_info(&spec)
+        };
+        let stages =
+            [stage(vk::ShaderStageFlags::VERTEX, vert.raw), stage(vk::ShaderStageFlags::FRAGMENT, frag.raw)];
         let (bindings, attributes) = vertex_layout(desc.kind);
         let vertex_input = vk::PipelineVertexInputStateCreateInfo::default()
             .vertex_binding_descriptions(&bindings)

@@ -3,8 +3,8 @@
 //!
 //! Stages: setup (instance + device), pipeline creation with a cold and a warm pipeline
 //! cache, mesh load (OBJ parse + normals), upload, steady-state frame (render + readback) next
-//! to an unlit constant-colour pipeline drawing the same mesh, PNG encode, and the whole
-//! `vkshade render` command as a child process.
+//! to an unlit constant-colour pipeline drawing the same mesh, the CPU reference rendering the
+//! same frame, PNG encode, and the whole `vkshade render` command as a child process.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -83,6 +83,10 @@ pub fn run_with(args: &BenchArgs, exe: &Path) -> Result<()> {
             let (shaded, constant) = interleaved(runs, &mut renderer, &gpu, &options)?;
             (shaded, Some(constant))
         };
+        let reference = median(runs, || {
+            crate::reference::render(&scene, &options);
+            Ok(())
+        })?;
         let pixels = renderer.draw(&gpu, &options)?.color;
         let png = scratch.join("frame.png");
         let encode = median(runs, || output::encode(&pixels, &png).map(drop))?;
@@ -101,6 +105,11 @@ pub fn run_with(args: &BenchArgs, exe: &Path) -> Result<()> {
             ),
             None => println!("  frame (render + readback)      {}", ms(frame)),
         }
+        println!(
+            "  CPU reference frame            {}   ratio to the device's frame {:.2}",
+            ms(reference),
+            reference.as_secs_f64() / frame.as_secs_f64()
+        );
         println!("  PNG encode                     {}", ms(encode));
         println!("  whole `vkshade render`         {}", ms(whole));
     }

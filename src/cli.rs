@@ -32,6 +32,12 @@ pub enum Command {
     Devices(DevicesArgs),
     /// Print the built-in demo scene (a starting point for your own scene file).
     DemoScene,
+    /// Compare two images (PNG): coverage and colour metrics, and a heat map; the exit status
+    /// says whether they pass the gate.
+    Compare(CompareArgs),
+    /// Render a scene (or mesh) on the GPU and with the CPU reference, compare, and write
+    /// expected / actual / diff images: the conformance suite applied to your own scene.
+    Check(CheckArgs),
     /// Time each stage of a render (setup, upload, frame, encode, whole command).
     Bench(crate::bench::BenchArgs),
 }
@@ -75,6 +81,53 @@ pub struct RenderArgs {
     /// Treat warnings (unresolved materials, missing MTL files) as errors.
     #[arg(long)]
     pub strict: bool,
+    /// Render with the CPU reference instead of Vulkan.
+    #[arg(long)]
+    pub cpu: bool,
+}
+
+#[derive(Debug, clap::Args)]
+pub struct CompareArgs {
+    /// The expected image (PNG).
+    pub expected: PathBuf,
+    /// The image to judge (PNG), same size.
+    pub actual: PathBuf,
+    /// Write a heat map of the differences here (PNG).
+    #[arg(long)]
+    pub diff: Option<PathBuf>,
+    /// Which bounds to apply: a mode's gate, or exact.
+    #[arg(long, value_enum, default_value = "phong")]
+    pub gate: GateArg,
+    /// The background colour, R,G,B,A in 0..255 (default: the expected image's top-left pixel);
+    /// a pixel of another colour counts as covered.
+    #[arg(long, value_parser = parse_rgba)]
+    pub background: Option<[u8; 4]>,
+}
+
+/// The gate `vkshade compare` applies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum GateArg {
+    Exact,
+    Faceted,
+    Gouraud,
+    Phong,
+}
+
+#[derive(Debug, clap::Args)]
+pub struct CheckArgs {
+    /// Scene file (.toml) or mesh (.obj, or sphere / plane / cube); none: the demo scene.
+    pub input: Option<String>,
+    /// Interpolation modes to check (repeatable; default: the scene's).
+    #[arg(long, value_enum)]
+    pub mode: Vec<Mode>,
+    /// Where to write `<scene>-<mode>-expected.png`, `-actual.png` and `-diff.png`.
+    #[arg(long, default_value = "vkshade-check")]
+    pub out: PathBuf,
+    /// Image size, WIDTHxHEIGHT (overrides the scene's).
+    #[arg(long, value_parser = parse_size)]
+    pub size: Option<(u32, u32)>,
+    #[command(flatten)]
+    pub device: DeviceArgs,
 }
 
 /// Flags that choose and configure the Vulkan device.
@@ -93,6 +146,13 @@ pub struct DeviceArgs {
 pub struct DevicesArgs {
     #[command(flatten)]
     pub device: DeviceArgs,
+}
+
+/// Parses `R,G,B,A` (0..255 each).
+pub fn parse_rgba(s: &str) -> std::result::Result<[u8; 4], String> {
+    let parts: Vec<&str> = s.split(',').collect();
+    let values: Vec<u8> = parts.iter().filter_map(|p| p.trim().parse().ok()).collect();
+    <[u8; 4]>::try_from(values).map_err(|_| format!("`{s}` is not R,G,B,A with each in 0..255"))
 }
 
 /// Parses `WIDTHxHEIGHT`.
@@ -127,6 +187,8 @@ pub fn run(cli: Cli) -> Result<()> {
             print!("{DEMO_TOML}");
             Ok(())
         }
+        Command::Compare(args) => compare(&args),
+        Command::Check(args) => check(&args),
         Command::Bench(args) => crate::bench::run(&args),
     }
 }
@@ -169,13 +231,16 @@ fn render(args: &RenderArgs) -> Result<()> {
         scene.image.samples = samples.parse().expect("clap allows only 1 and 4");
     }
     let options = RenderOptions { format: kind.pixel_format(), read_depth: false };
-    let desc = args.device.renderer_desc();
-    let mut renderer = Renderer::new(&desc)?;
-    renderer.check_image(&scene.image, options.format).map_err(|e| size_context(e, args))?;
-    let frame = renderer.render(&scene, &options)?;
+    let (frame, name) = if args.cpu {
+        (crate::reference::render(&scene, &options), "the CPU reference".to_string())
+    } else {
+        let mut renderer = Renderer::new(&args.device.renderer_desc())?;
+        renderer.check_image(&scene.image, options.format).map_err(|e| size_context(e, args))?;
+        let frame = renderer.render(&scene, &options)?;
+        fail_on_validation(&renderer)?;
+        (frame, renderer.adapter().name.clone())
+    };
     output::save(&frame.color, &args.output)?;
-    let name = renderer.adapter().name.clone();
-    fail_on_validation(&renderer)?;
     eprintln!(
         "wrote {}: {}x{}, {:?}, {} sample(s), {} triangles, {name}, {:.2} s",
         args.output.display(),
@@ -223,4 +288,108 @@ fn devices(args: &DevicesArgs) -> Result<()> {
         println!("{mark} {a}");
     }
     Ok(())
+}
+
+fn compare(args: &CompareArgs) -> Result<()> {
+    use crate::compare::{self as cmp, Masks};
+    use crate::frame::{Frame, Pixels};
+    let load = |path: &Path| -> Result<image::RgbaImage> {
+        let img = image::open(path)
+            .map_err(|e| InputError::new(format!("cannot read image: {e}")).in_file(path))?;
+        Ok(img.to_rgba8())
+    };
+    let (expected, actual) = (load(&args.expected)?, load(&args.actual)?);
+    if expected.dimensions() != actual.dimensions() {
+        let (e, a) = (expected.dimensions(), actual.dimensions());
+        let message = format!("is {}x{}, but the expected image is {}x{}", a.0, a.1, e.0, e.1);
+        return Err(InputError::new(message).in_file(&args.actual).into());
+    }
+    let background = args.background.unwrap_or(expected.get_pixel(0, 0).0);
+    let (w, h) = expected.dimensions();
+    let coverage = crate::reference::Mask {
+        width: w,
+        height: h,
+        bits: expected.pixels().map(|p| p.0 != background).collect(),
+    };
+    let (expected, actual) = (
+        Frame { color: Pixels::Rgba8(expected), depth: None },
+        Frame { color: Pixels::Rgba8(actual), depth: None },
+    );
+    // Without the scene there is no edge band: every coverage difference counts.
+    let masks = Masks { expected_coverage: &coverage, actual_coverage: None, edge_band: None };
+    let metrics = cmp::compare(&expected, &actual, &masks);
+    println!("{metrics}");
+    if let Some(diff) = &args.diff {
+        output::save(&Pixels::Rgba8(cmp::heat_map(&expected, &actual, &masks)), diff)?;
+    }
+    let gate = match args.gate {
+        GateArg::Exact => cmp::FACETED,
+        GateArg::Faceted => cmp::FACETED,
+        GateArg::Gouraud => cmp::GOURAUD,
+        GateArg::Phong => cmp::PHONG,
+    };
+    let exact = cmp::exact_diff(&expected, &actual);
+    let verdict = match metrics.check(&gate) {
+        Err(e) => Err(e),
+        Ok(()) if args.gate == GateArg::Exact && exact.pixels > 0 => {
+            Err(format!("{} pixels differ", exact.pixels))
+        }
+        Ok(()) => Ok(()),
+    };
+    match verdict {
+        Ok(()) => {
+            println!("PASS ({:?} gate)", args.gate);
+            Ok(())
+        }
+        Err(e) => Err(Error::Unsupported(
+            format!("images differ beyond the {:?} gate: {e}", args.gate).to_lowercase(),
+        )),
+    }
+}
+
+fn check(args: &CheckArgs) -> Result<()> {
+    use crate::conformance::{self, Tier};
+    let mut scene = load_input(args.input.as_deref(), args.size)?;
+    for w in &scene.warnings {
+        eprintln!("warning: {w}");
+    }
+    let stem = args.input.as_deref().map_or("demo".to_string(), |i| {
+        Path::new(i).file_stem().map_or(i.to_string(), |s| s.to_string_lossy().into_owned())
+    });
+    let modes: Vec<Interpolation> = if args.mode.is_empty() {
+        vec![scene.shading.interpolation]
+    } else {
+        args.mode.iter().map(|&m| m.into()).collect()
+    };
+    let mut renderer = Renderer::new(&args.device.renderer_desc())?;
+    let tier = Tier::for_device(renderer.adapter());
+    println!("checking {stem} on {} against the CPU reference ({tier:?} tier)", renderer.adapter().name);
+    let mut failed = Vec::new();
+    for mode in modes {
+        scene.shading.interpolation = mode;
+        renderer.check_image(&scene.image, crate::frame::PixelFormat::Rgba8)?;
+        let result = conformance::check(&mut renderer, &scene, &RenderOptions::default(), tier)?;
+        let name = format!("{stem}-{}", format!("{mode:?}").to_lowercase());
+        result.write_images(&args.out, &name)?;
+        let verdict = if result.passed() {
+            "PASS".to_string()
+        } else {
+            format!("FAIL: {}", result.failures.join("; "))
+        };
+        println!("{mode:?}: {verdict}\n  {result}");
+        if !result.passed() {
+            failed.push(format!("{mode:?}"));
+        }
+    }
+    fail_on_validation(&renderer)?;
+    println!("images in {}", args.out.display());
+    if failed.is_empty() {
+        Ok(())
+    } else {
+        Err(Error::Unsupported(format!(
+            "{} failed the conformance gates (see {})",
+            failed.join(", "),
+            args.out.display()
+        )))
+    }
 }

@@ -222,6 +222,50 @@ pub fn compare(expected: &Frame, actual: &Frame, masks: &Masks) -> Metrics {
     m
 }
 
+/// Exact equality: pixels whose colour bytes (or float bits) differ anywhere, band included,
+/// and depth values whose bits differ (when both frames carry depth).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct ExactDiff {
+    pub pixels: usize,
+    pub depth_values: usize,
+}
+
+/// Counts every pixel and depth value that is not bit-identical.
+pub fn exact_diff(expected: &Frame, actual: &Frame) -> ExactDiff {
+    let pixels = match (&expected.color, &actual.color) {
+        (Pixels::Rgba8(e), Pixels::Rgba8(a)) => e.pixels().zip(a.pixels()).filter(|(e, a)| e != a).count(),
+        (Pixels::Rgba32F(e), Pixels::Rgba32F(a)) => {
+            e.pixels().zip(a.pixels()).filter(|(e, a)| e.0.map(f32::to_bits) != a.0.map(f32::to_bits)).count()
+        }
+        _ => panic!("frames of different formats"),
+    };
+    let depth_values = match (&expected.depth, &actual.depth) {
+        (Some(e), Some(a)) => e.iter().zip(a).filter(|(e, a)| e.to_bits() != a.to_bits()).count(),
+        _ => 0,
+    };
+    ExactDiff { pixels, depth_values }
+}
+
+/// Largest depth difference where both frames carry depth and the reference covered the
+/// pixel outside the edge band (D32 values, both in 0..1).
+pub fn max_depth_difference(expected: &Frame, actual: &Frame, masks: &Masks) -> Option<f32> {
+    let (e, a) = (expected.depth.as_ref()?, actual.depth.as_ref()?);
+    let w = masks.expected_coverage.width as usize;
+    let max = (0..e.len())
+        .filter(|&i| {
+            let (x, y) = ((i % w) as u32, (i / w) as u32);
+            masks.expected_coverage.get(x, y) && !masks.edge_band.is_some_and(|b| b.get(x, y))
+        })
+        .map(|i| (e[i] - a[i]).abs())
+        .fold(0.0, f32::max);
+    Some(max)
+}
+
+/// Depth tolerance of the tolerant tier: measured differences are 1.7e-5 with clipping and
+/// up to 8.6e-5 with an FMA mismatch between the reference and the driver
+/// (`shared/research/lavapipe-conformance.md` §4.3); 2e-4 bounds both with margin.
+pub const DEPTH_TOLERANCE: f32 = 2e-4;
+
 /// Colours of the heat map.
 pub mod heat {
     /// Coverage differs outside the edge band: a failure.

@@ -45,6 +45,7 @@ pub mod bench;
 pub mod camera;
 pub mod cli;
 pub mod compare;
+pub mod conformance;
 pub mod draw;
 pub mod error;
 pub mod frame;

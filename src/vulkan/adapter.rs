@@ -16,6 +16,9 @@ pub struct AdapterInfo {
     pub device_type: vk::PhysicalDeviceType,
     pub api_version: u32,
     pub driver_version: u32,
+    /// `VkPhysicalDeviceDriverProperties::driverInfo` (e.g. "Mesa 22.3.6 (LLVM 15.0.6)"),
+    /// empty on devices older than Vulkan 1.2.
+    pub driver_info: String,
     pub vendor_id: u32,
     pub device_id: u32,
     pub pipeline_cache_uuid: [u8; 16],
@@ -43,6 +46,15 @@ impl AdapterInfo {
             )
         };
         let limits = props.limits;
+        let driver_info = if props.api_version >= ash::vk::API_VERSION_1_2 {
+            let mut driver = vk::PhysicalDeviceDriverProperties::default();
+            let mut props2 = vk::PhysicalDeviceProperties2::default().push_next(&mut driver);
+            // SAFETY: the device supports Vulkan 1.2, where the driver properties are core.
+            unsafe { instance.raw.get_physical_device_properties2(raw, &mut props2) };
+            driver.driver_info_as_c_str().map_or(String::new(), |s| s.to_string_lossy().into_owned())
+        } else {
+            String::new()
+        };
         let heaps = &memory.memory_heaps[..memory.memory_heap_count as usize];
         let device_local_bytes = heaps
             .iter()
@@ -58,6 +70,7 @@ impl AdapterInfo {
             device_type: props.device_type,
             api_version: props.api_version,
             driver_version: props.driver_version,
+            driver_info,
             vendor_id: props.vendor_id,
             device_id: props.device_id,
             pipeline_cache_uuid: props.pipeline_cache_uuid,

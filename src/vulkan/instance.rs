@@ -62,7 +62,7 @@ impl Instance {
         let app = vk::ApplicationInfo::default()
             .application_name(c"vkshade")
             .engine_name(c"vkshade")
-            .api_version(vk::API_VERSION_1_1);
+            .api_version(vk::API_VERSION_1_3);
         let mut create_messenger = log.as_deref().map(messenger_info);
         let mut info = vk::InstanceCreateInfo::default()
             .flags(flags)

@@ -1,0 +1,124 @@
+//! Holding the Vulkan output to the CPU reference: one scene rendered both ways, compared, and
+//! judged — the core of `vkshade check` and of the conformance suite in `tests/`.
+//!
+//! Two tiers. **Tolerant** (every device): the gates of [`crate::compare`] per interpolation
+//! mode, coverage mismatches only inside the edge band, depth within [`DEPTH_TOLERANCE`].
+//! **Exact** (lavapipe of Mesa 22.3, which the reference emulates): additionally every colour
+//! byte or float bit and every depth bit identical, band included — this is what catches a
+//! tie-breaking (fill-rule) error, which lives entirely inside the band.
+
+use std::path::Path;
+
+use crate::compare::{self, DEPTH_TOLERANCE, ExactDiff, Masks, Metrics};
+use crate::error::Result;
+use crate::frame::{Frame, Pixels, RenderOptions};
+use crate::reference::{self, Rendered};
+use crate::renderer::Renderer;
+use crate::scene::Scene;
+use crate::vulkan::adapter::AdapterInfo;
+
+/// How strictly a device is held to the reference.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Tier {
+    /// Bit for bit, as well as the tolerant gates.
+    Exact,
+    /// The tolerant gates only.
+    Tolerant,
+}
+
+impl Tier {
+    /// Exact for lavapipe of Mesa 22.3 (the driver the reference follows), else tolerant.
+    pub fn for_device(adapter: &AdapterInfo) -> Tier {
+        let mesa_22_3 = adapter.driver_info.starts_with("Mesa 22.3.");
+        if adapter.is_lavapipe() && mesa_22_3 { Tier::Exact } else { Tier::Tolerant }
+    }
+}
+
+/// One scene rendered both ways, and how far apart the results are.
+pub struct Check {
+    pub expected: Rendered,
+    pub actual: Frame,
+    pub metrics: Metrics,
+    pub exact: ExactDiff,
+    /// Largest depth difference outside the band (single-sample renders).
+    pub max_depth_difference: Option<f32>,
+    pub tier: Tier,
+    /// Every bound that failed, in words; empty when the check passed.
+    pub failures: Vec<String>,
+}
+
+impl Check {
+    /// Whether every gate of the tier held.
+    pub fn passed(&self) -> bool {
+        self.failures.is_empty()
+    }
+
+    /// The heat map of the differences.
+    pub fn heat_map(&self) -> image::RgbaImage {
+        compare::heat_map(&self.expected.frame, &self.actual, &Masks::of(&self.expected))
+    }
+
+    /// Writes `<name>-expected.png`, `-actual.png` and `-diff.png` into `dir`.
+    pub fn write_images(&self, dir: &Path, name: &str) -> Result<()> {
+        std::fs::create_dir_all(dir).map_err(|e| crate::Error::io(dir, e))?;
+        let file = |what: &str| dir.join(format!("{name}-{what}.png"));
+        crate::output::save(&to_rgba8(&self.expected.frame.color), &file("expected"))?;
+        crate::output::save(&to_rgba8(&self.actual.color), &file("actual"))?;
+        crate::output::save(&Pixels::Rgba8(self.heat_map()), &file("diff"))
+    }
+}
+
+impl std::fmt::Display for Check {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{}; bit-exact: {} pixels and {} depth values differ",
+            self.metrics, self.exact.pixels, self.exact.depth_values
+        )?;
+        if let Some(dz) = self.max_depth_difference {
+            write!(f, "; max |Δdepth| {dz:.2e}")?;
+        }
+        if self.expected.clipped {
+            f.write_str("; clipped")?;
+        }
+        Ok(())
+    }
+}
+
+/// Renders `scene` on `renderer` and with the reference, and judges the difference at `tier`.
+/// Depth is compared too for single-sample scenes.
+pub fn check(renderer: &mut Renderer, scene: &Scene, options: &RenderOptions, tier: Tier) -> Result<Check> {
+    let options = RenderOptions { read_depth: scene.image.samples == 1, ..*options };
+    let actual = renderer.render(scene, &options)?;
+    let expected = reference::render_with_masks(scene, &options);
+    let masks = Masks::of(&expected);
+    let metrics = compare::compare(&expected.frame, &actual, &masks);
+    let exact = compare::exact_diff(&expected.frame, &actual);
+    let max_depth_difference = compare::max_depth_difference(&expected.frame, &actual, &masks);
+    let mut failures = Vec::new();
+    if let Err(e) = metrics.check(&compare::gate(scene.shading.interpolation)) {
+        failures.push(e);
+    }
+    if let Some(dz) = max_depth_difference.filter(|&dz| dz > DEPTH_TOLERANCE) {
+        failures.push(format!("max |Δdepth| {dz:.2e} (allowed {DEPTH_TOLERANCE:.0e})"));
+    }
+    if tier == Tier::Exact && exact != ExactDiff::default() {
+        failures.push(format!(
+            "not bit-exact: {} pixels and {} depth values differ",
+            exact.pixels, exact.depth_values
+        ));
+    }
+    Ok(Check { expected, actual, metrics, exact, max_depth_difference, tier, failures })
+}
+
+/// 8-bit pixels for a PNG: float frames are clamped and quantised (for looking, not judging).
+fn to_rgba8(p: &Pixels) -> Pixels {
+    match p {
+        Pixels::Rgba8(_) => p.clone(),
+        Pixels::Rgba32F(img) => {
+            let bytes = img.as_raw().iter().map(|&c| (c.clamp(0.0, 1.0) * 255.0).round() as u8).collect();
+            let (w, h) = img.dimensions();
+            Pixels::Rgba8(image::RgbaImage::from_raw(w, h, bytes).expect("same size"))
+        }
+    }
+}

@@ -154,7 +154,9 @@ enum PixelClass {
     CoverageMismatch { in_band: bool },
     /// Covered in both, outside the band: the largest RGB difference, in LSB.
     Compared { deltas: [f64; 3] },
-    /// Uncovered in both, or covered in both inside the band.
+    /// Covered in both, inside the band: not held to the colour gates (only to exactness).
+    InBand { deltas: [f64; 3] },
+    /// Uncovered in both.
     Ignored,
 }
 
@@ -181,8 +183,9 @@ fn classify<'a>(
         let in_band = masks.edge_band.is_some_and(|b| b.get(x, y));
         let class = if expected_covered != actual_covered {
             PixelClass::CoverageMismatch { in_band }
-        } else if expected_covered && !in_band {
-            PixelClass::Compared { deltas: [0, 1, 2].map(|c| (e[c] - a[c]).abs()) }
+        } else if expected_covered {
+            let deltas = [0, 1, 2].map(|c| (e[c] - a[c]).abs());
+            if in_band { PixelClass::InBand { deltas } } else { PixelClass::Compared { deltas } }
         } else {
             PixelClass::Ignored
         };
@@ -212,7 +215,7 @@ pub fn compare(expected: &Frame, actual: &Frame, masks: &Masks) -> Metrics {
                     }
                 }
             }
-            PixelClass::Ignored => {}
+            PixelClass::InBand { .. } | PixelClass::Ignored => {}
         }
     }
     if m.channels > 0 {
@@ -275,11 +278,15 @@ pub mod heat {
     /// Colour differences of 1, 2, 3 and ≥ 4 LSB.
     pub const DELTA: [[u8; 4]; 4] =
         [[0, 90, 255, 255], [0, 200, 0, 255], [255, 230, 0, 255], [255, 0, 0, 255]];
+    /// Colour differences inside the edge band (allowed by the colour gates, not by
+    /// exactness): the same ramp, dimmed.
+    pub const DELTA_IN_BAND: [[u8; 4]; 4] =
+        [[0, 45, 128, 255], [0, 100, 0, 255], [128, 115, 0, 255], [128, 0, 0, 255]];
 }
 
 /// A picture of where the frames differ: equal pixels as a dim grey copy of the reference,
-/// colour differences on a blue–green–yellow–red ramp (1, 2, 3, ≥ 4 LSB), coverage mismatches
-/// in magenta (bright outside the band, dark inside).
+/// colour differences on a blue–green–yellow–red ramp (1, 2, 3, ≥ 4 LSB; dimmed inside the
+/// edge band), coverage mismatches in magenta (bright outside the band, dark inside).
 pub fn heat_map(expected: &Frame, actual: &Frame, masks: &Masks) -> RgbaImage {
     let (w, h) = expected.color.dimensions();
     let mut out = RgbaImage::new(w, h);
@@ -287,9 +294,9 @@ pub fn heat_map(expected: &Frame, actual: &Frame, masks: &Masks) -> RgbaImage {
         let color = match class {
             PixelClass::CoverageMismatch { in_band: false } => heat::COVERAGE_OUTSIDE_BAND,
             PixelClass::CoverageMismatch { in_band: true } => heat::COVERAGE_IN_BAND,
-            PixelClass::Compared { deltas } if deltas.iter().any(|&d| d >= 1.0) => {
-                let worst = deltas.iter().copied().fold(0.0, f64::max);
-                heat::DELTA[(worst.min(4.0) as usize).clamp(1, 4) - 1]
+            PixelClass::Compared { deltas } if deltas.iter().any(|&d| d >= 1.0) => ramp(&heat::DELTA, deltas),
+            PixelClass::InBand { deltas } if deltas.iter().any(|&d| d >= 1.0) => {
+                ramp(&heat::DELTA_IN_BAND, deltas)
             }
             _ => {
                 let e = pixel_lsb(&expected.color, x, y);
@@ -300,6 +307,12 @@ pub fn heat_map(expected: &Frame, actual: &Frame, masks: &Masks) -> RgbaImage {
         out.put_pixel(x, y, Rgba(color));
     }
     out
+}
+
+/// The ramp colour of the largest of `deltas` (≥ 1 LSB).
+fn ramp(colors: &[[u8; 4]; 4], deltas: [f64; 3]) -> [u8; 4] {
+    let worst = deltas.iter().copied().fold(0.0, f64::max);
+    colors[(worst.min(4.0) as usize).clamp(1, 4) - 1]
 }
 
 #[cfg(test)]

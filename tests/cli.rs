@@ -363,3 +363,57 @@ fn attenuation_on_a_directional_light_is_a_warning_and_an_error_with_strict() {
     );
     fails(&dir, &["scene.toml", "--strict"], &["--strict"]);
 }
+
+#[test]
+fn cpu_render_matches_the_device_and_check_writes_its_images() {
+    let dir = common::scratch("cli-cpu-check");
+    let gpu = render_ok(&["sphere", "--size", "48x36", "--mode", "gouraud"], &dir, "gpu.png");
+    let o = vkshade(
+        &["render", "sphere", "--size", "48x36", "--mode", "gouraud", "--cpu", "-o", "cpu.png"],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let cpu = image::open(dir.join("cpu.png")).unwrap().to_rgba8();
+    assert_eq!(cpu, gpu, "the reference reproduces lavapipe bit for bit");
+    let o = vkshade(
+        &[
+            "check",
+            "sphere",
+            "--size",
+            "48x36",
+            "--mode",
+            "faceted",
+            "--mode",
+            "phong",
+            "--out",
+            "chk",
+            "--validate",
+        ],
+        &dir,
+    );
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{out}{}", stderr(&o));
+    assert!(out.contains("Faceted: PASS") && out.contains("Phong: PASS"), "{out}");
+    for mode in ["faceted", "phong"] {
+        for what in ["expected", "actual", "diff"] {
+            assert!(dir.join(format!("chk/sphere-{mode}-{what}.png")).is_file(), "{mode} {what}");
+        }
+    }
+}
+
+#[test]
+fn compare_passes_equal_images_and_fails_different_ones() {
+    let dir = common::scratch("cli-compare");
+    render_ok(&["sphere", "--size", "40x30", "--mode", "phong"], &dir, "phong.png");
+    render_ok(&["sphere", "--size", "40x30", "--mode", "gouraud"], &dir, "gouraud.png");
+    let o = vkshade(&["compare", "phong.png", "phong.png", "--gate", "exact"], &dir);
+    assert!(o.status.success() && String::from_utf8_lossy(&o.stdout).contains("PASS"), "{}", stderr(&o));
+    let o = vkshade(&["compare", "phong.png", "gouraud.png", "--diff", "heat.png"], &dir);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("images differ beyond the phong gate"), "{}", stderr(&o));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("max "), "metrics are printed");
+    assert_eq!(image::open(dir.join("heat.png")).unwrap().to_rgba8().dimensions(), (40, 30));
+    render_ok(&["sphere", "--size", "20x30"], &dir, "small.png");
+    let o = vkshade(&["compare", "phong.png", "small.png"], &dir);
+    assert!(stderr(&o).contains("small.png: is 20x30, but the expected image is 40x30"), "{}", stderr(&o));
+}

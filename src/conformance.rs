@@ -115,10 +115,6 @@ pub fn check(renderer: &mut Renderer, scene: &Scene, options: &RenderOptions, ti
 fn to_rgba8(p: &Pixels) -> Pixels {
     match p {
         Pixels::Rgba8(_) => p.clone(),
-        Pixels::Rgba32F(img) => {
-            let bytes = img.as_raw().iter().map(|&c| (c.clamp(0.0, 1.0) * 255.0).round() as u8).collect();
-            let (w, h) = img.dimensions();
-            Pixels::Rgba8(image::RgbaImage::from_raw(w, h, bytes).expect("same size"))
-        }
+        Pixels::Rgba32F(img) => Pixels::Rgba8(image::DynamicImage::ImageRgba32F(img.clone()).to_rgba8()),
     }
 }

@@ -258,7 +258,13 @@ impl Renderer {
     }
 
     /// Creates (once) the render pass, target and pipeline that drawing `scene` needs.
-    pub fn warm(&mut self, scene: &GpuScene, options: &RenderOptions, kind: PipelineKind) -> Result<()> {
+    /// Returns the key of the pipeline it made ready.
+    pub fn warm(
+        &mut self,
+        scene: &GpuScene,
+        options: &RenderOptions,
+        kind: PipelineKind,
+    ) -> Result<PipelineDesc> {
         self.check_image(&scene.image, options.format)?;
         let pass = pass_desc(&scene.image, options);
         if !self.passes.contains_key(&pass) {
@@ -290,7 +296,7 @@ impl Renderer {
             self.depth_readback =
                 Some(Buffer::new(&self.device, &BufferDesc::readback("depth readback", pixel_bytes * 4))?);
         }
-        Ok(())
+        Ok(pipeline)
     }
 
     /// Renders a prepared scene in the mode it was prepared for.
@@ -309,11 +315,9 @@ impl Renderer {
             !kind.faceted_vertices() || scene.interpolation == Interpolation::Faceted,
             "the faceted pipeline needs a scene prepared for faceted interpolation"
         );
-        self.warm(scene, options, kind)?;
-
-        let pass = pass_desc(&scene.image, options);
-        let constants = shader_constants(scene, options);
-        let pipeline = self.pipelines[&PipelineDesc { kind, cull: scene.cull, constants, pass }].raw;
+        let key = self.warm(scene, options, kind)?;
+        let pass = key.pass;
+        let pipeline = self.pipelines[&key].raw;
         let render_pass = self.passes[&pass].raw;
         let target = self.target.as_ref().expect("warmed");
         let color = self.readback.as_ref().expect("warmed");

@@ -5,6 +5,7 @@
 //! file where it has them, otherwise they are computed ([`normals`]).
 
 pub mod builtin;
+mod mtl;
 pub mod normals;
 pub mod obj;
 

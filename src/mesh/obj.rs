@@ -21,8 +21,8 @@
 //!   only to vertices and normals defined above it. Polylines (`l`) are dropped with a warning
 //!   (tobj would fan one of 3 points into a triangle).
 //! - **tobj must not take vkshade down.** tobj 4.0 panics on `Kd 0.5` (one value meaning grey,
-//!   which the MTL spec allows), so MTL text is normalised before tobj sees it, and every tobj
-//!   call runs under `catch_unwind` (`catch_quietly`).
+//!   which the MTL spec allows), so MTL text is normalised before tobj sees it
+//!   (`mesh/mtl.rs`), and every tobj call runs under `catch_unwind` (`catch_quietly`).
 
 use std::borrow::Cow;
 use std::cell::{Cell, RefCell};
@@ -33,6 +33,7 @@ use std::str::SplitWhitespace;
 
 use glam::Vec3;
 
+use super::mtl::load_library;
 use super::normals::{self, CornersByPosition, Vertices};
 use super::{MaterialGroup, Mesh, NormalSource};
 use crate::error::InputError;
@@ -272,103 +273,6 @@ fn parse_with_tobj(
     Ok((models, materials.unwrap_or_default()))
 }
 
-/// What a `mtllib` line loaded: materials, tobj's name → index map, and unreadable files.
-#[derive(Default)]
-struct Library {
-    materials: Vec<tobj::Material>,
-    names: Vec<(String, usize)>,
-    warnings: Vec<String>,
-}
-
-/// Loads the MTL files a `mtllib` line names, relative to the OBJ's directory. An unreadable
-/// file is a warning; one that does not parse is an error naming the MTL file and line.
-fn load_library(obj: &Path, line: Option<usize>, mtllib: &str) -> Result<Library, InputError> {
-    let dir = obj.parent().unwrap_or(Path::new(""));
-    // `mtllib a.mtl b.mtl` names two files, but one file name may contain spaces.
-    let files: Vec<&str> =
-        if dir.join(mtllib).is_file() { vec![mtllib] } else { mtllib.split_whitespace().collect() };
-    let mut library = Library::default();
-    for file in files {
-        let mtl_path = dir.join(file);
-        let bytes = match std::fs::read(&mtl_path) {
-            Ok(bytes) => bytes,
-            Err(e) => {
-                let message = format!("mtllib {file}: cannot read: {e}");
-                library.warnings.push(warning(obj, line, message));
-                continue;
-            }
-        };
-        let text = normalize_mtl(&String::from_utf8_lossy(&bytes)).map_err(|e| e.in_file(&mtl_path))?;
-        let cannot_parse = |why: String| InputError::new(format!("cannot parse: {why}")).in_file(&mtl_path);
-        let (materials, names) = catch_quietly(|| tobj::load_mtl_buf(&mut text.as_bytes()))
-            .map_err(|panic| cannot_parse(format!("tobj panicked: {panic}")))?
-            .map_err(|e| cannot_parse(e.to_string()))?;
-        let offset = library.materials.len();
-        library.names.extend(names.into_iter().map(|(name, i)| (name, i + offset)));
-        library.materials.extend(materials);
-    }
-    Ok(library)
-}
-
-/// MTL text that tobj 4.0 parses without panicking, each statement on its original line:
-/// colours (`Ka`, `Kd`, `Ks`, `Ke`) with one value are written out as three, `d -halo f`
-/// as `d f`, and statements tobj would reject (or panic on) are errors with their line.
-fn normalize_mtl(text: &str) -> Result<String, InputError> {
-    let mut out = String::with_capacity(text.len() + 64);
-    for (i, line) in text.lines().enumerate() {
-        let fail = |message: String| InputError::new(message).at(i + 1, None);
-        let mut words = line.split_whitespace();
-        let keyword = words.next().unwrap_or("");
-        // Up to a `#` token: tobj would try to parse a trailing comment as numbers.
-        let values: Vec<&str> = words.take_while(|w| !w.starts_with('#')).collect();
-        match keyword {
-            // Not `Tf`: tobj keeps it as unparsed text, and vkshade does not use it.
-            "Ka" | "Kd" | "Ks" | "Ke" => {
-                check_numbers(&values, keyword, line).map_err(fail)?;
-                match values[..] {
-                    [v] => out.push_str(&format!("{keyword} {v} {v} {v}")),
-                    [_, _, _, ..] => out.push_str(line),
-                    _ => return Err(fail(format!("{keyword} needs 1 or 3 numbers (r g b)"))),
-                }
-            }
-            "Ns" | "Ni" | "d" | "illum" => {
-                let values = if keyword == "d" && values.first() == Some(&"-halo") {
-                    &values[1..]
-                } else {
-                    &values[..]
-                };
-                check_numbers(values, keyword, line).map_err(fail)?;
-                match values.first() {
-                    Some(v) => out.push_str(&format!("{keyword} {v}")),
-                    None => return Err(fail(format!("{keyword} needs a number"))),
-                }
-            }
-            "newmtl" | "map_Ka" | "map_Kd" | "map_Ks" | "map_Ns" | "map_ns" | "map_NS" | "map_d"
-            | "map_Bump" | "map_bump" | "bump"
-                if line.trim()[keyword.len()..].trim().is_empty() =>
-            {
-                return Err(fail(format!("{keyword} needs a name")));
-            }
-            _ => out.push_str(line),
-        }
-        out.push('\n');
-    }
-    Ok(out)
-}
-
-/// Checks that the values of an MTL statement are numbers tobj accepts.
-fn check_numbers(values: &[&str], keyword: &str, line: &str) -> Result<(), String> {
-    if let Some(&form @ ("spectral" | "xyz")) = values.first() {
-        return Err(format!("`{keyword} {form}` is not supported; give `{keyword} r g b`"));
-    }
-    let is_number =
-        |v: &&str| if keyword == "illum" { v.parse::<u8>().is_ok() } else { v.parse::<f32>().is_ok() };
-    match values.iter().find(|v| !is_number(v)) {
-        Some(bad) => Err(format!("cannot parse `{bad}` as a number in `{}`", line.trim())),
-        None => Ok(()),
-    }
-}
-
 /// An InputError for tobj's `error`, at the first line that explains it where one does.
 fn tobj_error(path: &Path, text: &str, error: tobj::LoadError) -> InputError {
     find_bad_line(text).unwrap_or_else(|| InputError::new(format!("cannot parse: {error}"))).in_file(path)
@@ -534,7 +438,7 @@ fn warn_unknown_materials(
 }
 
 /// A warning, formatted like an [`InputError`].
-fn warning(file: &Path, line: Option<usize>, message: String) -> String {
+pub(super) fn warning(file: &Path, line: Option<usize>, message: String) -> String {
     let e = InputError::new(message).in_file(file);
     match line {
         Some(line) => e.at(line, None).to_string(),
@@ -551,7 +455,7 @@ thread_local! {
 /// the process's panic hook once: the wrapper stays silent for panics on a thread inside this
 /// function and hands every other panic to the hook it replaced, so nothing else changes (a
 /// hook set later simply replaces the wrapper, and then caught panics print again).
-fn catch_quietly<R>(f: impl FnOnce() -> R) -> Result<R, String> {
+pub(super) fn catch_quietly<R>(f: impl FnOnce() -> R) -> Result<R, String> {
     static WRAP_HOOK: std::sync::Once = std::sync::Once::new();
     WRAP_HOOK.call_once(|| {
         let previous = panic::take_hook();

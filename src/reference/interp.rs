@@ -156,17 +156,21 @@ mod tests {
         PostVertex { clip: Vec4::new(x * w, y * w, 0.0, w), window: [x, y, 0.5, 1.0 / w], varyings }
     }
 
-    #[test]
-    fn perspective_correct_interpolation_recovers_a_value_linear_in_clip_space() {
-        // A value that is linear in 3D (here: equal to w) interpolates back to the w of the
-        // point, not to the screen-space average.
-        let state = SetupState {
+    fn single_sample_64() -> SetupState {
+        SetupState {
             viewport: Viewport::full(64, 64),
             samples: 1,
             cull: Cull::None,
             flat: false,
             varyings: VARYINGS,
-        };
+        }
+    }
+
+    #[test]
+    fn perspective_correct_interpolation_recovers_a_value_linear_in_clip_space() {
+        // A value that is linear in 3D (here: equal to w) interpolates back to the w of the
+        // point, not to the screen-space average.
+        let state = single_sample_64();
         let (a, b, c) =
             (vertex(0.0, 0.0, 1.0, 1.0), vertex(64.0, 0.0, 4.0, 4.0), vertex(0.0, 64.0, 1.0, 1.0));
         let planes = Interpolants::new(&state, [&a, &b, &c]);
@@ -180,13 +184,7 @@ mod tests {
 
     #[test]
     fn planes_reproduce_vertex_values_at_vertices() {
-        let state = SetupState {
-            viewport: Viewport::full(64, 64),
-            samples: 1,
-            cull: Cull::None,
-            flat: false,
-            varyings: VARYINGS,
-        };
+        let state = single_sample_64();
         let vs = [vertex(10.5, 10.5, 1.0, 0.25), vertex(40.5, 12.5, 1.0, 0.5), vertex(20.5, 50.5, 1.0, 1.0)];
         let planes = Interpolants::new(&state, [&vs[0], &vs[1], &vs[2]]);
         for v in &vs {

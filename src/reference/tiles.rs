@@ -168,14 +168,10 @@ impl Raster<'_> {
                     if !t.covers(x, y) {
                         continue;
                     }
-                    // The depth plane has a0 at pixel (0,0)'s centre (1x) or corner (4x,
-                    // evaluated at the sample's offset).
-                    let z = if samples == 1 {
-                        t.interpolants.depth(px as f32, py as f32)
-                    } else {
-                        let [sx, sy] = SAMPLE_POSITIONS_4X[s];
-                        t.interpolants.depth(px as f32 + sx, py as f32 + sy)
-                    };
+                    // With MSAA the depth plane has a0 at pixel (0,0)'s corner and is evaluated
+                    // at the sample's offset.
+                    let [sx, sy] = SAMPLE_POSITIONS_4X[s];
+                    let z = t.interpolants.depth(px as f32 + sx, py as f32 + sy);
                     let i = p * samples + s;
                     if z < depth[i] {
                         depth[i] = z;

@@ -58,6 +58,9 @@ impl DrawList {
             let model = object.transform.matrix();
             let normal_matrix = object.transform.normal_matrix();
             for (group, &material) in object.mesh.groups.iter().zip(&object.materials) {
+                if group.count == 0 {
+                    continue; // nothing to draw, and an empty range has no vertex bounds
+                }
                 draws.push(Draw {
                     geometry,
                     first: group.first,
@@ -143,5 +146,31 @@ pub fn environment(scene: &Scene) -> Environment<'_> {
         flags: scene.shading.flags(),
         eye: scene.camera.eye,
         view_back: scene.camera.backward(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::MaterialGroup;
+
+    #[test]
+    fn empty_material_groups_are_not_drawn() {
+        let mut scene = Scene::demo();
+        let mut mesh = (*scene.objects[0].mesh).clone();
+        let count = mesh.indices.len() as u32;
+        mesh.groups = vec![
+            MaterialGroup { first: 0, count: 0, material: None },
+            MaterialGroup { first: 0, count, material: None },
+        ];
+        scene.objects = vec![crate::scene::Object {
+            mesh: Arc::new(mesh),
+            materials: vec![0, 0],
+            ..scene.objects[0].clone()
+        }];
+        let list = DrawList::new(&scene, Interpolation::Phong);
+        assert_eq!(list.draws.len(), 1);
+        let frame = crate::reference::render(&scene, &Default::default());
+        assert_eq!(frame.color.dimensions(), (scene.image.width, scene.image.height));
     }
 }

@@ -251,13 +251,12 @@ fn cutoff_outside_0_to_90() {
 
 #[test]
 fn attenuation_zero_or_negative_at_some_distance() {
-    for (att, line) in [("[0, 0, 1]", "d = 0"), ("[1, -0.5, 0]", "zero at d = 2"), ("[1, -3, 1]", "negative")]
-    {
+    // Zero at d = 0; zero at d = 2; negative around d = 1.5.
+    for (att, needle) in [("[0, 0, 1]", "d = 0"), ("[1, -0.5, 0]", "zero at d = 2"), ("[1, -3, 1]", "is -")] {
         let dir = with_scene(
             "bad-attenuation",
             &format!("[[lights]]\nkind = \"point\"\nposition = [0, 2, 0]\nattenuation = {att}\n{OBJECT}"),
         );
-        let needle = if line == "negative" { "is -" } else { line };
         fails(&dir, &["scene.toml"], &["scene.toml:4:15", "lights[0].attenuation", needle]);
     }
 }

@@ -56,7 +56,7 @@ layout(push_constant, std430) uniform Object {
 
 // Fixed when a pipeline is created. lavapipe executes both sides of every branch, so a
 // scene's options and light kinds are compiled in: each pipeline keeps only the code its scene
-// needs (measured: Phong frames 2.4x -> 1.5x the unlit baseline on the bunny).
+// needs (measured: Phong frames 2.4x -> about 1.55x the unlit baseline on the bunny).
 layout(constant_id = 0) const uint FLAGS = 0u;        // TERM_* | FLAG_*
 layout(constant_id = 1) const uint LIGHT_COUNT = 0u;  // length of lights[]
 layout(constant_id = 2) const uint LIGHT_KINDS = 0u;  // LIGHT_* of lights 0..15, 2 bits each

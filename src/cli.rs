@@ -323,8 +323,8 @@ fn compare(args: &CompareArgs) -> Result<()> {
         output::save(&Pixels::Rgba8(cmp::heat_map(&expected, &actual, &masks)), diff)?;
     }
     let gate = match args.gate {
-        GateArg::Exact => cmp::FACETED,
-        GateArg::Faceted => cmp::FACETED,
+        // Exact is the faceted gate (0 LSB outside the band) plus bit-equality, checked below.
+        GateArg::Exact | GateArg::Faceted => cmp::FACETED,
         GateArg::Gouraud => cmp::GOURAUD,
         GateArg::Phong => cmp::PHONG,
     };

@@ -40,6 +40,15 @@ pub(super) struct Output {
     pub edge_band: Mask,
 }
 
+/// A tile's depth buffer and, per sample, the triangle visible there (`NONE`: none).
+struct TileDepth {
+    rect: PixelRect,
+    /// Pixels per row.
+    width: usize,
+    depth: Vec<f32>,
+    visible: Vec<u32>,
+}
+
 /// One tile's results, row-major inside the tile.
 struct TileOut {
     rect: PixelRect,
@@ -103,14 +112,19 @@ impl Raster<'_> {
         let samples = self.state.samples as usize;
         let tw = (rect.x1 - rect.x0 + 1) as usize;
         let th = (rect.y1 - rect.y0 + 1) as usize;
-        let mut depth = vec![1.0f32; tw * th * samples];
-        let mut visible = vec![NONE; tw * th * samples];
+        let mut buffer = TileDepth {
+            rect,
+            width: tw,
+            depth: vec![1.0f32; tw * th * samples],
+            visible: vec![NONE; tw * th * samples],
+        };
         for &ti in bin {
             let t = &self.triangles[ti as usize];
             if let Some(r) = t.bbox.intersect(&rect) {
-                self.depth_test(t, ti, &r, &rect, tw, &mut depth, &mut visible);
+                self.depth_test(t, ti, &r, &mut buffer);
             }
         }
+        let TileDepth { depth, visible, .. } = buffer;
         let clear = self.target.clear(self.background);
         let mut texels = Vec::with_capacity(tw * th);
         let mut coverage = vec![false; tw * th];
@@ -144,22 +158,15 @@ impl Raster<'_> {
         TileOut { rect, texels, depth, coverage, band }
     }
 
-    /// Coverage and the depth test (LESS, write on) of one triangle over `r` ⊂ `tile`.
-    #[allow(clippy::too_many_arguments, clippy::needless_range_loop)]
-    fn depth_test(
-        &self,
-        t: &Triangle,
-        id: u32,
-        r: &PixelRect,
-        tile: &PixelRect,
-        tw: usize,
-        depth: &mut [f32],
-        visible: &mut [u32],
-    ) {
+    /// Coverage and the depth test (LESS, write on) of one triangle over `r` ⊂ the tile.
+    #[allow(clippy::needless_range_loop)]
+    fn depth_test(&self, t: &Triangle, id: u32, r: &PixelRect, buffer: &mut TileDepth) {
         let samples = self.state.samples as usize;
         if samples == 1 {
-            return self.depth_test_1x(t, id, r, tile, tw, depth, visible);
+            return self.depth_test_1x(t, id, r, buffer);
         }
+        let (tile, tw) = (buffer.rect, buffer.width);
+        let (depth, visible) = (&mut buffer.depth[..], &mut buffer.visible[..]);
         for py in r.y0..=r.y1 {
             for px in r.x0..=r.x1 {
                 let p = (py - tile.y0) as usize * tw + (px - tile.x0) as usize;
@@ -184,17 +191,9 @@ impl Raster<'_> {
 
     /// [`Self::depth_test`] for single-sample targets, stepping the edge functions along
     /// each row (`E(x + 1) = E(x) − dcdx·256`) instead of evaluating them afresh.
-    #[allow(clippy::too_many_arguments)]
-    fn depth_test_1x(
-        &self,
-        t: &Triangle,
-        id: u32,
-        r: &PixelRect,
-        tile: &PixelRect,
-        tw: usize,
-        depth: &mut [f32],
-        visible: &mut [u32],
-    ) {
+    fn depth_test_1x(&self, t: &Triangle, id: u32, r: &PixelRect, buffer: &mut TileDepth) {
+        let (tile, tw) = (buffer.rect, buffer.width);
+        let (depth, visible) = (&mut buffer.depth[..], &mut buffer.visible[..]);
         let step = t.edges.map(|e| e.dcdx * FIXED_ONE);
         for py in r.y0..=r.y1 {
             let (x, y) = self.state.sample_point(r.x0, py, 0);

@@ -17,8 +17,7 @@ void main() {
     vec3 p_world = (object.model * vec4(in_centroid, 1.0)).xyz;
     vec3 n_world = normalize(object.normal_matrix * in_face_normal);
     vec3 v = view_vector(p_world);
-    Material m = materials[object.material];
-    out_front = vec4(saturate(shade(m, p_world, n_world, v)), 1.0);
-    out_back = has_flag(FLAG_TWO_SIDED) ? vec4(saturate(shade(m, p_world, -n_world, v)), 1.0) : out_front;
+    out_front = vec4(saturate(shade(object.material, p_world, n_world, v)), 1.0);
+    out_back = has_flag(FLAG_TWO_SIDED) ? vec4(saturate(shade(object.material, p_world, -n_world, v)), 1.0) : out_front;
     gl_Position = frame.view_proj * (object.model * vec4(in_position, 1.0));
 }

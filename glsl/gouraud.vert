@@ -15,8 +15,7 @@ void main() {
     vec4 p_world = object.model * vec4(in_position, 1.0);
     vec3 n_world = normalize(object.normal_matrix * in_normal);
     vec3 v = view_vector(p_world.xyz);
-    Material m = materials[object.material];
-    out_front = vec4(saturate(shade(m, p_world.xyz, n_world, v)), 1.0);
-    out_back = has_flag(FLAG_TWO_SIDED) ? vec4(saturate(shade(m, p_world.xyz, -n_world, v)), 1.0) : out_front;
+    out_front = vec4(saturate(shade(object.material, p_world.xyz, n_world, v)), 1.0);
+    out_back = has_flag(FLAG_TWO_SIDED) ? vec4(saturate(shade(object.material, p_world.xyz, -n_world, v)), 1.0) : out_front;
     gl_Position = frame.view_proj * p_world;
 }

@@ -1,6 +1,6 @@
 #extension GL_EXT_control_flow_attributes : require
 
-// The data every pipeline sees: specialisation constants, one uniform block, two storage
+// The data every pipeline sees: specialisation constants, one uniform block, three storage
 // buffers and the push constants. Twin: src/gpu_types.rs (#[repr(C)] structs with the same
 // fields, in the same order, and `ShaderConstants`).
 // The constants (TERM_*, FLAG_*, LIGHT_*, BINDING_*) come from src/shader_defines.rs via -D.
@@ -11,32 +11,36 @@ layout(set = 0, binding = BINDING_FRAME, std140) uniform Frame {
     mat4 view_proj;      // world -> clip
     vec4 eye;            // xyz: eye position (world)
     vec4 view_back;      // xyz: unit vector towards the viewer, used when FLAG_VIEWER_INFINITE
-    vec4 ambient;        // rgb: global ambient intensity I_La
 } frame;
 
+// Where a light is and how it falls off. Its intensities reach the shaders only multiplied by
+// a material's coefficients, in `light_products[]`.
 struct Light {
     vec3 position;       // point and spot
     uint kind;           // LIGHT_*
     vec3 direction;      // unit vector, the way the light travels (directional and spot)
     float cos_cutoff;    // spot: cosine of the cone's half angle
-    vec3 ambient;        // I_a,j
-    float exponent;      // spot exponent e
-    vec3 diffuse;        // I_d,j
-    float pad0;
-    vec3 specular;       // I_s,j
-    float pad1;
     vec3 attenuation;    // a, b, c of 1/(a + b·d + c·d²)
-    float pad2;
+    float exponent;      // spot exponent e
 };
 
+// A material's light-independent part (OpenGL's gl_FrontLightModelProduct).
 struct Material {
-    vec3 emissive;       // k_e
+    vec3 scene_color;    // k_e + k_a·I_La, each only if its term is on
     float shininess;     // n_s
-    vec3 ambient;        // k_a
+    vec3 diffuse;        // k_d, read only by the unlit benchmark baseline
     float pad0;
-    vec3 diffuse;        // k_d
+};
+
+// One material's coefficients times one light's intensities (OpenGL's gl_FrontLightProduct).
+// Computed once on the CPU: a fragment then reads 9 numbers per light instead of 18 (lavapipe
+// fetches each buffer value lane by lane, so this is most of a light's cost there).
+struct LightProduct {
+    vec3 ambient;        // k_a·I_a,j
+    float pad0;
+    vec3 diffuse;        // k_d·I_d,j
     float pad1;
-    vec3 specular;       // k_s
+    vec3 specular;       // k_s·I_s,j
     float pad2;
 };
 
@@ -46,6 +50,11 @@ layout(set = 0, binding = BINDING_LIGHTS, std430) readonly buffer Lights {
 
 layout(set = 0, binding = BINDING_MATERIALS, std430) readonly buffer Materials {
     Material materials[];
+};
+
+// Material i's product with light j is element i·LIGHT_COUNT + j.
+layout(set = 0, binding = BINDING_LIGHT_PRODUCTS, std430) readonly buffer LightProducts {
+    LightProduct light_products[];
 };
 
 layout(push_constant, std430) uniform Object {

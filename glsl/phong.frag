@@ -14,6 +14,5 @@ void main() {
         n = -n;
     }
     vec3 v = view_vector(in_p_world);
-    Material m = materials[object.material];
-    out_color = vec4(saturate(shade(m, in_p_world, n, v)), 1.0);
+    out_color = vec4(saturate(shade(object.material, in_p_world, n, v)), 1.0);
 }

@@ -54,9 +54,10 @@ vec3 view_vector(vec3 p) {
     return normalize(frame.eye.xyz - p);
 }
 
-// Light j's term: f_att·f_spot·[k_a·I_a,j + B_j·(k_d·I_d,j·(N·L_j) + k_s·I_s,j·S_j)].
-// `kind` is passed apart from the light so that it can be a constant.
-vec3 light_term(Light light, uint kind, Material m, vec3 p, vec3 n, vec3 v) {
+// Light j's term: f_att·f_spot·[k_a·I_a,j + B_j·(k_d·I_d,j·(N·L_j) + k_s·I_s,j·S_j)], with the
+// products k·I of the material and this light in `k`. `kind` is passed apart from the light so
+// that it can be a constant.
+vec3 light_term(Light light, uint kind, LightProduct k, float shininess, vec3 p, vec3 n, vec3 v) {
     vec3 l;
     float d = 0.0;
     if (kind == LIGHT_DIRECTIONAL) {
@@ -67,15 +68,15 @@ vec3 light_term(Light light, uint kind, Material m, vec3 p, vec3 n, vec3 v) {
         l = to_light / d;
     }
     float n_dot_l = dot(n, l);
-    vec3 light_ambient = has_flag(TERM_AMBIENT) ? m.ambient * light.ambient : vec3(0.0);
+    vec3 light_ambient = has_flag(TERM_AMBIENT) ? k.ambient : vec3(0.0);
     vec3 diffuse = vec3(0.0);
     vec3 specular = vec3(0.0);
     if (n_dot_l > 0.0) { // B_j
         if (has_flag(TERM_DIFFUSE)) {
-            diffuse = m.diffuse * light.diffuse * n_dot_l;
+            diffuse = k.diffuse * n_dot_l;
         }
         if (has_flag(TERM_SPECULAR)) {
-            specular = m.specular * light.specular * specular_factor(n, l, v, n_dot_l, m.shininess);
+            specular = k.specular * specular_factor(n, l, v, n_dot_l, shininess);
         }
     }
     float f = attenuation(light, kind, d) * spot(light, kind, l);
@@ -85,20 +86,22 @@ vec3 light_term(Light light, uint kind, Material m, vec3 p, vec3 n, vec3 v) {
 // Lights whose kind is a specialisation constant (see LIGHT_KINDS).
 const uint SPECIALISED_LIGHTS = 16u;
 
-// The unclamped intensity I at point p with unit normal n and unit view vector v.
-vec3 shade(Material m, vec3 p, vec3 n, vec3 v) {
-    vec3 emissive = has_flag(TERM_EMISSIVE) ? m.emissive : vec3(0.0);
-    vec3 ambient = has_flag(TERM_AMBIENT) ? m.ambient * frame.ambient.rgb : vec3(0.0);
-    vec3 color = emissive + ambient;
+// The unclamped intensity I of material `material` at point p with unit normal n and unit view
+// vector v.
+vec3 shade(uint material, vec3 p, vec3 n, vec3 v) {
+    Material m = materials[material];
+    uint products = material * LIGHT_COUNT;
+    vec3 color = m.scene_color; // k_e + k_a·I_La
     // The first lights unrolled, each reading its light at a constant offset with its kind
     // known; any further ones in a plain loop. Either way summed in order, j = 0, 1, 2, ...
     [[unroll]] for (uint j = 0u; j < SPECIALISED_LIGHTS; ++j) {
         if (j < LIGHT_COUNT) {
-            color += light_term(lights[j], (LIGHT_KINDS >> (2u * j)) & 3u, m, p, n, v);
+            uint kind = (LIGHT_KINDS >> (2u * j)) & 3u;
+            color += light_term(lights[j], kind, light_products[products + j], m.shininess, p, n, v);
         }
     }
     for (uint j = SPECIALISED_LIGHTS; j < LIGHT_COUNT; ++j) {
-        color += light_term(lights[j], lights[j].kind, m, p, n, v);
+        color += light_term(lights[j], lights[j].kind, light_products[products + j], m.shininess, p, n, v);
     }
     return color;
 }

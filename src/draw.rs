@@ -7,10 +7,13 @@ use std::sync::Arc;
 
 use glam::Vec3;
 
-use crate::gpu_types::{FacetedVertex, FrameUniforms, GpuLight, ObjectPush, ShaderConstants, SmoothVertex};
+use crate::gpu_types::{
+    FacetedVertex, FrameUniforms, GpuLight, GpuLightProduct, GpuMaterial, ObjectPush, ShaderConstants,
+    SmoothVertex,
+};
 use crate::mesh::Mesh;
 use crate::scene::Scene;
-use crate::shading::{Environment, Interpolation};
+use crate::shading::{Environment, Interpolation, MaterialProducts};
 
 /// The vertex data of one mesh, as uploaded.
 #[derive(Debug, Clone)]
@@ -120,17 +123,26 @@ fn faceted_vertices(mesh: &Mesh, indices: &[u32]) -> Vec<FacetedVertex> {
 
 /// Per-frame constants of `scene`, as the shaders read them.
 pub fn frame_uniforms(scene: &Scene) -> FrameUniforms {
-    FrameUniforms::new(
-        scene.camera.view_proj(scene.aspect()),
-        scene.camera.eye,
-        scene.camera.backward(),
-        scene.ambient,
-    )
+    FrameUniforms::new(scene.camera.view_proj(scene.aspect()), scene.camera.eye, scene.camera.backward())
 }
 
 /// `lights[]` of `scene`, as the shaders read it.
 pub fn gpu_lights(scene: &Scene) -> Vec<GpuLight> {
     scene.lights.iter().map(GpuLight::from).collect()
+}
+
+/// Every material of `scene` with the scene's intensities multiplied in, in material order.
+pub fn material_products(scene: &Scene) -> Vec<MaterialProducts> {
+    let env = environment(scene);
+    scene.materials.iter().map(|m| env.products(m)).collect()
+}
+
+/// `materials[]` and `light_products[]` of `scene`, as the shaders read them.
+pub fn gpu_materials(scene: &Scene) -> (Vec<GpuMaterial>, Vec<GpuLightProduct>) {
+    let products = material_products(scene);
+    let materials = scene.materials.iter().zip(&products).map(|(m, p)| GpuMaterial::new(m, p)).collect();
+    let light_products = products.iter().flat_map(|p| p.lights.iter().map(GpuLightProduct::from)).collect();
+    (materials, light_products)
 }
 
 /// The specialisation constants of `scene`'s pipelines; `clamp` as for [`ShaderConstants::new`].

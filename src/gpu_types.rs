@@ -9,6 +9,7 @@ use glam::{Mat3, Mat4, Vec3};
 use crate::light::{Light, LightKind};
 use crate::material::Material;
 use crate::shader_defines::{FLAG_CLAMP, LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT};
+use crate::shading::{LightProduct, MaterialProducts};
 
 /// The `Frame` uniform block.
 #[repr(C)]
@@ -17,7 +18,6 @@ pub struct FrameUniforms {
     pub view_proj: [[f32; 4]; 4],
     pub eye: [f32; 4],
     pub view_back: [f32; 4],
-    pub ambient: [f32; 4],
 }
 
 /// The specialisation constants, `constant_id` 0, 1, 2: fixed per pipeline, so lavapipe
@@ -36,7 +36,8 @@ pub struct ShaderConstants {
 /// Lights whose kind is compiled into the pipeline (`SPECIALISED_LIGHTS` in the GLSL).
 pub const SPECIALISED_LIGHTS: usize = 16;
 
-/// One element of `lights[]`.
+/// One element of `lights[]`: where the light is and how it falls off (its intensities are in
+/// [`GpuLightProduct`]).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Pod, Zeroable)]
 pub struct GpuLight {
@@ -44,22 +45,27 @@ pub struct GpuLight {
     pub kind: u32,
     pub direction: [f32; 3],
     pub cos_cutoff: f32,
-    pub ambient: [f32; 3],
-    pub exponent: f32,
-    pub diffuse: [f32; 3],
-    pub pad0: f32,
-    pub specular: [f32; 3],
-    pub pad1: f32,
     pub attenuation: [f32; 3],
-    pub pad2: f32,
+    pub exponent: f32,
 }
 
 /// One element of `materials[]`.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Pod, Zeroable)]
 pub struct GpuMaterial {
-    pub emissive: [f32; 3],
+    /// `k_e + k_a·I_La` (the terms that are on).
+    pub scene_color: [f32; 3],
     pub shininess: f32,
+    /// `k_d`, for the unlit benchmark baseline.
+    pub diffuse: [f32; 3],
+    pub pad0: f32,
+}
+
+/// One element of `light_products[]`: material `i`'s coefficients times light `j`'s
+/// intensities, at `i·light_count + j`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+pub struct GpuLightProduct {
     pub ambient: [f32; 3],
     pub pad0: f32,
     pub diffuse: [f32; 3],
@@ -96,10 +102,11 @@ pub struct FacetedVertex {
 }
 
 const _: () = {
-    assert!(size_of::<FrameUniforms>() == 112);
+    assert!(size_of::<FrameUniforms>() == 96);
     assert!(size_of::<ShaderConstants>() == 12);
-    assert!(size_of::<GpuLight>() == 96);
-    assert!(size_of::<GpuMaterial>() == 64);
+    assert!(size_of::<GpuLight>() == 48);
+    assert!(size_of::<GpuMaterial>() == 32);
+    assert!(size_of::<GpuLightProduct>() == 48);
     assert!(size_of::<ObjectPush>() == 116);
     assert!(size_of::<SmoothVertex>() == 24);
     assert!(size_of::<FacetedVertex>() == 36);
@@ -107,12 +114,11 @@ const _: () = {
 
 impl FrameUniforms {
     /// The frame block.
-    pub fn new(view_proj: Mat4, eye: Vec3, view_back: Vec3, ambient: Vec3) -> Self {
+    pub fn new(view_proj: Mat4, eye: Vec3, view_back: Vec3) -> Self {
         FrameUniforms {
             view_proj: view_proj.to_cols_array_2d(),
             eye: eye.extend(1.0).to_array(),
             view_back: view_back.extend(0.0).to_array(),
-            ambient: ambient.extend(0.0).to_array(),
         }
     }
 }
@@ -137,13 +143,7 @@ impl ShaderConstants {
 impl From<&Light> for GpuLight {
     fn from(light: &Light) -> Self {
         let a = light.attenuation;
-        let mut g = GpuLight {
-            ambient: light.ambient.to_array(),
-            diffuse: light.diffuse.to_array(),
-            specular: light.specular.to_array(),
-            attenuation: [a.a, a.b, a.c],
-            ..Zeroable::zeroed()
-        };
+        let mut g = GpuLight { attenuation: [a.a, a.b, a.c], ..Zeroable::zeroed() };
         match light.kind {
             LightKind::Directional { direction } => {
                 g.kind = LIGHT_DIRECTIONAL;
@@ -165,14 +165,24 @@ impl From<&Light> for GpuLight {
     }
 }
 
-impl From<&Material> for GpuMaterial {
-    fn from(m: &Material) -> Self {
+impl GpuMaterial {
+    /// The element for `material`, whose products with the scene's intensities are `products`.
+    pub fn new(material: &Material, products: &MaterialProducts) -> Self {
         GpuMaterial {
-            emissive: m.emissive.to_array(),
-            shininess: m.shininess,
-            ambient: m.ambient.to_array(),
-            diffuse: m.diffuse.to_array(),
-            specular: m.specular.to_array(),
+            scene_color: products.scene_color.to_array(),
+            shininess: products.shininess,
+            diffuse: material.diffuse.to_array(),
+            ..Zeroable::zeroed()
+        }
+    }
+}
+
+impl From<&LightProduct> for GpuLightProduct {
+    fn from(k: &LightProduct) -> Self {
+        GpuLightProduct {
+            ambient: k.ambient.to_array(),
+            diffuse: k.diffuse.to_array(),
+            specular: k.specular.to_array(),
             ..Zeroable::zeroed()
         }
     }

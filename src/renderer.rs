@@ -12,10 +12,10 @@ use std::sync::Arc;
 
 use ash::vk;
 
-use crate::draw::{Draw, DrawList, frame_uniforms, gpu_lights};
+use crate::draw::{Draw, DrawList, frame_uniforms, gpu_lights, gpu_materials};
 use crate::error::{Error, Result};
 use crate::frame::{Frame, PixelFormat, RenderOptions};
-use crate::gpu_types::{GpuLight, GpuMaterial, ShaderConstants};
+use crate::gpu_types::ShaderConstants;
 use crate::scene::{ImageSettings, Scene};
 use crate::shading::{Cull, Interpolation};
 use crate::vulkan::adapter::{self, AdapterInfo};
@@ -86,6 +86,7 @@ pub struct GpuScene {
     _frame: Buffer,
     _lights: Buffer,
     _materials: Buffer,
+    _light_products: Buffer,
     draws: Vec<Draw>,
     /// With `FLAG_CLAMP` set; [`shader_constants`] clears it for float output.
     constants: ShaderConstants,
@@ -188,18 +189,10 @@ impl Renderer {
         let lights = gpu_lights(scene);
         let constants = ShaderConstants::new(scene.shading.flags(), &lights, true);
         let frame = frame_uniforms(scene);
-        let materials: Vec<GpuMaterial> = scene.materials.iter().map(GpuMaterial::from).collect();
-        // A storage buffer cannot be empty: zero lights still get one (unread) element.
-        let lights_bytes = if lights.is_empty() {
-            vec![0u8; size_of::<GpuLight>()]
-        } else {
-            bytemuck::cast_slice(&lights).to_vec()
-        };
-        let materials_bytes = if materials.is_empty() {
-            vec![0u8; size_of::<GpuMaterial>()]
-        } else {
-            bytemuck::cast_slice(&materials).to_vec()
-        };
+        let (materials, light_products) = gpu_materials(scene);
+        let lights_bytes = storage_bytes(&lights);
+        let materials_bytes = storage_bytes(&materials);
+        let light_products_bytes = storage_bytes(&light_products);
         let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
         let mut uploads = vec![
             Upload {
@@ -209,6 +202,7 @@ impl Renderer {
             },
             Upload { name: "lights", bytes: &lights_bytes, usage: storage },
             Upload { name: "materials", bytes: &materials_bytes, usage: storage },
+            Upload { name: "light products", bytes: &light_products_bytes, usage: storage },
         ];
         for g in &list.geometries {
             uploads.push(Upload {
@@ -233,6 +227,7 @@ impl Renderer {
         let frame = buffers.next().expect("uploaded");
         let lights = buffers.next().expect("uploaded");
         let materials = buffers.next().expect("uploaded");
+        let light_products = buffers.next().expect("uploaded");
         let geometries = list
             .geometries
             .iter()
@@ -242,13 +237,18 @@ impl Renderer {
                 faceted: if g.faceted.is_empty() { None } else { buffers.next() },
             })
             .collect();
-        let descriptors = SceneDescriptors::new(&self.device, &self.layout, &frame, &lights, &materials)?;
+        let descriptors = SceneDescriptors::new(
+            &self.device,
+            &self.layout,
+            [&frame, &lights, &materials, &light_products],
+        )?;
         Ok(GpuScene {
             descriptors,
             geometries,
             _frame: frame,
             _lights: lights,
             _materials: materials,
+            _light_products: light_products,
             draws: list.draws,
             constants,
             interpolation: scene.shading.interpolation,
@@ -345,6 +345,12 @@ impl Drop for Renderer {
 }
 
 /// The pipeline's specialisation constants for drawing `scene` into `options.format`.
+/// The bytes of a storage buffer holding `items`: a storage buffer cannot be empty, so none
+/// (no lights, say) still get one zeroed, unread element.
+fn storage_bytes<T: bytemuck::Pod>(items: &[T]) -> Vec<u8> {
+    if items.is_empty() { vec![0u8; size_of::<T>()] } else { bytemuck::cast_slice(items).to_vec() }
+}
+
 fn shader_constants(scene: &GpuScene, options: &RenderOptions) -> ShaderConstants {
     let mut constants = scene.constants;
     if options.format == PixelFormat::Rgba32Float {

@@ -34,6 +34,8 @@ pub const BINDING_FRAME: u32 = 0;
 pub const BINDING_LIGHTS: u32 = 1;
 /// Descriptor set 0, binding of the `Material` storage buffer.
 pub const BINDING_MATERIALS: u32 = 2;
+/// Descriptor set 0, binding of the `LightProduct` storage buffer.
+pub const BINDING_LIGHT_PRODUCTS: u32 = 3;
 
 /// Every constant above, by the name the GLSL sees.
 pub const SHADER_DEFINES: &[(&str, u32)] = &[
@@ -51,4 +53,5 @@ pub const SHADER_DEFINES: &[(&str, u32)] = &[
     ("BINDING_FRAME", BINDING_FRAME),
     ("BINDING_LIGHTS", BINDING_LIGHTS),
     ("BINDING_MATERIALS", BINDING_MATERIALS),
+    ("BINDING_LIGHT_PRODUCTS", BINDING_LIGHT_PRODUCTS),
 ];

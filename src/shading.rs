@@ -7,6 +7,11 @@
 //! Twin: `glsl/shading.glsl`. Same functions, same term names, same order of floating-point
 //! operations: the CPU reference evaluates this file and is held to the GPU's output, so an edit
 //! here is an edit there. All vectors are in world space; `n` and `v` are unit vectors.
+//!
+//! The products of a material's coefficients with the intensities (`k_e + k_a·I_La`, and per
+//! light `k_a·I_a,j`, `k_d·I_d,j`, `k_s·I_s,j`) are formed once per material, here, by
+//! [`Environment::products`], as OpenGL's `gl_FrontLightModelProduct` and
+//! `gl_FrontLightProduct` are; the GPU reads the same numbers from its buffers.
 
 use glam::Vec3;
 
@@ -135,6 +140,29 @@ impl Shading {
     }
 }
 
+/// A material with the light intensities multiplied in: what the equation reads of a surface.
+/// The twin of GLSL's `Material` and its row of `light_products[]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MaterialProducts {
+    /// `k_e + k_a·I_La`, each only if its term is on (`gl_FrontLightModelProduct.sceneColor`).
+    pub scene_color: Vec3,
+    /// `n_s`.
+    pub shininess: f32,
+    /// One per light, in order (`gl_FrontLightProduct[j]`).
+    pub lights: Vec<LightProduct>,
+}
+
+/// A material's coefficients times one light's intensities.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LightProduct {
+    /// `k_a·I_a,j`.
+    pub ambient: Vec3,
+    /// `k_d·I_d,j`.
+    pub diffuse: Vec3,
+    /// `k_s·I_s,j`.
+    pub specular: Vec3,
+}
+
 /// Everything the equation reads besides the surface: the twin of GLSL's `Frame` + `lights[]`.
 #[derive(Debug, Clone, Copy)]
 pub struct Environment<'a> {
@@ -163,20 +191,45 @@ impl Environment<'_> {
         normalize(self.eye - p)
     }
 
-    /// The unclamped intensity `I` at point `p` with unit normal `n` and unit view vector `v`.
-    pub fn shade(&self, m: &Material, p: Vec3, n: Vec3, v: Vec3) -> Vec3 {
+    /// `m` with this environment's intensities multiplied in, one f32 product per channel (the
+    /// GPU reads these very numbers).
+    pub fn products(&self, m: &Material) -> MaterialProducts {
         let emissive = if self.has_flag(TERM_EMISSIVE) { m.emissive } else { Vec3::ZERO };
         let ambient = if self.has_flag(TERM_AMBIENT) { m.ambient * self.ambient } else { Vec3::ZERO };
-        let mut color = emissive + ambient;
+        let lights = self
+            .lights
+            .iter()
+            .map(|light| LightProduct {
+                ambient: m.ambient * light.ambient,
+                diffuse: m.diffuse * light.diffuse,
+                specular: m.specular * light.specular,
+            })
+            .collect();
+        MaterialProducts { scene_color: emissive + ambient, shininess: m.shininess, lights }
+    }
+
+    /// The unclamped intensity `I` of material `m` at point `p` with unit normal `n` and unit
+    /// view vector `v`.
+    pub fn shade(&self, m: &MaterialProducts, p: Vec3, n: Vec3, v: Vec3) -> Vec3 {
+        let mut color = m.scene_color; // k_e + k_a·I_La
         // Summed in order; the GLSL unrolls the first lights, which changes nothing here.
-        for light in self.lights {
-            color += self.light_term(light, m, p, n, v);
+        for (light, k) in self.lights.iter().zip(&m.lights) {
+            color += self.light_term(light, k, m.shininess, p, n, v);
         }
         color
     }
 
-    /// Light j's term: `f_att·f_spot·[k_a·I_a,j + B_j·(k_d·I_d,j·(N·L_j) + k_s·I_s,j·S_j)]`.
-    pub fn light_term(&self, light: &Light, m: &Material, p: Vec3, n: Vec3, v: Vec3) -> Vec3 {
+    /// Light j's term: `f_att·f_spot·[k_a·I_a,j + B_j·(k_d·I_d,j·(N·L_j) + k_s·I_s,j·S_j)]`,
+    /// with the products `k·I` of the material and this light in `k`.
+    pub fn light_term(
+        &self,
+        light: &Light,
+        k: &LightProduct,
+        shininess: f32,
+        p: Vec3,
+        n: Vec3,
+        v: Vec3,
+    ) -> Vec3 {
         let (l, d) = match light.kind {
             LightKind::Directional { direction } => (-direction, 0.0),
             LightKind::Point { position } | LightKind::Spot { position, .. } => {
@@ -186,16 +239,16 @@ impl Environment<'_> {
             }
         };
         let n_dot_l = dot(n, l);
-        let light_ambient = if self.has_flag(TERM_AMBIENT) { m.ambient * light.ambient } else { Vec3::ZERO };
+        let light_ambient = if self.has_flag(TERM_AMBIENT) { k.ambient } else { Vec3::ZERO };
         let mut diffuse = Vec3::ZERO;
         let mut specular = Vec3::ZERO;
         if n_dot_l > 0.0 {
             // B_j
             if self.has_flag(TERM_DIFFUSE) {
-                diffuse = m.diffuse * light.diffuse * n_dot_l;
+                diffuse = k.diffuse * n_dot_l;
             }
             if self.has_flag(TERM_SPECULAR) {
-                specular = m.specular * light.specular * self.specular_factor(n, l, v, n_dot_l, m.shininess);
+                specular = k.specular * self.specular_factor(n, l, v, n_dot_l, shininess);
             }
         }
         let f = attenuation(light, d) * spot(light, l);
@@ -300,6 +353,10 @@ mod tests {
         }
     }
 
+    fn shade(e: &Environment, m: &Material, p: Vec3, n: Vec3, v: Vec3) -> Vec3 {
+        e.shade(&e.products(m), p, n, v)
+    }
+
     const ALL: u32 = TERM_EMISSIVE | TERM_AMBIENT | TERM_DIFFUSE | TERM_SPECULAR;
 
     #[test]
@@ -308,7 +365,7 @@ mod tests {
         light.ambient = Vec3::splat(0.25);
         let lights = [light];
         let e = env(&lights, ALL);
-        let c = e.shade(&material(), Vec3::ZERO, Vec3::Z, Vec3::Z);
+        let c = shade(&e, &material(), Vec3::ZERO, Vec3::Z, Vec3::Z);
         // k_e + k_a·I_La + k_a·I_a: N·L = -1, so B = 0 gates diffuse and specular.
         assert_eq!(c, Vec3::new(0.1, 0.0, 0.0) + Vec3::splat(0.1) + Vec3::splat(0.05));
     }
@@ -317,10 +374,10 @@ mod tests {
     fn head_on_light_gives_every_term() {
         let lights = [Light::new(LightKind::Directional { direction: -Vec3::Z }, Vec3::ONE)];
         let m = material();
-        let c = env(&lights, ALL).shade(&m, Vec3::ZERO, Vec3::Z, Vec3::Z);
+        let c = shade(&env(&lights, ALL), &m, Vec3::ZERO, Vec3::Z, Vec3::Z);
         let expected = m.emissive + m.ambient * 0.5 + m.diffuse + m.specular;
         assert!((c - expected).abs().max_element() < 1e-6, "{c} vs {expected}");
-        let only_diffuse = env(&lights, TERM_DIFFUSE).shade(&m, Vec3::ZERO, Vec3::Z, Vec3::Z);
+        let only_diffuse = shade(&env(&lights, TERM_DIFFUSE), &m, Vec3::ZERO, Vec3::Z, Vec3::Z);
         assert_eq!(only_diffuse, m.diffuse);
     }
 
@@ -331,7 +388,7 @@ mod tests {
         m.shininess = 0.0;
         // Light grazing at 60 degrees from the normal, viewer on the other side.
         let n = Vec3::new(0.5, 0.0, 0.75f32.sqrt());
-        let c = env(&lights, TERM_SPECULAR).shade(&m, Vec3::ZERO, n, -Vec3::X);
+        let c = shade(&env(&lights, TERM_SPECULAR), &m, Vec3::ZERO, n, -Vec3::X);
         assert_eq!(c, m.specular);
     }
 
@@ -342,7 +399,7 @@ mod tests {
         light.attenuation = Attenuation { a: 1.0, b: 0.5, c: 0.25 };
         let lights = [light];
         let m = material();
-        let c = env(&lights, TERM_DIFFUSE).shade(&m, Vec3::ZERO, Vec3::Z, Vec3::Z);
+        let c = shade(&env(&lights, TERM_DIFFUSE), &m, Vec3::ZERO, Vec3::Z, Vec3::Z);
         // d = 2: 1/(1 + 1 + 1) = 1/3.
         assert!((c - m.diffuse / 3.0).abs().max_element() < 1e-6);
     }
@@ -370,7 +427,7 @@ mod tests {
     fn phong_and_blinn_agree_at_the_mirror_direction() {
         let lights = [Light::new(LightKind::Directional { direction: -Vec3::Z }, Vec3::ONE)];
         for flags in [TERM_SPECULAR, TERM_SPECULAR | FLAG_SPECULAR_PHONG] {
-            let c = env(&lights, flags).shade(&material(), Vec3::ZERO, Vec3::Z, Vec3::Z);
+            let c = shade(&env(&lights, flags), &material(), Vec3::ZERO, Vec3::Z, Vec3::Z);
             assert!((c - Vec3::splat(0.3)).abs().max_element() < 1e-6, "{flags}");
         }
     }

@@ -120,10 +120,11 @@ fn render_pipeline(scene: &Scene, options: &RenderOptions, with_band: bool) -> R
     let clamp = target != Target::Float32;
     let interpolation = scene.shading.interpolation;
     let list = DrawList::new(scene, interpolation);
+    let materials = draw::material_products(scene);
     let uniforms = Uniforms {
         view_proj: glam::Mat4::from_cols_array_2d(&draw::frame_uniforms(scene).view_proj),
         env: draw::environment(scene),
-        materials: &scene.materials,
+        materials: &materials,
         clamp,
     };
     let state = SetupState {

@@ -15,8 +15,7 @@
 use glam::{Mat3, Mat4, Vec3, Vec4};
 
 use crate::gpu_types::{FacetedVertex, ObjectPush, SmoothVertex};
-use crate::material::Material;
-use crate::shading::{Environment, normalize, saturate};
+use crate::shading::{Environment, MaterialProducts, normalize, saturate};
 
 /// Room for the float varyings of every pipeline (at most two `vec4`).
 pub const VARYINGS: usize = 8;
@@ -31,15 +30,16 @@ pub struct VertexOut {
     pub varyings: Varyings,
 }
 
-/// The data every stage reads: the frame block, `lights[]`, `materials[]` and the flags.
+/// The data every stage reads: the frame block, `lights[]`, `materials[]` with their
+/// `light_products[]`, and the flags.
 #[derive(Debug, Clone, Copy)]
 pub struct Uniforms<'a> {
     /// World → clip, as uploaded.
     pub view_proj: Mat4,
     /// Lights, ambient, viewer and the `TERM_*` / `FLAG_*` bits.
     pub env: Environment<'a>,
-    /// `materials[]`.
-    pub materials: &'a [Material],
+    /// `materials[]`, each with its row of `light_products[]`.
+    pub materials: &'a [MaterialProducts],
     /// `FLAG_CLAMP`: `saturate` clamps (every target but unclamped float).
     pub clamp: bool,
 }
@@ -66,7 +66,7 @@ impl Uniforms<'_> {
     }
 
     /// The front colour and (two-sided: flipped-normal) back colour at `p_world`, `n_world`.
-    fn front_and_back(&self, m: &Material, p_world: Vec3, n_world: Vec3) -> (Vec3, Vec3) {
+    fn front_and_back(&self, m: &MaterialProducts, p_world: Vec3, n_world: Vec3) -> (Vec3, Vec3) {
         let v = self.env.view_vector(p_world);
         let front = self.saturate(self.env.shade(m, p_world, n_world, v));
         let back =
@@ -138,7 +138,12 @@ pub fn color_fragment(v: &Varyings, front_facing: bool) -> Vec4 {
 }
 
 /// `phong.frag`: renormalise, flip for two-sided back faces, evaluate the model.
-pub fn phong_fragment(u: &Uniforms, material: &Material, varyings: &Varyings, front_facing: bool) -> Vec4 {
+pub fn phong_fragment(
+    u: &Uniforms,
+    material: &MaterialProducts,
+    varyings: &Varyings,
+    front_facing: bool,
+) -> Vec4 {
     let p_world = Vec3::new(varyings[0], varyings[1], varyings[2]);
     let n_world = Vec3::new(varyings[3], varyings[4], varyings[5]);
     let mut n = normalize(n_world);

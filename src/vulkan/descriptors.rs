@@ -1,4 +1,4 @@
-//! The scene's descriptor set: `Frame` uniforms, `lights[]`, `materials[]`.
+//! The scene's descriptor set: `Frame` uniforms, `lights[]`, `materials[]`, `light_products[]`.
 
 use std::sync::Arc;
 
@@ -8,7 +8,7 @@ use super::device::Device;
 use super::memory::Buffer;
 use super::pipeline::PipelineLayout;
 use crate::error::{Result, vk_err};
-use crate::shader_defines::{BINDING_FRAME, BINDING_LIGHTS, BINDING_MATERIALS};
+use crate::shader_defines::{BINDING_FRAME, BINDING_LIGHT_PRODUCTS, BINDING_LIGHTS, BINDING_MATERIALS};
 
 /// A pool holding exactly one set, and that set.
 pub struct SceneDescriptors {
@@ -18,17 +18,11 @@ pub struct SceneDescriptors {
 }
 
 impl SceneDescriptors {
-    /// Allocates the set and points it at the three buffers.
-    pub fn new(
-        device: &Arc<Device>,
-        layout: &PipelineLayout,
-        frame: &Buffer,
-        lights: &Buffer,
-        materials: &Buffer,
-    ) -> Result<Self> {
+    /// Allocates the set and points it at the buffers: frame, lights, materials, light products.
+    pub fn new(device: &Arc<Device>, layout: &PipelineLayout, buffers: [&Buffer; 4]) -> Result<Self> {
         let sizes = [
             vk::DescriptorPoolSize { ty: vk::DescriptorType::UNIFORM_BUFFER, descriptor_count: 1 },
-            vk::DescriptorPoolSize { ty: vk::DescriptorType::STORAGE_BUFFER, descriptor_count: 2 },
+            vk::DescriptorPoolSize { ty: vk::DescriptorType::STORAGE_BUFFER, descriptor_count: 3 },
         ];
         let pool_info = vk::DescriptorPoolCreateInfo::default().max_sets(1).pool_sizes(&sizes);
         // SAFETY: the device is alive.
@@ -43,12 +37,13 @@ impl SceneDescriptors {
             .map_err(vk_err("vkAllocateDescriptorSets"))?[0];
         let info =
             |b: &Buffer| [vk::DescriptorBufferInfo { buffer: b.raw, offset: 0, range: vk::WHOLE_SIZE }];
-        let (f, l, m) = (info(frame), info(lights), info(materials));
+        let [f, l, m, k] = buffers.map(info);
         let set = descriptors.set;
         let writes = [
             (BINDING_FRAME, vk::DescriptorType::UNIFORM_BUFFER, &f),
             (BINDING_LIGHTS, vk::DescriptorType::STORAGE_BUFFER, &l),
             (BINDING_MATERIALS, vk::DescriptorType::STORAGE_BUFFER, &m),
+            (BINDING_LIGHT_PRODUCTS, vk::DescriptorType::STORAGE_BUFFER, &k),
         ]
         .map(|(binding, ty, buffer)| {
             vk::WriteDescriptorSet::default()

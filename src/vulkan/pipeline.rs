@@ -12,7 +12,7 @@ use super::render_pass::{RenderPass, RenderPassDesc};
 use super::shader::{PipelineKind, ShaderModule};
 use crate::error::{Result, vk_err};
 use crate::gpu_types::{FacetedVertex, ObjectPush, ShaderConstants, SmoothVertex};
-use crate::shader_defines::{BINDING_FRAME, BINDING_LIGHTS, BINDING_MATERIALS};
+use crate::shader_defines::{BINDING_FRAME, BINDING_LIGHT_PRODUCTS, BINDING_LIGHTS, BINDING_MATERIALS};
 use crate::shading::Cull;
 
 /// The descriptor set layout and pipeline layout every pipeline shares.
@@ -23,7 +23,8 @@ pub struct PipelineLayout {
 }
 
 impl PipelineLayout {
-    /// Set 0: `Frame` (uniform), `lights[]` and `materials[]` (storage); `Object` push constants.
+    /// Set 0: `Frame` (uniform), `lights[]`, `materials[]` and `light_products[]` (storage);
+    /// `Object` push constants.
     pub fn new(device: &Arc<Device>) -> Result<PipelineLayout> {
         let stages = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
         let binding = |binding, ty| {
@@ -37,6 +38,7 @@ impl PipelineLayout {
             binding(BINDING_FRAME, vk::DescriptorType::UNIFORM_BUFFER),
             binding(BINDING_LIGHTS, vk::DescriptorType::STORAGE_BUFFER),
             binding(BINDING_MATERIALS, vk::DescriptorType::STORAGE_BUFFER),
+            binding(BINDING_LIGHT_PRODUCTS, vk::DescriptorType::STORAGE_BUFFER),
         ];
         let set_info = vk::DescriptorSetLayoutCreateInfo::default().bindings(&bindings);
         // SAFETY: the device is alive; `set_info` points at live locals.

@@ -69,6 +69,7 @@ layout(push_constant, std430) uniform Object {
 layout(constant_id = 0) const uint FLAGS = 0u;        // TERM_* | FLAG_*
 layout(constant_id = 1) const uint LIGHT_COUNT = 0u;  // length of lights[]
 layout(constant_id = 2) const uint LIGHT_KINDS = 0u;  // LIGHT_* of lights 0..15, 2 bits each
+layout(constant_id = 3) const uint LIGHT_AMBIENT = 0u; // bit j: light j (< 16) has I_a,j != 0
 
 bool has_flag(uint flag) {
     return (FLAGS & flag) != 0u;

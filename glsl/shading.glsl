@@ -55,9 +55,9 @@ vec3 view_vector(vec3 p) {
 }
 
 // Light j's term: f_att·f_spot·[k_a·I_a,j + B_j·(k_d·I_d,j·(N·L_j) + k_s·I_s,j·S_j)], with the
-// products k·I of the material and this light in `k`. `kind` is passed apart from the light so
-// that it can be a constant.
-vec3 light_term(Light light, uint kind, LightProduct k, float shininess, vec3 p, vec3 n, vec3 v) {
+// products k·I of the material and this light in `k`. `kind`, and `ambient` (false: I_a,j = 0,
+// so k.ambient is zero and need not be read), are passed apart so that they can be constants.
+vec3 light_term(Light light, uint kind, bool ambient, LightProduct k, float shininess, vec3 p, vec3 n, vec3 v) {
     vec3 l;
     float d = 0.0;
     if (kind == LIGHT_DIRECTIONAL) {
@@ -68,7 +68,7 @@ vec3 light_term(Light light, uint kind, LightProduct k, float shininess, vec3 p,
         l = to_light / d;
     }
     float n_dot_l = dot(n, l);
-    vec3 light_ambient = has_flag(TERM_AMBIENT) ? k.ambient : vec3(0.0);
+    vec3 light_ambient = has_flag(TERM_AMBIENT) && ambient ? k.ambient : vec3(0.0);
     vec3 diffuse = vec3(0.0);
     vec3 specular = vec3(0.0);
     if (n_dot_l > 0.0) { // B_j
@@ -97,11 +97,13 @@ vec3 shade(uint material, vec3 p, vec3 n, vec3 v) {
     [[unroll]] for (uint j = 0u; j < SPECIALISED_LIGHTS; ++j) {
         if (j < LIGHT_COUNT) {
             uint kind = (LIGHT_KINDS >> (2u * j)) & 3u;
-            color += light_term(lights[j], kind, light_products[products + j], m.shininess, p, n, v);
+            bool ambient = ((LIGHT_AMBIENT >> j) & 1u) != 0u;
+            LightProduct k = light_products[products + j];
+            color += light_term(lights[j], kind, ambient, k, m.shininess, p, n, v);
         }
     }
     for (uint j = SPECIALISED_LIGHTS; j < LIGHT_COUNT; ++j) {
-        color += light_term(lights[j], lights[j].kind, light_products[products + j], m.shininess, p, n, v);
+        color += light_term(lights[j], lights[j].kind, true, light_products[products + j], m.shininess, p, n, v);
     }
     return color;
 }

@@ -147,7 +147,7 @@ pub fn gpu_materials(scene: &Scene) -> (Vec<GpuMaterial>, Vec<GpuLightProduct>) 
 
 /// The specialisation constants of `scene`'s pipelines; `clamp` as for [`ShaderConstants::new`].
 pub fn shader_constants(scene: &Scene, clamp: bool) -> ShaderConstants {
-    ShaderConstants::new(scene.shading.flags(), &gpu_lights(scene), clamp)
+    ShaderConstants::new(scene.shading.flags(), &scene.lights, clamp)
 }
 
 /// The shading environment of `scene`: the CPU twin of the frame block and `lights[]`.
@@ -184,5 +184,49 @@ mod tests {
         assert_eq!(list.draws.len(), 1);
         let frame = crate::reference::render(&scene, &Default::default());
         assert_eq!(frame.color.dimensions(), (scene.image.width, scene.image.height));
+    }
+
+    #[test]
+    fn light_products_are_one_row_of_lights_per_material() {
+        let scene = Scene::demo();
+        let (materials, products) = gpu_materials(&scene);
+        let (nm, nl) = (scene.materials.len(), scene.lights.len());
+        assert!(nm > 1 && nl > 1, "the demo has several materials and lights");
+        assert_eq!((materials.len(), products.len()), (nm, nm * nl));
+        for (i, m) in scene.materials.iter().enumerate() {
+            for (j, light) in scene.lights.iter().enumerate() {
+                let k = &products[i * nl + j];
+                assert_eq!(k.diffuse, (m.diffuse * light.diffuse).to_array(), "material {i}, light {j}");
+                assert_eq!(k.specular, (m.specular * light.specular).to_array());
+                assert_eq!(k.ambient, (m.ambient * light.ambient).to_array());
+            }
+            let scene_color = m.emissive + m.ambient * scene.ambient;
+            assert_eq!(materials[i].scene_color, scene_color.to_array());
+            assert_eq!(materials[i].diffuse, m.diffuse.to_array());
+        }
+    }
+
+    #[test]
+    fn terms_that_are_off_leave_the_scene_colour() {
+        let mut scene = Scene::demo();
+        scene.shading.terms = crate::shading::Terms { emissive: false, ..crate::shading::Terms::ALL };
+        let (materials, _) = gpu_materials(&scene);
+        assert_eq!(materials[0].scene_color, (scene.materials[0].ambient * scene.ambient).to_array());
+        scene.shading.terms = crate::shading::Terms::NONE;
+        assert_eq!(gpu_materials(&scene).0[0].scene_color, [0.0; 3]);
+    }
+
+    #[test]
+    fn only_lights_with_an_ambient_intensity_have_their_ambient_read() {
+        let mut scene = Scene::demo();
+        let light = scene.lights[0];
+        scene.lights = vec![light; 20];
+        for j in [1, 3, 17] {
+            scene.lights[j].ambient = glam::Vec3::new(0.0, 0.1, 0.0);
+        }
+        scene.lights.iter_mut().filter(|l| l.ambient.y == 0.0).for_each(|l| l.ambient = glam::Vec3::ZERO);
+        let constants = shader_constants(&scene, true);
+        assert_eq!(constants.light_ambient, 0b1010, "light 17 is past the specialised ones");
+        assert_eq!(constants.light_count, 20);
     }
 }

@@ -20,8 +20,9 @@ pub struct FrameUniforms {
     pub view_back: [f32; 4],
 }
 
-/// The specialisation constants, `constant_id` 0, 1, 2: fixed per pipeline, so lavapipe
-/// compiles only the branches a scene takes (it executes both sides of any other branch).
+/// The specialisation constants, `constant_id` 0 to 3: fixed per pipeline, so lavapipe
+/// compiles only the branches and loads a scene needs (it executes both sides of any other
+/// branch).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Pod, Zeroable)]
 pub struct ShaderConstants {
@@ -31,6 +32,9 @@ pub struct ShaderConstants {
     pub light_count: u32,
     /// `LIGHT_*` of the first [`SPECIALISED_LIGHTS`] lights, 2 bits each, light 0 lowest.
     pub light_kinds: u32,
+    /// Bit `j` set: light `j` (of the first [`SPECIALISED_LIGHTS`]) has an ambient intensity
+    /// `I_a,j`; for the others `k_a·I_a,j` is zero for every material and is not read.
+    pub light_ambient: u32,
 }
 
 /// Lights whose kind is compiled into the pipeline (`SPECIALISED_LIGHTS` in the GLSL).
@@ -103,7 +107,7 @@ pub struct FacetedVertex {
 
 const _: () = {
     assert!(size_of::<FrameUniforms>() == 96);
-    assert!(size_of::<ShaderConstants>() == 12);
+    assert!(size_of::<ShaderConstants>() == 16);
     assert!(size_of::<GpuLight>() == 48);
     assert!(size_of::<GpuMaterial>() == 32);
     assert!(size_of::<GpuLightProduct>() == 48);
@@ -126,16 +130,19 @@ impl FrameUniforms {
 impl ShaderConstants {
     /// The constants for `flags` (`TERM_*` | `FLAG_*` of the shading options) and `lights`;
     /// `clamp` sets `FLAG_CLAMP` (off only for unclamped float output).
-    pub fn new(flags: u32, lights: &[GpuLight], clamp: bool) -> Self {
-        let light_kinds = lights
-            .iter()
-            .take(SPECIALISED_LIGHTS)
-            .enumerate()
-            .fold(0, |kinds, (i, light)| kinds | light.kind << (2 * i));
+    pub fn new(flags: u32, lights: &[Light], clamp: bool) -> Self {
+        let (mut light_kinds, mut light_ambient) = (0, 0);
+        for (j, light) in lights.iter().take(SPECIALISED_LIGHTS).enumerate() {
+            light_kinds |= GpuLight::from(light).kind << (2 * j);
+            if light.ambient != Vec3::ZERO {
+                light_ambient |= 1 << j;
+            }
+        }
         ShaderConstants {
             flags: flags | if clamp { FLAG_CLAMP } else { 0 },
             light_count: lights.len() as u32,
             light_kinds,
+            light_ambient,
         }
     }
 }

@@ -187,7 +187,7 @@ impl Renderer {
     pub fn prepare(&mut self, scene: &Scene) -> Result<GpuScene> {
         let list = DrawList::new(scene, scene.shading.interpolation);
         let lights = gpu_lights(scene);
-        let constants = ShaderConstants::new(scene.shading.flags(), &lights, true);
+        let constants = ShaderConstants::new(scene.shading.flags(), &scene.lights, true);
         let frame = frame_uniforms(scene);
         let (materials, light_products) = gpu_materials(scene);
         let lights_bytes = storage_bytes(&lights);
@@ -344,13 +344,13 @@ impl Drop for Renderer {
     }
 }
 
-/// The pipeline's specialisation constants for drawing `scene` into `options.format`.
 /// The bytes of a storage buffer holding `items`: a storage buffer cannot be empty, so none
 /// (no lights, say) still get one zeroed, unread element.
 fn storage_bytes<T: bytemuck::Pod>(items: &[T]) -> Vec<u8> {
     if items.is_empty() { vec![0u8; size_of::<T>()] } else { bytemuck::cast_slice(items).to_vec() }
 }
 
+/// The pipeline's specialisation constants for drawing `scene` into `options.format`.
 fn shader_constants(scene: &GpuScene, options: &RenderOptions) -> ShaderConstants {
     let mut constants = scene.constants;
     if options.format == PixelFormat::Rgba32Float {

@@ -239,6 +239,8 @@ impl Environment<'_> {
             }
         };
         let n_dot_l = dot(n, l);
+        // The GLSL skips reading `k.ambient` for a light whose `I_a,j` is zero (LIGHT_AMBIENT);
+        // the product is then +0 and adding it changes no bit, so the twin simply adds it.
         let light_ambient = if self.has_flag(TERM_AMBIENT) { k.ambient } else { Vec3::ZERO };
         let mut diffuse = Vec3::ZERO;
         let mut specular = Vec3::ZERO;

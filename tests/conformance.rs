@@ -154,21 +154,25 @@ fn lights() {
             }
         })
         .collect();
-    // Past the 16 lights compiled into the pipeline: the rest come from the plain loop.
+    // Past the 16 lights compiled into the pipeline: the rest come from the plain loop (one of
+    // those with an ambient intensity, which the plain loop always reads).
     let many: String = (0..24)
         .map(|i| {
+            let ambient = if i == 20 { "\nambient = [0.1, 0.1, 0.05]" } else { "" };
             light(
                 "point",
                 &format!(
-                    "position = [{}, 2, {}]\nintensity = 0.12",
+                    "position = [{}, 2, {}]\nintensity = 0.12{ambient}",
                     (i % 5) as f32 - 2.0,
                     (i / 5) as f32 - 2.0
                 ),
             )
         })
         .collect();
-    let per_light_ambient =
-        light("point", "position = [1, 2, 2]\nintensity = 0.8\nambient = [0.4, 0.2, 0.1]");
+    // The second light has an ambient intensity and the first none: the pipeline reads k_a·I_a,j
+    // only for lights whose I_a,j is not zero.
+    let per_light_ambient = light("directional", "direction = [-0.5, -1, -0.4]\nintensity = 0.3")
+        + &light("point", "position = [1, 2, 2]\nintensity = 0.8\nambient = [0.4, 0.2, 0.1]");
     let bright = light("point", "position = [0.5, 1.8, 1.2]\nintensity = 4\n");
     let directional_attenuation =
         light("directional", "direction = [0.3, -1, -0.8]\nintensity = 0.8\nattenuation = [0.5, 0.3, 0.2]");

@@ -101,7 +101,7 @@ impl Pipeline {
         let vert = ShaderModule::new(device, vert_spv, &format!("{name}.vert"))?;
         let frag = ShaderModule::new(device, frag_spv, &format!("{name}.frag"))?;
         let entries =
-            [0, 1, 2].map(|id| vk::SpecializationMapEntry { constant_id: id, offset: 4 * id, size: 4 });
+            [0, 1, 2, 3].map(|id| vk::SpecializationMapEntry { constant_id: id, offset: 4 * id, size: 4 });
         let constants = bytemuck::bytes_of(&desc.constants);
         let spec = vk::SpecializationInfo::default().map_entries(&entries).data(constants);
         let stage = |stage, module| {

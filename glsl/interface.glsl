@@ -60,12 +60,13 @@ layout(set = 0, binding = BINDING_LIGHT_PRODUCTS, std430) readonly buffer LightP
 layout(push_constant, std430) uniform Object {
     mat4 model;          // object -> world
     mat3 normal_matrix;  // inverse transpose of model's upper 3x3
-    uint material;       // index into materials[]
+    uint material;       // index into materials[] (and row of light_products[])
 } object;
 
 // Fixed when a pipeline is created. lavapipe executes both sides of every branch, so a
-// scene's options and light kinds are compiled in: each pipeline keeps only the code its scene
-// needs (measured: Phong frames 2.4x -> about 1.55x the unlit baseline on the bunny).
+// scene's options and light kinds are compiled in: each pipeline keeps only the code and the
+// loads its scene needs (measured: Phong frames 2.4x -> about 1.55x the unlit baseline on the
+// bunny; with the light products, about 1.33x).
 layout(constant_id = 0) const uint FLAGS = 0u;        // TERM_* | FLAG_*
 layout(constant_id = 1) const uint LIGHT_COUNT = 0u;  // length of lights[]
 layout(constant_id = 2) const uint LIGHT_KINDS = 0u;  // LIGHT_* of lights 0..15, 2 bits each

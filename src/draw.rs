@@ -188,7 +188,14 @@ mod tests {
 
     #[test]
     fn light_products_are_one_row_of_lights_per_material() {
-        let scene = Scene::demo();
+        let mut scene = Scene::demo();
+        // Three different intensities per light, so that a product with the wrong one shows.
+        for (j, light) in scene.lights.iter_mut().enumerate() {
+            let s = j as f32 + 1.0;
+            light.ambient = Vec3::new(0.1, 0.2, 0.3) * s;
+            light.diffuse = Vec3::new(0.7, 0.5, 0.3) * s;
+            light.specular = Vec3::new(0.2, 0.9, 0.4) * s;
+        }
         let (materials, products) = gpu_materials(&scene);
         let (nm, nl) = (scene.materials.len(), scene.lights.len());
         assert!(nm > 1 && nl > 1, "the demo has several materials and lights");
@@ -219,12 +226,12 @@ mod tests {
     #[test]
     fn only_lights_with_an_ambient_intensity_have_their_ambient_read() {
         let mut scene = Scene::demo();
-        let light = scene.lights[0];
+        let mut light = scene.lights[0];
+        light.ambient = Vec3::ZERO;
         scene.lights = vec![light; 20];
         for j in [1, 3, 17] {
-            scene.lights[j].ambient = glam::Vec3::new(0.0, 0.1, 0.0);
+            scene.lights[j].ambient = Vec3::new(0.0, 0.1, 0.0);
         }
-        scene.lights.iter_mut().filter(|l| l.ambient.y == 0.0).for_each(|l| l.ambient = glam::Vec3::ZERO);
         let constants = shader_constants(&scene, true);
         assert_eq!(constants.light_ambient, 0b1010, "light 17 is past the specialised ones");
         assert_eq!(constants.light_count, 20);

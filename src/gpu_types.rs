@@ -133,7 +133,7 @@ impl ShaderConstants {
     pub fn new(flags: u32, lights: &[Light], clamp: bool) -> Self {
         let (mut light_kinds, mut light_ambient) = (0, 0);
         for (j, light) in lights.iter().take(SPECIALISED_LIGHTS).enumerate() {
-            light_kinds |= GpuLight::from(light).kind << (2 * j);
+            light_kinds |= kind(light) << (2 * j);
             if light.ambient != Vec3::ZERO {
                 light_ambient |= 1 << j;
             }
@@ -147,21 +147,27 @@ impl ShaderConstants {
     }
 }
 
+/// The `LIGHT_*` code of `light`'s kind.
+fn kind(light: &Light) -> u32 {
+    match light.kind {
+        LightKind::Directional { .. } => LIGHT_DIRECTIONAL,
+        LightKind::Point { .. } => LIGHT_POINT,
+        LightKind::Spot { .. } => LIGHT_SPOT,
+    }
+}
+
 impl From<&Light> for GpuLight {
     fn from(light: &Light) -> Self {
         let a = light.attenuation;
-        let mut g = GpuLight { attenuation: [a.a, a.b, a.c], ..Zeroable::zeroed() };
+        let mut g = GpuLight { kind: kind(light), attenuation: [a.a, a.b, a.c], ..Zeroable::zeroed() };
         match light.kind {
             LightKind::Directional { direction } => {
-                g.kind = LIGHT_DIRECTIONAL;
                 g.direction = direction.to_array();
             }
             LightKind::Point { position } => {
-                g.kind = LIGHT_POINT;
                 g.position = position.to_array();
             }
             LightKind::Spot { position, direction, cone } => {
-                g.kind = LIGHT_SPOT;
                 g.position = position.to_array();
                 g.direction = direction.to_array();
                 g.cos_cutoff = cone.cos_cutoff;

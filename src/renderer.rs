@@ -12,7 +12,7 @@ use std::sync::Arc;
 
 use ash::vk;
 
-use crate::draw::{Draw, DrawList, frame_uniforms, gpu_lights, gpu_materials};
+use crate::draw::{self, Draw, DrawList, frame_uniforms, gpu_lights, gpu_materials};
 use crate::error::{Error, Result};
 use crate::frame::{Frame, PixelFormat, RenderOptions};
 use crate::gpu_types::ShaderConstants;
@@ -187,7 +187,7 @@ impl Renderer {
     pub fn prepare(&mut self, scene: &Scene) -> Result<GpuScene> {
         let list = DrawList::new(scene, scene.shading.interpolation);
         let lights = gpu_lights(scene);
-        let constants = ShaderConstants::new(scene.shading.flags(), &scene.lights, true);
+        let constants = draw::shader_constants(scene, true);
         let frame = frame_uniforms(scene);
         let (materials, light_products) = gpu_materials(scene);
         let lights_bytes = storage_bytes(&lights);

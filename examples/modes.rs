@@ -1,5 +1,5 @@
-//! The three interpolation modes of one scene, side by side into `modes.png`, with one
-//! prepared upload per mode and the render passes and targets reused between them.
+//! The three interpolation modes of one scene, side by side into `modes.png`: the geometry is
+//! uploaded once for all three, and only the pipeline changes between frames.
 //!
 //! `cargo run --release --example modes [SCENE.toml | MESH.obj]`
 
@@ -18,12 +18,10 @@ fn main() -> vkshade::Result<()> {
     let (w, h) = (scene.image.width, scene.image.height);
     let mut renderer = Renderer::new(&RendererDesc::default())?;
     let mut strip = RgbaImage::new(3 * w, h);
-    for (i, mode) in
-        [Interpolation::Faceted, Interpolation::Gouraud, Interpolation::Phong].into_iter().enumerate()
-    {
+    let gpu = renderer.prepare_for(&scene, &Interpolation::ALL)?;
+    for (i, mode) in Interpolation::ALL.into_iter().enumerate() {
         scene.shading.interpolation = mode;
-        let gpu = renderer.prepare(&scene)?;
-        let frame = renderer.draw(&gpu, &RenderOptions::default())?;
+        let frame = renderer.draw(&gpu, &scene, &RenderOptions::default())?;
         strip.copy_from(frame.color.as_rgba8().expect("8-bit"), w * i as u32, 0).expect("fits");
     }
     vkshade::output::save(&vkshade::frame::Pixels::Rgba8(strip), "modes.png".as_ref())?;

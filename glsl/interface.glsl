@@ -3,7 +3,7 @@
 // The data every pipeline sees: specialisation constants, one uniform block, three storage
 // buffers and the push constants. Twin: src/gpu_types.rs (#[repr(C)] structs with the same
 // fields, in the same order, and `ShaderConstants`).
-// The constants (TERM_*, FLAG_*, LIGHT_*, BINDING_*) come from src/shader_defines.rs via -D.
+// The constants (TERM_*, FLAG_*, LIGHT_*, SPECIALISED_LIGHTS, BINDING_*) come from src/shader_defines.rs via -D.
 //
 // Space: all lighting happens in world space. Clip space is Vulkan's (y down, z in 0..1).
 
@@ -69,8 +69,8 @@ layout(push_constant, std430) uniform Object {
 // bunny; with the light products, about 1.33x).
 layout(constant_id = 0) const uint FLAGS = 0u;        // TERM_* | FLAG_*
 layout(constant_id = 1) const uint LIGHT_COUNT = 0u;  // length of lights[]
-layout(constant_id = 2) const uint LIGHT_KINDS = 0u;  // LIGHT_* of lights 0..15, 2 bits each
-layout(constant_id = 3) const uint LIGHT_AMBIENT = 0u; // bit j: light j (< 16) has I_a,j != 0
+layout(constant_id = 2) const uint LIGHT_KINDS = 0u;  // LIGHT_* of the first SPECIALISED_LIGHTS lights, 2 bits each
+layout(constant_id = 3) const uint LIGHT_AMBIENT = 0u; // bit j: light j (< SPECIALISED_LIGHTS) has I_a,j != 0
 
 bool has_flag(uint flag) {
     return (FLAGS & flag) != 0u;

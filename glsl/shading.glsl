@@ -83,18 +83,15 @@ vec3 light_term(Light light, uint kind, bool ambient, LightProduct k, float shin
     return f * (light_ambient + (diffuse + specular));
 }
 
-// Lights whose kind is a specialisation constant (see LIGHT_KINDS).
-const uint SPECIALISED_LIGHTS = 16u;
-
 // The unclamped intensity I of material `material` at point p with unit normal n and unit view
 // vector v.
 vec3 shade(uint material, vec3 p, vec3 n, vec3 v) {
     Material m = materials[material];
     uint products = material * LIGHT_COUNT;
     vec3 color = m.scene_color; // k_e + k_a·I_La
-    // The first lights unrolled, each reading its light at a constant offset with its kind
-    // known; any further ones in a plain loop. Either way summed in order, j = 0, 1, 2, ...
-    [[unroll]] for (uint j = 0u; j < SPECIALISED_LIGHTS; ++j) {
+    // The first SPECIALISED_LIGHTS (src/shader_defines.rs) unrolled, each reading its light at a
+    // constant offset with its kind known; any further ones in a plain loop. Either way summed in order, j = 0, 1, 2, ...
+    [[unroll]] for (uint j = 0u; j < uint(SPECIALISED_LIGHTS); ++j) {
         if (j < LIGHT_COUNT) {
             uint kind = (LIGHT_KINDS >> (2u * j)) & 3u;
             bool ambient = ((LIGHT_AMBIENT >> j) & 1u) != 0u;
@@ -102,7 +99,7 @@ vec3 shade(uint material, vec3 p, vec3 n, vec3 v) {
             color += light_term(lights[j], kind, ambient, k, m.shininess, p, n, v);
         }
     }
-    for (uint j = SPECIALISED_LIGHTS; j < LIGHT_COUNT; ++j) {
+    for (uint j = uint(SPECIALISED_LIGHTS); j < LIGHT_COUNT; ++j) {
         color += light_term(lights[j], lights[j].kind, true, light_products[products + j], m.shininess, p, n, v);
     }
     return color;

@@ -1,19 +1,19 @@
-//! What gets drawn: the vertex and index data of every mesh and one draw per (object,
-//! material group). Both renderers — the Vulkan one and the CPU reference — draw exactly
-//! this list, so they see identical bytes.
+//! What gets drawn: the vertex and index data of every mesh a scene places, and one draw per
+//! (object, material group). Both renderers — the Vulkan one and the CPU reference — draw
+//! exactly this, so they see identical bytes.
+//!
+//! The geometry lives as long as the scene's meshes ([`Geometries`]: one entry per distinct
+//! mesh and winding); the draws are per view ([`draws`]), because an object's transform and
+//! material are values a view may change without touching a mesh.
 
-use std::collections::HashMap;
 use std::sync::Arc;
 
 use glam::Vec3;
 
-use crate::gpu_types::{
-    FacetedVertex, FrameUniforms, GpuLight, GpuLightProduct, GpuMaterial, ObjectPush, ShaderConstants,
-    SmoothVertex,
-};
+use crate::gpu_types::{FacetedVertex, ObjectPush, SmoothVertex};
 use crate::mesh::Mesh;
 use crate::scene::Scene;
-use crate::shading::{Environment, Interpolation, MaterialProducts};
+use crate::shading::Interpolation;
 
 /// The vertex data of one mesh, as uploaded.
 #[derive(Debug, Clone)]
@@ -37,7 +37,69 @@ pub struct Draw {
     pub push: ObjectPush,
 }
 
-/// Every draw of a scene, in scene order.
+/// The distinct (mesh, mirrored) pairs of a scene's objects, in first-use order: what a
+/// [`Geometry`] is made for. Holds the meshes, so that their identity (the `Arc`'s address)
+/// cannot be reused by another mesh while these exist.
+#[derive(Debug, Clone, Default)]
+pub struct Geometries {
+    keys: Vec<(Arc<Mesh>, bool)>,
+}
+
+impl Geometries {
+    /// The geometries `scene`'s objects need.
+    pub fn of(scene: &Scene) -> Geometries {
+        let mut g = Geometries::default();
+        for object in &scene.objects {
+            let mirrored = object.transform.mirrors();
+            if g.index(&object.mesh, mirrored).is_none() {
+                g.keys.push((object.mesh.clone(), mirrored));
+            }
+        }
+        g
+    }
+
+    /// The index of `mesh` drawn `mirrored`, if it is one of these.
+    pub fn index(&self, mesh: &Arc<Mesh>, mirrored: bool) -> Option<usize> {
+        self.keys.iter().position(|(m, r)| Arc::ptr_eq(m, mesh) && *r == mirrored)
+    }
+
+    /// Whether every object of `scene` has its geometry here.
+    pub fn covers(&self, scene: &Scene) -> bool {
+        scene.objects.iter().all(|o| self.index(&o.mesh, o.transform.mirrors()).is_some())
+    }
+
+    /// The vertex data of each, in order; faceted vertices only if `faceted`.
+    pub fn build(&self, faceted: bool) -> Vec<Geometry> {
+        self.keys.iter().map(|(mesh, mirrored)| Geometry::new(mesh, *mirrored, faceted)).collect()
+    }
+}
+
+/// The draws of `scene`: one per non-empty (object, material group), in scene order, indexing
+/// `geometries`. Panics if an object's mesh is not among them (see [`Geometries::covers`]).
+pub fn draws(scene: &Scene, geometries: &Geometries) -> Vec<Draw> {
+    let mut draws = Vec::new();
+    for object in &scene.objects {
+        let geometry = geometries
+            .index(&object.mesh, object.transform.mirrors())
+            .expect("the scene's meshes are the ones its geometry was made for");
+        let model = object.transform.matrix();
+        let normal_matrix = object.transform.normal_matrix();
+        for (group, &material) in object.mesh.groups.iter().zip(&object.materials) {
+            if group.count == 0 {
+                continue; // nothing to draw, and an empty range has no vertex bounds
+            }
+            draws.push(Draw {
+                geometry,
+                first: group.first,
+                count: group.count,
+                push: ObjectPush::new(model, normal_matrix, material),
+            });
+        }
+    }
+    draws
+}
+
+/// Everything of a scene drawn in one mode: its geometry and draws (the CPU reference's input).
 #[derive(Debug, Clone)]
 pub struct DrawList {
     pub interpolation: Interpolation,
@@ -48,37 +110,15 @@ pub struct DrawList {
 impl DrawList {
     /// The draw list of `scene` in `interpolation` mode.
     pub fn new(scene: &Scene, interpolation: Interpolation) -> DrawList {
-        let mut geometries = Vec::new();
-        let mut by_mesh: HashMap<(*const Mesh, bool), usize> = HashMap::new();
-        let mut draws = Vec::new();
-        for object in &scene.objects {
-            let mirrored = object.transform.mirrors();
-            let key = (Arc::as_ptr(&object.mesh), mirrored);
-            let geometry = *by_mesh.entry(key).or_insert_with(|| {
-                geometries.push(Geometry::new(&object.mesh, mirrored, interpolation));
-                geometries.len() - 1
-            });
-            let model = object.transform.matrix();
-            let normal_matrix = object.transform.normal_matrix();
-            for (group, &material) in object.mesh.groups.iter().zip(&object.materials) {
-                if group.count == 0 {
-                    continue; // nothing to draw, and an empty range has no vertex bounds
-                }
-                draws.push(Draw {
-                    geometry,
-                    first: group.first,
-                    count: group.count,
-                    push: ObjectPush::new(model, normal_matrix, material),
-                });
-            }
-        }
-        DrawList { interpolation, geometries, draws }
+        let keys = Geometries::of(scene);
+        let geometries = keys.build(interpolation == Interpolation::Faceted);
+        DrawList { interpolation, geometries, draws: draws(scene, &keys) }
     }
 }
 
 impl Geometry {
-    /// Vertex data of `mesh`; faceted vertices only when `interpolation` is faceted.
-    pub fn new(mesh: &Mesh, mirrored: bool, interpolation: Interpolation) -> Geometry {
+    /// Vertex data of `mesh`; faceted vertices only if `faceted`.
+    pub fn new(mesh: &Mesh, mirrored: bool, faceted: bool) -> Geometry {
         let vertices = mesh
             .positions
             .iter()
@@ -89,11 +129,7 @@ impl Geometry {
         if mirrored {
             indices.chunks_exact_mut(3).for_each(|t| t.swap(1, 2));
         }
-        let faceted = if interpolation == Interpolation::Faceted {
-            faceted_vertices(mesh, &indices)
-        } else {
-            Vec::new()
-        };
+        let faceted = if faceted { faceted_vertices(mesh, &indices) } else { Vec::new() };
         Geometry { vertices, indices, faceted }
     }
 }
@@ -121,46 +157,6 @@ fn faceted_vertices(mesh: &Mesh, indices: &[u32]) -> Vec<FacetedVertex> {
     out
 }
 
-/// Per-frame constants of `scene`, as the shaders read them.
-pub fn frame_uniforms(scene: &Scene) -> FrameUniforms {
-    FrameUniforms::new(scene.camera.view_proj(scene.aspect()), scene.camera.eye, scene.camera.backward())
-}
-
-/// `lights[]` of `scene`, as the shaders read it.
-pub fn gpu_lights(scene: &Scene) -> Vec<GpuLight> {
-    scene.lights.iter().map(GpuLight::from).collect()
-}
-
-/// Every material of `scene` with the scene's intensities multiplied in, in material order.
-pub fn material_products(scene: &Scene) -> Vec<MaterialProducts> {
-    let env = environment(scene);
-    scene.materials.iter().map(|m| env.products(m)).collect()
-}
-
-/// `materials[]` and `light_products[]` of `scene`, as the shaders read them.
-pub fn gpu_materials(scene: &Scene) -> (Vec<GpuMaterial>, Vec<GpuLightProduct>) {
-    let products = material_products(scene);
-    let materials = scene.materials.iter().zip(&products).map(|(m, p)| GpuMaterial::new(m, p)).collect();
-    let light_products = products.iter().flat_map(|p| p.lights.iter().map(GpuLightProduct::from)).collect();
-    (materials, light_products)
-}
-
-/// The specialisation constants of `scene`'s pipelines; `clamp` as for [`ShaderConstants::new`].
-pub fn shader_constants(scene: &Scene, clamp: bool) -> ShaderConstants {
-    ShaderConstants::new(scene.shading.flags(), &scene.lights, clamp)
-}
-
-/// The shading environment of `scene`: the CPU twin of the frame block and `lights[]`.
-pub fn environment(scene: &Scene) -> Environment<'_> {
-    Environment {
-        ambient: scene.ambient,
-        lights: &scene.lights,
-        flags: scene.shading.flags(),
-        eye: scene.camera.eye,
-        view_back: scene.camera.backward(),
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -184,56 +180,5 @@ mod tests {
         assert_eq!(list.draws.len(), 1);
         let frame = crate::reference::render(&scene, &Default::default());
         assert_eq!(frame.color.dimensions(), (scene.image.width, scene.image.height));
-    }
-
-    #[test]
-    fn light_products_are_one_row_of_lights_per_material() {
-        let mut scene = Scene::demo();
-        // Three different intensities per light, so that a product with the wrong one shows.
-        for (j, light) in scene.lights.iter_mut().enumerate() {
-            let s = j as f32 + 1.0;
-            light.ambient = Vec3::new(0.1, 0.2, 0.3) * s;
-            light.diffuse = Vec3::new(0.7, 0.5, 0.3) * s;
-            light.specular = Vec3::new(0.2, 0.9, 0.4) * s;
-        }
-        let (materials, products) = gpu_materials(&scene);
-        let (nm, nl) = (scene.materials.len(), scene.lights.len());
-        assert!(nm > 1 && nl > 1, "the demo has several materials and lights");
-        assert_eq!((materials.len(), products.len()), (nm, nm * nl));
-        for (i, m) in scene.materials.iter().enumerate() {
-            for (j, light) in scene.lights.iter().enumerate() {
-                let k = &products[i * nl + j];
-                assert_eq!(k.diffuse, (m.diffuse * light.diffuse).to_array(), "material {i}, light {j}");
-                assert_eq!(k.specular, (m.specular * light.specular).to_array());
-                assert_eq!(k.ambient, (m.ambient * light.ambient).to_array());
-            }
-            let scene_color = m.emissive + m.ambient * scene.ambient;
-            assert_eq!(materials[i].scene_color, scene_color.to_array());
-            assert_eq!(materials[i].diffuse, m.diffuse.to_array());
-        }
-    }
-
-    #[test]
-    fn terms_that_are_off_leave_the_scene_colour() {
-        let mut scene = Scene::demo();
-        scene.shading.terms = crate::shading::Terms { emissive: false, ..crate::shading::Terms::ALL };
-        let (materials, _) = gpu_materials(&scene);
-        assert_eq!(materials[0].scene_color, (scene.materials[0].ambient * scene.ambient).to_array());
-        scene.shading.terms = crate::shading::Terms::NONE;
-        assert_eq!(gpu_materials(&scene).0[0].scene_color, [0.0; 3]);
-    }
-
-    #[test]
-    fn only_lights_with_an_ambient_intensity_have_their_ambient_read() {
-        let mut scene = Scene::demo();
-        let mut light = scene.lights[0];
-        light.ambient = Vec3::ZERO;
-        scene.lights = vec![light; 20];
-        for j in [1, 3, 17] {
-            scene.lights[j].ambient = Vec3::new(0.0, 0.1, 0.0);
-        }
-        let constants = shader_constants(&scene, true);
-        assert_eq!(constants.light_ambient, 0b1010, "light 17 is past the specialised ones");
-        assert_eq!(constants.light_count, 20);
     }
 }

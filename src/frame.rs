@@ -1,4 +1,5 @@
-//! What a render produces, whichever renderer made it: colour (and optionally depth) pixels.
+//! What a render produces, whichever renderer made it: colour (and optionally depth) pixels,
+//! owned ([`Frame`], [`Pixels`]) or borrowed in place ([`PixelView`]).
 
 use image::{Rgba32FImage, RgbaImage};
 
@@ -55,6 +56,56 @@ impl Pixels {
         match self {
             Pixels::Rgba8(i) => Some(i),
             Pixels::Rgba32F(_) => None,
+        }
+    }
+}
+
+/// Colour pixels borrowed from wherever they are (a [`Pixels`], a mapped readback buffer):
+/// tightly packed rows, row 0 at the top, RGBA8 or RGBA32F in native byte order.
+#[derive(Debug, Clone, Copy)]
+pub struct PixelView<'a> {
+    pub width: u32,
+    pub height: u32,
+    pub format: PixelFormat,
+    pub bytes: &'a [u8],
+}
+
+impl<'a> PixelView<'a> {
+    /// A view of `bytes`, which must hold exactly `width`×`height` pixels of `format`.
+    pub fn new(width: u32, height: u32, format: PixelFormat, bytes: &'a [u8]) -> PixelView<'a> {
+        let pixel = match format {
+            PixelFormat::Rgba8 => 4,
+            PixelFormat::Rgba32Float => 16,
+        };
+        assert_eq!(bytes.len(), width as usize * height as usize * pixel, "{width}x{height} pixels");
+        PixelView { width, height, format, bytes }
+    }
+
+    /// An owned copy.
+    pub fn to_pixels(&self) -> Pixels {
+        match self.format {
+            PixelFormat::Rgba8 => Pixels::Rgba8(
+                RgbaImage::from_raw(self.width, self.height, self.bytes.to_vec()).expect("size checked"),
+            ),
+            PixelFormat::Rgba32Float => {
+                let floats: Vec<f32> = bytemuck::pod_collect_to_vec(self.bytes);
+                Pixels::Rgba32F(
+                    Rgba32FImage::from_raw(self.width, self.height, floats).expect("size checked"),
+                )
+            }
+        }
+    }
+}
+
+impl Pixels {
+    /// The pixels, borrowed.
+    pub fn view(&self) -> PixelView<'_> {
+        let (w, h) = self.dimensions();
+        match self {
+            Pixels::Rgba8(i) => PixelView::new(w, h, PixelFormat::Rgba8, i.as_raw()),
+            Pixels::Rgba32F(i) => {
+                PixelView::new(w, h, PixelFormat::Rgba32Float, bytemuck::cast_slice(i.as_raw()))
+            }
         }
     }
 }

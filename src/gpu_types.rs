@@ -8,7 +8,7 @@ use glam::{Mat3, Mat4, Vec3};
 
 use crate::light::{Light, LightKind};
 use crate::material::Material;
-use crate::shader_defines::{FLAG_CLAMP, LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT};
+use crate::shader_defines::{FLAG_CLAMP, LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT, SPECIALISED_LIGHTS};
 use crate::shading::{LightProduct, MaterialProducts};
 
 /// The `Frame` uniform block.
@@ -36,9 +36,6 @@ pub struct ShaderConstants {
     /// `I_a,j`; for the others `k_a·I_a,j` is zero for every material and is not read.
     pub light_ambient: u32,
 }
-
-/// Lights whose kind is compiled into the pipeline (`SPECIALISED_LIGHTS` in the GLSL).
-pub const SPECIALISED_LIGHTS: usize = 16;
 
 /// One element of `lights[]`: where the light is and how it falls off (its intensities are in
 /// [`GpuLightProduct`]).
@@ -132,7 +129,7 @@ impl ShaderConstants {
     /// `clamp` sets `FLAG_CLAMP` (off only for unclamped float output).
     pub fn new(flags: u32, lights: &[Light], clamp: bool) -> Self {
         let (mut light_kinds, mut light_ambient) = (0, 0);
-        for (j, light) in lights.iter().take(SPECIALISED_LIGHTS).enumerate() {
+        for (j, light) in lights.iter().take(SPECIALISED_LIGHTS as usize).enumerate() {
             light_kinds |= kind(light) << (2 * j);
             if light.ambient != Vec3::ZERO {
                 light_ambient |= 1 << j;

@@ -41,15 +41,15 @@
 
 #![deny(unsafe_op_in_unsafe_fn)]
 
-pub mod bench;
+pub mod attachments;
 pub mod camera;
-pub mod cli;
 pub mod compare;
 pub mod conformance;
-pub mod draw;
+pub(crate) mod draw;
 pub mod error;
+pub(crate) mod fmath;
 pub mod frame;
-pub mod gpu_types;
+pub(crate) mod gpu_types;
 pub mod light;
 pub mod material;
 pub mod mesh;
@@ -57,8 +57,9 @@ pub mod output;
 pub mod reference;
 pub mod renderer;
 pub mod scene;
-pub mod shader_defines;
+pub(crate) mod shader_defines;
 pub mod shading;
+pub(crate) mod view;
 pub mod vulkan;
 
 pub use error::{Error, InputError, Result};

@@ -2,10 +2,12 @@
 //! Exit status: 0 success, 1 failure, 2 a malformed command line.
 
 use clap::Parser;
+
+mod app;
 use clap::error::ErrorKind;
 
 fn main() {
-    let cli = match vkshade::cli::Cli::try_parse() {
+    let cli = match app::Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) => e.exit(),
         Err(e) if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => e.exit(),
@@ -16,7 +18,7 @@ fn main() {
             std::process::exit(2);
         }
     };
-    if let Err(e) = vkshade::cli::run(cli) {
+    if let Err(e) = app::run(cli) {
         eprintln!("error: {e}");
         std::process::exit(1);
     }

@@ -6,11 +6,12 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU32, Ordering};
 
+use image::codecs::openexr::OpenExrEncoder;
 use image::codecs::png::{CompressionType, FilterType, PngEncoder};
 use image::{ExtendedColorType, ImageEncoder};
 
 use crate::error::{Error, InputError, Result};
-use crate::frame::{PixelFormat, Pixels};
+use crate::frame::{PixelFormat, PixelView, Pixels};
 
 /// The kinds of file vkshade writes, by extension.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -45,25 +46,31 @@ impl OutputKind {
 
 /// Encodes `pixels` for `path` (PNG for 8-bit pixels, EXR for float) and writes atomically.
 pub fn save(pixels: &Pixels, path: &Path) -> Result<()> {
+    save_view(pixels.view(), path)
+}
+
+/// [`save`] for borrowed pixels (a rendered frame's mapped readback, say).
+pub fn save_view(pixels: PixelView, path: &Path) -> Result<()> {
     let bytes = encode(pixels, path)?;
     write_atomic(path, &bytes)
 }
 
-/// The encoded file: PNG for 8-bit pixels, OpenEXR for float pixels.
-pub fn encode(pixels: &Pixels, path: &Path) -> Result<Vec<u8>> {
+/// The encoded file: PNG for 8-bit pixels, OpenEXR for float pixels (`path` names it in errors).
+pub fn encode(pixels: PixelView, path: &Path) -> Result<Vec<u8>> {
     let mut bytes = Vec::new();
     let fail = |e: image::ImageError| Error::Encode { path: path.to_path_buf(), message: e.to_string() };
-    match pixels {
-        Pixels::Rgba8(img) => {
+    let (w, h) = (pixels.width, pixels.height);
+    match pixels.format {
+        PixelFormat::Rgba8 => {
             // Fast deflate with the Sub filter: a 1920×1080 render encodes in a few tens of
             // milliseconds, files about 1.5× the size of the slowest setting.
             PngEncoder::new_with_quality(&mut bytes, CompressionType::Fast, FilterType::Sub)
-                .write_image(img.as_raw(), img.width(), img.height(), ExtendedColorType::Rgba8)
+                .write_image(pixels.bytes, w, h, ExtendedColorType::Rgba8)
                 .map_err(fail)?;
         }
-        Pixels::Rgba32F(img) => {
-            image::DynamicImage::ImageRgba32F(img.clone())
-                .write_to(&mut std::io::Cursor::new(&mut bytes), image::ImageFormat::OpenExr)
+        PixelFormat::Rgba32Float => {
+            OpenExrEncoder::new(std::io::Cursor::new(&mut bytes))
+                .write_image(pixels.bytes, w, h, ExtendedColorType::Rgba32F)
                 .map_err(fail)?;
         }
     }

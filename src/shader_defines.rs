@@ -28,6 +28,10 @@ pub const LIGHT_POINT: u32 = 1;
 /// `Light::kind` for a spot light.
 pub const LIGHT_SPOT: u32 = 2;
 
+/// Lights whose kind (and whether they have an ambient intensity) is a specialisation
+/// constant; any further lights are read in a plain loop.
+pub const SPECIALISED_LIGHTS: u32 = 16;
+
 /// Descriptor set 0, binding of the `Frame` uniform buffer.
 pub const BINDING_FRAME: u32 = 0;
 /// Descriptor set 0, binding of the `Light` storage buffer.
@@ -38,6 +42,7 @@ pub const BINDING_MATERIALS: u32 = 2;
 pub const BINDING_LIGHT_PRODUCTS: u32 = 3;
 
 /// Every constant above, by the name the GLSL sees.
+#[allow(dead_code)] // read by build.rs, which `include!`s this file
 pub const SHADER_DEFINES: &[(&str, u32)] = &[
     ("TERM_EMISSIVE", TERM_EMISSIVE),
     ("TERM_AMBIENT", TERM_AMBIENT),
@@ -50,6 +55,7 @@ pub const SHADER_DEFINES: &[(&str, u32)] = &[
     ("LIGHT_DIRECTIONAL", LIGHT_DIRECTIONAL),
     ("LIGHT_POINT", LIGHT_POINT),
     ("LIGHT_SPOT", LIGHT_SPOT),
+    ("SPECIALISED_LIGHTS", SPECIALISED_LIGHTS),
     ("BINDING_FRAME", BINDING_FRAME),
     ("BINDING_LIGHTS", BINDING_LIGHTS),
     ("BINDING_MATERIALS", BINDING_MATERIALS),

@@ -39,8 +39,10 @@ pub struct Shading {
     pub terms: Terms,
 }
 
-/// The three interpolation modes, one graphics pipeline each.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+/// The three interpolation modes, one graphics pipeline each: the one type for the mode, from
+/// the scene file (`interpolation = "gouraud"`) and the command line to the pipeline.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum Interpolation {
     /// Each triangle lit once, at its centroid, with its geometric normal: one colour per
     /// triangle.
@@ -50,6 +52,38 @@ pub enum Interpolation {
     /// Position and normal interpolated, the normal renormalised and the model evaluated per
     /// fragment.
     Phong,
+}
+
+impl Interpolation {
+    /// Every mode, in the lecture's order.
+    pub const ALL: [Interpolation; 3] =
+        [Interpolation::Faceted, Interpolation::Gouraud, Interpolation::Phong];
+
+    /// The name a scene file and the command line use.
+    pub fn name(self) -> &'static str {
+        match self {
+            Interpolation::Faceted => "faceted",
+            Interpolation::Gouraud => "gouraud",
+            Interpolation::Phong => "phong",
+        }
+    }
+}
+
+impl std::fmt::Display for Interpolation {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for Interpolation {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        Interpolation::ALL.into_iter().find(|m| m.name() == s).ok_or_else(|| {
+            let known: Vec<&str> = Interpolation::ALL.iter().map(|m| m.name()).collect();
+            format!("unknown interpolation `{s}` (known: {})", known.join(", "))
+        })
+    }
 }
 
 /// The specular factor `S_j`.
@@ -306,7 +340,7 @@ pub fn power(x: f32, e: f32) -> f32 {
 
 /// GLSL `pow`, as the reference evaluates it: llvmpipe's `exp2(log2(x)·e)` polynomials.
 fn pow(x: f32, e: f32) -> f32 {
-    crate::reference::fmath::pow(x, e)
+    crate::fmath::pow(x, e)
 }
 
 /// GLSL `dot` in the order drivers evaluate it: `(x·x' + y·y') + z·z'`.

@@ -32,17 +32,72 @@ fn a_prepared_scene_draws_many_times_in_every_format() {
             let png = RenderOptions::default();
             let exr = RenderOptions { format: PixelFormat::Rgba32Float, read_depth: false };
             let depth = RenderOptions { read_depth: true, ..png };
-            let first = r.draw(&gpu, &png).unwrap();
+            let first = r.draw(&gpu, &scene, &png).unwrap();
             for _ in 0..5 {
-                assert_eq!(r.draw(&gpu, &png).unwrap(), first);
-                assert!(r.draw(&gpu, &exr).unwrap().color.as_rgba8().is_none());
+                assert_eq!(r.draw(&gpu, &scene, &png).unwrap(), first);
+                assert!(r.draw(&gpu, &scene, &exr).unwrap().color.as_rgba8().is_none());
             }
             scene.image.samples = 1;
-            let single = r.prepare(&scene).unwrap();
-            let d = r.draw(&single, &depth).unwrap().depth.expect("depth read back");
+            let d = r.draw(&gpu, &scene, &depth).unwrap().depth.expect("depth read back");
             assert!(d.iter().any(|&z| z < 1.0) && d.contains(&1.0), "sphere over cleared depth");
             scene.image.samples = 4;
         }
+    });
+}
+
+#[test]
+fn one_upload_draws_many_views_the_same_as_fresh_renders() {
+    // The camera, the camera-fixed default lights, a material value and the mode change between
+    // views; the geometry is uploaded once (for both modes). Each frame equals a render that
+    // uploads its scene anew.
+    let base = common::scene(
+        "[image]\nwidth = 40\nheight = 30\n[[objects]]\nmesh = \"cube\"\nrotate = [20, 30, 0]\n",
+    );
+    let modes = [vkshade::shading::Interpolation::Faceted, vkshade::shading::Interpolation::Phong];
+    let views: Vec<_> = (0..4)
+        .map(|k| {
+            let mut s = base.clone();
+            let mut camera = s.camera;
+            camera.eye = glam::Quat::from_rotation_y(0.4 * k as f32) * camera.eye;
+            s.set_camera(camera);
+            s.materials[0].shininess = 5.0 + 20.0 * k as f32;
+            s.shading.interpolation = modes[k % 2];
+            s
+        })
+        .collect();
+    let fresh: Vec<_> = views.iter().map(common::render).collect();
+    assert_ne!(fresh[0], fresh[2], "the views differ");
+    common::with_renderer(|r| {
+        let gpu = r.prepare_for(&base, &modes).unwrap();
+        for (view, expected) in views.iter().zip(&fresh) {
+            assert_eq!(&r.draw(&gpu, view, &RenderOptions::default()).unwrap(), expected);
+        }
+    });
+}
+
+#[test]
+fn frames_in_flight_come_back_in_order_and_outlive_their_scene() {
+    common::with_renderer(|r| {
+        let mut scene = small_scene();
+        let gpu = r.prepare(&scene).unwrap();
+        let mut expected = Vec::new();
+        let mut submitted = Vec::new();
+        for k in 0..3 {
+            scene.image.background = glam::Vec4::new(0.1 * k as f32, 0.0, 0.0, 1.0);
+            expected.push(r.draw(&gpu, &scene, &RenderOptions::default()).unwrap());
+            submitted.push(r.submit(&gpu, &scene, &RenderOptions::default()).unwrap());
+        }
+        drop(gpu); // the frames on the GPU keep its buffers alive
+        let rendered: Vec<_> = submitted.into_iter().map(|f| f.wait().unwrap()).collect();
+        for (frame, expected) in rendered.iter().zip(&expected) {
+            assert_eq!(&frame.to_frame(), expected);
+        }
+        // Sent to another thread and dropped there, a frame's slot goes back to the renderer.
+        std::thread::scope(|s| {
+            for frame in rendered {
+                s.spawn(move || assert_eq!(frame.dimensions(), (32, 24)));
+            }
+        });
     });
 }
 

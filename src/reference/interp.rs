@@ -17,9 +17,9 @@
 //! multiplied by each vertex's `1/w` before setup and by `1 / interpolated(1/w)` after. Flat
 //! varyings are the provoking (first) vertex's.
 
-use super::fmath::mad;
 use super::raster::{PostVertex, SetupState};
 use super::stages::{VARYINGS, Varyings};
+use crate::fmath::mad;
 
 /// `a(x, y) = a0 + dadx·x + dady·y`, with `a0` at the origin of llvmpipe's pixel grid.
 #[derive(Debug, Clone, Copy, PartialEq)]

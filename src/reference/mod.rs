@@ -23,8 +23,8 @@
 //! The rules it follows to match lavapipe (`shared/research/lavapipe-conformance.md`):
 //! every float operation in the order and rounding llvmpipe uses (vtn-order `M·v`,
 //! `v / sqrt(dot)`, `dot` as `(x + y) + z`), FMA exactly at llvmpipe's `llvm.fmuladd` sites
-//! and only when the host has FMA ([`fmath::mad`]), llvmpipe's polynomial `pow`
-//! ([`fmath::pow`]), NIR's rewrites where it makes them (see `shading::attenuation`), and
+//! and only when the host has FMA ([`crate::fmath::mad`]), llvmpipe's polynomial `pow`
+//! ([`crate::fmath::pow`]), NIR's rewrites where it makes them (see `shading::attenuation`), and
 //! llvmpipe's own output encoders. Measured against lavapipe 22.3.6 on this machine, with and
 //! without FMA (`GALLIUM_OVERRIDE_CPU_CAPS=sse4.1`): identical colour and depth bits in every
 //! scene tried, unclipped and clipped, UNORM, sRGB and float, 1 and 4 samples
@@ -40,7 +40,6 @@
 //! fragment that passes the test, because the shaders have no side effects.
 
 pub mod clip;
-pub mod fmath;
 pub mod interp;
 pub mod output;
 pub mod raster;
@@ -51,13 +50,14 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use rayon::prelude::*;
 
-use crate::draw::{self, Draw, DrawList};
+use crate::draw::{Draw, DrawList};
 use crate::frame::{Frame, Pixels, RenderOptions};
 use crate::scene::Scene;
 use crate::shading::Interpolation;
+use crate::view;
 
+use crate::attachments::ColorFormat;
 use clip::{clip_mask, clip_triangle};
-use output::Target;
 use raster::{PostVertex, SetupState, Triangle, Viewport, setup_triangle};
 use stages::{Uniforms, VertexOut};
 
@@ -116,14 +116,14 @@ pub fn render_with_masks(scene: &Scene, options: &RenderOptions) -> Rendered {
 
 fn render_pipeline(scene: &Scene, options: &RenderOptions, with_band: bool) -> Rendered {
     let image = &scene.image;
-    let target = Target::new(options.format, image.color);
-    let clamp = target != Target::Float32;
+    let target = ColorFormat::new(options.format, image.color);
+    let clamp = target.clamps();
     let interpolation = scene.shading.interpolation;
     let list = DrawList::new(scene, interpolation);
-    let materials = draw::material_products(scene);
+    let materials = view::material_products(scene);
     let uniforms = Uniforms {
-        view_proj: glam::Mat4::from_cols_array_2d(&draw::frame_uniforms(scene).view_proj),
-        env: draw::environment(scene),
+        view_proj: glam::Mat4::from_cols_array_2d(&view::frame_uniforms(scene).view_proj),
+        env: view::environment(scene),
         materials: &materials,
         clamp,
     };
@@ -147,7 +147,7 @@ fn render_pipeline(scene: &Scene, options: &RenderOptions, with_band: bool) -> R
     };
     let out = tiles.run();
     let color = match target {
-        Target::Float32 => Pixels::Rgba32F(out.color_f32.expect("float target")),
+        ColorFormat::Float32 => Pixels::Rgba32F(out.color_f32.expect("float target")),
         _ => Pixels::Rgba8(out.color_u8.expect("8-bit target")),
     };
     Rendered {

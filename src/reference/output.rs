@@ -14,9 +14,8 @@
 
 use glam::Vec4;
 
-use super::fmath::{mad, rsqrt_approx};
-use crate::frame::PixelFormat;
-use crate::scene::ColorEncoding;
+use crate::attachments::ColorFormat;
+use crate::fmath::{mad, rsqrt_approx};
 
 /// A value in the colour target, one sample.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -25,60 +24,42 @@ pub enum Texel {
     F32([f32; 4]),
 }
 
-/// The colour target's format.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Target {
-    /// `R8G8B8A8_UNORM`.
-    Unorm8,
-    /// `R8G8B8A8_SRGB`.
-    Srgb8,
-    /// `R32G32B32A32_SFLOAT`.
-    Float32,
-}
-
-impl Target {
-    /// The attachment format the Vulkan path picks for `format` and the scene's encoding.
-    pub fn new(format: PixelFormat, encoding: ColorEncoding) -> Target {
-        match (format, encoding) {
-            (PixelFormat::Rgba32Float, _) => Target::Float32,
-            (PixelFormat::Rgba8, ColorEncoding::Linear) => Target::Unorm8,
-            (PixelFormat::Rgba8, ColorEncoding::Srgb) => Target::Srgb8,
-        }
-    }
-
+/// llvmpipe's encoders of each colour attachment format, as the reference stores, clears and
+/// fetches texels.
+impl ColorFormat {
     /// A fragment's colour as stored.
     pub fn store(self, c: Vec4) -> Texel {
         match self {
-            Target::Unorm8 => Texel::U8(c.to_array().map(unorm8)),
-            Target::Srgb8 => {
+            ColorFormat::Unorm8 => Texel::U8(c.to_array().map(unorm8)),
+            ColorFormat::Srgb8 => {
                 Texel::U8([srgb8_encode(c.x), srgb8_encode(c.y), srgb8_encode(c.z), unorm8_alpha_srgb(c.w)])
             }
-            Target::Float32 => Texel::F32(c.to_array()),
+            ColorFormat::Float32 => Texel::F32(c.to_array()),
         }
     }
 
     /// The clear colour as stored (packed on the CPU).
     pub fn clear(self, c: Vec4) -> Texel {
         match self {
-            Target::Unorm8 => Texel::U8(c.to_array().map(float_to_ubyte)),
-            Target::Srgb8 => Texel::U8([
+            ColorFormat::Unorm8 => Texel::U8(c.to_array().map(float_to_ubyte)),
+            ColorFormat::Srgb8 => Texel::U8([
                 srgb8_encode_table(c.x),
                 srgb8_encode_table(c.y),
                 srgb8_encode_table(c.z),
                 float_to_ubyte(c.w),
             ]),
-            Target::Float32 => Texel::F32(c.to_array()),
+            ColorFormat::Float32 => Texel::F32(c.to_array()),
         }
     }
 
     /// The texel a sample fetch of `t` returns, as float.
     fn fetch(self, t: Texel) -> Vec4 {
         match (self, t) {
-            (Target::Unorm8, Texel::U8(b)) => Vec4::from_array(b.map(unorm8_to_float)),
-            (Target::Srgb8, Texel::U8(b)) => {
+            (ColorFormat::Unorm8, Texel::U8(b)) => Vec4::from_array(b.map(unorm8_to_float)),
+            (ColorFormat::Srgb8, Texel::U8(b)) => {
                 Vec4::new(srgb8_decode(b[0]), srgb8_decode(b[1]), srgb8_decode(b[2]), unorm8_to_float(b[3]))
             }
-            (Target::Float32, Texel::F32(f)) => Vec4::from_array(f),
+            (ColorFormat::Float32, Texel::F32(f)) => Vec4::from_array(f),
             _ => unreachable!("a texel of another format"),
         }
     }
@@ -257,14 +238,14 @@ mod tests {
 
     #[test]
     fn resolve_averages_in_sample_order() {
-        let t = Target::Unorm8;
+        let t = ColorFormat::Unorm8;
         let s = |r: u8, b: u8| Texel::U8([r, 255, b, 255]);
         // Means 191.25 and 100.25 round down, 63.75 up.
         let samples = [s(0, 100), s(255, 101), s(255, 100), s(255, 100)];
         assert_eq!(t.resolve(&samples), Texel::U8([191, 255, 100, 255]));
         let samples = [s(0, 0), s(255, 0), s(0, 0), s(0, 0)];
         assert_eq!(t.resolve(&samples), Texel::U8([64, 255, 0, 255]));
-        let f = Target::Float32;
+        let f = ColorFormat::Float32;
         let samples = [
             Texel::F32([1.0, 0.0, 0.0, 1.0]),
             Texel::F32([0.0; 4]),

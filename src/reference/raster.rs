@@ -14,9 +14,9 @@
 
 use glam::Vec4;
 
-use super::fmath::mad;
 use super::interp::Interpolants;
 use super::stages::Varyings;
+use crate::fmath::mad;
 use crate::shading::Cull;
 
 /// Sub-pixel bits of the snapped grid (`FIXED_ORDER`; `subPixelPrecisionBits = 8`).

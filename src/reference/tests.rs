@@ -9,7 +9,7 @@ use crate::camera::{Camera, Projection};
 use crate::frame::PixelFormat;
 use crate::material::Material;
 use crate::mesh::{MaterialGroup, Mesh, NormalSource};
-use crate::scene::{ColorEncoding, ImageSettings, Object, Transform};
+use crate::scene::{ColorEncoding, ImageSettings, LightRig, Object, Transform};
 use crate::shading::{Cull, Shading, Terms};
 
 /// A mesh of axis-aligned squares at the given depths (z), each `(x0, y0, x1, y1)`.
@@ -75,6 +75,7 @@ fn scene(width: u32, height: u32, objects: Vec<(Mesh, Vec3)>, interpolation: Int
         },
         ambient: Vec3::ZERO,
         lights: Vec::new(),
+        light_rig: LightRig::Scene,
         materials,
         objects,
         warnings: Vec::new(),

@@ -6,10 +6,11 @@ use glam::Vec4;
 use image::{Rgba32FImage, RgbaImage};
 use rayon::prelude::*;
 
-use super::output::{Target, Texel};
+use super::output::Texel;
 use super::raster::{FIXED_ONE, PixelRect, SAMPLE_POSITIONS_4X, SetupState, Triangle, sample_positions};
 use super::stages::{self, Uniforms};
 use super::{EDGE_BAND_PX, Mask};
+use crate::attachments::{ColorFormat, DEPTH_CLEAR};
 use crate::draw::DrawList;
 use crate::shading::Interpolation;
 
@@ -25,7 +26,7 @@ pub(super) struct Raster<'a> {
     pub uniforms: &'a Uniforms<'a>,
     pub list: &'a DrawList,
     pub triangles: &'a [Triangle],
-    pub target: Target,
+    pub target: ColorFormat,
     pub background: Vec4,
     pub with_band: bool,
     pub read_depth: bool,
@@ -115,7 +116,7 @@ impl Raster<'_> {
         let mut buffer = TileDepth {
             rect,
             width: tw,
-            depth: vec![1.0f32; tw * th * samples],
+            depth: vec![DEPTH_CLEAR; tw * th * samples],
             visible: vec![NONE; tw * th * samples],
         };
         for &ti in bin {
@@ -261,9 +262,9 @@ impl Raster<'_> {
         let (w, n) = (width as usize, (width * height) as usize);
         let mut coverage = Mask::new(width, height);
         let mut edge_band = Mask::new(width, height);
-        let mut depth = self.read_depth.then(|| vec![1.0f32; n]);
-        let mut u8s = vec![0u8; if self.target == Target::Float32 { 0 } else { 4 * n }];
-        let mut f32s = vec![0f32; if self.target == Target::Float32 { 4 * n } else { 0 }];
+        let mut depth = self.read_depth.then(|| vec![DEPTH_CLEAR; n]);
+        let mut u8s = vec![0u8; if self.target == ColorFormat::Float32 { 0 } else { 4 * n }];
+        let mut f32s = vec![0f32; if self.target == ColorFormat::Float32 { 4 * n } else { 0 }];
         for t in tiles {
             let (x0, tw) = (t.rect.x0 as usize, (t.rect.x1 - t.rect.x0 + 1) as usize);
             for (row, y) in (t.rect.y0 as usize..=t.rect.y1 as usize).enumerate() {
@@ -284,7 +285,7 @@ impl Raster<'_> {
             }
         }
         let (color_u8, color_f32) = match self.target {
-            Target::Float32 => (None, Rgba32FImage::from_raw(width, height, f32s)),
+            ColorFormat::Float32 => (None, Rgba32FImage::from_raw(width, height, f32s)),
             _ => (RgbaImage::from_raw(width, height, u8s), None),
         };
         Output { color_u8, color_f32, depth, coverage, edge_band }

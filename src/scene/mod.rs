@@ -32,14 +32,26 @@ pub struct Scene {
     pub shading: Shading,
     /// `I_La`, the global ambient intensity.
     pub ambient: Vec3,
-    /// Summed in order.
+    /// Summed in order, in world space.
     pub lights: Vec<Light>,
+    /// Where the lights come from: the scene's own, or the default rig fixed to the camera.
+    pub light_rig: LightRig,
     /// Every material an object uses; [`Object::materials`] indexes this.
     pub materials: Vec<Material>,
     pub objects: Vec<Object>,
     /// Things that are not errors but that a user should hear about (an unresolved
     /// `usemtl`, a missing MTL file).
     pub warnings: Vec<String>,
+}
+
+/// Where a scene's lights come from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LightRig {
+    /// `[[lights]]` as written, fixed in the world.
+    Scene,
+    /// The scene names no lights: [`default_lights`], fixed to the camera, so they turn with
+    /// every view ([`Scene::set_camera`]).
+    Camera,
 }
 
 /// The output image.
@@ -142,6 +154,14 @@ impl Scene {
         );
         // The mesh path is relative to the working directory, like any command-line path.
         parse::parse_with_base(&text, None, None)
+    }
+
+    /// Looks through `camera`; the default light rig, if the scene has it, turns with it.
+    pub fn set_camera(&mut self, camera: Camera) {
+        self.camera = camera;
+        if self.light_rig == LightRig::Camera {
+            self.lights = default_lights(&self.camera);
+        }
     }
 
     /// Bounding sphere of every object in world space.

@@ -10,13 +10,13 @@ use glam::{Vec3, Vec4};
 
 use super::locate::{KeyPath, line_column, locate};
 use super::schema::*;
-use super::{ColorEncoding, ImageSettings, Object, Scene, Transform, default_lights};
+use super::{ColorEncoding, ImageSettings, LightRig, Object, Scene, Transform};
 use crate::camera::{Camera, Projection};
 use crate::error::{Error, InputError, Result};
 use crate::light::{Attenuation, Light, LightKind, SpotCone};
 use crate::material::{Material, Preset};
 use crate::mesh::{Mesh, builtin, obj};
-use crate::shading::{Cull, Interpolation, Shading, SpecularModel, Terms, Viewer};
+use crate::shading::{Cull, Shading, SpecularModel, Terms, Viewer};
 
 /// Image size when a scene gives none.
 pub const DEFAULT_SIZE: (u32, u32) = (800, 600);
@@ -136,19 +136,20 @@ impl Resolver<'_> {
             shading,
             ambient,
             lights: Vec::new(),
+            light_rig: if raw.lights.is_some() { LightRig::Scene } else { LightRig::Camera },
             materials,
             objects,
             warnings: Vec::new(),
         };
-        scene.camera = self.camera(raw.camera.unwrap_or_default(), &scene)?;
-        scene.lights = match &raw.lights {
-            Some(lights) => lights
+        let camera = self.camera(raw.camera.unwrap_or_default(), &scene)?;
+        if let Some(lights) = &raw.lights {
+            scene.lights = lights
                 .iter()
                 .enumerate()
                 .map(|(i, l)| self.light(&KeyPath::root("lights").index(i), l))
-                .collect::<R<_>>()?,
-            None => default_lights(&scene.camera),
-        };
+                .collect::<R<_>>()?;
+        }
+        scene.set_camera(camera);
         scene.warnings = std::mem::take(&mut self.warnings);
         Ok(scene)
     }
@@ -186,11 +187,7 @@ impl Resolver<'_> {
     fn shading(&self, raw: RawShading) -> R<Shading> {
         let mut s = Shading::default();
         if let Some(i) = raw.interpolation {
-            s.interpolation = match i {
-                RawInterpolation::Faceted => Interpolation::Faceted,
-                RawInterpolation::Gouraud => Interpolation::Gouraud,
-                RawInterpolation::Phong => Interpolation::Phong,
-            };
+            s.interpolation = i;
         }
         if let Some(RawSpecular::Phong) = raw.specular {
             s.specular = SpecularModel::Phong;

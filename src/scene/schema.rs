@@ -62,20 +62,12 @@ pub enum RawProjection {
 #[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawShading {
-    pub interpolation: Option<RawInterpolation>,
+    pub interpolation: Option<crate::shading::Interpolation>,
     pub specular: Option<RawSpecular>,
     pub viewer: Option<RawViewer>,
     pub two_sided: Option<bool>,
     pub cull: Option<RawCull>,
     pub terms: Option<Vec<String>>,
-}
-
-#[derive(Debug, Clone, Copy, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum RawInterpolation {
-    Faceted,
-    Gouraud,
-    Phong,
 }
 
 #[derive(Debug, Clone, Copy, Deserialize)]

@@ -2,24 +2,15 @@
 
 use ash::vk;
 
-use crate::frame::PixelFormat;
-use crate::scene::ColorEncoding;
+use crate::attachments::ColorFormat;
 use crate::shading::Cull;
 
-/// The colour attachment format for a pixel format and encoding.
-pub fn map_color_format(format: PixelFormat, encoding: ColorEncoding) -> vk::Format {
-    match (format, encoding) {
-        (PixelFormat::Rgba32Float, _) => vk::Format::R32G32B32A32_SFLOAT,
-        (PixelFormat::Rgba8, ColorEncoding::Srgb) => vk::Format::R8G8B8A8_SRGB,
-        (PixelFormat::Rgba8, ColorEncoding::Linear) => vk::Format::R8G8B8A8_UNORM,
-    }
-}
-
-/// Bytes per pixel of a colour attachment format.
-pub fn map_bytes_per_pixel(format: vk::Format) -> u64 {
+/// The colour attachment's Vulkan format.
+pub fn map_color_format(format: ColorFormat) -> vk::Format {
     match format {
-        vk::Format::R32G32B32A32_SFLOAT => 16,
-        _ => 4,
+        ColorFormat::Unorm8 => vk::Format::R8G8B8A8_UNORM,
+        ColorFormat::Srgb8 => vk::Format::R8G8B8A8_SRGB,
+        ColorFormat::Float32 => vk::Format::R32G32B32A32_SFLOAT,
     }
 }
 
@@ -42,8 +33,12 @@ mod tests {
 
     #[test]
     fn srgb_output_uses_an_srgb_attachment() {
-        assert_eq!(map_color_format(PixelFormat::Rgba8, ColorEncoding::Srgb), vk::Format::R8G8B8A8_SRGB);
-        assert_eq!(map_color_format(PixelFormat::Rgba8, ColorEncoding::Linear), vk::Format::R8G8B8A8_UNORM);
+        use crate::frame::PixelFormat;
+        use crate::scene::ColorEncoding;
+        let format = |p, e| map_color_format(ColorFormat::new(p, e));
+        assert_eq!(format(PixelFormat::Rgba8, ColorEncoding::Srgb), vk::Format::R8G8B8A8_SRGB);
+        assert_eq!(format(PixelFormat::Rgba8, ColorEncoding::Linear), vk::Format::R8G8B8A8_UNORM);
+        assert_eq!(format(PixelFormat::Rgba32Float, ColorEncoding::Srgb), vk::Format::R32G32B32A32_SFLOAT);
         assert_eq!(map_samples(4), vk::SampleCountFlags::TYPE_4);
     }
 }

@@ -21,6 +21,8 @@ pub struct Device {
     debug_utils: Option<ash::ext::debug_utils::Device>,
     pub(crate) raw: ash::Device,
     pub(crate) queue: vk::Queue,
+    /// `vkQueueSubmit` needs the queue externally synchronised: submitters take this lock.
+    queue_lock: Mutex<()>,
     pub(crate) queue_family: u32,
     pub info: AdapterInfo,
     pub(crate) instance: Arc<Instance>,
@@ -65,6 +67,7 @@ impl Device {
             debug_utils,
             raw,
             queue,
+            queue_lock: Mutex::new(()),
             queue_family,
             info: adapter.clone(),
             instance: instance.clone(),
@@ -99,9 +102,20 @@ impl Device {
         let _ = unsafe { utils.set_debug_utils_object_name(&info) };
     }
 
+    /// Submits one command buffer to the queue, signalling `fence` when it completes.
+    pub(crate) fn submit(&self, buffer: vk::CommandBuffer, fence: vk::Fence) -> Result<()> {
+        let buffers = [buffer];
+        let submit = [vk::SubmitInfo::default().command_buffers(&buffers)];
+        let _queue = self.queue_lock.lock().unwrap_or_else(|e| e.into_inner());
+        // SAFETY: the buffer is fully recorded and not pending, the fence unsignalled (the
+        // caller's contract, kept by `CommandBuffer`); the lock serialises queue access.
+        unsafe { self.raw.queue_submit(self.queue, &submit, fence) }.map_err(vk_err("vkQueueSubmit"))
+    }
+
     /// Waits until the queue is idle.
     pub fn wait_idle(&self) -> Result<()> {
-        // SAFETY: the device is alive.
+        let _queue = self.queue_lock.lock().unwrap_or_else(|e| e.into_inner());
+        // SAFETY: the device is alive; the lock keeps submissions out meanwhile.
         unsafe { self.raw.device_wait_idle() }.map_err(vk_err("vkDeviceWaitIdle"))
     }
 }

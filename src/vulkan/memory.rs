@@ -98,8 +98,15 @@ impl Buffer {
 
     /// Copies `bytes` to the start of an `Upload` buffer.
     pub fn write(&mut self, bytes: &[u8]) {
+        self.write_at(0, bytes);
+    }
+
+    /// Copies `bytes` into an `Upload` buffer at `offset`.
+    pub fn write_at(&mut self, offset: u64, bytes: &[u8]) {
         let slice = self.allocation.as_mut().and_then(Allocation::mapped_slice_mut);
-        slice.expect("only host-visible buffers are mapped")[..bytes.len()].copy_from_slice(bytes);
+        let start = offset as usize;
+        slice.expect("only host-visible buffers are mapped")[start..start + bytes.len()]
+            .copy_from_slice(bytes);
     }
 }
 
@@ -131,6 +138,8 @@ pub struct Image {
     allocation: Option<Allocation>,
     pub(crate) raw: vk::Image,
     pub format: vk::Format,
+    pub width: u32,
+    pub height: u32,
     device: Arc<Device>,
 }
 
@@ -161,6 +170,8 @@ impl Image {
             allocation: None,
             raw,
             format: desc.format,
+            width: desc.width,
+            height: desc.height,
             device: device.clone(),
         };
         // SAFETY: `raw` was just created on this device.

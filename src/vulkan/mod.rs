@@ -4,8 +4,8 @@
 //! devices and the choice among them) → [`device`] (logical device, queue, allocator) →
 //! [`memory`] (buffers, images) and [`upload`] (staging) → [`render_pass`] and [`target`]
 //! (offscreen images, framebuffer) → [`shader`], [`pipeline`], [`pipeline_cache`] →
-//! [`descriptors`] → [`commands`] (record, submit, wait) → [`readback`]. Pure translations
-//! live in [`conv`].
+//! [`descriptors`] → [`commands`] (record, submit, wait) with [`encoder`] (the safe recording
+//! of draws, copies and barriers, readback included). Pure translations live in [`conv`].
 //!
 //! Ownership: each wrapper destroys its handle on drop and holds an `Arc` of its parent
 //! ([`device::Device`] holds the [`instance::Instance`], everything else the device), so a
@@ -18,11 +18,11 @@ pub mod conv;
 pub mod debug;
 pub mod descriptors;
 pub mod device;
+pub mod encoder;
 pub mod instance;
 pub mod memory;
 pub mod pipeline;
 pub mod pipeline_cache;
-pub mod readback;
 pub mod render_pass;
 pub mod shader;
 pub mod target;

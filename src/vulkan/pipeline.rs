@@ -1,5 +1,5 @@
 //! The pipeline layout (one descriptor set: frame uniforms, lights, materials; push constants
-//! per object) and the graphics pipelines, one per [`PipelineKind`], built state by state.
+//! per object) and the graphics pipelines, one per [`Program`], built state by state.
 
 use std::sync::Arc;
 
@@ -9,7 +9,7 @@ use super::conv::{map_cull, map_samples};
 use super::device::Device;
 use super::pipeline_cache::PipelineCache;
 use super::render_pass::{RenderPass, RenderPassDesc};
-use super::shader::{PipelineKind, ShaderModule};
+use super::shader::{Program, ShaderModule};
 use crate::error::{Result, vk_err};
 use crate::gpu_types::{FacetedVertex, ObjectPush, ShaderConstants, SmoothVertex};
 use crate::shader_defines::{BINDING_FRAME, BINDING_LIGHT_PRODUCTS, BINDING_LIGHTS, BINDING_MATERIALS};
@@ -19,6 +19,8 @@ use crate::shading::Cull;
 pub struct PipelineLayout {
     pub(crate) raw: vk::PipelineLayout,
     pub(crate) set_layout: vk::DescriptorSetLayout,
+    /// Bytes of push constants the layout takes.
+    pub(crate) push_bytes: u32,
     device: Arc<Device>,
 }
 
@@ -44,10 +46,14 @@ impl PipelineLayout {
         // SAFETY: the device is alive; `set_info` points at live locals.
         let set_layout = unsafe { device.raw.create_descriptor_set_layout(&set_info, None) }
             .map_err(vk_err("vkCreateDescriptorSetLayout"))?;
-        let mut layout =
-            PipelineLayout { raw: vk::PipelineLayout::null(), set_layout, device: device.clone() };
-        let push =
-            [vk::PushConstantRange { stage_flags: stages, offset: 0, size: size_of::<ObjectPush>() as u32 }];
+        let push_bytes = size_of::<ObjectPush>() as u32;
+        let mut layout = PipelineLayout {
+            raw: vk::PipelineLayout::null(),
+            set_layout,
+            push_bytes,
+            device: device.clone(),
+        };
+        let push = [vk::PushConstantRange { stage_flags: stages, offset: 0, size: push_bytes }];
         let set_layouts = [set_layout];
         let info =
             vk::PipelineLayoutCreateInfo::default().set_layouts(&set_layouts).push_constant_ranges(&push);
@@ -73,7 +79,7 @@ impl Drop for PipelineLayout {
 /// What varies between pipelines.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct PipelineDesc {
-    pub kind: PipelineKind,
+    pub program: Program,
     pub cull: Cull,
     /// The scene's options and light kinds, compiled in.
     pub constants: ShaderConstants,
@@ -96,8 +102,8 @@ impl Pipeline {
         cache: &PipelineCache,
         desc: &PipelineDesc,
     ) -> Result<Pipeline> {
-        let name = format!("{:?}", desc.kind).to_lowercase();
-        let (vert_spv, frag_spv) = desc.kind.spirv();
+        let name = desc.program.name();
+        let (vert_spv, frag_spv) = desc.program.spirv();
         let vert = ShaderModule::new(device, vert_spv, &format!("{name}.vert"))?;
         let frag = ShaderModule::new(device, frag_spv, &format!("{name}.frag"))?;
         let entries =
@@ -113,7 +119,7 @@ impl Pipeline {
         };
         let stages =
             [stage(vk::ShaderStageFlags::VERTEX, vert.raw), stage(vk::ShaderStageFlags::FRAGMENT, frag.raw)];
-        let (bindings, attributes) = vertex_layout(desc.kind);
+        let (bindings, attributes) = vertex_layout(desc.program);
         let vertex_input = vk::PipelineVertexInputStateCreateInfo::default()
             .vertex_binding_descriptions(&bindings)
             .vertex_attribute_descriptions(&attributes);
@@ -161,15 +167,16 @@ impl Drop for Pipeline {
 /// Binding 0, per vertex: `SmoothVertex` (position, normal) or `FacetedVertex` (position,
 /// centroid, face normal), all `vec3`.
 fn vertex_layout(
-    kind: PipelineKind,
+    program: Program,
 ) -> ([vk::VertexInputBindingDescription; 1], Vec<vk::VertexInputAttributeDescription>) {
-    let stride = if kind.faceted_vertices() { size_of::<FacetedVertex>() } else { size_of::<SmoothVertex>() };
+    let stride =
+        if program.faceted_vertices() { size_of::<FacetedVertex>() } else { size_of::<SmoothVertex>() };
     let binding = vk::VertexInputBindingDescription {
         binding: 0,
         stride: stride as u32,
         input_rate: vk::VertexInputRate::VERTEX,
     };
-    let count = if kind.faceted_vertices() { 3 } else { 2 };
+    let count = if program.faceted_vertices() { 3 } else { 2 };
     let attributes = (0..count)
         .map(|location| vk::VertexInputAttributeDescription {
             location,

@@ -5,16 +5,18 @@ use std::sync::Arc;
 
 use ash::vk;
 
+use super::conv::map_color_format;
 use super::device::Device;
+use crate::attachments::ColorFormat;
 use crate::error::{Result, vk_err};
 
-/// The depth format: 32-bit float, cleared to 1.0, tested LESS.
+/// The depth format: 32-bit float ([`crate::attachments`]: cleared to `DEPTH_CLEAR`, tested LESS).
 pub const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
 
 /// What the render pass renders into.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct RenderPassDesc {
-    pub color_format: vk::Format,
+    pub color_format: ColorFormat,
     /// 1 or 4.
     pub samples: u32,
     /// Store depth and leave it ready to copy (single-sample only).
@@ -42,7 +44,7 @@ impl RenderPass {
         let keep_depth = desc.keep_depth && !ms;
         let samples = vk::SampleCountFlags::from_raw(desc.samples);
         let color = vk::AttachmentDescription::default()
-            .format(desc.color_format)
+            .format(map_color_format(desc.color_format))
             .samples(samples)
             .load_op(vk::AttachmentLoadOp::CLEAR)
             .store_op(if ms { vk::AttachmentStoreOp::DONT_CARE } else { vk::AttachmentStoreOp::STORE })
@@ -70,7 +72,7 @@ impl RenderPass {
                 vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL
             });
         let resolve = vk::AttachmentDescription::default()
-            .format(desc.color_format)
+            .format(map_color_format(desc.color_format))
             .samples(vk::SampleCountFlags::TYPE_1)
             .load_op(vk::AttachmentLoadOp::DONT_CARE)
             .store_op(vk::AttachmentStoreOp::STORE)

@@ -8,6 +8,7 @@ use ash::vk;
 
 use super::device::Device;
 use crate::error::{Result, vk_err};
+use crate::shading::Interpolation;
 
 macro_rules! spirv {
     ($name:literal) => {
@@ -15,40 +16,36 @@ macro_rules! spirv {
     };
 }
 
-/// Which pair of shaders a pipeline runs: one per interpolation mode, plus an unlit baseline
-/// for benchmarks.
+/// Which pair of shaders a pipeline runs: a mode's, or the unlit baseline of the benchmarks.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum PipelineKind {
-    Faceted,
-    Gouraud,
-    Phong,
-    /// The same vertex transform and raster as the others, a constant colour (no lighting).
-    Constant,
+pub enum Program {
+    /// The shading model, evaluated where the mode says.
+    Shaded(Interpolation),
+    /// The same vertex transform and raster as the others, each material's `k_d` unlit.
+    Unlit,
 }
 
-impl PipelineKind {
+impl Program {
     /// Vertex and fragment SPIR-V.
     pub fn spirv(self) -> (&'static [u8], &'static [u8]) {
         match self {
-            PipelineKind::Faceted => (spirv!("faceted.vert"), spirv!("faceted.frag")),
-            PipelineKind::Gouraud => (spirv!("gouraud.vert"), spirv!("gouraud.frag")),
-            PipelineKind::Phong => (spirv!("phong.vert"), spirv!("phong.frag")),
-            PipelineKind::Constant => (spirv!("constant.vert"), spirv!("constant.frag")),
+            Program::Shaded(Interpolation::Faceted) => (spirv!("faceted.vert"), spirv!("faceted.frag")),
+            Program::Shaded(Interpolation::Gouraud) => (spirv!("gouraud.vert"), spirv!("gouraud.frag")),
+            Program::Shaded(Interpolation::Phong) => (spirv!("phong.vert"), spirv!("phong.frag")),
+            Program::Unlit => (spirv!("unlit.vert"), spirv!("unlit.frag")),
         }
     }
 
     /// Whether it reads [`crate::gpu_types::FacetedVertex`] (else `SmoothVertex`).
     pub fn faceted_vertices(self) -> bool {
-        self == PipelineKind::Faceted
+        self == Program::Shaded(Interpolation::Faceted)
     }
-}
 
-impl From<crate::shading::Interpolation> for PipelineKind {
-    fn from(i: crate::shading::Interpolation) -> Self {
-        match i {
-            crate::shading::Interpolation::Faceted => PipelineKind::Faceted,
-            crate::shading::Interpolation::Gouraud => PipelineKind::Gouraud,
-            crate::shading::Interpolation::Phong => PipelineKind::Phong,
+    /// A name for debug labels.
+    pub fn name(self) -> &'static str {
+        match self {
+            Program::Shaded(mode) => mode.name(),
+            Program::Unlit => "unlit",
         }
     }
 }

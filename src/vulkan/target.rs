@@ -5,6 +5,7 @@ use std::sync::Arc;
 
 use ash::vk;
 
+use super::conv::map_color_format;
 use super::device::Device;
 use super::memory::{Image, ImageDesc};
 use super::render_pass::{DEPTH_FORMAT, RenderPass, RenderPassDesc};
@@ -36,7 +37,7 @@ impl RenderTarget {
             name: "colour target",
             width: desc.width,
             height: desc.height,
-            format: desc.pass.color_format,
+            format: map_color_format(desc.pass.color_format),
             samples: desc.pass.samples,
             usage: vk::ImageUsageFlags::COLOR_ATTACHMENT,
             aspect: vk::ImageAspectFlags::COLOR,

@@ -3,21 +3,21 @@
 //!
 //! Stages: setup (instance + device), pipeline creation with a cold and a warm pipeline
 //! cache, mesh load (OBJ parse + normals), upload, steady-state frame (render + readback) next
-//! to an unlit constant-colour pipeline drawing the same mesh, the CPU reference rendering the
+//! to an unlit unlit pipeline drawing the same mesh, the CPU reference rendering the
 //! same frame, PNG encode, and the whole `vkshade render` command as a child process.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Duration, Instant};
 
-use crate::error::{Error, Result};
-use crate::frame::RenderOptions;
-use crate::output;
-use crate::renderer::{Renderer, RendererDesc};
-use crate::scene::Scene;
-use crate::shading::Interpolation;
-use crate::vulkan::pipeline_cache::CacheLocation;
-use crate::vulkan::shader::PipelineKind;
+use vkshade::error::{Error, Result};
+use vkshade::frame::RenderOptions;
+use vkshade::output;
+use vkshade::renderer::{Renderer, RendererDesc};
+use vkshade::scene::Scene;
+use vkshade::shading::Interpolation;
+use vkshade::vulkan::pipeline_cache::CacheLocation;
+use vkshade::vulkan::shader::Program;
 
 /// Arguments of `vkshade bench`.
 #[derive(Debug, Clone, clap::Args)]
@@ -26,19 +26,17 @@ pub struct BenchArgs {
     #[arg(default_value = "tests/data/meshes/stanford-bunny.obj")]
     pub mesh: String,
     /// Image size, WIDTHxHEIGHT.
-    #[arg(long, value_parser = crate::cli::parse_size, default_value = "1920x1080")]
+    #[arg(long, value_parser = super::parse_size, default_value = "1920x1080")]
     pub size: (u32, u32),
     /// Repetitions of each timed stage (the median is reported).
     #[arg(long, default_value_t = 10)]
     pub runs: usize,
     /// Only these modes (default: all three).
-    #[arg(long, value_enum)]
-    pub mode: Vec<crate::cli::Mode>,
+    #[arg(long, value_parser = super::mode_arg())]
+    pub mode: Vec<Interpolation>,
     #[command(flatten)]
-    pub device: crate::cli::DeviceArgs,
+    pub device: super::DeviceArgs,
 }
-
-const MODES: [Interpolation; 3] = [Interpolation::Faceted, Interpolation::Gouraud, Interpolation::Phong];
 
 /// Runs the benchmark with this executable as the `vkshade` for the whole-command timing.
 pub fn run(args: &BenchArgs) -> Result<()> {
@@ -70,35 +68,35 @@ pub fn run_with(args: &BenchArgs, exe: &Path) -> Result<()> {
 
     let options = RenderOptions::default();
     let modes: Vec<Interpolation> =
-        if args.mode.is_empty() { MODES.to_vec() } else { args.mode.iter().map(|&m| m.into()).collect() };
+        if args.mode.is_empty() { Interpolation::ALL.to_vec() } else { args.mode.clone() };
     for mode in modes {
         scene.shading.interpolation = mode;
         let upload = median(runs, || renderer.prepare(&scene).map(drop))?;
         let gpu = renderer.prepare(&scene)?;
         let (cold, warm) = pipeline_times(&desc, &scene, &options, &scratch.join(format!("{mode:?}")), runs)?;
-        let (frame, frame_constant) = if mode == Interpolation::Faceted {
-            renderer.draw(&gpu, &options)?;
-            (median(runs, || renderer.draw(&gpu, &options).map(drop))?, None)
+        let (frame, frame_unlit) = if mode == Interpolation::Faceted {
+            renderer.draw(&gpu, &scene, &options)?;
+            (median(runs, || renderer.draw(&gpu, &scene, &options).map(drop))?, None)
         } else {
-            let (shaded, constant) = interleaved(runs, &mut renderer, &gpu, &options)?;
-            (shaded, Some(constant))
+            let (shaded, unlit) = interleaved(runs, &mut renderer, &gpu, &scene, &options)?;
+            (shaded, Some(unlit))
         };
         let reference = median(runs, || {
-            crate::reference::render(&scene, &options);
+            vkshade::reference::render(&scene, &options);
             Ok(())
         })?;
-        let pixels = renderer.draw(&gpu, &options)?.color;
+        let pixels = renderer.draw(&gpu, &scene, &options)?.color;
         let png = scratch.join("frame.png");
-        let encode = median(runs, || output::encode(&pixels, &png).map(drop))?;
+        let encode = median(runs, || output::encode(pixels.view(), &png).map(drop))?;
         let whole = median(runs, || whole_command(exe, args, mode, &scratch))?;
         let name = format!("{mode:?}").to_lowercase();
         println!("{name}:");
         println!("  pipeline, cold cache           {}", ms(cold));
         println!("  pipeline, warm cache           {}", ms(warm));
         println!("  upload                         {}", ms(upload));
-        match frame_constant {
+        match frame_unlit {
             Some(c) => println!(
-                "  frame (render + readback)      {}   constant-colour pipeline {}   ratio {:.2}",
+                "  frame (render + readback)      {}   unlit pipeline {}   ratio {:.2}",
                 ms(frame),
                 ms(c),
                 frame.as_secs_f64() / c.as_secs_f64()
@@ -117,26 +115,28 @@ pub fn run_with(args: &BenchArgs, exe: &Path) -> Result<()> {
     Ok(())
 }
 
-/// Median frame times of the scene's pipeline and of the constant-colour one, drawn
+/// Median frame times of the scene's pipeline and of the unlit one, drawn
 /// alternately so that a change in the machine's load affects both alike.
 fn interleaved(
     runs: usize,
     renderer: &mut Renderer,
-    gpu: &crate::renderer::GpuScene,
+    gpu: &vkshade::renderer::GpuScene,
+    scene: &Scene,
     options: &RenderOptions,
 ) -> Result<(Duration, Duration)> {
-    let kind = PipelineKind::from(gpu.interpolation);
-    renderer.draw_with(gpu, options, kind)?;
-    renderer.draw_with(gpu, options, PipelineKind::Constant)?;
-    let (mut shaded, mut constant) = (Vec::new(), Vec::new());
+    let shaded = Program::Shaded(scene.shading.interpolation);
+    let mut draw = |program| renderer.submit_program(gpu, scene, options, program)?.wait().map(drop);
+    draw(shaded)?;
+    draw(Program::Unlit)?;
+    let (mut shaded_times, mut unlit_times) = (Vec::new(), Vec::new());
     for _ in 0..runs {
-        for (k, times) in [(kind, &mut shaded), (PipelineKind::Constant, &mut constant)] {
+        for (program, times) in [(shaded, &mut shaded_times), (Program::Unlit, &mut unlit_times)] {
             let start = Instant::now();
-            renderer.draw_with(gpu, options, k)?;
+            draw(program)?;
             times.push(start.elapsed());
         }
     }
-    Ok((median_of(shaded), median_of(constant)))
+    Ok((median_of(shaded_times), median_of(unlit_times)))
 }
 
 /// Median pipeline-creation time with an empty cache directory, then with the one it filled.
@@ -147,16 +147,14 @@ fn pipeline_times(
     dir: &Path,
     runs: usize,
 ) -> Result<(Duration, Duration)> {
-    let kind = PipelineKind::from(scene.shading.interpolation);
     let desc = RendererDesc { pipeline_cache: CacheLocation::Dir(dir.to_path_buf()), ..desc.clone() };
     let time_once = |clear: bool| -> Result<Duration> {
         if clear {
             let _ = std::fs::remove_dir_all(dir);
         }
         let mut renderer = Renderer::new(&desc)?;
-        let gpu = renderer.prepare(scene)?;
         let start = Instant::now();
-        renderer.warm(&gpu, options, kind)?;
+        renderer.warm(scene, options)?;
         Ok(start.elapsed())
     };
     let cold = median_of((0..runs).map(|_| time_once(true)).collect::<Result<_>>()?);

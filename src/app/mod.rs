@@ -1,18 +1,21 @@
-//! The `vkshade` command line: argument definitions and what each subcommand does.
+//! The `vkshade` command line: a client of the library. Argument definitions, and what each
+//! subcommand does, one file per subcommand beside this one.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
-use crate::error::{Error, InputError, Result};
-use crate::frame::RenderOptions;
-use crate::output::{self, OutputKind};
-use crate::renderer::{Renderer, RendererDesc};
-use crate::scene::{DEMO_TOML, Scene};
-use crate::shading::Interpolation;
-use crate::vulkan::adapter::{self, AdapterInfo};
-use crate::vulkan::instance::{Instance, InstanceDesc};
+mod bench;
+
+use vkshade::error::{Error, InputError, Result};
+use vkshade::frame::RenderOptions;
+use vkshade::output::{self, OutputKind};
+use vkshade::renderer::{Renderer, RendererDesc};
+use vkshade::scene::{DEMO_TOML, Scene};
+use vkshade::shading::Interpolation;
+use vkshade::vulkan::adapter::{self, AdapterInfo};
+use vkshade::vulkan::instance::{Instance, InstanceDesc};
 
 /// Renders the classic local shading model (emissive, ambient, Lambert, Phong/Blinn-Phong)
 /// on Vulkan, offscreen, to PNG or EXR.
@@ -39,25 +42,14 @@ pub enum Command {
     /// expected / actual / diff images: the conformance suite applied to your own scene.
     Check(CheckArgs),
     /// Time each stage of a render (setup, upload, frame, encode, whole command).
-    Bench(crate::bench::BenchArgs),
+    Bench(bench::BenchArgs),
 }
 
-/// The interpolation mode, as a flag.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum Mode {
-    Faceted,
-    Gouraud,
-    Phong,
-}
-
-impl From<Mode> for Interpolation {
-    fn from(m: Mode) -> Self {
-        match m {
-            Mode::Faceted => Interpolation::Faceted,
-            Mode::Gouraud => Interpolation::Gouraud,
-            Mode::Phong => Interpolation::Phong,
-        }
-    }
+/// `--mode`: an interpolation mode by its scene-file name.
+pub fn mode_arg() -> impl clap::builder::TypedValueParser<Value = Interpolation> {
+    use clap::builder::TypedValueParser;
+    clap::builder::PossibleValuesParser::new(Interpolation::ALL.map(Interpolation::name))
+        .map(|s| s.parse::<Interpolation>().expect("a possible value"))
 }
 
 #[derive(Debug, clap::Args)]
@@ -68,8 +60,8 @@ pub struct RenderArgs {
     #[arg(short, long, default_value = "vkshade.png")]
     pub output: PathBuf,
     /// Interpolation mode (overrides the scene's).
-    #[arg(long, value_enum)]
-    pub mode: Option<Mode>,
+    #[arg(long, value_parser = mode_arg())]
+    pub mode: Option<Interpolation>,
     /// Image size, WIDTHxHEIGHT (overrides the scene's).
     #[arg(long, value_parser = parse_size)]
     pub size: Option<(u32, u32)>,
@@ -118,8 +110,8 @@ pub struct CheckArgs {
     /// Scene file (.toml) or mesh (.obj, or sphere / plane / cube); none: the demo scene.
     pub input: Option<String>,
     /// Interpolation modes to check (repeatable; default: the scene's).
-    #[arg(long, value_enum)]
-    pub mode: Vec<Mode>,
+    #[arg(long, value_parser = mode_arg())]
+    pub mode: Vec<Interpolation>,
     /// Where to write `<scene>-<mode>-expected.png`, `-actual.png` and `-diff.png`.
     #[arg(long, default_value = "vkshade-check")]
     pub out: PathBuf,
@@ -189,7 +181,7 @@ pub fn run(cli: Cli) -> Result<()> {
         }
         Command::Compare(args) => compare(&args),
         Command::Check(args) => check(&args),
-        Command::Bench(args) => crate::bench::run(&args),
+        Command::Bench(args) => bench::run(&args),
     }
 }
 
@@ -200,11 +192,11 @@ pub fn load_input(input: Option<&str>, size: Option<(u32, u32)>) -> Result<Scene
     let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
     match ext.as_deref() {
         Some("toml") => Scene::load_sized(path, size),
-        _ if ext.as_deref() == Some("obj") || crate::mesh::builtin::builtin(input).is_some() => {
+        _ if ext.as_deref() == Some("obj") || vkshade::mesh::builtin::builtin(input).is_some() => {
             if !path.exists() && ext.is_some() {
                 return Err(InputError::new("cannot read: no such file").in_file(path).into());
             }
-            let (w, h) = size.unwrap_or(crate::scene::parse::DEFAULT_SIZE);
+            let (w, h) = size.unwrap_or(vkshade::scene::parse::DEFAULT_SIZE);
             Scene::from_mesh(input, w, h)
         }
         _ => Err(InputError::new(format!(
@@ -225,14 +217,14 @@ fn render(args: &RenderArgs) -> Result<()> {
         return Err(InputError::new(format!("{} warning(s) with --strict", scene.warnings.len())).into());
     }
     if let Some(mode) = args.mode {
-        scene.shading.interpolation = mode.into();
+        scene.shading.interpolation = mode;
     }
     if let Some(samples) = &args.samples {
         scene.image.samples = samples.parse().expect("clap allows only 1 and 4");
     }
     let options = RenderOptions { format: kind.pixel_format(), read_depth: false };
     let (frame, name) = if args.cpu {
-        (crate::reference::render(&scene, &options), "the CPU reference".to_string())
+        (vkshade::reference::render(&scene, &options), "the CPU reference".to_string())
     } else {
         let mut renderer = Renderer::new(&args.device.renderer_desc())?;
         renderer.check_image(&scene.image, options.format).map_err(|e| size_context(e, args))?;
@@ -291,8 +283,8 @@ fn devices(args: &DevicesArgs) -> Result<()> {
 }
 
 fn compare(args: &CompareArgs) -> Result<()> {
-    use crate::compare::{self as cmp, Masks};
-    use crate::frame::{Frame, Pixels};
+    use vkshade::compare::{self as cmp, Masks};
+    use vkshade::frame::{Frame, Pixels};
     let load = |path: &Path| -> Result<image::RgbaImage> {
         let img = image::open(path)
             .map_err(|e| InputError::new(format!("cannot read image: {e}")).in_file(path))?;
@@ -306,7 +298,7 @@ fn compare(args: &CompareArgs) -> Result<()> {
     }
     let background = args.background.unwrap_or(expected.get_pixel(0, 0).0);
     let (w, h) = expected.dimensions();
-    let coverage = crate::reference::Mask {
+    let coverage = vkshade::reference::Mask {
         width: w,
         height: h,
         bits: expected.pixels().map(|p| p.0 != background).collect(),
@@ -348,7 +340,7 @@ fn compare(args: &CompareArgs) -> Result<()> {
 }
 
 fn check(args: &CheckArgs) -> Result<()> {
-    use crate::conformance::{self, Tier};
+    use vkshade::conformance::{self, Tier};
     let mut scene = load_input(args.input.as_deref(), args.size)?;
     for w in &scene.warnings {
         eprintln!("warning: {w}");
@@ -356,18 +348,15 @@ fn check(args: &CheckArgs) -> Result<()> {
     let stem = args.input.as_deref().map_or("demo".to_string(), |i| {
         Path::new(i).file_stem().map_or(i.to_string(), |s| s.to_string_lossy().into_owned())
     });
-    let modes: Vec<Interpolation> = if args.mode.is_empty() {
-        vec![scene.shading.interpolation]
-    } else {
-        args.mode.iter().map(|&m| m.into()).collect()
-    };
+    let modes: Vec<Interpolation> =
+        if args.mode.is_empty() { vec![scene.shading.interpolation] } else { args.mode.clone() };
     let mut renderer = Renderer::new(&args.device.renderer_desc())?;
     let tier = Tier::for_device(renderer.adapter());
     println!("checking {stem} on {} against the CPU reference ({tier:?} tier)", renderer.adapter().name);
     let mut failed = Vec::new();
     for mode in modes {
         scene.shading.interpolation = mode;
-        renderer.check_image(&scene.image, crate::frame::PixelFormat::Rgba8)?;
+        renderer.check_image(&scene.image, vkshade::frame::PixelFormat::Rgba8)?;
         let result = conformance::check(&mut renderer, &scene, &RenderOptions::default(), tier)?;
         let name = format!("{stem}-{}", format!("{mode:?}").to_lowercase());
         result.write_images(&args.out, &name)?;

@@ -1,0 +1,41 @@
+//! What a device can render: image size, sample count and memory, checked before any object is
+//! made, so that a too-large image is a clear error rather than a failed allocation.
+
+use crate::attachments::{ColorFormat, DEPTH_BYTES};
+use crate::error::{Error, Result};
+use crate::scene::ImageSettings;
+use crate::vulkan::adapter::AdapterInfo;
+
+/// Checks that `device` can render `image` into `format`.
+pub fn check_image(device: &AdapterInfo, image: &ImageSettings, format: ColorFormat) -> Result<()> {
+    let max = device.max_image_side();
+    if image.width > max || image.height > max {
+        return Err(Error::Unsupported(format!(
+            "image {}x{} is larger than {}'s limit of {max} pixels per side (maxImageDimension2D)",
+            image.width, image.height, device.name
+        )));
+    }
+    if !device.supports_samples(image.samples) {
+        return Err(Error::Unsupported(format!(
+            "{} cannot render {} samples per pixel",
+            device.name, image.samples
+        )));
+    }
+    let bytes = frame_bytes(image, format);
+    if device.device_local_bytes > 0 && bytes > device.device_local_bytes {
+        return Err(Error::OutOfDeviceMemory {
+            what: format!("a {}x{} render target with {} samples", image.width, image.height, image.samples),
+            bytes,
+            device: device.name.clone(),
+        });
+    }
+    Ok(())
+}
+
+/// Bytes of one frame slot's colour (multisampled and resolved), depth and readback memory.
+pub fn frame_bytes(image: &ImageSettings, format: ColorFormat) -> u64 {
+    let pixels = u64::from(image.width) * u64::from(image.height);
+    let color = format.bytes_per_pixel();
+    let samples = u64::from(image.samples);
+    pixels * (samples * (color + DEPTH_BYTES) + if samples > 1 { color } else { 0 } + color)
+}

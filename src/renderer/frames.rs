@@ -1,0 +1,206 @@
+//! The frame lifetime: a frame slot holds what one frame in flight needs — its command buffer
+//! and fence, the render target, the readback buffers, and the view buffer with the descriptor
+//! set pointing into it. The renderer keeps a pool of idle slots. Submitting takes one (or
+//! makes one), records and submits, and hands it out as a [`SubmittedFrame`]; waiting turns
+//! that into a [`RenderedFrame`], whose pixels are read straight from the mapped readback
+//! memory (no copy); dropping it returns the slot to the pool, from any thread.
+//!
+//! There are as many slots as frames held at once, so whoever holds them bounds the memory:
+//! the job runner keeps a fixed number in flight and a bounded queue of frames to encode.
+
+use std::sync::{Arc, Mutex};
+
+use ash::vk;
+
+use super::scene::SceneGeometry;
+use crate::attachments::{ColorFormat, DEPTH_BYTES};
+use crate::error::Result;
+use crate::frame::{Frame, PixelView};
+use crate::view::ViewData;
+use crate::vulkan::commands::CommandBuffer;
+use crate::vulkan::descriptors::{ViewDescriptors, ViewRegions};
+use crate::vulkan::device::Device;
+use crate::vulkan::memory::{Buffer, BufferDesc, MemoryUse};
+use crate::vulkan::pipeline::PipelineLayout;
+use crate::vulkan::render_pass::RenderPass;
+use crate::vulkan::target::{RenderTarget, TargetDesc};
+
+/// Idle frame slots, shared with the frames handed out so that they can come back.
+pub(crate) type SlotPool = Mutex<Vec<FrameSlot>>;
+
+/// What a slot last rendered: enough to read it back.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct FrameShape {
+    pub width: u32,
+    pub height: u32,
+    pub format: ColorFormat,
+    pub depth: bool,
+}
+
+/// Everything one frame in flight uses. Fields are declared child-first.
+pub(crate) struct FrameSlot {
+    /// The geometry the recorded draws read, kept alive until the fence has signalled.
+    pub(crate) geometry: Option<Arc<SceneGeometry>>,
+    pub(crate) descriptors: ViewDescriptors,
+    /// The view buffer and where its regions are (what `descriptors` points at).
+    view: Option<(Buffer, ViewRegions)>,
+    pub(crate) color: Option<Buffer>,
+    pub(crate) depth: Option<Buffer>,
+    pub(crate) target: Option<RenderTarget>,
+    pub(crate) commands: CommandBuffer,
+    pub(crate) shape: Option<FrameShape>,
+}
+
+impl FrameSlot {
+    /// An empty slot; its target and buffers are made for the first frame it renders.
+    pub fn new(device: &Arc<Device>, layout: &PipelineLayout) -> Result<FrameSlot> {
+        Ok(FrameSlot {
+            geometry: None,
+            descriptors: ViewDescriptors::new(device, layout)?,
+            view: None,
+            color: None,
+            depth: None,
+            target: None,
+            commands: CommandBuffer::new(device, "frame commands")?,
+            shape: None,
+        })
+    }
+
+    /// Makes the target and readback buffers fit `desc` (a slot is reused at one size and
+    /// format as long as they stay the same).
+    pub fn fit(&mut self, device: &Arc<Device>, pass: &RenderPass, desc: &TargetDesc) -> Result<()> {
+        if self.target.as_ref().map(|t| t.desc) != Some(*desc) {
+            self.target = None;
+            self.target = Some(RenderTarget::new(device, pass, desc)?);
+        }
+        let pixels = u64::from(desc.width) * u64::from(desc.height);
+        let color_bytes = pixels * desc.pass.color_format.bytes_per_pixel();
+        fit_buffer(device, &mut self.color, "colour readback", color_bytes)?;
+        if desc.pass.keep_depth {
+            fit_buffer(device, &mut self.depth, "depth readback", pixels * DEPTH_BYTES)?;
+        }
+        Ok(())
+    }
+
+    /// Writes `view` into the view buffer (grown if needed) and points the set at it.
+    pub fn write_view(&mut self, device: &Arc<Device>, view: &ViewData) -> Result<()> {
+        let bytes = view.binding_bytes();
+        let regions = ViewRegions::packed(bytes.map(|b| b.len() as u64));
+        let fits = self.view.as_ref().is_some_and(|(b, _)| b.size >= regions.total());
+        if !fits {
+            self.view = None;
+            let desc = BufferDesc {
+                name: "view data",
+                size: regions.total(),
+                usage: vk::BufferUsageFlags::UNIFORM_BUFFER | vk::BufferUsageFlags::STORAGE_BUFFER,
+                memory: MemoryUse::Upload,
+            };
+            self.view = Some((Buffer::new(device, &desc)?, regions));
+            let (buffer, _) = self.view.as_ref().expect("just made");
+            self.descriptors.point_at(buffer, &regions);
+        }
+        let (buffer, pointed) = self.view.as_mut().expect("made above");
+        if *pointed != regions {
+            self.descriptors.point_at(buffer, &regions);
+            *pointed = regions;
+        }
+        let offsets = [regions.frame, regions.lights, regions.materials, regions.light_products];
+        for (region, bytes) in offsets.iter().zip(bytes) {
+            buffer.write_at(region.offset, bytes);
+        }
+        Ok(())
+    }
+}
+
+/// Keeps `buffer` a readback buffer of exactly `size` bytes.
+fn fit_buffer(device: &Arc<Device>, buffer: &mut Option<Buffer>, name: &str, size: u64) -> Result<()> {
+    if buffer.as_ref().map(|b| b.size) != Some(size) {
+        *buffer = None;
+        *buffer = Some(Buffer::new(device, &BufferDesc::readback(name, size))?);
+    }
+    Ok(())
+}
+
+/// A frame submitted to the GPU. [`SubmittedFrame::wait`] gives its pixels; dropping it
+/// waits for the GPU and returns its slot.
+pub struct SubmittedFrame {
+    slot: Option<FrameSlot>,
+    pool: Arc<SlotPool>,
+}
+
+/// A rendered frame whose pixels are in mapped readback memory. Dropping it returns its slot to
+/// the renderer (it may be sent to another thread, encoded there and dropped there).
+pub struct RenderedFrame {
+    slot: Option<FrameSlot>,
+    pool: Arc<SlotPool>,
+}
+
+impl SubmittedFrame {
+    pub(crate) fn new(slot: FrameSlot, pool: Arc<SlotPool>) -> SubmittedFrame {
+        SubmittedFrame { slot: Some(slot), pool }
+    }
+
+    /// Waits until the frame has been rendered and read back.
+    pub fn wait(mut self) -> Result<RenderedFrame> {
+        let mut slot = self.slot.take().expect("a submitted frame has its slot");
+        let waited = slot.commands.wait();
+        slot.geometry = None;
+        let rendered = RenderedFrame { slot: Some(slot), pool: self.pool.clone() };
+        waited.map(|()| rendered)
+    }
+}
+
+impl Drop for SubmittedFrame {
+    fn drop(&mut self) {
+        if let Some(mut slot) = self.slot.take() {
+            let _ = slot.commands.wait();
+            slot.geometry = None;
+            give_back(&self.pool, slot);
+        }
+    }
+}
+
+impl RenderedFrame {
+    fn shape(&self) -> FrameShape {
+        self.slot.as_ref().and_then(|s| s.shape).expect("a rendered frame has its shape")
+    }
+
+    /// Width and height in pixels.
+    pub fn dimensions(&self) -> (u32, u32) {
+        let s = self.shape();
+        (s.width, s.height)
+    }
+
+    /// The colour pixels, read in place from the readback buffer.
+    pub fn color(&self) -> PixelView<'_> {
+        let shape = self.shape();
+        let buffer = self.slot.as_ref().and_then(|s| s.color.as_ref()).expect("a rendered frame has colour");
+        PixelView::new(shape.width, shape.height, shape.format.pixel_format(), buffer.mapped())
+    }
+
+    /// The D32 depth values, row-major, row 0 at the top (when they were asked for).
+    pub fn depth(&self) -> Option<Vec<f32>> {
+        let slot = self.slot.as_ref()?;
+        slot.shape?
+            .depth
+            .then(|| bytemuck::pod_collect_to_vec(slot.depth.as_ref().expect("read back").mapped()))
+    }
+
+    /// An owned copy of the pixels.
+    pub fn to_frame(&self) -> Frame {
+        Frame { color: self.color().to_pixels(), depth: self.depth() }
+    }
+}
+
+impl Drop for RenderedFrame {
+    fn drop(&mut self) {
+        if let Some(slot) = self.slot.take() {
+            give_back(&self.pool, slot);
+        }
+    }
+}
+
+/// Returns an idle slot to the pool.
+fn give_back(pool: &SlotPool, slot: FrameSlot) {
+    pool.lock().unwrap_or_else(|e| e.into_inner()).push(slot);
+}

@@ -1,0 +1,295 @@
+//! The Vulkan renderer, split by how long things live:
+//!
+//! - **device** ([`Renderer`]): instance, device, the pipeline layout, render passes, pipelines
+//!   and their cache ([`pipelines`]), the command buffer for uploads, the pool of frame slots;
+//! - **scene** ([`GpuScene`], [`scene`]): the geometry of a scene's meshes, uploaded once;
+//! - **view** ([`crate::view::ViewData`]): camera, lights, materials and draws of one frame,
+//!   built from a [`Scene`] on the CPU and written into a frame slot — so one prepared scene
+//!   draws any number of cameras, light rigs and material values without re-uploading a mesh;
+//! - **frame** ([`frames`]): a slot per frame in flight (command buffer, fence, target,
+//!   readback and view buffers). [`Renderer::submit`] returns at once with a
+//!   [`SubmittedFrame`]; the CPU can record the next frame, or encode the last one, while the
+//!   GPU renders.
+//!
+//! [`Renderer::render`] and [`Renderer::draw`] do it all for one image and wait.
+//! [`capabilities`] says what a device can render before anything is made.
+
+pub mod capabilities;
+pub mod frames;
+pub mod pipelines;
+pub mod scene;
+
+use std::path::PathBuf;
+use std::sync::{Arc, Mutex};
+
+use crate::attachments::{ColorFormat, DEPTH_CLEAR};
+use crate::error::Result;
+use crate::frame::{Frame, PixelFormat, RenderOptions};
+use crate::gpu_types::{FacetedVertex, SmoothVertex};
+use crate::scene::{ImageSettings, Scene};
+use crate::shading::Interpolation;
+use crate::view::ViewData;
+use crate::vulkan::adapter::{self, AdapterInfo};
+use crate::vulkan::commands::CommandBuffer;
+use crate::vulkan::debug::ValidationLog;
+use crate::vulkan::device::Device;
+use crate::vulkan::encoder::Clear;
+use crate::vulkan::instance::{Instance, InstanceDesc};
+use crate::vulkan::pipeline::PipelineDesc;
+use crate::vulkan::pipeline_cache::CacheLocation;
+use crate::vulkan::render_pass::RenderPassDesc;
+use crate::vulkan::shader::Program;
+use crate::vulkan::target::TargetDesc;
+
+pub use frames::{RenderedFrame, SubmittedFrame};
+pub use scene::GpuScene;
+
+use frames::{FrameShape, FrameSlot, SlotPool};
+use pipelines::Pipelines;
+
+/// How to open the renderer.
+#[derive(Debug, Clone, Default)]
+pub struct RendererDesc {
+    /// Device by index or name substring (see [`adapter::select`]); `None` picks a GPU if
+    /// there is one, else lavapipe.
+    pub device: Option<String>,
+    /// Enable `VK_LAYER_KHRONOS_validation`, recording its messages.
+    pub validation: bool,
+    /// Print validation messages to stderr too.
+    pub echo_validation: bool,
+    /// Where the pipeline cache is kept.
+    pub pipeline_cache: CacheLocation,
+    /// A Vulkan loader library to use instead of the system's.
+    pub loader: Option<PathBuf>,
+}
+
+impl RendererDesc {
+    /// Settings from the environment: `VKSHADE_DEVICE` (selector), `VKSHADE_VALIDATION=1`,
+    /// `VKSHADE_VULKAN_LOADER` (path of a loader library).
+    pub fn from_env() -> RendererDesc {
+        let var = |k| std::env::var(k).ok().filter(|v| !v.is_empty());
+        RendererDesc {
+            device: var("VKSHADE_DEVICE"),
+            validation: var("VKSHADE_VALIDATION").is_some_and(|v| v != "0"),
+            echo_validation: false,
+            pipeline_cache: CacheLocation::UserCache,
+            loader: var("VKSHADE_VULKAN_LOADER").map(PathBuf::from),
+        }
+    }
+}
+
+/// A device with everything needed to draw scenes on it.
+pub struct Renderer {
+    // Declared child-first: fields drop in this order, after `Drop::drop` waited for the GPU.
+    slots: Arc<SlotPool>,
+    uploads: CommandBuffer,
+    pipelines: Pipelines,
+    device: Arc<Device>,
+}
+
+impl Renderer {
+    /// Loads Vulkan, picks and opens a device.
+    pub fn new(desc: &RendererDesc) -> Result<Renderer> {
+        let instance = Instance::new(&InstanceDesc {
+            validation: desc.validation,
+            echo_validation: desc.echo_validation,
+            loader: desc.loader.clone(),
+        })?;
+        let adapters = AdapterInfo::enumerate(&instance)?;
+        let adapter = adapter::select(&adapters, desc.device.as_deref())?;
+        let device = Device::new(&instance, adapter)?;
+        Ok(Renderer {
+            slots: Arc::new(Mutex::new(Vec::new())),
+            uploads: CommandBuffer::new(&device, "upload commands")?,
+            pipelines: Pipelines::new(&device, &desc.pipeline_cache)?,
+            device,
+        })
+    }
+
+    /// The device this renderer draws on.
+    pub fn device(&self) -> &Arc<Device> {
+        &self.device
+    }
+
+    /// What the device is.
+    pub fn adapter(&self) -> &AdapterInfo {
+        &self.device.info
+    }
+
+    /// The validation layer's messages (when validation is on); keep the `Arc` past the
+    /// renderer's drop to see messages about destruction too.
+    pub fn validation_log(&self) -> Option<Arc<ValidationLog>> {
+        self.device.instance.validation_log()
+    }
+
+    /// Bytes of pipeline cache found on disk when the renderer opened (0: cold cache).
+    pub fn pipeline_cache_loaded_bytes(&self) -> usize {
+        self.pipelines.cache_loaded_bytes()
+    }
+
+    /// Checks that the device can render `image` into `format`.
+    pub fn check_image(&self, image: &ImageSettings, format: PixelFormat) -> Result<()> {
+        let color = ColorFormat::new(format, image.color);
+        capabilities::check_image(&self.device.info, image, color)
+    }
+
+    /// Uploads `scene` and renders it: one image, waited for.
+    pub fn render(&mut self, scene: &Scene, options: &RenderOptions) -> Result<Frame> {
+        let gpu = self.prepare(scene)?;
+        self.draw(&gpu, scene, options)
+    }
+
+    /// Uploads the geometry of `scene` for its own interpolation mode.
+    pub fn prepare(&mut self, scene: &Scene) -> Result<GpuScene> {
+        self.prepare_for(scene, &[scene.shading.interpolation])
+    }
+
+    /// Uploads the geometry of `scene` for drawing in any of `modes` (faceted needs vertex data
+    /// of its own, made only if asked for).
+    pub fn prepare_for(&mut self, scene: &Scene, modes: &[Interpolation]) -> Result<GpuScene> {
+        scene::prepare(&self.device, &mut self.uploads, scene, modes)
+    }
+
+    /// Renders `scene` (its camera, lights, materials and mode) with the geometry `gpu`
+    /// prepared from it, and waits for the pixels.
+    pub fn draw(&mut self, gpu: &GpuScene, scene: &Scene, options: &RenderOptions) -> Result<Frame> {
+        Ok(self.submit(gpu, scene, options)?.wait()?.to_frame())
+    }
+
+    /// Records and submits a frame of `scene` drawn with `gpu`; returns without waiting.
+    pub fn submit(
+        &mut self,
+        gpu: &GpuScene,
+        scene: &Scene,
+        options: &RenderOptions,
+    ) -> Result<SubmittedFrame> {
+        self.submit_program(gpu, scene, options, Program::Shaded(scene.shading.interpolation))
+    }
+
+    /// [`Self::submit`] with the pipeline's `program` chosen by the caller (the benchmarks
+    /// draw the unlit baseline). Panics if `gpu` was not prepared for `scene` and `program`
+    /// ([`GpuScene::can_draw`]).
+    pub fn submit_program(
+        &mut self,
+        gpu: &GpuScene,
+        scene: &Scene,
+        options: &RenderOptions,
+        program: Program,
+    ) -> Result<SubmittedFrame> {
+        assert!(
+            gpu.can_draw(scene, program),
+            "the scene's meshes (and the faceted vertices, for the faceted pipeline) must be those prepared"
+        );
+        let image = &scene.image;
+        let format = ColorFormat::new(options.format, image.color);
+        capabilities::check_image(&self.device.info, image, format)?;
+        let view = ViewData::new(scene, &gpu.geometry.keys, format);
+        let desc = pipeline_desc(scene, options, program);
+        debug_assert_eq!(desc.constants, view.constants);
+        let pass = desc.pass;
+        let target = TargetDesc { width: image.width, height: image.height, pass };
+        let mut slot = self.take_slot()?;
+        let clear = Clear { color: image.background.to_array(), depth: DEPTH_CLEAR };
+        let recorded = self.record(&mut slot, gpu, &view, &desc, &target, clear);
+        match recorded.and_then(|()| slot.commands.submit()) {
+            Ok(()) => {
+                slot.geometry = Some(gpu.geometry.clone());
+                let shape =
+                    FrameShape { width: image.width, height: image.height, format, depth: pass.keep_depth };
+                slot.shape = Some(shape);
+                Ok(SubmittedFrame::new(slot, self.slots.clone()))
+            }
+            Err(e) => {
+                self.slots.lock().unwrap_or_else(|e| e.into_inner()).push(slot);
+                Err(e)
+            }
+        }
+    }
+
+    /// Makes (once) the render pass and pipeline that drawing `scene` into `options` needs, so
+    /// that the first frame does not pay for compiling them.
+    pub fn warm(&mut self, scene: &Scene, options: &RenderOptions) -> Result<()> {
+        let desc = pipeline_desc(scene, options, Program::Shaded(scene.shading.interpolation));
+        self.pipelines.get(&self.device, &desc).map(drop)
+    }
+
+    /// An idle frame slot: one given back, or a new one.
+    fn take_slot(&mut self) -> Result<FrameSlot> {
+        let idle = self.slots.lock().unwrap_or_else(|e| e.into_inner()).pop();
+        match idle {
+            Some(slot) => Ok(slot),
+            None => FrameSlot::new(&self.device, &self.pipelines.layout),
+        }
+    }
+
+    /// Fits `slot` to the frame, writes the view and records the render pass and readback.
+    fn record(
+        &mut self,
+        slot: &mut FrameSlot,
+        gpu: &GpuScene,
+        view: &ViewData,
+        desc: &PipelineDesc,
+        target: &TargetDesc,
+        clear: Clear,
+    ) -> Result<()> {
+        let device = &self.device;
+        let (pipeline, pass, layout) = self.pipelines.get(device, desc)?;
+        slot.fit(device, pass, target)?;
+        slot.write_view(device, view)?;
+        let faceted = desc.program.faceted_vertices();
+        let geometry = &gpu.geometry.buffers;
+        let (rt, descriptors) = (slot.target.as_ref().expect("fitted"), &slot.descriptors);
+        let (color, depth) = (slot.color.as_ref().expect("fitted"), slot.depth.as_ref());
+        slot.commands.record(|encoder| {
+            encoder.render_pass(pass, rt, clear, |p| {
+                p.bind_pipeline(pipeline, layout, descriptors);
+                let mut bound = None;
+                for draw in &view.draws {
+                    let g = &geometry[draw.geometry];
+                    if bound != Some(draw.geometry) {
+                        if faceted {
+                            let vertices = g.faceted.as_ref().expect("prepared faceted");
+                            p.bind_vertices(vertices, size_of::<FacetedVertex>() as u64);
+                        } else {
+                            p.bind_vertices(&g.vertices, size_of::<SmoothVertex>() as u64);
+                            p.bind_indices(&g.indices);
+                        }
+                        bound = Some(draw.geometry);
+                    }
+                    p.push_constants(layout, &draw.push);
+                    if faceted {
+                        p.draw(draw.first, draw.count);
+                    } else {
+                        p.draw_indexed(draw.first, draw.count);
+                    }
+                }
+            });
+            let bytes_per_pixel = desc.pass.color_format.bytes_per_pixel();
+            encoder.read_back(rt.output(), color, ash::vk::ImageAspectFlags::COLOR, bytes_per_pixel);
+            if let Some(depth) = depth.filter(|_| desc.pass.keep_depth) {
+                encoder.read_back(
+                    &rt.depth,
+                    depth,
+                    ash::vk::ImageAspectFlags::DEPTH,
+                    crate::attachments::DEPTH_BYTES,
+                );
+            }
+        })
+    }
+}
+
+/// The pipeline that draws `scene` into `options` with `program`.
+fn pipeline_desc(scene: &Scene, options: &RenderOptions, program: Program) -> PipelineDesc {
+    let image = &scene.image;
+    let format = ColorFormat::new(options.format, image.color);
+    let keep_depth = options.read_depth && image.samples == 1;
+    let pass = RenderPassDesc { color_format: format, samples: image.samples, keep_depth };
+    let constants = crate::view::shader_constants(scene, format.clamps());
+    PipelineDesc { program, cull: scene.shading.cull, constants, pass }
+}
+
+impl Drop for Renderer {
+    fn drop(&mut self) {
+        let _ = self.device.wait_idle();
+    }
+}

@@ -1,0 +1,158 @@
+//! What one view draws besides geometry: every value the shaders read that a view may change.
+//! That is the camera's frame block; the lights (the default rig is fixed to the camera, so it
+//! turns with every view); the materials with the light intensities multiplied in (a sweep may
+//! change any of them); the pipeline's specialisation constants; and, per draw, the push
+//! constants. Built on the CPU for each frame from a [`Scene`] — a few hundred bytes for a
+//! typical scene — then the Vulkan path writes it into a frame slot's view buffer and the CPU
+//! reference reads the same numbers.
+
+use crate::attachments::ColorFormat;
+use crate::draw::{Draw, Geometries, draws};
+use crate::gpu_types::{FrameUniforms, GpuLight, GpuLightProduct, GpuMaterial, ShaderConstants};
+use crate::scene::Scene;
+use crate::shading::{Environment, MaterialProducts};
+
+/// The per-view values of one frame, as the shaders read them.
+#[derive(Debug, Clone)]
+pub struct ViewData {
+    /// The `Frame` uniform block.
+    pub frame: FrameUniforms,
+    /// `lights[]`.
+    pub lights: Vec<GpuLight>,
+    /// `materials[]`.
+    pub materials: Vec<GpuMaterial>,
+    /// `light_products[]`: one row of `lights.len()` per material.
+    pub light_products: Vec<GpuLightProduct>,
+    /// The pipeline's specialisation constants (`FLAG_CLAMP` as `format` needs).
+    pub constants: ShaderConstants,
+    /// One per (object, material group), indexing the geometries the view was built against.
+    pub draws: Vec<Draw>,
+}
+
+impl ViewData {
+    /// The values of `scene` drawn into `format`, its draws indexing `geometries`.
+    pub fn new(scene: &Scene, geometries: &Geometries, format: ColorFormat) -> ViewData {
+        let (materials, light_products) = gpu_materials(scene);
+        ViewData {
+            frame: frame_uniforms(scene),
+            lights: gpu_lights(scene),
+            materials,
+            light_products,
+            constants: shader_constants(scene, format.clamps()),
+            draws: draws(scene, geometries),
+        }
+    }
+
+    /// The bytes of the four bindings — frame, lights, materials, light products. A storage
+    /// buffer cannot be empty, so an empty array (no lights, say) is one zeroed, unread element.
+    pub fn binding_bytes(&self) -> [&[u8]; 4] {
+        fn storage<T: bytemuck::Pod>(items: &[T]) -> &[u8] {
+            static ZEROS: [u8; 64] = [0; 64];
+            if items.is_empty() { &ZEROS[..size_of::<T>()] } else { bytemuck::cast_slice(items) }
+        }
+        [
+            bytemuck::bytes_of(&self.frame),
+            storage(&self.lights),
+            storage(&self.materials),
+            storage(&self.light_products),
+        ]
+    }
+}
+
+/// Per-frame constants of `scene`, as the shaders read them.
+pub fn frame_uniforms(scene: &Scene) -> FrameUniforms {
+    FrameUniforms::new(scene.camera.view_proj(scene.aspect()), scene.camera.eye, scene.camera.backward())
+}
+
+/// `lights[]` of `scene`, as the shaders read it.
+pub fn gpu_lights(scene: &Scene) -> Vec<GpuLight> {
+    scene.lights.iter().map(GpuLight::from).collect()
+}
+
+/// Every material of `scene` with the scene's intensities multiplied in, in material order.
+pub fn material_products(scene: &Scene) -> Vec<MaterialProducts> {
+    let env = environment(scene);
+    scene.materials.iter().map(|m| env.products(m)).collect()
+}
+
+/// `materials[]` and `light_products[]` of `scene`, as the shaders read them.
+pub fn gpu_materials(scene: &Scene) -> (Vec<GpuMaterial>, Vec<GpuLightProduct>) {
+    let products = material_products(scene);
+    let materials = scene.materials.iter().zip(&products).map(|(m, p)| GpuMaterial::new(m, p)).collect();
+    let light_products = products.iter().flat_map(|p| p.lights.iter().map(GpuLightProduct::from)).collect();
+    (materials, light_products)
+}
+
+/// The specialisation constants of `scene`'s pipelines; `clamp` as for [`ShaderConstants::new`].
+pub fn shader_constants(scene: &Scene, clamp: bool) -> ShaderConstants {
+    ShaderConstants::new(scene.shading.flags(), &scene.lights, clamp)
+}
+
+/// The shading environment of `scene`: the CPU twin of the frame block and `lights[]`.
+pub fn environment(scene: &Scene) -> Environment<'_> {
+    Environment {
+        ambient: scene.ambient,
+        lights: &scene.lights,
+        flags: scene.shading.flags(),
+        eye: scene.camera.eye,
+        view_back: scene.camera.backward(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::Vec3;
+
+    use super::*;
+
+    #[test]
+    fn light_products_are_one_row_of_lights_per_material() {
+        let mut scene = Scene::demo();
+        // Three different intensities per light, so that a product with the wrong one shows.
+        for (j, light) in scene.lights.iter_mut().enumerate() {
+            let s = j as f32 + 1.0;
+            light.ambient = Vec3::new(0.1, 0.2, 0.3) * s;
+            light.diffuse = Vec3::new(0.7, 0.5, 0.3) * s;
+            light.specular = Vec3::new(0.2, 0.9, 0.4) * s;
+        }
+        let (materials, products) = gpu_materials(&scene);
+        let (nm, nl) = (scene.materials.len(), scene.lights.len());
+        assert!(nm > 1 && nl > 1, "the demo has several materials and lights");
+        assert_eq!((materials.len(), products.len()), (nm, nm * nl));
+        for (i, m) in scene.materials.iter().enumerate() {
+            for (j, light) in scene.lights.iter().enumerate() {
+                let k = &products[i * nl + j];
+                assert_eq!(k.diffuse, (m.diffuse * light.diffuse).to_array(), "material {i}, light {j}");
+                assert_eq!(k.specular, (m.specular * light.specular).to_array());
+                assert_eq!(k.ambient, (m.ambient * light.ambient).to_array());
+            }
+            let scene_color = m.emissive + m.ambient * scene.ambient;
+            assert_eq!(materials[i].scene_color, scene_color.to_array());
+            assert_eq!(materials[i].diffuse, m.diffuse.to_array());
+        }
+    }
+
+    #[test]
+    fn terms_that_are_off_leave_the_scene_colour() {
+        let mut scene = Scene::demo();
+        scene.shading.terms = crate::shading::Terms { emissive: false, ..crate::shading::Terms::ALL };
+        let (materials, _) = gpu_materials(&scene);
+        assert_eq!(materials[0].scene_color, (scene.materials[0].ambient * scene.ambient).to_array());
+        scene.shading.terms = crate::shading::Terms::NONE;
+        assert_eq!(gpu_materials(&scene).0[0].scene_color, [0.0; 3]);
+    }
+
+    #[test]
+    fn only_lights_with_an_ambient_intensity_have_their_ambient_read() {
+        let mut scene = Scene::demo();
+        let mut light = scene.lights[0];
+        light.ambient = Vec3::ZERO;
+        scene.lights = vec![light; 20];
+        for j in [1, 3, 17] {
+            scene.lights[j].ambient = Vec3::new(0.0, 0.1, 0.0);
+        }
+        let constants = shader_constants(&scene, true);
+        assert_eq!(constants.light_ambient, 0b1010, "light 17 is past the specialised ones");
+        assert_eq!(constants.light_count, 20);
+    }
+}

@@ -5,6 +5,8 @@
 //! built-in demo ([`Scene::demo`]). Every value has been checked by the time a `Scene`
 //! exists, so renderers never see NaNs, zero-length directions or impossible attenuation.
 
+pub mod check;
+pub mod keys;
 pub mod locate;
 pub mod parse;
 pub mod schema;

@@ -8,6 +8,7 @@ use std::sync::Arc;
 
 use glam::{Vec3, Vec4};
 
+use super::check;
 use super::locate::{KeyPath, line_column, locate};
 use super::schema::*;
 use super::{ColorEncoding, ImageSettings, LightRig, Object, Scene, Transform};
@@ -163,18 +164,10 @@ impl Resolver<'_> {
                 return Err(self.fail(&path.key(key), "must be at least 1"));
             }
         }
-        let samples = raw.samples.unwrap_or(1);
-        if samples != 1 && samples != 4 {
-            return Err(self.fail(&path.key("samples"), format!("must be 1 or 4 (got {samples})")));
-        }
+        let samples =
+            check::samples(raw.samples.unwrap_or(1)).map_err(|m| self.fail(&path.key("samples"), m))?;
         let background = match raw.background {
-            Some(Rgba(c)) => {
-                let v = Vec4::from_array(c);
-                if !v.is_finite() || v.min_element() < 0.0 || v.max_element() > 1.0 {
-                    return Err(self.fail(&path.key("background"), "components must be in 0..=1"));
-                }
-                v
-            }
+            Some(Rgba(c)) => check::background(c).map_err(|m| self.fail(&path.key("background"), m))?,
             None => DEFAULT_BACKGROUND,
         };
         let color = match raw.color {
@@ -293,15 +286,9 @@ impl Resolver<'_> {
                 let cutoff = raw
                     .cutoff
                     .ok_or_else(|| self.fail(&path.key("cutoff"), "a spot light needs a cutoff (degrees)"))?;
-                if !(0.0..=90.0).contains(&cutoff) {
-                    let m = format!("must be in 0..=90 degrees (got {cutoff})");
-                    return Err(self.fail(&path.key("cutoff"), m));
-                }
-                let exponent = raw.exponent.unwrap_or(0.0);
-                if !(exponent.is_finite() && exponent >= 0.0) {
-                    let m = format!("must be a finite number >= 0 (got {exponent})");
-                    return Err(self.fail(&path.key("exponent"), m));
-                }
+                let cutoff = check::cutoff(cutoff).map_err(|m| self.fail(&path.key("cutoff"), m))?;
+                let exponent = check::exponent(raw.exponent.unwrap_or(0.0))
+                    .map_err(|m| self.fail(&path.key("exponent"), m))?;
                 LightKind::Spot {
                     position: self.point(&path.key("position"), required("position", raw.position)?)?,
                     direction: self
@@ -359,11 +346,7 @@ impl Resolver<'_> {
             }
         }
         if let Some(n) = raw.shininess {
-            if !(n.is_finite() && n >= 0.0) {
-                let msg = format!("must be a finite number >= 0 (got {n})");
-                return Err(self.fail(&path.key("shininess"), msg));
-            }
-            m.shininess = n;
+            m.shininess = check::exponent(n).map_err(|e| self.fail(&path.key("shininess"), e))?;
         }
         Ok(m)
     }
@@ -375,21 +358,12 @@ impl Resolver<'_> {
         named: &HashMap<String, usize>,
         materials: &mut Vec<Material>,
     ) -> R<Object> {
-        let crease = raw.crease_angle.unwrap_or(DEFAULT_CREASE_ANGLE);
-        if !(0.0..=180.0).contains(&crease) {
-            let msg = format!("must be in 0..=180 degrees (got {crease})");
-            return Err(self.fail(&path.key("crease_angle"), msg));
-        }
+        let crease = check::crease_angle(raw.crease_angle.unwrap_or(DEFAULT_CREASE_ANGLE))
+            .map_err(|m| self.fail(&path.key("crease_angle"), m))?;
         let translate = self.point_or(&path.key("translate"), raw.translate, Vec3::ZERO)?;
         let rotate_degrees = self.point_or(&path.key("rotate"), raw.rotate, Vec3::ZERO)?;
         let scale = match raw.scale {
-            Some(Rgb(s)) => {
-                let s = Vec3::from_array(s);
-                if !s.is_finite() || s.x * s.y * s.z == 0.0 {
-                    return Err(self.fail(&path.key("scale"), "must be finite and non-zero"));
-                }
-                s
-            }
+            Some(Rgb(s)) => check::scale(s).map_err(|m| self.fail(&path.key("scale"), m))?,
             None => Vec3::ONE,
         };
         let mesh = self.mesh(&path.key("mesh"), &raw.mesh, crease)?;
@@ -442,19 +416,11 @@ impl Resolver<'_> {
     }
 
     fn rgb(&self, path: &KeyPath, Rgb(c): Rgb) -> R<Vec3> {
-        let v = Vec3::from_array(c);
-        if !v.is_finite() || v.min_element() < 0.0 {
-            return Err(self.fail(path, format!("components must be finite and >= 0 (got {c:?})")));
-        }
-        Ok(v)
+        check::rgb(c).map_err(|m| self.fail(path, m))
     }
 
     fn point(&self, path: &KeyPath, c: [f32; 3]) -> R<Vec3> {
-        let v = Vec3::from_array(c);
-        if !v.is_finite() {
-            return Err(self.fail(path, format!("components must be finite (got {c:?})")));
-        }
-        Ok(v)
+        check::point(c).map_err(|m| self.fail(path, m))
     }
 
     fn point_or(&self, path: &KeyPath, c: Option<[f32; 3]>, default: Vec3) -> R<Vec3> {
@@ -462,11 +428,7 @@ impl Resolver<'_> {
     }
 
     fn direction(&self, path: &KeyPath, c: [f32; 3]) -> R<Vec3> {
-        let v = self.point(path, c)?;
-        if v.length_squared() == 0.0 || !v.length_squared().is_finite() {
-            return Err(self.fail(path, "must not be a zero-length vector"));
-        }
-        Ok(v.normalize())
+        check::direction(c).map_err(|m| self.fail(path, m))
     }
 }
 

@@ -1,0 +1,531 @@
+//! A scene's values by their key path in the scene file — `materials.gold.shininess`,
+//! `lights[0].intensity`, `shading.interpolation` — so that a job can sweep any of them. A
+//! [`SceneKey`] is parsed against a scene (an unknown path is an error listing what exists) and
+//! sets a value of the checked [`Scene`] directly, through the same checks as the file parser
+//! ([`super::check`]). Setting a value never touches a mesh, except `objects[i].crease_angle`,
+//! which reloads that mesh with the new angle.
+
+use std::collections::HashMap;
+use std::fmt;
+use std::path::Path;
+use std::sync::Arc;
+
+use serde::de::DeserializeOwned;
+
+use super::check;
+use super::schema::{RawCull, RawSpecular, RawViewer, Rgb, Rgba};
+use super::{LightRig, Scene};
+use crate::light::{Attenuation, LightKind, SpotCone};
+use crate::mesh::{Mesh, builtin, obj};
+use crate::shading::{Cull, Interpolation, SpecularModel, Terms, Viewer};
+
+/// A settable value of a scene.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SceneKey {
+    /// The path as written.
+    path: String,
+    target: Target,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+enum Target {
+    Background,
+    Samples,
+    Ambient,
+    Shading(ShadingKey),
+    /// Every material of this name (a scene's `[materials.NAME]`, a mesh's MTL `newmtl NAME`,
+    /// or `default`, the grey of groups without a material).
+    Material(String, MaterialKey),
+    Light(usize, LightKey),
+    Object(usize, ObjectKey),
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum ShadingKey {
+    Interpolation,
+    Specular,
+    Viewer,
+    TwoSided,
+    Cull,
+    Terms,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum MaterialKey {
+    Emissive,
+    Ambient,
+    Diffuse,
+    Specular,
+    Shininess,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum LightKey {
+    Intensity,
+    Ambient,
+    Diffuse,
+    Specular,
+    Position,
+    Direction,
+    Attenuation,
+    Cutoff,
+    Exponent,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum ObjectKey {
+    Translate,
+    Rotate,
+    Scale,
+    Material,
+    CreaseAngle,
+}
+
+/// Meshes reloaded for new crease angles, by (file, angle), so each is loaded once per run.
+#[derive(Debug, Default)]
+pub struct MeshCache {
+    meshes: HashMap<(String, u32), Arc<Mesh>>,
+}
+
+const SHADING: &[(&str, ShadingKey)] = &[
+    ("interpolation", ShadingKey::Interpolation),
+    ("specular", ShadingKey::Specular),
+    ("viewer", ShadingKey::Viewer),
+    ("two_sided", ShadingKey::TwoSided),
+    ("cull", ShadingKey::Cull),
+    ("terms", ShadingKey::Terms),
+];
+const MATERIAL: &[(&str, MaterialKey)] = &[
+    ("emissive", MaterialKey::Emissive),
+    ("ambient", MaterialKey::Ambient),
+    ("diffuse", MaterialKey::Diffuse),
+    ("specular", MaterialKey::Specular),
+    ("shininess", MaterialKey::Shininess),
+];
+const LIGHT: &[(&str, LightKey)] = &[
+    ("intensity", LightKey::Intensity),
+    ("ambient", LightKey::Ambient),
+    ("diffuse", LightKey::Diffuse),
+    ("specular", LightKey::Specular),
+    ("position", LightKey::Position),
+    ("direction", LightKey::Direction),
+    ("attenuation", LightKey::Attenuation),
+    ("cutoff", LightKey::Cutoff),
+    ("exponent", LightKey::Exponent),
+];
+const OBJECT: &[(&str, ObjectKey)] = &[
+    ("translate", ObjectKey::Translate),
+    ("rotate", ObjectKey::Rotate),
+    ("scale", ObjectKey::Scale),
+    ("material", ObjectKey::Material),
+    ("crease_angle", ObjectKey::CreaseAngle),
+];
+
+/// One step of a key path.
+#[derive(Debug, Clone, PartialEq)]
+enum Segment {
+    Key(String),
+    Index(usize),
+}
+
+fn key(s: &Segment) -> Option<&str> {
+    match s {
+        Segment::Key(k) => Some(k),
+        Segment::Index(_) => None,
+    }
+}
+
+fn index(s: &Segment) -> Option<usize> {
+    match s {
+        Segment::Index(i) => Some(*i),
+        Segment::Key(_) => None,
+    }
+}
+
+impl SceneKey {
+    /// The key at `path` in `scene`, or what is wrong with the path.
+    pub fn parse(path: &str, scene: &Scene) -> Result<SceneKey, String> {
+        let segments = segments(path)?;
+        let target = match segments.as_slice() {
+            [a, b] if key(a) == Some("image") && key(b) == Some("background") => Target::Background,
+            [a, b] if key(a) == Some("image") && key(b) == Some("samples") => Target::Samples,
+            [a, b] if key(a) == Some("ambient") && key(b) == Some("intensity") => Target::Ambient,
+            [a, b] if key(a) == Some("shading") => Target::Shading(field("shading", SHADING, key(b))?),
+            [a, name, f] if key(a) == Some("materials") => {
+                let name = key(name).ok_or("a material is named: materials.NAME.KEY")?;
+                if !scene.materials.iter().any(|m| m.name == name) {
+                    let mut names: Vec<&str> = scene.materials.iter().map(|m| m.name.as_str()).collect();
+                    names.dedup();
+                    return Err(format!("the scene has no material `{name}` (it has: {})", names.join(", ")));
+                }
+                Target::Material(name.to_string(), field("materials.NAME", MATERIAL, key(f))?)
+            }
+            [a, i, f] if key(a) == Some("lights") && index(i).is_some() => {
+                let i = index(i).expect("matched");
+                if scene.light_rig == LightRig::Camera {
+                    return Err("the scene names no [[lights]]: its default rig follows the camera".into());
+                }
+                if i >= scene.lights.len() {
+                    return Err(format!(
+                        "the scene has {} light(s): lights[0] to lights[{}]",
+                        scene.lights.len(),
+                        scene.lights.len().saturating_sub(1)
+                    ));
+                }
+                Target::Light(i, field("lights[i]", LIGHT, key(f))?)
+            }
+            [a, i, f] if key(a) == Some("objects") && index(i).is_some() => {
+                let i = index(i).expect("matched");
+                if i >= scene.objects.len() {
+                    return Err(format!(
+                        "the scene has {} object(s): objects[0] to objects[{}]",
+                        scene.objects.len(),
+                        scene.objects.len() - 1
+                    ));
+                }
+                Target::Object(i, field("objects[i]", OBJECT, key(f))?)
+            }
+            _ => {
+                return Err(format!(
+                    "`{path}` is not a value a sweep can set (image.background, image.samples, \
+                     ambient.intensity, shading.KEY, materials.NAME.KEY, lights[i].KEY, objects[i].KEY)"
+                ));
+            }
+        };
+        Ok(SceneKey { path: path.to_string(), target })
+    }
+
+    /// The path as written.
+    pub fn path(&self) -> &str {
+        &self.path
+    }
+
+    /// The last key of the path (`shininess` for `materials.gold.shininess`): its name in
+    /// output templates.
+    pub fn name(&self) -> &str {
+        self.path.rsplit(['.', ']']).next().unwrap_or(&self.path)
+    }
+
+    /// Whether setting it changes a mesh (so the geometry must be uploaded again).
+    pub fn changes_geometry(&self) -> bool {
+        matches!(self.target, Target::Object(_, ObjectKey::CreaseAngle))
+    }
+
+    /// Sets it to `value` in `scene`, checked as the scene file's parser checks it.
+    pub fn set(&self, scene: &mut Scene, value: &toml::Value, meshes: &mut MeshCache) -> Result<(), String> {
+        match &self.target {
+            Target::Background => scene.image.background = check::background(decode::<Rgba>(value)?.0)?,
+            Target::Samples => scene.image.samples = check::samples(decode(value)?)?,
+            Target::Ambient => scene.ambient = check::rgb(decode::<Rgb>(value)?.0)?,
+            Target::Shading(key) => set_shading(scene, *key, value)?,
+            Target::Material(name, key) => {
+                let v = match key {
+                    MaterialKey::Shininess => None,
+                    _ => Some(check::rgb(decode::<Rgb>(value)?.0)?),
+                };
+                let n = if v.is_none() { Some(check::exponent(decode(value)?)?) } else { None };
+                for m in scene.materials.iter_mut().filter(|m| &m.name == name) {
+                    match key {
+                        MaterialKey::Emissive => m.emissive = v.expect("a colour"),
+                        MaterialKey::Ambient => m.ambient = v.expect("a colour"),
+                        MaterialKey::Diffuse => m.diffuse = v.expect("a colour"),
+                        MaterialKey::Specular => m.specular = v.expect("a colour"),
+                        MaterialKey::Shininess => m.shininess = n.expect("a number"),
+                    }
+                }
+            }
+            Target::Light(i, key) => set_light(scene, *i, *key, value)?,
+            Target::Object(i, key) => set_object(scene, *i, *key, value, meshes)?,
+        }
+        Ok(())
+    }
+}
+
+impl fmt::Display for SceneKey {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.path)
+    }
+}
+
+fn set_shading(scene: &mut Scene, key: ShadingKey, value: &toml::Value) -> Result<(), String> {
+    let s = &mut scene.shading;
+    match key {
+        ShadingKey::Interpolation => s.interpolation = decode::<Interpolation>(value)?,
+        ShadingKey::Specular => {
+            s.specular = match decode(value)? {
+                RawSpecular::BlinnPhong => SpecularModel::BlinnPhong,
+                RawSpecular::Phong => SpecularModel::Phong,
+            }
+        }
+        ShadingKey::Viewer => {
+            s.viewer = match decode(value)? {
+                RawViewer::Local => Viewer::Local,
+                RawViewer::Infinite => Viewer::Infinite,
+            }
+        }
+        ShadingKey::TwoSided => s.two_sided = decode(value)?,
+        ShadingKey::Cull => {
+            s.cull = match decode(value)? {
+                RawCull::None => Cull::None,
+                RawCull::Back => Cull::Back,
+            }
+        }
+        ShadingKey::Terms => {
+            let mut terms = Terms::NONE;
+            for name in decode::<Vec<String>>(value)? {
+                if !terms.enable(&name) {
+                    return Err(format!("unknown term `{name}` (known: {})", Terms::NAMES.join(", ")));
+                }
+            }
+            s.terms = terms;
+        }
+    }
+    Ok(())
+}
+
+fn set_light(scene: &mut Scene, i: usize, key: LightKey, value: &toml::Value) -> Result<(), String> {
+    let light = &mut scene.lights[i];
+    let kind = match light.kind {
+        LightKind::Directional { .. } => "directional",
+        LightKind::Point { .. } => "point",
+        LightKind::Spot { .. } => "spot",
+    };
+    let inapplicable =
+        || format!("a {kind} light has no {}", LIGHT.iter().find(|(_, k)| *k == key).expect("known").0);
+    match key {
+        LightKey::Intensity => {
+            let v = check::rgb(decode::<Rgb>(value)?.0)?;
+            (light.diffuse, light.specular) = (v, v);
+        }
+        LightKey::Ambient => light.ambient = check::rgb(decode::<Rgb>(value)?.0)?,
+        LightKey::Diffuse => light.diffuse = check::rgb(decode::<Rgb>(value)?.0)?,
+        LightKey::Specular => light.specular = check::rgb(decode::<Rgb>(value)?.0)?,
+        LightKey::Attenuation => {
+            let [a, b, c] = decode::<[f32; 3]>(value)?;
+            let att = Attenuation { a, b, c };
+            att.check()?;
+            light.attenuation = att;
+        }
+        LightKey::Position => {
+            let p = check::point(decode(value)?)?;
+            match &mut light.kind {
+                LightKind::Point { position } | LightKind::Spot { position, .. } => *position = p,
+                LightKind::Directional { .. } => return Err(inapplicable()),
+            }
+        }
+        LightKey::Direction => {
+            let d = check::direction(decode(value)?)?;
+            match &mut light.kind {
+                LightKind::Directional { direction } | LightKind::Spot { direction, .. } => *direction = d,
+                LightKind::Point { .. } => return Err(inapplicable()),
+            }
+        }
+        LightKey::Cutoff | LightKey::Exponent => {
+            let LightKind::Spot { cone, .. } = &mut light.kind else { return Err(inapplicable()) };
+            let v: f32 = decode(value)?;
+            *cone = match key {
+                LightKey::Cutoff => SpotCone::new(check::cutoff(v)?, cone.exponent),
+                _ => SpotCone::new(cone.cutoff_degrees, check::exponent(v)?),
+            };
+        }
+    }
+    Ok(())
+}
+
+fn set_object(
+    scene: &mut Scene,
+    i: usize,
+    key: ObjectKey,
+    value: &toml::Value,
+    meshes: &mut MeshCache,
+) -> Result<(), String> {
+    match key {
+        ObjectKey::Translate => scene.objects[i].transform.translate = check::point(decode(value)?)?,
+        ObjectKey::Rotate => scene.objects[i].transform.rotate_degrees = check::point(decode(value)?)?,
+        ObjectKey::Scale => scene.objects[i].transform.scale = check::scale(decode::<Rgb>(value)?.0)?,
+        ObjectKey::Material => {
+            let name: String = decode(value)?;
+            let index = scene
+                .materials
+                .iter()
+                .position(|m| m.name == name)
+                .ok_or_else(|| format!("the scene has no material `{name}`"))?;
+            let object = &mut scene.objects[i];
+            object.materials = vec![index; object.mesh.groups.len()];
+        }
+        ObjectKey::CreaseAngle => {
+            let crease = check::crease_angle(decode(value)?)?;
+            let object = &mut scene.objects[i];
+            object.mesh = meshes.reload(&object.mesh, crease)?;
+        }
+    }
+    Ok(())
+}
+
+impl MeshCache {
+    /// `mesh` with its normals computed at `crease` degrees.
+    fn reload(&mut self, mesh: &Mesh, crease: f32) -> Result<Arc<Mesh>, String> {
+        if builtin::builtin(&mesh.name).is_some() {
+            return Err(format!("`{}` is a built-in mesh, whose normals are fixed", mesh.name));
+        }
+        let key = (mesh.name.clone(), crease.to_bits());
+        if let Some(m) = self.meshes.get(&key) {
+            return Ok(m.clone());
+        }
+        let loaded = obj::load_obj(Path::new(&mesh.name), crease).map_err(|e| e.to_string())?;
+        let loaded = Arc::new(loaded.mesh);
+        self.meshes.insert(key, loaded.clone());
+        Ok(loaded)
+    }
+}
+
+/// The field called `name` of a table, or an error listing the known ones.
+fn field<T: Copy>(table: &str, known: &[(&str, T)], name: Option<&str>) -> Result<T, String> {
+    let found = name.and_then(|n| known.iter().find(|(k, _)| *k == n).map(|(_, v)| *v));
+    found.ok_or_else(|| {
+        let names: Vec<&str> = known.iter().map(|(n, _)| *n).collect();
+        format!("`{table}` has no key `{}` (known: {})", name.unwrap_or("?"), names.join(", "))
+    })
+}
+
+/// `value` as a `T`, or what it should have been.
+fn decode<T: DeserializeOwned>(value: &toml::Value) -> Result<T, String> {
+    value.clone().try_into().map_err(|e: toml::de::Error| e.message().trim().to_string())
+}
+
+/// `materials.gold.shininess` → keys; `lights[2].cutoff` → key, index, key; `materials."a.b".x`
+/// for names with dots.
+fn segments(path: &str) -> Result<Vec<Segment>, String> {
+    let bad = |why: &str| format!("`{path}` is not a key path ({why})");
+    let mut out = Vec::new();
+    let mut rest = path;
+    while !rest.is_empty() {
+        if let Some(after) = rest.strip_prefix('[') {
+            let (n, tail) = after.split_once(']').ok_or_else(|| bad("unclosed `[`"))?;
+            out.push(Segment::Index(n.trim().parse().map_err(|_| bad("an index is a whole number"))?));
+            rest = tail;
+        } else if let Some(after) = rest.strip_prefix('"') {
+            let (name, tail) = after.split_once('"').ok_or_else(|| bad("unclosed `\"`"))?;
+            out.push(Segment::Key(name.to_string()));
+            rest = tail;
+        } else {
+            let end = rest.find(['.', '[']).unwrap_or(rest.len());
+            if end == 0 {
+                return Err(bad("an empty key"));
+            }
+            out.push(Segment::Key(rest[..end].to_string()));
+            rest = &rest[end..];
+        }
+        if let Some(tail) = rest.strip_prefix('.') {
+            if tail.is_empty() {
+                return Err(bad("it ends with `.`"));
+            }
+            rest = tail;
+        } else if !rest.is_empty() && !rest.starts_with('[') {
+            return Err(bad("keys are separated by `.`"));
+        }
+    }
+    if out.is_empty() {
+        return Err(bad("it is empty"));
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn value(text: &str) -> toml::Value {
+        toml::from_str::<toml::Table>(&format!("v = {text}")).unwrap()["v"].clone()
+    }
+
+    fn set(scene: &mut Scene, path: &str, v: &str) -> Result<(), String> {
+        SceneKey::parse(path, scene)?.set(scene, &value(v), &mut MeshCache::default())
+    }
+
+    #[test]
+    fn sets_materials_lights_shading_and_objects() {
+        let mut scene = Scene::demo();
+        set(&mut scene, "materials.gold.shininess", "10").unwrap();
+        let gold = scene.materials.iter().find(|m| m.name == "gold").unwrap();
+        assert_eq!(gold.shininess, 10.0);
+        set(&mut scene, "materials.red-plastic.diffuse", "[0.1, 0.2, 0.3]").unwrap();
+        let red = scene.materials.iter().find(|m| m.name == "red-plastic").unwrap();
+        assert_eq!(red.diffuse.to_array(), [0.1, 0.2, 0.3]);
+        set(&mut scene, "lights[0].intensity", "0.5").unwrap();
+        assert_eq!(scene.lights[0].diffuse, glam::Vec3::splat(0.5));
+        assert_eq!(scene.lights[0].specular, glam::Vec3::splat(0.5));
+        set(&mut scene, "lights[2].cutoff", "20").unwrap();
+        let LightKind::Spot { cone, .. } = scene.lights[2].kind else {
+            panic!("the demo's third light is a spot")
+        };
+        assert_eq!((cone.cutoff_degrees, cone.exponent), (20.0, 8.0));
+        set(&mut scene, "shading.interpolation", "\"gouraud\"").unwrap();
+        assert_eq!(scene.shading.interpolation, Interpolation::Gouraud);
+        set(&mut scene, "shading.terms", "[\"diffuse\"]").unwrap();
+        assert_eq!(scene.shading.terms, Terms { diffuse: true, ..Terms::NONE });
+        set(&mut scene, "objects[1].translate", "[1, 2, 3]").unwrap();
+        assert_eq!(scene.objects[1].transform.translate.to_array(), [1.0, 2.0, 3.0]);
+        set(&mut scene, "objects[1].material", "\"gold\"").unwrap();
+        assert!(scene.objects[1].materials.iter().all(|&m| scene.materials[m].name == "gold"));
+        set(&mut scene, "ambient.intensity", "[0.1, 0.1, 0.2]").unwrap();
+        set(&mut scene, "image.background", "[0, 0, 0, 0]").unwrap();
+        assert_eq!(scene.image.background.w, 0.0);
+    }
+
+    #[test]
+    fn a_bare_mesh_has_its_default_material() {
+        let mut scene = Scene::from_mesh("sphere", 8, 8).unwrap();
+        set(&mut scene, "materials.default.shininess", "100").unwrap();
+        assert_eq!(scene.materials[0].shininess, 100.0);
+        let err = set(&mut scene, "lights[0].intensity", "1").unwrap_err();
+        assert!(err.contains("default rig follows the camera"), "{err}");
+    }
+
+    #[test]
+    fn unknown_paths_and_bad_values_say_what_is_wrong() {
+        let mut scene = Scene::demo();
+        let cases = [
+            ("materials.silver.shininess", "1", "no material `silver`"),
+            ("materials.gold.shine", "1", "no key `shine` (known: emissive"),
+            ("lights[7].intensity", "1", "has 3 light(s)"),
+            ("lights[0].cutoff", "10", "a point light has no cutoff"),
+            ("objects[0].crease_angle", "10", "built-in mesh"),
+            ("camera.fov_y", "10", "not a value a sweep can set"),
+            ("materials.gold.shininess", "-1", "must be a finite number >= 0"),
+            ("materials.gold.shininess", "\"shiny\"", "invalid type"),
+            ("shading.interpolation", "\"smooth\"", "unknown variant `smooth`"),
+            ("lights[0].attenuation", "[0, 0, 0]", "`a` must be positive"),
+            ("image.samples", "2", "must be 1 or 4"),
+            ("lights[x].intensity", "1", "an index is a whole number"),
+            ("materials..x", "1", "an empty key"),
+        ];
+        for (path, v, needle) in cases {
+            let err = set(&mut scene, path, v).unwrap_err();
+            assert!(err.contains(needle), "{path} = {v}: {err}");
+        }
+    }
+
+    #[test]
+    fn a_crease_angle_reloads_the_mesh_once_per_angle() {
+        let mut scene = Scene::from_mesh("tests/data/meshes/fandisk.obj", 8, 8).unwrap();
+        let key = SceneKey::parse("objects[0].crease_angle", &scene).unwrap();
+        let mut cache = MeshCache::default();
+        let before = scene.objects[0].mesh.clone();
+        key.set(&mut scene, &value("10"), &mut cache).unwrap();
+        let sharp = scene.objects[0].mesh.clone();
+        assert!(!Arc::ptr_eq(&before, &sharp));
+        assert!(sharp.positions.len() > before.positions.len(), "a smaller angle splits more vertices");
+        key.set(&mut scene, &value("10"), &mut cache).unwrap();
+        assert!(Arc::ptr_eq(&sharp, &scene.objects[0].mesh), "loaded once");
+    }
+
+    #[test]
+    fn names_and_geometry() {
+        let scene = Scene::demo();
+        let key = SceneKey::parse("materials.gold.shininess", &scene).unwrap();
+        assert_eq!((key.name(), key.changes_geometry()), ("shininess", false));
+        assert_eq!(SceneKey::parse("lights[1].direction", &scene).unwrap().name(), "direction");
+        assert!(SceneKey::parse("objects[0].crease_angle", &scene).unwrap().changes_geometry());
+    }
+}

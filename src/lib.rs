@@ -50,6 +50,7 @@ pub mod draw;
 pub mod error;
 pub mod frame;
 pub mod gpu_types;
+pub mod job;
 pub mod light;
 pub mod material;
 pub mod mesh;

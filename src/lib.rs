@@ -60,6 +60,7 @@ pub mod renderer;
 pub mod scene;
 pub mod shader_defines;
 pub mod shading;
+pub mod sheet;
 pub mod vulkan;
 
 pub use error::{Error, InputError, Result};

@@ -41,6 +41,7 @@
 
 #![deny(unsafe_op_in_unsafe_fn)]
 
+pub mod animation;
 pub mod bench;
 pub mod camera;
 pub mod cli;

@@ -68,7 +68,9 @@ pub struct Transforms {
 }
 
 /// Reads `path`; `size` (width, height), when given, replaces the file's image size and
-/// scales the intrinsics with it.
+/// scales the intrinsics with it, x and y apart, so each field of view stays as the file has
+/// it. Where the file gives no size, `size` is the image size of angle-only intrinsics (NeRF's
+/// synthetic scenes give only `camera_angle_x`; their images are 800×800).
 pub fn read(path: &Path, size: Option<(u32, u32)>) -> Result<Transforms> {
     let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
     Ok(parse(&text, path, size)?)
@@ -412,7 +414,7 @@ pub fn relative_path(target: &Path, base: &Path) -> Option<String> {
     }
     let (target, base) = (named_parts(target), named_parts(base));
     let common = target.iter().zip(&base).take_while(|(a, b)| a == b).count();
-    if base[common..].iter().any(|c| *c == Component::ParentDir) {
+    if base[common..].contains(&Component::ParentDir) {
         return None;
     }
     let mut out: Vec<&str> = vec![".."; base.len() - common];

@@ -143,7 +143,7 @@ fn not_json_says_line_and_column() {
 #[test]
 fn distortion_is_one_warning_for_the_file() {
     let text = format!(
-        r#"{{"w": 8, "h": 8, "fl_x": 5, "k1": 0.1, "k2": 0, "frames": [
+        r#"{{"w": 8, "h": 8, "fl_x": 5, "k1": 0.1, "k2": 0, "p2": 0.5, "frames": [
             {{"file_path": "a", "transform_matrix": {IDENTITY}, "p1": 0.2}},
             {{"file_path": "b", "transform_matrix": {IDENTITY}, "distortion_params": [0, 0.3]}}]}}"#
     );

@@ -400,7 +400,7 @@ pub fn write(views: &[TransformsView]) -> String {
     text
 }
 
-/// Writes [`write`]'s text to `path` atomically.
+/// Writes [`write()`]'s text to `path` atomically.
 pub fn save(path: &Path, views: &[TransformsView]) -> Result<()> {
     crate::output::write_atomic(path, write(views).as_bytes())
 }

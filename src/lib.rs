@@ -41,6 +41,7 @@
 
 #![deny(unsafe_op_in_unsafe_fn)]
 
+pub mod animation;
 pub mod attachments;
 pub mod camera;
 pub mod compare;
@@ -50,6 +51,7 @@ pub mod error;
 pub(crate) mod fmath;
 pub mod frame;
 pub(crate) mod gpu_types;
+pub mod job;
 pub mod light;
 pub mod material;
 pub mod mesh;
@@ -59,6 +61,7 @@ pub mod renderer;
 pub mod scene;
 pub(crate) mod shader_defines;
 pub mod shading;
+pub mod sheet;
 pub(crate) mod view;
 pub mod vulkan;
 

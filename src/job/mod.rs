@@ -1,6 +1,284 @@
-//! Pieces of a batch job, one run rendering many frames: where each frame's image goes
-//! ([`template`]) and the frames' cameras as a nerfstudio / instant-ngp dataset
-//! ([`transforms`]).
+//! Many images from one run. A [`Job`] is a scene, its views (cameras), its sweeps (scene values
+//! by key path, each a list of values) and what to write; its frames are every view × every
+//! combination of sweep values, view-major (the last sweep varies fastest). [`run`] renders them
+//! with one device, one set of pipelines and one upload per distinct geometry, frames in
+//! flight, and files encoded on worker threads; sharded over processes, each renders the frames
+//! `k` with `k mod N` its index ([`Shard`]).
 
+pub mod manifest;
+pub mod run;
+pub mod shard;
 pub mod template;
 pub mod transforms;
+
+use std::path::{Path, PathBuf};
+
+use crate::camera::Camera;
+use crate::error::{InputError, Result};
+use crate::frame::PixelFormat;
+use crate::scene::Scene;
+use crate::scene::keys::{MeshCache, SceneKey};
+use crate::shading::Interpolation;
+
+pub use run::{Event, RunOptions, Summary, run};
+pub use shard::Shard;
+pub use template::{Template, TemplateValue};
+
+/// A scene rendered over views and sweeps into files.
+#[derive(Debug, Clone)]
+pub struct Job {
+    /// The scene every frame starts from.
+    pub scene: Scene,
+    /// At least one: without `[views]`, the scene's own camera.
+    pub views: Vec<View>,
+    /// In order; their values multiply.
+    pub sweeps: Vec<Sweep>,
+    pub outputs: Outputs,
+    /// Relative output paths start here (the scene file's directory, or the working directory).
+    pub base: PathBuf,
+    /// `{mesh}` in templates: the input's file name without extension.
+    pub mesh_name: String,
+}
+
+/// One camera of a job.
+#[derive(Debug, Clone, PartialEq)]
+pub struct View {
+    /// For labels and `{name}`: `front`, `orbit 30°`, a transforms.json frame's file name.
+    pub name: String,
+    pub camera: Camera,
+    /// An image size of its own (a transforms.json frame's `w`×`h`), else the scene's.
+    pub size: Option<(u32, u32)>,
+}
+
+/// A scene value taken through a list of values.
+#[derive(Debug, Clone)]
+pub struct Sweep {
+    pub key: SceneKey,
+    pub values: Vec<toml::Value>,
+    /// Where it was given, for messages: `scene.toml:14: sweep[0]`, `--sweep`.
+    pub origin: String,
+}
+
+/// What a job writes. Relative paths start at [`Job::base`].
+#[derive(Debug, Clone, Default)]
+pub struct Outputs {
+    /// Each frame's image (`.png` or `.exr`); `None` writes no images (a library caller gets
+    /// the pixels through [`Event::Rendered`]).
+    pub path: Option<Template>,
+    /// One JSON line per finished frame.
+    pub manifest: Option<PathBuf>,
+    /// The frames' cameras in nerfstudio's `transforms.json` format.
+    pub transforms: Option<PathBuf>,
+    /// A contact sheet: one labelled panel per frame, views down, values across.
+    pub sheet: Option<PathBuf>,
+    /// An animated PNG of the frames in order.
+    pub animation: Option<PathBuf>,
+    /// Time each animation frame is shown.
+    pub animation_delay_ms: u16,
+}
+
+/// One frame: which view and which value of each sweep.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct FrameSpec {
+    /// Index in the whole job.
+    pub index: usize,
+    pub view: usize,
+    /// Per sweep, the index of its value.
+    pub values: Vec<usize>,
+}
+
+/// Names a template may use besides the sweeps' names.
+pub const TEMPLATE_NAMES: [&str; 4] = ["view", "frame", "mesh", "name"];
+
+impl Job {
+    /// Number of frames: views × the product of the sweeps' lengths.
+    pub fn frame_count(&self) -> usize {
+        self.views.len() * self.combinations()
+    }
+
+    /// Combinations of sweep values per view.
+    pub fn combinations(&self) -> usize {
+        self.sweeps.iter().map(|s| s.values.len()).product()
+    }
+
+    /// Frame `index` (< [`Self::frame_count`]).
+    pub fn frame(&self, index: usize) -> FrameSpec {
+        let combos = self.combinations();
+        let (view, mut rest) = (index / combos, index % combos);
+        let mut values = vec![0; self.sweeps.len()];
+        for (slot, sweep) in values.iter_mut().zip(&self.sweeps).rev() {
+            *slot = rest % sweep.values.len();
+            rest /= sweep.values.len();
+        }
+        FrameSpec { index, view, values }
+    }
+
+    /// The scene of `frame`: the view's camera and image size, then each sweep's value.
+    pub fn scene_for(&self, frame: &FrameSpec, meshes: &mut MeshCache) -> std::result::Result<Scene, String> {
+        let mut scene = self.scene.clone();
+        let view = &self.views[frame.view];
+        if let Some((w, h)) = view.size {
+            (scene.image.width, scene.image.height) = (w, h);
+        }
+        scene.set_camera(view.camera);
+        for (sweep, &v) in self.sweeps.iter().zip(&frame.values) {
+            let value = &sweep.values[v];
+            sweep.key.set(&mut scene, value, meshes).map_err(|e| sweep.describe(v, &e))?;
+        }
+        Ok(scene)
+    }
+
+    /// The interpolation modes its frames use (the faceted pipeline needs its own vertices).
+    pub fn modes(&self) -> Vec<Interpolation> {
+        let mut modes = vec![self.scene.shading.interpolation];
+        for sweep in self.sweeps.iter().filter(|s| s.key.path() == "shading.interpolation") {
+            modes.extend(sweep.values.iter().filter_map(|v| v.as_str()?.parse().ok()));
+        }
+        modes
+    }
+
+    /// The pixel format of its images: float for `.exr`, else 8-bit.
+    pub fn pixel_format(&self) -> PixelFormat {
+        let exr = self.outputs.path.as_ref().is_some_and(|t| t.to_string().to_ascii_lowercase().ends_with(".exr"));
+        if exr { PixelFormat::Rgba32Float } else { PixelFormat::Rgba8 }
+    }
+
+    /// The image path of `frame` as the template gives it (relative to [`Self::base`]).
+    pub fn path_for(&self, frame: &FrameSpec) -> Option<String> {
+        let template = self.outputs.path.as_ref()?;
+        Some(template.render(|name| self.template_value(frame, name)))
+    }
+
+    /// `path` (from the template or an output key) on disk.
+    pub fn resolve(&self, path: impl AsRef<Path>) -> PathBuf {
+        self.base.join(path)
+    }
+
+    fn template_value(&self, frame: &FrameSpec, name: &str) -> Option<TemplateValue> {
+        match name {
+            "view" => Some(TemplateValue::Int(frame.view as i64)),
+            "frame" => Some(TemplateValue::Int(frame.index as i64)),
+            "mesh" => Some(TemplateValue::Str(self.mesh_name.clone())),
+            "name" => Some(TemplateValue::Str(self.views[frame.view].name.clone())),
+            _ => {
+                let (sweep, &v) = self.sweeps.iter().zip(&frame.values).find(|(s, _)| s.key.name() == name)?;
+                Some(template_value(&sweep.values[v]))
+            }
+        }
+    }
+
+    /// The labels of `frame`'s contact-sheet panel: its view, then each swept value.
+    pub fn labels(&self, frame: &FrameSpec) -> Vec<String> {
+        let mut labels = vec![format!("view {}: {}", frame.view, self.views[frame.view].name)];
+        for (sweep, &v) in self.sweeps.iter().zip(&frame.values) {
+            labels.push(format!("{} = {}", sweep.key.name(), value_text(&sweep.values[v])));
+        }
+        labels
+    }
+
+    /// Every check that can fail before anything renders: each swept value is valid, sweep
+    /// names are distinct, the template names only what exists, and no two frames write the
+    /// same file.
+    pub fn check(&self) -> Result<()> {
+        let mut meshes = MeshCache::default();
+        for (i, sweep) in self.sweeps.iter().enumerate() {
+            if sweep.values.is_empty() {
+                return Err(InputError::new(format!("{}: `values` is empty: a sweep needs at least one value", sweep.origin)).into());
+            }
+            if let Some(other) = self.sweeps[..i].iter().find(|s| s.key.name() == sweep.key.name()) {
+                return Err(InputError::new(format!(
+                    "{}: `{}` and `{}` would both be `{{{}}}` in the output template: sweep one of them",
+                    sweep.origin,
+                    other.key,
+                    sweep.key,
+                    sweep.key.name()
+                ))
+                .into());
+            }
+            for (v, value) in sweep.values.iter().enumerate() {
+                let mut scene = self.scene.clone();
+                sweep.key.set(&mut scene, value, &mut meshes).map_err(|e| InputError::new(sweep.describe(v, &e)))?;
+            }
+        }
+        if let Some(template) = &self.outputs.path {
+            let mut known: Vec<&str> = TEMPLATE_NAMES.to_vec();
+            known.extend(self.sweeps.iter().map(|s| s.key.name()));
+            template.check_names(&known).map_err(|e| InputError::new(format!("output path `{template}`: {e}")))?;
+            let paths: Vec<String> = (0..self.frame_count()).map(|k| self.path_for(&self.frame(k)).expect("a template")).collect();
+            if let Some((a, b, path)) = template::find_collisions(&paths) {
+                return Err(InputError::new(format!(
+                    "output path `{template}` writes frames {a} and {b} to the same file `{path}`: add {{frame}}, or \
+                     {{view}} and the swept names, to it"
+                ))
+                .into());
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Sweep {
+    /// `message` about value `v`, with where the sweep came from.
+    fn describe(&self, v: usize, message: &str) -> String {
+        format!("{}: values[{v}] = {}: {}: {message}", self.origin, self.values[v], self.key)
+    }
+}
+
+/// A swept value in a file name: numbers in shortest form, strings as written, arrays joined
+/// by `_`.
+pub fn template_value(value: &toml::Value) -> TemplateValue {
+    match value {
+        toml::Value::Integer(i) => TemplateValue::Int(*i),
+        toml::Value::Float(f) => TemplateValue::Float(*f),
+        toml::Value::String(s) => TemplateValue::Str(s.clone()),
+        other => TemplateValue::Str(value_text(other).replace(", ", "_")),
+    }
+}
+
+/// A swept value as a person reads it: `10`, `phong`, `0.8, 0.2, 0.2`.
+pub fn value_text(value: &toml::Value) -> String {
+    match value {
+        toml::Value::Integer(i) => i.to_string(),
+        toml::Value::Float(f) => template::format_float(*f),
+        toml::Value::String(s) => s.clone(),
+        toml::Value::Boolean(b) => b.to_string(),
+        toml::Value::Array(a) => a.iter().map(value_text).collect::<Vec<_>>().join(", "),
+        other => other.to_string(),
+    }
+}
+
+/// Parses a command-line sweep, `KEY=V1,V2,...`: each value as TOML (`10`, `0.5`, `[1, 0, 0]`,
+/// `"x"`), and a bare word as a string (`phong`). Commas inside brackets belong to the value.
+pub fn parse_sweep_arg(text: &str) -> std::result::Result<(String, Vec<toml::Value>), String> {
+    let (key, list) = text.split_once('=').ok_or_else(|| format!("`{text}` is not KEY=VALUE,VALUE,..."))?;
+    let (mut items, mut current, mut depth) = (Vec::new(), String::new(), 0i32);
+    for c in list.chars() {
+        match c {
+            ',' if depth == 0 => items.push(std::mem::take(&mut current)),
+            c => {
+                depth += match c {
+                    '[' => 1,
+                    ']' => -1,
+                    _ => 0,
+                };
+                current.push(c);
+            }
+        }
+    }
+    items.push(current);
+    if depth != 0 {
+        return Err(format!("`{text}`: unbalanced brackets"));
+    }
+    let mut values = Vec::new();
+    for item in items.iter().map(|i| i.trim()) {
+        if item.is_empty() {
+            return Err(format!("`{text}`: an empty value"));
+        }
+        let parsed = toml::from_str::<toml::Table>(&format!("v = {item}")).ok().and_then(|mut t| t.remove("v"));
+        values.push(parsed.unwrap_or_else(|| toml::Value::String(item.to_string())));
+    }
+    Ok((key.trim().to_string(), values))
+}
+
+#[cfg(test)]
+mod tests;

@@ -123,7 +123,12 @@ fn faceted_vertices(mesh: &Mesh, indices: &[u32]) -> Vec<FacetedVertex> {
 
 /// Per-frame constants of `scene`, as the shaders read them.
 pub fn frame_uniforms(scene: &Scene) -> FrameUniforms {
-    FrameUniforms::new(scene.camera.view_proj(scene.aspect()), scene.camera.eye, scene.camera.backward())
+    let camera = &scene.camera;
+    FrameUniforms::new(
+        camera.view_proj(scene.image.width, scene.image.height),
+        camera.eye(),
+        camera.backward(),
+    )
 }
 
 /// `lights[]` of `scene`, as the shaders read it.
@@ -156,7 +161,7 @@ pub fn environment(scene: &Scene) -> Environment<'_> {
         ambient: scene.ambient,
         lights: &scene.lights,
         flags: scene.shading.flags(),
-        eye: scene.camera.eye,
+        eye: scene.camera.eye(),
         view_back: scene.camera.backward(),
     }
 }

@@ -12,6 +12,7 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use glam::Vec3;
+use vkshade::camera::Pose;
 use vkshade::conformance::{self, Tier};
 use vkshade::frame::{PixelFormat, RenderOptions};
 use vkshade::mesh::{MaterialGroup, Mesh, NormalSource};
@@ -131,6 +132,14 @@ fn lit_scene(lights: &str) -> Scene {
     ))
 }
 
+/// The eye and target of `scene`'s look-at camera, to move them.
+fn aim(scene: &mut Scene) -> (&mut Vec3, &mut Vec3) {
+    match &mut scene.camera.pose {
+        Pose::LookAt { eye, target, .. } => (eye, target),
+        Pose::WorldToCamera(_) => panic!("a look-at camera"),
+    }
+}
+
 fn light(kind: &str, rest: &str) -> String {
     format!("[[lights]]\nkind = \"{kind}\"\n{rest}\n")
 }
@@ -215,8 +224,8 @@ fn options() {
     // sphere above it (hidden by the floor unless the floor is culled).
     let below = || {
         let mut s = lit_scene(&light("point", "position = [0.8, -1.5, 1.0]\nintensity = 2"));
-        s.camera.eye = Vec3::new(0.6, -2.0, 3.5);
-        s.camera.target = Vec3::new(0.0, 0.2, 0.0);
+        let (eye, target) = aim(&mut s);
+        (*eye, *target) = (Vec3::new(0.6, -2.0, 3.5), Vec3::new(0.0, 0.2, 0.0));
         s
     };
     for (name, two_sided, cull) in [
@@ -347,29 +356,93 @@ fn geometry() {
     // just above it.
     let mut s = lit_scene(&light("point", "position = [1.5, 3, 2]\nintensity = 1.5"));
     s.objects[1].transform.scale = Vec3::splat(5000.0);
-    s.camera.eye = Vec3::new(0.0, 0.05, 2.0);
+    *aim(&mut s).0 = Vec3::new(0.0, 0.05, 2.0);
     s.camera.near = 0.01;
     s.camera.far = 100.0;
     cells.push(cell("triangles-larger-than-the-screen", s));
     // The camera inside the bunny's bounding box: the near plane cuts the mesh.
     let mut s = mesh_scene("stanford-bunny.obj", 160, 120);
     let (center, radius) = s.bounding_sphere();
-    s.camera.eye = center + Vec3::new(0.1, 0.05, 0.25) * radius;
-    s.camera.target = center;
+    let (eye, target) = aim(&mut s);
+    (*eye, *target) = (center + Vec3::new(0.1, 0.05, 0.25) * radius, center);
     s.camera.near = 0.05 * radius;
     s.shading.two_sided = true;
     cells.push(cell("camera-inside-the-bounding-box", s));
     // Objects behind the camera: entirely (nothing drawn) and partly.
     let mut s = mesh_scene("sphere", 96, 72);
-    let back = s.camera.eye + (s.camera.eye - s.camera.target);
+    let (eye, target) = aim(&mut s);
+    let back = *eye + (*eye - *target);
     s.objects[0].transform.translate = back;
     cells.push(cell("object-behind-the-camera", s));
     let mut s = mesh_scene("cow.obj", 96, 72);
-    s.camera.eye = s.camera.target + (s.camera.eye - s.camera.target) * 0.15;
+    let (eye, target) = aim(&mut s);
+    *eye = *target + (*eye - *target) * 0.15;
     s.camera.near = 0.01;
     s.shading.two_sided = true;
     cells.push(cell("object-partly-behind-the-camera", s));
     run("geometry", cells);
+}
+
+/// The teapot on a floor, lit by the default rig (so the lights turn with the camera), seen
+/// by `camera` (a `[camera]` table's keys); `z_up` turns the scene so that +z is up.
+fn camera_scene(camera: &str, z_up: bool) -> Scene {
+    let turn = if z_up { "rotate = [90, 0, 0]\n" } else { "" };
+    let floor = if z_up { "[0, 0, 0]" } else { "[-90, 0, 0]" };
+    toml_scene(&format!(
+        "[image]\nwidth = 160\nheight = 120\ncolor = \"linear\"\n\
+         [camera]\n{camera}\n\
+         [materials.shiny]\npreset = \"plastic\"\ncolor = [0.9, 0.5, 0.3]\nshininess = 60\n\
+         [[objects]]\nmesh = \"teapot.obj\"\nmaterial = \"shiny\"\nscale = 0.4\n{turn}\
+         [[objects]]\nmesh = \"plane\"\nrotate = {floor}\nscale = 3\n"
+    ))
+}
+
+#[test]
+fn cameras() {
+    use vkshade::camera::{Camera, Intrinsics, Projection};
+    // OpenCV extrinsics of a camera at (0.8, 1.6, 4.2) looking at (0, 0.4, 0), with an
+    // off-centre principal point and fx != fy, or orthographic: `[camera]` keys as
+    // `Camera::to_toml` prints them.
+    let (eye, target) = (Vec3::new(0.8, 1.6, 4.2), Vec3::new(0.0, 0.4, 0.0));
+    let rt =
+        Camera::look_at(Projection::Perspective { fov_y_degrees: 40.0 }, eye, target, Vec3::Y, 0.5, 20.0)
+            .world_to_camera_opencv();
+    let k = Intrinsics { fx: 190.0, fy: 150.0, cx: 70.3, cy: 68.9 };
+    let opencv = Camera::from_opencv(k, rt, 0.5, 20.0);
+    let keys = |c: Camera| c.to_toml().trim_start_matches("[camera]\n").to_string();
+    let ortho_rt = keys(Camera { projection: Projection::Orthographic { height: 3.2 }, ..opencv });
+    let opencv = keys(opencv);
+    run(
+        "cameras",
+        vec![
+            cell(
+                "look-at",
+                camera_scene(
+                    "eye = [0.5, 1.5, 4.5]\ntarget = [0, 0.3, 0]\nup = [0.2, 1, 0]\nfov_y = 40",
+                    false,
+                ),
+            ),
+            cell(
+                "orthographic",
+                camera_scene(
+                    "projection = \"orthographic\"\nheight = 3\neye = [-2, 2, 3]\ntarget = [0, 0.3, 0]",
+                    false,
+                ),
+            ),
+            cell("view-iso-z-up", camera_scene("view = \"iso\"\nup = \"+z\"", true)),
+            cell("view-top-z-up", camera_scene("view = \"top\"\nup = \"+z\"", true)),
+            cell("orbit", camera_scene("azimuth = 30\nelevation = 20\ndistance = 1.2", false)),
+            cell("opencv-off-centre", camera_scene(&opencv, false)),
+            cell("opencv-orthographic", camera_scene(&ortho_rt, false)),
+            cell(
+                "pinhole-orbit",
+                camera_scene(
+                    "intrinsics = { fx = 170, fy = 200, cx = 90.5, cy = 50.25 }\nazimuth = -60\nelevation = 35",
+                    false,
+                ),
+            ),
+        ],
+    );
 }
 
 #[test]

@@ -1,26 +1,57 @@
-//! The camera: a right-handed view (looking down −z, y up) and a projection into Vulkan's clip
+//! The camera: a pose (where it is and which way it looks) and a projection into Vulkan's clip
 //! space, stated once here for every renderer: **x right, y down, z in 0..1** (depth 0 at the
-//! near plane). The projection flips y so that world "up" is the top row of the image, which
-//! keeps counter-clockwise-as-seen triangles front-facing (`VK_FRONT_FACE_COUNTER_CLOCKWISE`).
+//! near plane). The projection flips y so that the camera's "up" is the top row of the image,
+//! which keeps counter-clockwise-as-seen triangles front-facing
+//! (`VK_FRONT_FACE_COUNTER_CLOCKWISE`).
+//!
+//! Camera space is OpenGL's here: x right, y up, looking down −z (so z is *back*). OpenCV's
+//! axes (x right, y down, z forward) appear only where a user gives or asks for them, in
+//! [`opencv`].
+//!
+//! - [`opencv`]: intrinsics K, extrinsics [R|t], the pinhole projection.
+//! - [`views`]: up axes, named views and orbits around a bounding sphere.
+//! - [`spec`]: [`CameraSpec`], the camera as a user describes it, resolved against a scene.
+//! - [`print`]: a camera as a `[camera]` TOML block, and as K and [R|t].
 
-use glam::{Mat4, Vec3, Vec4};
+pub mod opencv;
+pub mod print;
+pub mod spec;
+pub mod views;
 
-/// Perspective or orthographic projection.
+use glam::{Mat3, Mat4, Vec3, Vec4};
+
+pub use opencv::Intrinsics;
+pub use spec::{CameraSpec, ProjectionKind, Up};
+pub use views::{Orbit, UpAxis, View};
+
+/// How the camera maps view space to clip space.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Projection {
-    /// Vertical field of view, degrees (0 < fov_y < 180).
+    /// Vertical field of view, degrees (0 < fov_y < 180); square pixels, centred.
     Perspective { fov_y_degrees: f32 },
     /// Visible height in world units at every depth; width follows the aspect ratio.
     Orthographic { height: f32 },
+    /// A pinhole camera given by its intrinsics in pixels (OpenCV convention).
+    Pinhole(Intrinsics),
 }
 
-/// Where the camera is and what it sees.
+/// Where the camera is and which way it looks, kept as it was given, so that [`Camera::view`]
+/// reproduces the given numbers exactly and [`Camera::to_toml`] prints them back.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Pose {
+    /// At `eye`, looking at `target`, `up` towards the top of the image (any vector not
+    /// parallel to the viewing direction).
+    LookAt { eye: Vec3, target: Vec3, up: Vec3 },
+    /// OpenCV extrinsics `[R|t]`, rows of world → camera: `x_cam = R·x_world + t` with camera
+    /// axes x right, y down, z forward. R is orthonormal with det +1 (see [`Camera::check`]).
+    WorldToCamera([[f32; 4]; 3]),
+}
+
+/// Where the camera is, what it sees, and how it projects it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Camera {
     pub projection: Projection,
-    pub eye: Vec3,
-    pub target: Vec3,
-    pub up: Vec3,
+    pub pose: Pose,
     /// Distance to the near plane (> 0).
     pub near: f32,
     /// Distance to the far plane (> near).
@@ -28,22 +59,78 @@ pub struct Camera {
 }
 
 impl Camera {
-    /// World → view: eye at the origin looking down −z, `up` towards +y.
-    pub fn view(&self) -> Mat4 {
-        let forward = (self.target - self.eye).normalize();
-        let right = forward.cross(self.up).normalize();
-        let up = right.cross(forward);
-        Mat4::from_cols(
-            Vec4::new(right.x, up.x, -forward.x, 0.0),
-            Vec4::new(right.y, up.y, -forward.y, 0.0),
-            Vec4::new(right.z, up.z, -forward.z, 0.0),
-            Vec4::new(-right.dot(self.eye), -up.dot(self.eye), forward.dot(self.eye), 1.0),
-        )
+    /// A camera at `eye` looking at `target`, `up` towards the top of the image.
+    pub fn look_at(projection: Projection, eye: Vec3, target: Vec3, up: Vec3, near: f32, far: f32) -> Camera {
+        Camera { projection, pose: Pose::LookAt { eye, target, up }, near, far }
     }
 
-    /// View → clip, Vulkan convention (y down, z in 0..1) for an image of `aspect` = w / h.
-    pub fn projection(&self, aspect: f32) -> Mat4 {
+    /// A pinhole camera from OpenCV intrinsics (pixels) and extrinsics (`[R|t]`, world →
+    /// camera, rows). Check it with [`Camera::check`].
+    pub fn from_opencv(
+        intrinsics: Intrinsics,
+        world_to_camera: [[f32; 4]; 3],
+        near: f32,
+        far: f32,
+    ) -> Camera {
+        Camera {
+            projection: Projection::Pinhole(intrinsics),
+            pose: Pose::WorldToCamera(world_to_camera),
+            near,
+            far,
+        }
+    }
+
+    /// The eye (the centre of projection) in world space.
+    pub fn eye(&self) -> Vec3 {
+        match self.pose {
+            Pose::LookAt { eye, .. } => eye,
+            Pose::WorldToCamera(m) => {
+                let (r, t) = opencv::split(m);
+                -(r.transpose() * t)
+            }
+        }
+    }
+
+    /// Camera → world rotation: columns right, up, back (OpenGL camera axes).
+    pub fn orientation(&self) -> Mat3 {
+        match self.pose {
+            Pose::LookAt { eye, target, up } => {
+                let (right, up, forward) = look_at_axes(eye, target, up);
+                Mat3::from_cols(right, up, -forward)
+            }
+            Pose::WorldToCamera(m) => {
+                let (r, _) = opencv::split(m);
+                Mat3::from_cols(r.row(0), -r.row(1), -r.row(2))
+            }
+        }
+    }
+
+    /// World → view: eye at the origin looking down −z, y up.
+    pub fn view(&self) -> Mat4 {
+        match self.pose {
+            Pose::LookAt { eye, target, up } => {
+                let (right, up, forward) = look_at_axes(eye, target, up);
+                Mat4::from_cols(
+                    Vec4::new(right.x, up.x, -forward.x, 0.0),
+                    Vec4::new(right.y, up.y, -forward.y, 0.0),
+                    Vec4::new(right.z, up.z, -forward.z, 0.0),
+                    Vec4::new(-right.dot(eye), -up.dot(eye), forward.dot(eye), 1.0),
+                )
+            }
+            // diag(1, −1, −1) · [R|t]: OpenCV's y down and z forward become y up and z back.
+            Pose::WorldToCamera([r0, r1, r2]) => Mat4::from_cols(
+                Vec4::new(r0[0], -r1[0], -r2[0], 0.0),
+                Vec4::new(r0[1], -r1[1], -r2[1], 0.0),
+                Vec4::new(r0[2], -r1[2], -r2[2], 0.0),
+                Vec4::new(r0[3], -r1[3], -r2[3], 1.0),
+            ),
+        }
+    }
+
+    /// View → clip, Vulkan convention (y down, z in 0..1), for a `width`×`height` image.
+    pub fn projection_matrix(&self, width: u32, height: u32) -> Mat4 {
         let (n, f) = (self.near, self.far);
+        let aspect = width as f32 / height as f32;
         match self.projection {
             Projection::Perspective { fov_y_degrees } => {
                 let s = 1.0 / (0.5 * fov_y_degrees.to_radians()).tan();
@@ -63,30 +150,82 @@ impl Camera {
                     Vec4::new(0.0, 0.0, n / (n - f), 1.0),
                 )
             }
+            Projection::Pinhole(k) => k.projection_matrix(width, height, n, f),
         }
     }
 
-    /// World → clip.
-    pub fn view_proj(&self, aspect: f32) -> Mat4 {
-        self.projection(aspect) * self.view()
+    /// World → clip for a `width`×`height` image.
+    pub fn view_proj(&self, width: u32, height: u32) -> Mat4 {
+        self.projection_matrix(width, height) * self.view()
     }
 
-    /// Unit vector from the target towards the eye: V for `viewer = "infinite"`.
+    /// Unit vector along the camera's back axis (from the target towards the eye): V for
+    /// `viewer = "infinite"`.
     pub fn backward(&self) -> Vec3 {
-        (self.eye - self.target).normalize()
+        match self.pose {
+            Pose::LookAt { eye, target, .. } => (eye - target).normalize(),
+            Pose::WorldToCamera(m) => -opencv::split(m).0.row(2).normalize(),
+        }
     }
 
-    /// Checks the camera's geometry; returns the offending field and what is wrong.
+    /// The pinhole intrinsics this camera has at `width`×`height`: its own, or for a
+    /// perspective camera the equivalent K (square pixels, principal point at the centre).
+    /// An orthographic camera has none.
+    pub fn intrinsics(&self, width: u32, height: u32) -> Option<Intrinsics> {
+        match self.projection {
+            Projection::Perspective { fov_y_degrees } => {
+                Some(Intrinsics::from_fov_y(fov_y_degrees, width, height))
+            }
+            Projection::Orthographic { .. } => None,
+            Projection::Pinhole(k) => Some(k),
+        }
+    }
+
+    /// The extrinsics `[R|t]` in OpenCV axes (x right, y down, z forward), rows of world →
+    /// camera; exactly as given for a camera made by [`Camera::from_opencv`].
+    pub fn world_to_camera_opencv(&self) -> [[f32; 4]; 3] {
+        match self.pose {
+            Pose::LookAt { .. } => {
+                let m = self.view();
+                // The view's rows 0, 1, 2 with rows 1 and 2 negated (exact).
+                let row = |i: usize, sign: f32| {
+                    let r = m.row(i);
+                    [sign * r.x, sign * r.y, sign * r.z, sign * r.w]
+                };
+                [row(0, 1.0), row(1, -1.0), row(2, -1.0)]
+            }
+            Pose::WorldToCamera(m) => m,
+        }
+    }
+
+    /// Camera → world in OpenGL camera axes (columns right, up, back, eye): nerfstudio's and
+    /// instant-ngp's `transform_matrix`.
+    pub fn camera_to_world_opengl(&self) -> Mat4 {
+        let r = self.orientation();
+        Mat4::from_cols(
+            r.x_axis.extend(0.0),
+            r.y_axis.extend(0.0),
+            r.z_axis.extend(0.0),
+            self.eye().extend(1.0),
+        )
+    }
+
+    /// Checks the camera's geometry; returns the offending key and what is wrong.
     pub fn check(&self) -> Result<(), (&'static str, String)> {
-        let forward = self.target - self.eye;
-        if forward.length_squared() == 0.0 {
-            return Err(("eye", "eye and target are the same point".into()));
-        }
-        if self.up.length_squared() == 0.0 {
-            return Err(("up", "up must not be a zero vector".into()));
-        }
-        if forward.normalize().cross(self.up.normalize()).length() < 1e-6 {
-            return Err(("up", "up is parallel to the viewing direction (target - eye)".into()));
+        match self.pose {
+            Pose::LookAt { eye, target, up } => {
+                let forward = target - eye;
+                if forward.length_squared() == 0.0 {
+                    return Err(("eye", "eye and target are the same point".into()));
+                }
+                if up.length_squared() == 0.0 {
+                    return Err(("up", "up must not be a zero vector".into()));
+                }
+                if forward.normalize().cross(up.normalize()).length() < 1e-6 {
+                    return Err(("up", "up is parallel to the viewing direction (target - eye)".into()));
+                }
+            }
+            Pose::WorldToCamera(m) => opencv::check_world_to_camera(m).map_err(|m| ("world_to_camera", m))?,
         }
         if !self.near.is_finite() || self.near <= 0.0 {
             return Err(("near", format!("near must be positive (got {})", self.near)));
@@ -101,6 +240,7 @@ impl Camera {
             Projection::Orthographic { height } if !height.is_finite() || height <= 0.0 => {
                 Err(("height", format!("height must be positive (got {height})")))
             }
+            Projection::Pinhole(k) => k.check(),
             _ => Ok(()),
         }
     }
@@ -108,79 +248,23 @@ impl Camera {
     /// A perspective camera that frames a bounding sphere (`center`, `radius`) from the
     /// front, slightly right and above, for an image of `aspect` = w / h; fov_y 30°.
     pub fn framing(center: Vec3, radius: f32, aspect: f32) -> Camera {
-        let fov_y_degrees: f32 = 30.0;
-        let half_y = 0.5 * fov_y_degrees.to_radians();
-        let half_x = (half_y.tan() * aspect).atan();
-        let half = half_y.min(half_x);
-        let radius = if radius > 0.0 { radius } else { 1.0 };
-        // Distance at which the sphere touches the narrower side, plus a 10% margin.
-        let distance = 1.1 * radius / half.sin();
-        let direction = Vec3::new(0.35, 0.3, 1.0).normalize();
-        Camera {
-            projection: Projection::Perspective { fov_y_degrees },
-            eye: center + distance * direction,
-            target: center,
-            up: Vec3::Y,
-            near: (distance - 1.5 * radius).max(distance * 1e-3),
-            far: distance + 1.5 * radius,
-        }
+        let fov_y_degrees = views::FRAMING_FOV_Y;
+        let distance = views::framing_distance(radius, views::half_angle(fov_y_degrees, aspect));
+        let radius = views::framing_radius(radius);
+        let eye = center + distance * views::FRAMING_DIRECTION.normalize();
+        let near = (distance - 1.5 * radius).max(distance * 1e-3);
+        let far = distance + 1.5 * radius;
+        Camera::look_at(Projection::Perspective { fov_y_degrees }, eye, center, Vec3::Y, near, far)
     }
+}
+
+/// The look-at frame: right, up (both unit) and forward, computed as `view` always has.
+fn look_at_axes(eye: Vec3, target: Vec3, up: Vec3) -> (Vec3, Vec3, Vec3) {
+    let forward = (target - eye).normalize();
+    let right = forward.cross(up).normalize();
+    let up = right.cross(forward);
+    (right, up, forward)
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn camera(projection: Projection) -> Camera {
-        Camera {
-            projection,
-            eye: Vec3::new(0.0, 0.0, 5.0),
-            target: Vec3::ZERO,
-            up: Vec3::Y,
-            near: 1.0,
-            far: 10.0,
-        }
-    }
-
-    #[test]
-    fn clip_space_is_vulkan() {
-        for p in [Projection::Perspective { fov_y_degrees: 60.0 }, Projection::Orthographic { height: 4.0 }] {
-            let m = camera(p).view_proj(1.0);
-            let ndc = |w: Vec3| {
-                let c = m * w.extend(1.0);
-                c.truncate() / c.w
-            };
-            assert!(ndc(Vec3::new(0.0, 0.0, 4.0)).z.abs() < 1e-6, "near plane -> z = 0");
-            assert!((ndc(Vec3::new(0.0, 0.0, -5.0)).z - 1.0).abs() < 1e-6, "far plane -> z = 1");
-            assert!(ndc(Vec3::new(0.0, 1.0, 0.0)).y < 0.0, "world up is towards -y (top row)");
-            assert!(ndc(Vec3::new(1.0, 0.0, 0.0)).x > 0.0, "world right is +x");
-        }
-    }
-
-    #[test]
-    fn bad_geometry_names_the_field() {
-        let mut c = camera(Projection::Perspective { fov_y_degrees: 60.0 });
-        c.target = c.eye;
-        assert_eq!(c.check().unwrap_err().0, "eye");
-        let mut c = camera(Projection::Perspective { fov_y_degrees: 60.0 });
-        c.up = Vec3::Z;
-        assert_eq!(c.check().unwrap_err().0, "up");
-        c.up = Vec3::Y;
-        c.far = 0.5;
-        assert_eq!(c.check().unwrap_err().0, "far");
-    }
-
-    #[test]
-    fn framing_sees_the_whole_sphere() {
-        for aspect in [0.5, 1.0, 2.0] {
-            let c = Camera::framing(Vec3::new(1.0, 2.0, 3.0), 2.0, aspect);
-            let m = c.view_proj(aspect);
-            for d in [Vec3::X, Vec3::Y, Vec3::Z, -Vec3::X, -Vec3::Y, -Vec3::Z] {
-                let clip = m * (Vec3::new(1.0, 2.0, 3.0) + 2.0 * d).extend(1.0);
-                let ndc = clip.truncate() / clip.w;
-                assert!(ndc.x.abs() < 1.0 && ndc.y.abs() < 1.0, "{aspect} {d}");
-                assert!(ndc.z > 0.0 && ndc.z < 1.0, "{aspect} {d}");
-            }
-        }
-    }
-}
+mod tests;

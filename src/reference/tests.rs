@@ -60,14 +60,14 @@ fn scene(width: u32, height: u32, objects: Vec<(Mesh, Vec3)>, interpolation: Int
             background: Vec4::new(0.0, 0.0, 0.0, 1.0),
             color: ColorEncoding::Linear,
         },
-        camera: Camera {
-            projection: Projection::Orthographic { height: 2.0 },
-            eye: Vec3::new(0.0, 0.0, 5.0),
-            target: Vec3::ZERO,
-            up: Vec3::Y,
-            near: 1.0,
-            far: 10.0,
-        },
+        camera: Camera::look_at(
+            Projection::Orthographic { height: 2.0 },
+            Vec3::new(0.0, 0.0, 5.0),
+            Vec3::ZERO,
+            Vec3::Y,
+            1.0,
+            10.0,
+        ),
         shading: Shading {
             interpolation,
             terms: Terms { emissive: true, ..Terms::NONE },

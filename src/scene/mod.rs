@@ -119,7 +119,7 @@ impl Scene {
     /// Loads a TOML scene file at `size` instead of its `[image]` size, if given.
     pub fn load_sized(path: &Path, size: Option<(u32, u32)>) -> Result<Scene> {
         let text = std::fs::read_to_string(path).map_err(|e| crate::Error::io(path, e))?;
-        parse::parse_with(&text, Some(path), &parse::ParseOptions { base: path.parent(), size })
+        parse::parse_with(&text, Some(path), &parse::ParseOptions { base: path.parent(), size, camera: None })
     }
 
     /// The built-in demo scene.
@@ -129,7 +129,7 @@ impl Scene {
 
     /// The built-in demo scene at `size` instead of its own, if given.
     pub fn demo_sized(size: Option<(u32, u32)>) -> Scene {
-        parse::parse_with(DEMO_TOML, None, &parse::ParseOptions { base: None, size })
+        parse::parse_with(DEMO_TOML, None, &parse::ParseOptions { base: None, size, camera: None })
             .expect("the built-in demo scene is valid")
     }
 
@@ -168,9 +168,11 @@ impl Scene {
 /// never black from any view. Key: intensity 0.9 from (−1, 1.2, 0.6) in camera space (left,
 /// up, towards the viewer); fill: 0.25 from (1, −0.3, 0.8).
 pub fn default_lights(camera: &Camera) -> Vec<Light> {
-    let back = (camera.eye - camera.target).normalize();
-    let right = camera.up.cross(back).normalize();
-    let up = back.cross(right);
+    // The camera's own axes. For a look-at camera these are bit for bit the rig's axes before
+    // cameras had orientations: `back = (eye − target).normalize()`, `right = up.cross(back)
+    // .normalize()` with the given up, `up = back.cross(right)` (the negations are exact).
+    let orientation = camera.orientation();
+    let (right, up, back) = (orientation.x_axis, orientation.y_axis, orientation.z_axis);
     let from_camera = |x: f32, y: f32, z: f32| (x * right + y * up + z * back).normalize();
     let directional = |towards_light: Vec3, intensity: f32| {
         Light::new(LightKind::Directional { direction: -towards_light }, Vec3::splat(intensity))

@@ -11,7 +11,7 @@ use glam::{Vec3, Vec4};
 use super::locate::{KeyPath, line_column, locate};
 use super::schema::*;
 use super::{ColorEncoding, ImageSettings, Object, Scene, Transform, default_lights};
-use crate::camera::{Camera, Projection};
+use crate::camera::{Camera, CameraSpec};
 use crate::error::{Error, InputError, Result};
 use crate::light::{Attenuation, Light, LightKind, SpotCone};
 use crate::material::{Material, Preset};
@@ -20,8 +20,7 @@ use crate::shading::{Cull, Interpolation, Shading, SpecularModel, Terms, Viewer}
 
 /// Image size when a scene gives none.
 pub const DEFAULT_SIZE: (u32, u32) = (800, 600);
-/// Vertical field of view, degrees, when a scene gives none.
-pub const DEFAULT_FOV_Y: f32 = 30.0;
+pub use crate::camera::spec::DEFAULT_FOV_Y;
 /// `I_La` when a scene gives none: OpenGL's `GL_LIGHT_MODEL_AMBIENT`.
 pub const DEFAULT_AMBIENT: f32 = 0.2;
 /// Crease angle, degrees, for meshes whose normals are computed.
@@ -36,7 +35,7 @@ pub fn parse(text: &str, file: Option<&Path>) -> Result<Scene> {
 
 /// Parses a scene whose mesh paths resolve relative to `base`.
 pub fn parse_with_base(text: &str, file: Option<&Path>, base: Option<&Path>) -> Result<Scene> {
-    parse_with(text, file, &ParseOptions { base, size: None })
+    parse_with(text, file, &ParseOptions { base, ..Default::default() })
 }
 
 /// What a caller may decide over a scene file's head.
@@ -46,6 +45,10 @@ pub struct ParseOptions<'a> {
     pub base: Option<&'a Path>,
     /// Image size replacing `[image] width, height` (before the camera is framed).
     pub size: Option<(u32, u32)>,
+    /// Camera keys laid over the file's `[camera]` ([`CameraSpec::over`]), before it is
+    /// resolved. An error in one of its values names `camera.<key>` with no file or line,
+    /// for the caller to relabel as its own (a command-line flag).
+    pub camera: Option<&'a CameraSpec>,
 }
 
 /// Parses a scene with `options`.
@@ -62,7 +65,7 @@ pub fn parse_with(text: &str, file: Option<&Path>, options: &ParseOptions) -> Re
         meshes: HashMap::new(),
         warnings: Vec::new(),
     };
-    resolver.scene(raw)
+    resolver.scene(raw, options.camera)
 }
 
 fn syntax_error(e: &toml::de::Error, text: &str, file: Option<&Path>) -> Error {
@@ -110,7 +113,7 @@ impl Resolver<'_> {
         err
     }
 
-    fn scene(&mut self, raw: RawScene) -> R<Scene> {
+    fn scene(&mut self, raw: RawScene, camera: Option<&CameraSpec>) -> R<Scene> {
         let image = self.image(raw.image.unwrap_or_default())?;
         let shading = self.shading(raw.shading.unwrap_or_default())?;
         let ambient = match raw.ambient.and_then(|a| a.intensity) {
@@ -140,7 +143,7 @@ impl Resolver<'_> {
             objects,
             warnings: Vec::new(),
         };
-        scene.camera = self.camera(raw.camera.unwrap_or_default(), &scene)?;
+        scene.camera = self.camera(raw.camera.unwrap_or_default(), camera, &scene)?;
         scene.lights = match &raw.lights {
             Some(lights) => lights
                 .iter()
@@ -215,39 +218,17 @@ impl Resolver<'_> {
         Ok(s)
     }
 
-    fn camera(&self, raw: RawCamera, scene: &Scene) -> R<Camera> {
-        let path = KeyPath::root("camera");
-        let (center, radius) = scene.bounding_sphere();
-        let aspect = scene.aspect();
-        let framed = Camera::framing(center, radius, aspect);
-        let orthographic = raw.projection == Some(RawProjection::Orthographic);
-        if orthographic && raw.fov_y.is_some() {
-            return Err(self.fail(&path.key("fov_y"), "fov_y is for perspective cameras; use height"));
-        }
-        if !orthographic && raw.height.is_some() {
-            return Err(self.fail(&path.key("height"), "height is for orthographic cameras; use fov_y"));
-        }
-        let eye = self.point_or(&path.key("eye"), raw.eye, framed.eye)?;
-        let target = self.point_or(&path.key("target"), raw.target, framed.target)?;
-        let up = self.point_or(&path.key("up"), raw.up, Vec3::Y)?;
-        // Near and far default to the scene's bounding sphere as seen from the eye.
-        let distance = eye.distance(center);
-        let near = raw.near.unwrap_or(((distance - 1.5 * radius).max(1e-3 * distance.max(radius))).max(1e-4));
-        let far = raw.far.unwrap_or((distance + 1.5 * radius).max(near * 2.0));
-        let projection = if orthographic {
-            let height = raw.height.unwrap_or(2.2 * radius.max(1e-3) / aspect.min(1.0));
-            Projection::Orthographic { height }
-        } else {
-            Projection::Perspective { fov_y_degrees: raw.fov_y.unwrap_or(DEFAULT_FOV_Y) }
-        };
-        let camera = Camera { projection, eye, target, up, near, far };
-        for (key, v) in [("fov_y", raw.fov_y), ("height", raw.height), ("near", raw.near), ("far", raw.far)] {
-            if v.is_some_and(|v| !v.is_finite()) {
-                return Err(self.fail(&path.key(key), "must be a finite number"));
+    /// The camera of `[camera]` with `overrides` laid over it, resolved against the scene.
+    fn camera(&self, file: CameraSpec, overrides: Option<&CameraSpec>, scene: &Scene) -> R<Camera> {
+        let spec = overrides.map_or_else(|| file.clone(), |o| o.over(&file));
+        let (width, height) = (scene.image.width, scene.image.height);
+        spec.resolve(scene.bounding_sphere(), width, height).map_err(|(key, message)| {
+            let key_path = key.split('.').fold(KeyPath::root("camera"), |path, k| path.key(k));
+            match overrides {
+                Some(o) if o.gives(key) => InputError::new(message).key(key_path.to_string()).into(),
+                _ => self.fail(&key_path, message),
             }
-        }
-        camera.check().map_err(|(key, message)| self.fail(&path.key(key), message))?;
-        Ok(camera)
+        })
     }
 
     fn light(&mut self, path: &KeyPath, raw: &RawLight) -> R<Light> {

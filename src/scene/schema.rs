@@ -8,11 +8,14 @@ use std::fmt;
 use serde::Deserialize;
 use serde::de::{self, Deserializer, SeqAccess, Visitor};
 
+use crate::camera::CameraSpec;
+
 #[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawScene {
     pub image: Option<RawImage>,
-    pub camera: Option<RawCamera>,
+    /// `[camera]`: its keys are [`crate::camera::CameraSpec`]'s.
+    pub camera: Option<CameraSpec>,
     pub shading: Option<RawShading>,
     pub ambient: Option<RawAmbient>,
     pub lights: Option<Vec<RawLight>>,
@@ -37,26 +40,6 @@ pub struct RawImage {
 pub enum RawColorEncoding {
     Srgb,
     Linear,
-}
-
-#[derive(Debug, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RawCamera {
-    pub projection: Option<RawProjection>,
-    pub eye: Option<[f32; 3]>,
-    pub target: Option<[f32; 3]>,
-    pub up: Option<[f32; 3]>,
-    pub fov_y: Option<f32>,
-    pub height: Option<f32>,
-    pub near: Option<f32>,
-    pub far: Option<f32>,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum RawProjection {
-    Perspective,
-    Orthographic,
 }
 
 #[derive(Debug, Default, Deserialize)]

@@ -1,0 +1,470 @@
+//! [`CameraSpec`]: the camera as a user describes it — the keys of a scene's `[camera]` table,
+//! each optional — laid over another ([`CameraSpec::over`]) and resolved against a scene's
+//! bounding sphere and image size ([`CameraSpec::resolve`]).
+//!
+//! A camera is *placed* in one of four ways, and *projects* in one of three:
+//!
+//! | placed by | keys | also takes |
+//! |---|---|---|
+//! | look-at (the default) | `eye`, `target` | `up` (vector or axis name), `distance` (only with neither: scales the default framing) |
+//! | a named view | `view` | `up` (axis name), `distance` |
+//! | an orbit | `azimuth`, `elevation` | `up` (axis name), `distance` |
+//! | OpenCV extrinsics | `world_to_camera` | — |
+//!
+//! | projects by | keys |
+//! |---|---|
+//! | perspective (the default) | `fov_y` |
+//! | orthographic | `projection = "orthographic"`, `height` |
+//! | pinhole (OpenCV intrinsics) | `intrinsics` |
+//!
+//! Any placement goes with any projection; `near` and `far` go with all. Keys of two
+//! placements, or of two projections, are an error naming the second key.
+
+use std::fmt;
+
+use glam::Vec3;
+use serde::Deserialize;
+use serde::de::{self, Deserializer, SeqAccess, Visitor};
+
+use super::views::{self, UpAxis, View};
+use super::{Camera, Intrinsics, Orbit, Pose, Projection};
+
+/// Vertical field of view, degrees, when a camera gives none.
+pub const DEFAULT_FOV_Y: f32 = 30.0;
+
+/// A key of `[camera]` (`"intrinsics.fx"` for a nested one) and what is wrong with it.
+pub type KeyError = (&'static str, String);
+
+/// The keys of a `[camera]` table. `Deserialize` reads one (unknown keys are errors), so a
+/// list of them deserialises too.
+#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CameraSpec {
+    pub projection: Option<ProjectionKind>,
+    pub eye: Option<[f32; 3]>,
+    pub target: Option<[f32; 3]>,
+    pub up: Option<Up>,
+    /// Degrees, perspective only.
+    pub fov_y: Option<f32>,
+    /// World units, orthographic only.
+    pub height: Option<f32>,
+    pub intrinsics: Option<Intrinsics>,
+    /// OpenCV `[R|t]`, rows.
+    #[serde(default, deserialize_with = "world_to_camera")]
+    pub world_to_camera: Option<[[f32; 4]; 3]>,
+    pub view: Option<View>,
+    /// Degrees.
+    pub azimuth: Option<f32>,
+    /// Degrees, −90..=90.
+    pub elevation: Option<f32>,
+    /// A factor of the framing distance (> 0).
+    pub distance: Option<f32>,
+    pub near: Option<f32>,
+    pub far: Option<f32>,
+}
+
+/// `projection = "perspective" | "orthographic"`; a pinhole camera is perspective.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ProjectionKind {
+    Perspective,
+    Orthographic,
+}
+
+/// `up`: a vector (look-at only) or the name of a world axis.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Up {
+    Vector([f32; 3]),
+    Axis(UpAxis),
+}
+
+/// The ways of placing a camera, each with the keys that choose it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Placement {
+    LookAt,
+    View,
+    Orbit,
+    WorldToCamera,
+}
+
+impl CameraSpec {
+    /// `self` laid over `base`: each key `self` gives wins. Where `self` chooses a placement
+    /// (gives `eye`, `target`, `view`, `azimuth`, `elevation` or `world_to_camera`), `base`'s
+    /// keys of the other placements are dropped, with `up` and `distance` where the new
+    /// placement takes no such value, and `base`'s `near` and `far` (fitted to its own
+    /// placement). Where `self` chooses a projection (`fov_y` or `projection = "perspective"`,
+    /// `height` or `projection = "orthographic"`, `intrinsics`), `base`'s keys of the others
+    /// are dropped.
+    pub fn over(&self, base: &CameraSpec) -> CameraSpec {
+        let mut base = base.clone();
+        if let Some((placement, _)) = self.placements().next() {
+            base.keep_placement(placement);
+        }
+        base.keep_projection(self);
+        CameraSpec {
+            projection: self.projection.or(base.projection),
+            eye: self.eye.or(base.eye),
+            target: self.target.or(base.target),
+            up: self.up.or(base.up),
+            fov_y: self.fov_y.or(base.fov_y),
+            height: self.height.or(base.height),
+            intrinsics: self.intrinsics.or(base.intrinsics),
+            world_to_camera: self.world_to_camera.or(base.world_to_camera),
+            view: self.view.or(base.view),
+            azimuth: self.azimuth.or(base.azimuth),
+            elevation: self.elevation.or(base.elevation),
+            distance: self.distance.or(base.distance),
+            near: self.near.or(base.near),
+            far: self.far.or(base.far),
+        }
+    }
+
+    /// Whether this spec gives `key` (for a nested key such as `intrinsics.fx`, its table).
+    pub fn gives(&self, key: &str) -> bool {
+        match key.split('.').next().unwrap_or(key) {
+            "projection" => self.projection.is_some(),
+            "eye" => self.eye.is_some(),
+            "target" => self.target.is_some(),
+            "up" => self.up.is_some(),
+            "fov_y" => self.fov_y.is_some(),
+            "height" => self.height.is_some(),
+            "intrinsics" => self.intrinsics.is_some(),
+            "world_to_camera" => self.world_to_camera.is_some(),
+            "view" => self.view.is_some(),
+            "azimuth" => self.azimuth.is_some(),
+            "elevation" => self.elevation.is_some(),
+            "distance" => self.distance.is_some(),
+            "near" => self.near.is_some(),
+            "far" => self.far.is_some(),
+            _ => false,
+        }
+    }
+
+    /// The camera this spec describes in a scene whose bounding sphere is `bounds` (centre,
+    /// radius), drawn at `width`×`height`. Absent keys are fitted to the sphere: the default
+    /// camera frames it from the front, slightly right and above (see [`Camera::framing`]);
+    /// `near` and `far` bracket it as seen from the eye; an orthographic `height` covers it.
+    pub fn resolve(
+        &self,
+        (center, radius): (Vec3, f32),
+        width: u32,
+        height: u32,
+    ) -> Result<Camera, KeyError> {
+        let aspect = width as f32 / height as f32;
+        let projection = self.projection_of(radius, aspect)?;
+        let placement = self.placement()?;
+        self.check_placement_keys(placement)?;
+        let point = |key: &'static str, c: Option<[f32; 3]>| match c {
+            Some(c) if !Vec3::from_array(c).is_finite() => {
+                Err((key, format!("components must be finite (got {c:?})")))
+            }
+            _ => Ok(c.map(Vec3::from_array)),
+        };
+        let eye = point("eye", self.eye)?;
+        let target = point("target", self.target)?;
+        if let Some(Up::Vector(c)) = self.up {
+            point("up", Some(c))?;
+        }
+        let axis = match self.up {
+            Some(Up::Axis(axis)) => Some(axis),
+            _ => None,
+        };
+        let pose = match placement {
+            None | Some(Placement::LookAt) => {
+                let up = match self.up {
+                    Some(Up::Vector(c)) => Vec3::from_array(c),
+                    Some(Up::Axis(axis)) => axis.vector(),
+                    None => Vec3::Y,
+                };
+                let eye = eye.unwrap_or_else(|| self.default_eye(center, radius, aspect, axis));
+                Pose::LookAt { eye, target: target.unwrap_or(center), up }
+            }
+            Some(Placement::WorldToCamera) => {
+                Pose::WorldToCamera(self.world_to_camera.expect("the placement"))
+            }
+            Some(around) => {
+                let frame = axis.unwrap_or(UpAxis::PlusY).frame();
+                let (towards_eye, up) = match (around, self.view) {
+                    (Placement::View, Some(view)) => view.pose(&frame),
+                    _ => Orbit {
+                        azimuth_degrees: self.azimuth.unwrap_or(0.0),
+                        elevation_degrees: self.elevation.unwrap_or(0.0),
+                    }
+                    .pose(&frame),
+                };
+                let distance =
+                    self.distance.unwrap_or(1.0) * views::view_distance(&projection, radius, width, height);
+                Pose::LookAt { eye: center + distance * towards_eye, target: center, up }
+            }
+        };
+        // Near and far default to the scene's bounding sphere as seen from the eye.
+        let distance = Camera { projection, pose, near: 1.0, far: 2.0 }.eye().distance(center);
+        let near =
+            self.near.unwrap_or(((distance - 1.5 * radius).max(1e-3 * distance.max(radius))).max(1e-4));
+        let far = self.far.unwrap_or((distance + 1.5 * radius).max(near * 2.0));
+        let camera = Camera { projection, pose, near, far };
+        for (key, v) in
+            [("fov_y", self.fov_y), ("height", self.height), ("near", self.near), ("far", self.far)]
+        {
+            if v.is_some_and(|v| !v.is_finite()) {
+                return Err((key, "must be a finite number".into()));
+            }
+        }
+        camera.check()?;
+        Ok(camera)
+    }
+
+    /// The projection, its defaults fitted to a sphere of `radius` on an image of `aspect`.
+    fn projection_of(&self, radius: f32, aspect: f32) -> Result<Projection, KeyError> {
+        let orthographic = self.projection == Some(ProjectionKind::Orthographic);
+        if orthographic && self.fov_y.is_some() {
+            return Err(("fov_y", "fov_y is for perspective cameras; use height".into()));
+        }
+        if !orthographic && self.height.is_some() {
+            return Err(("height", "height is for orthographic cameras; use fov_y".into()));
+        }
+        Ok(match self.intrinsics {
+            Some(_) if orthographic => {
+                let message =
+                    "intrinsics are for pinhole (perspective) cameras; an orthographic camera takes height";
+                return Err(("intrinsics", message.into()));
+            }
+            Some(_) if self.fov_y.is_some() => {
+                return Err((
+                    "fov_y",
+                    "conflicts with intrinsics, which give the field of view; give one".into(),
+                ));
+            }
+            Some(k) => Projection::Pinhole(k),
+            None if orthographic => {
+                let height = self.height.unwrap_or(2.2 * radius.max(1e-3) / aspect.min(1.0));
+                Projection::Orthographic { height }
+            }
+            None => Projection::Perspective { fov_y_degrees: self.fov_y.unwrap_or(DEFAULT_FOV_Y) },
+        })
+    }
+
+    /// The placement keys given, in the order of the table in the module documentation.
+    fn placements(&self) -> impl Iterator<Item = (Placement, &'static str)> {
+        [
+            (Placement::LookAt, "eye", self.eye.is_some()),
+            (Placement::LookAt, "target", self.target.is_some()),
+            (Placement::View, "view", self.view.is_some()),
+            (Placement::Orbit, "azimuth", self.azimuth.is_some()),
+            (Placement::Orbit, "elevation", self.elevation.is_some()),
+            (Placement::WorldToCamera, "world_to_camera", self.world_to_camera.is_some()),
+        ]
+        .into_iter()
+        .filter(|(_, _, given)| *given)
+        .map(|(placement, key, _)| (placement, key))
+    }
+
+    /// The one placement the keys choose (`None`: the default look-at).
+    fn placement(&self) -> Result<Option<Placement>, KeyError> {
+        let mut keys = self.placements();
+        let Some((first, first_key)) = keys.next() else { return Ok(None) };
+        match keys.find(|(p, _)| *p != first) {
+            Some((_, key)) => Err((
+                key,
+                format!(
+                    "conflicts with `{first_key}`: place the camera by one of eye/target, view, \
+                     azimuth/elevation or world_to_camera"
+                ),
+            )),
+            None => Ok(Some(first)),
+        }
+    }
+
+    /// `up`, `distance` and the orbit angles, as far as `placement` takes them.
+    fn check_placement_keys(&self, placement: Option<Placement>) -> Result<(), KeyError> {
+        let around_sphere = matches!(placement, Some(Placement::View | Placement::Orbit));
+        match (placement, self.up) {
+            (Some(Placement::WorldToCamera), Some(_)) => {
+                return Err(("up", "world_to_camera gives the camera's orientation; remove up".into()));
+            }
+            (_, Some(Up::Vector(_))) if around_sphere => {
+                let message = "a named view or an orbit turns about a world axis: give up as \
+                               \"+y\", \"-y\", \"+z\", \"-z\", \"+x\" or \"-x\"";
+                return Err(("up", message.into()));
+            }
+            _ => {}
+        }
+        if let Some(d) = self.distance {
+            if matches!(placement, Some(Placement::LookAt | Placement::WorldToCamera)) {
+                let message =
+                    "distance places a named view, an orbit or the default camera; here the eye is given";
+                return Err(("distance", message.into()));
+            }
+            if !(d.is_finite() && d > 0.0) {
+                return Err((
+                    "distance",
+                    format!("must be a positive factor of the framing distance (got {d})"),
+                ));
+            }
+        }
+        if let Some(a) = self.azimuth.filter(|a| !a.is_finite()) {
+            return Err(("azimuth", format!("must be a finite number of degrees (got {a})")));
+        }
+        if let Some(e) = self.elevation.filter(|e| !(-90.0..=90.0).contains(e)) {
+            return Err(("elevation", format!("must be in -90..=90 degrees (got {e})")));
+        }
+        Ok(())
+    }
+
+    /// The default camera's eye: [`Camera::framing`]'s, its direction turned into the up
+    /// axis's frame when one is named, its distance scaled by `distance`.
+    fn default_eye(&self, center: Vec3, radius: f32, aspect: f32, axis: Option<UpAxis>) -> Vec3 {
+        let framed = Camera::framing(center, radius, aspect).eye();
+        if axis.is_none() && self.distance.is_none() {
+            return framed;
+        }
+        let distance = views::framing_distance(radius, views::half_angle(views::FRAMING_FOV_Y, aspect));
+        let direction = match axis {
+            Some(axis) => axis.frame().to_world(views::FRAMING_DIRECTION),
+            None => views::FRAMING_DIRECTION,
+        };
+        center + (self.distance.unwrap_or(1.0) * distance) * direction.normalize()
+    }
+
+    /// Drops the keys of placements other than `placement`, and `near` and `far`.
+    fn keep_placement(&mut self, placement: Placement) {
+        if placement != Placement::LookAt {
+            (self.eye, self.target) = (None, None);
+        }
+        if placement != Placement::View {
+            self.view = None;
+        }
+        if placement != Placement::Orbit {
+            (self.azimuth, self.elevation) = (None, None);
+        }
+        if placement != Placement::WorldToCamera {
+            self.world_to_camera = None;
+        }
+        match placement {
+            Placement::WorldToCamera => (self.up, self.distance) = (None, None),
+            Placement::LookAt => self.distance = None,
+            Placement::View | Placement::Orbit => {
+                if matches!(self.up, Some(Up::Vector(_))) {
+                    self.up = None;
+                }
+            }
+        }
+        (self.near, self.far) = (None, None);
+    }
+
+    /// Drops the keys of projections other than the one `over` chooses, if it chooses one.
+    fn keep_projection(&mut self, over: &CameraSpec) {
+        let orthographic = over.projection == Some(ProjectionKind::Orthographic) || over.height.is_some();
+        let perspective = over.projection == Some(ProjectionKind::Perspective)
+            || over.fov_y.is_some()
+            || over.intrinsics.is_some();
+        if orthographic {
+            (self.fov_y, self.intrinsics) = (None, None);
+            if self.projection == Some(ProjectionKind::Perspective) {
+                self.projection = None;
+            }
+        }
+        if perspective {
+            self.height = None;
+            if self.projection == Some(ProjectionKind::Orthographic) {
+                self.projection = None;
+            }
+        }
+        if over.fov_y.is_some() {
+            self.intrinsics = None;
+        }
+        if over.intrinsics.is_some() {
+            self.fov_y = None;
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for Up {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_any(UpVisitor)
+    }
+}
+
+struct UpVisitor;
+
+impl<'de> Visitor<'de> for UpVisitor {
+    type Value = Up;
+
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str(
+            "up as a vector [x, y, z] or an axis name (\"+y\", \"-y\", \"+z\", \"-z\", \"+x\", \"-x\")",
+        )
+    }
+
+    fn visit_str<E: de::Error>(self, s: &str) -> Result<Up, E> {
+        s.parse().map(Up::Axis).map_err(E::custom)
+    }
+
+    fn visit_seq<A: SeqAccess<'de>>(self, seq: A) -> Result<Up, A::Error> {
+        numbers::<A, 3>(seq, &self).map(Up::Vector)
+    }
+}
+
+/// Reads exactly `N` numbers from `seq`, or fails expecting `what`.
+fn numbers<'de, A: SeqAccess<'de>, const N: usize>(
+    mut seq: A,
+    what: &dyn de::Expected,
+) -> Result<[f32; N], A::Error> {
+    let mut out = [0.0; N];
+    for (i, slot) in out.iter_mut().enumerate() {
+        *slot = seq.next_element()?.ok_or_else(|| de::Error::invalid_length(i, what))?;
+    }
+    if seq.next_element::<de::IgnoredAny>()?.is_some() {
+        return Err(de::Error::invalid_length(N + 1, what));
+    }
+    Ok(out)
+}
+
+/// `world_to_camera`: 3 rows of 4 numbers, with errors that say so.
+fn world_to_camera<'de, D: Deserializer<'de>>(d: D) -> Result<Option<[[f32; 4]; 3]>, D::Error> {
+    struct Rows;
+    struct Row([f32; 4]);
+    const SHAPE: &str = "world_to_camera as 3 rows of 4 numbers, [[r11, r12, r13, t1], [r21, r22, r23, t2], \
+                         [r31, r32, r33, t3]]";
+
+    impl<'de> Visitor<'de> for Rows {
+        type Value = [[f32; 4]; 3];
+
+        fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+            f.write_str(SHAPE)
+        }
+
+        fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Self::Value, A::Error> {
+            let mut rows = [[0.0; 4]; 3];
+            for (i, row) in rows.iter_mut().enumerate() {
+                *row = seq.next_element::<Row>()?.ok_or_else(|| de::Error::invalid_length(i, &self))?.0;
+            }
+            if seq.next_element::<de::IgnoredAny>()?.is_some() {
+                return Err(de::Error::invalid_length(4, &self));
+            }
+            Ok(rows)
+        }
+    }
+
+    impl<'de> Deserialize<'de> for Row {
+        fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+            d.deserialize_seq(RowVisitor).map(Row)
+        }
+    }
+
+    struct RowVisitor;
+
+    impl<'de> Visitor<'de> for RowVisitor {
+        type Value = [f32; 4];
+
+        fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+            write!(f, "a row of 4 numbers: {SHAPE}")
+        }
+
+        fn visit_seq<A: SeqAccess<'de>>(self, seq: A) -> Result<Self::Value, A::Error> {
+            numbers::<A, 4>(seq, &self)
+        }
+    }
+
+    d.deserialize_seq(Rows).map(Some)
+}

@@ -416,3 +416,83 @@ fn compare_passes_equal_images_and_fails_different_ones() {
     let o = vkshade(&["compare", "phong.png", "small.png"], &dir);
     assert!(stderr(&o).contains("small.png: is 20x30, but the expected image is 40x30"), "{}", stderr(&o));
 }
+
+#[test]
+fn bad_camera_keys_name_the_key() {
+    let rt = "world_to_camera = [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 5]]";
+    let k = "intrinsics = { fx = 10, fy = 800, cx = 1, cy = 1 }";
+    let cases = [
+        // Intrinsics: focal lengths > 0, everything finite.
+        (
+            "intrinsics = { fx = 0, fy = 800, cx = 1, cy = 1 }".to_string(),
+            vec!["2:21", "camera.intrinsics.fx", "> 0"],
+        ),
+        (
+            "intrinsics = { fx = 10, fy = 800, cx = 1, cy = nan }".into(),
+            vec!["2:48", "camera.intrinsics.cy", "finite"],
+        ),
+        // Extrinsics: a rotation, within the stated tolerance, and not a reflection.
+        (
+            "world_to_camera = [[1, 0, 0, 0], [0, 1, 0.1, 0], [0, 0, 1, 5]]".into(),
+            vec!["2:19", "camera.world_to_camera", "not orthonormal", "1e-4"],
+        ),
+        (
+            "world_to_camera = [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, -1, 5]]".into(),
+            vec!["2:19", "camera.world_to_camera", "reflection"],
+        ),
+        // Wrong shapes.
+        (
+            "world_to_camera = [[1, 0, 0, 0], [0, 1, 0, 0]]".into(),
+            vec!["2:19", "world_to_camera as 3 rows of 4"],
+        ),
+        (
+            "world_to_camera = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]".into(),
+            vec!["2:20", "world_to_camera as 3 rows of 4"],
+        ),
+        ("up = [0, 1]".into(), vec!["2:6", "up as a vector [x, y, z] or an axis name"]),
+        // Forms that conflict.
+        (format!("fov_y = 40\n{k}"), vec!["2:9", "camera.fov_y", "intrinsics"]),
+        (format!("projection = \"orthographic\"\n{k}"), vec!["3:14", "camera.intrinsics", "orthographic"]),
+        (format!("eye = [0, 0, 5]\n{rt}"), vec!["3:19", "camera.world_to_camera", "`eye`"]),
+        ("eye = [0, 0, 5]\nview = \"top\"".into(), vec!["3:8", "camera.view", "`eye`"]),
+        ("view = \"top\"\nazimuth = 30".into(), vec!["3:11", "camera.azimuth", "`view`"]),
+        (format!("{rt}\nup = \"+z\""), vec!["3:6", "camera.up", "orientation"]),
+        ("view = \"iso\"\nup = [0, 0, 1]".into(), vec!["3:6", "camera.up", "axis"]),
+        ("eye = [0, 0, 5]\ndistance = 2".into(), vec!["3:12", "camera.distance", "eye is given"]),
+        // Unknown names, values out of range.
+        ("view = \"sideways\"".into(), vec!["2:8", "unknown view `sideways`", "iso"]),
+        ("up = \"upwards\"".into(), vec!["2:6", "unknown up axis `upwards`", "+z"]),
+        ("azimuth = 10\nelevation = 95".into(), vec!["3:13", "camera.elevation", "-90..=90"]),
+        ("view = \"iso\"\ndistance = 0".into(), vec!["3:12", "camera.distance", "positive"]),
+        ("view = \"iso\"\ndistance = -1".into(), vec!["3:12", "camera.distance", "positive"]),
+    ];
+    for (keys, needles) in cases {
+        let dir = with_scene("bad-camera", &format!("[camera]\n{keys}\n{OBJECT}"));
+        let needles: Vec<String> = needles
+            .iter()
+            .map(|n| if n.contains(':') { format!("scene.toml:{n}") } else { n.to_string() })
+            .collect();
+        fails(&dir, &["scene.toml"], &needles.iter().map(String::as_str).collect::<Vec<_>>());
+    }
+}
+
+#[test]
+fn every_camera_form_renders() {
+    let dir = common::scratch("cli-cameras");
+    for keys in [
+        "view = \"iso\"\nup = \"+z\"",
+        "view = \"top\"",
+        "azimuth = 30\nelevation = 20\ndistance = 1.2",
+        "intrinsics = { fx = 20, fy = 24, cx = 8, cy = 7 }\nworld_to_camera = [[1, 0, 0, 0], [0, -1, 0, 0], [0, 0, -1, 4]]",
+        "projection = \"orthographic\"\nview = \"right\"",
+    ] {
+        std::fs::write(
+            dir.join("scene.toml"),
+            format!("[image]\nwidth = 16\nheight = 12\n[camera]\n{keys}\n{OBJECT}"),
+        )
+        .unwrap();
+        let img = render_ok(&["scene.toml"], &dir, "out.png");
+        let distinct: std::collections::HashSet<_> = img.pixels().map(|p| p.0).collect();
+        assert!(distinct.len() > 3, "{keys}: the sphere is in view");
+    }
+}

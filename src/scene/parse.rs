@@ -471,3 +471,50 @@ fn mesh_materials(mesh: &Mesh, materials: &mut Vec<Material>) -> Vec<usize> {
         })
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::camera::{Up, UpAxis, View};
+
+    const SCENE: &str = "[image]\nwidth = 64\nheight = 48\n\
+                         [camera]\neye = [0, 0, 5]\ntarget = [0, 0, 0]\nnear = 1\nfar = 9\nelevation = 95\n\
+                         [[objects]]\nmesh = \"sphere\"\ntranslate = [1, 2, 3]\n";
+
+    fn parse_over(text: &str, camera: &CameraSpec) -> Result<Scene> {
+        parse_with(
+            text,
+            Some(Path::new("s.toml")),
+            &ParseOptions { camera: Some(camera), ..Default::default() },
+        )
+    }
+
+    #[test]
+    fn camera_overrides_replace_the_files_placement() {
+        let text = SCENE.replace("elevation = 95\n", "");
+        let iso =
+            CameraSpec { view: Some(View::Iso), up: Some(Up::Axis(UpAxis::PlusZ)), ..Default::default() };
+        let scene = parse_over(&text, &iso).unwrap();
+        let expected = iso.resolve(scene.bounding_sphere(), 64, 48).unwrap();
+        assert_eq!(scene.camera, expected, "the file's eye, target, near and far are dropped");
+        assert_eq!(scene.lights, default_lights(&expected), "the default rig follows the camera");
+        let plain = parse_with(&text, None, &ParseOptions::default()).unwrap();
+        assert_ne!(plain.camera, scene.camera);
+    }
+
+    #[test]
+    fn an_error_in_an_override_names_its_key_and_no_line() {
+        let text = SCENE.replace("elevation = 95\n", "");
+        let e = parse_over(&text, &CameraSpec { elevation: Some(95.0), ..Default::default() }).unwrap_err();
+        let Error::Input(e) = e else { panic!("{e}") };
+        assert_eq!(
+            (e.key.as_deref(), e.file.as_deref(), e.line),
+            (Some("camera.elevation"), None, None),
+            "{e}"
+        );
+        // The file's own bad key still points into the file when an override leaves it be.
+        let e = parse_over(SCENE, &CameraSpec { azimuth: Some(10.0), ..Default::default() }).unwrap_err();
+        let Error::Input(e) = e else { panic!("{e}") };
+        assert_eq!((e.key.as_deref(), e.line), (Some("camera.elevation"), Some(9)), "{e}");
+    }
+}

@@ -47,6 +47,19 @@ pub enum Pose {
     WorldToCamera([[f32; 4]; 3]),
 }
 
+impl Pose {
+    /// The eye (the centre of projection) in world space: `−Rᵀt` for extrinsics.
+    pub fn eye(&self) -> Vec3 {
+        match *self {
+            Pose::LookAt { eye, .. } => eye,
+            Pose::WorldToCamera(m) => {
+                let (r, t) = opencv::split(m);
+                -(r.transpose() * t)
+            }
+        }
+    }
+}
+
 /// Where the camera is, what it sees, and how it projects it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Camera {
@@ -82,13 +95,7 @@ impl Camera {
 
     /// The eye (the centre of projection) in world space.
     pub fn eye(&self) -> Vec3 {
-        match self.pose {
-            Pose::LookAt { eye, .. } => eye,
-            Pose::WorldToCamera(m) => {
-                let (r, t) = opencv::split(m);
-                -(r.transpose() * t)
-            }
-        }
+        self.pose.eye()
     }
 
     /// Camera → world rotation: columns right, up, back (OpenGL camera axes).

@@ -154,6 +154,34 @@ impl CameraSpec {
         let projection = self.projection_of(radius, aspect)?;
         let placement = self.placement()?;
         self.check_placement_keys(placement)?;
+        let pose = self.pose(placement, (center, radius), &projection, width, height)?;
+        // Near and far default to the scene's bounding sphere as seen from the eye.
+        let distance = pose.eye().distance(center);
+        let near =
+            self.near.unwrap_or(((distance - 1.5 * radius).max(1e-3 * distance.max(radius))).max(1e-4));
+        let far = self.far.unwrap_or((distance + 1.5 * radius).max(near * 2.0));
+        let camera = Camera { projection, pose, near, far };
+        for (key, v) in
+            [("fov_y", self.fov_y), ("height", self.height), ("near", self.near), ("far", self.far)]
+        {
+            if v.is_some_and(|v| !v.is_finite()) {
+                return Err((key, "must be a finite number".into()));
+            }
+        }
+        camera.check()?;
+        Ok(camera)
+    }
+
+    /// The pose `placement` gives around the sphere `(center, radius)`, seen through
+    /// `projection` at `width`×`height`.
+    fn pose(
+        &self,
+        placement: Option<Placement>,
+        (center, radius): (Vec3, f32),
+        projection: &Projection,
+        width: u32,
+        height: u32,
+    ) -> Result<Pose, KeyError> {
         let point = |key: &'static str, c: Option<[f32; 3]>| match c {
             Some(c) if !Vec3::from_array(c).is_finite() => {
                 Err((key, format!("components must be finite (got {c:?})")))
@@ -169,13 +197,14 @@ impl CameraSpec {
             Some(Up::Axis(axis)) => Some(axis),
             _ => None,
         };
-        let pose = match placement {
+        Ok(match placement {
             None | Some(Placement::LookAt) => {
                 let up = match self.up {
                     Some(Up::Vector(c)) => Vec3::from_array(c),
                     Some(Up::Axis(axis)) => axis.vector(),
                     None => Vec3::Y,
                 };
+                let aspect = width as f32 / height as f32;
                 let eye = eye.unwrap_or_else(|| self.default_eye(center, radius, aspect, axis));
                 Pose::LookAt { eye, target: target.unwrap_or(center), up }
             }
@@ -193,25 +222,10 @@ impl CameraSpec {
                     .pose(&frame),
                 };
                 let distance =
-                    self.distance.unwrap_or(1.0) * views::view_distance(&projection, radius, width, height);
+                    self.distance.unwrap_or(1.0) * views::view_distance(projection, radius, width, height);
                 Pose::LookAt { eye: center + distance * towards_eye, target: center, up }
             }
-        };
-        // Near and far default to the scene's bounding sphere as seen from the eye.
-        let distance = Camera { projection, pose, near: 1.0, far: 2.0 }.eye().distance(center);
-        let near =
-            self.near.unwrap_or(((distance - 1.5 * radius).max(1e-3 * distance.max(radius))).max(1e-4));
-        let far = self.far.unwrap_or((distance + 1.5 * radius).max(near * 2.0));
-        let camera = Camera { projection, pose, near, far };
-        for (key, v) in
-            [("fov_y", self.fov_y), ("height", self.height), ("near", self.near), ("far", self.far)]
-        {
-            if v.is_some_and(|v| !v.is_finite()) {
-                return Err((key, "must be a finite number".into()));
-            }
-        }
-        camera.check()?;
-        Ok(camera)
+        })
     }
 
     /// The projection, its defaults fitted to a sphere of `radius` on an image of `aspect`.

@@ -61,7 +61,12 @@ impl ViewData {
 
 /// Per-frame constants of `scene`, as the shaders read them.
 pub fn frame_uniforms(scene: &Scene) -> FrameUniforms {
-    FrameUniforms::new(scene.camera.view_proj(scene.aspect()), scene.camera.eye, scene.camera.backward())
+    let camera = &scene.camera;
+    FrameUniforms::new(
+        camera.view_proj(scene.image.width, scene.image.height),
+        camera.eye(),
+        camera.backward(),
+    )
 }
 
 /// `lights[]` of `scene`, as the shaders read it.
@@ -94,7 +99,7 @@ pub fn environment(scene: &Scene) -> Environment<'_> {
         ambient: scene.ambient,
         lights: &scene.lights,
         flags: scene.shading.flags(),
-        eye: scene.camera.eye,
+        eye: scene.camera.eye(),
         view_back: scene.camera.backward(),
     }
 }

@@ -57,9 +57,8 @@ fn one_upload_draws_many_views_the_same_as_fresh_renders() {
     let views: Vec<_> = (0..4)
         .map(|k| {
             let mut s = base.clone();
-            let mut camera = s.camera;
-            camera.eye = glam::Quat::from_rotation_y(0.4 * k as f32) * camera.eye;
-            s.set_camera(camera);
+            let turn = vkshade::camera::CameraSpec { azimuth: Some(25.0 * k as f32), ..Default::default() };
+            s.set_camera(turn.resolve(s.bounding_sphere(), 40, 30).unwrap());
             s.materials[0].shininess = 5.0 + 20.0 * k as f32;
             s.shading.interpolation = modes[k % 2];
             s
@@ -67,6 +66,7 @@ fn one_upload_draws_many_views_the_same_as_fresh_renders() {
         .collect();
     let fresh: Vec<_> = views.iter().map(common::render).collect();
     assert_ne!(fresh[0], fresh[2], "the views differ");
+    assert_ne!(views[0].lights, views[1].lights, "the default rig turns with the camera");
     common::with_renderer(|r| {
         let gpu = r.prepare_for(&base, &modes).unwrap();
         for (view, expected) in views.iter().zip(&fresh) {

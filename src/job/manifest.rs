@@ -73,7 +73,10 @@ impl Manifest {
     pub fn append(&mut self, line: &ManifestLine) -> Result<()> {
         let mut text = serde_json::to_string(line).expect("a manifest line serialises");
         text.push('\n');
-        self.file.write_all(text.as_bytes()).and_then(|()| self.file.flush()).map_err(|e| Error::io(&self.path, e))
+        self.file
+            .write_all(text.as_bytes())
+            .and_then(|()| self.file.flush())
+            .map_err(|e| Error::io(&self.path, e))
     }
 }
 

@@ -132,14 +132,15 @@ impl Job {
     pub fn modes(&self) -> Vec<Interpolation> {
         let mut modes = vec![self.scene.shading.interpolation];
         for sweep in self.sweeps.iter().filter(|s| s.key.path() == "shading.interpolation") {
-            modes.extend(sweep.values.iter().filter_map(|v| v.as_str()?.parse().ok()));
+            modes.extend(sweep.values.iter().filter_map(|v| v.as_str()?.parse::<Interpolation>().ok()));
         }
         modes
     }
 
     /// The pixel format of its images: float for `.exr`, else 8-bit.
     pub fn pixel_format(&self) -> PixelFormat {
-        let exr = self.outputs.path.as_ref().is_some_and(|t| t.to_string().to_ascii_lowercase().ends_with(".exr"));
+        let exr =
+            self.outputs.path.as_ref().is_some_and(|t| t.to_string().to_ascii_lowercase().ends_with(".exr"));
         if exr { PixelFormat::Rgba32Float } else { PixelFormat::Rgba8 }
     }
 
@@ -161,7 +162,8 @@ impl Job {
             "mesh" => Some(TemplateValue::Str(self.mesh_name.clone())),
             "name" => Some(TemplateValue::Str(self.views[frame.view].name.clone())),
             _ => {
-                let (sweep, &v) = self.sweeps.iter().zip(&frame.values).find(|(s, _)| s.key.name() == name)?;
+                let (sweep, &v) =
+                    self.sweeps.iter().zip(&frame.values).find(|(s, _)| s.key.name() == name)?;
                 Some(template_value(&sweep.values[v]))
             }
         }
@@ -183,7 +185,11 @@ impl Job {
         let mut meshes = MeshCache::default();
         for (i, sweep) in self.sweeps.iter().enumerate() {
             if sweep.values.is_empty() {
-                return Err(InputError::new(format!("{}: `values` is empty: a sweep needs at least one value", sweep.origin)).into());
+                return Err(InputError::new(format!(
+                    "{}: `values` is empty: a sweep needs at least one value",
+                    sweep.origin
+                ))
+                .into());
             }
             if let Some(other) = self.sweeps[..i].iter().find(|s| s.key.name() == sweep.key.name()) {
                 return Err(InputError::new(format!(
@@ -197,14 +203,20 @@ impl Job {
             }
             for (v, value) in sweep.values.iter().enumerate() {
                 let mut scene = self.scene.clone();
-                sweep.key.set(&mut scene, value, &mut meshes).map_err(|e| InputError::new(sweep.describe(v, &e)))?;
+                sweep
+                    .key
+                    .set(&mut scene, value, &mut meshes)
+                    .map_err(|e| InputError::new(sweep.describe(v, &e)))?;
             }
         }
         if let Some(template) = &self.outputs.path {
             let mut known: Vec<&str> = TEMPLATE_NAMES.to_vec();
             known.extend(self.sweeps.iter().map(|s| s.key.name()));
-            template.check_names(&known).map_err(|e| InputError::new(format!("output path `{template}`: {e}")))?;
-            let paths: Vec<String> = (0..self.frame_count()).map(|k| self.path_for(&self.frame(k)).expect("a template")).collect();
+            template
+                .check_names(&known)
+                .map_err(|e| InputError::new(format!("output path `{template}`: {e}")))?;
+            let paths: Vec<String> =
+                (0..self.frame_count()).map(|k| self.path_for(&self.frame(k)).expect("a template")).collect();
             if let Some((a, b, path)) = template::find_collisions(&paths) {
                 return Err(InputError::new(format!(
                     "output path `{template}` writes frames {a} and {b} to the same file `{path}`: add {{frame}}, or \
@@ -274,7 +286,8 @@ pub fn parse_sweep_arg(text: &str) -> std::result::Result<(String, Vec<toml::Val
         if item.is_empty() {
             return Err(format!("`{text}`: an empty value"));
         }
-        let parsed = toml::from_str::<toml::Table>(&format!("v = {item}")).ok().and_then(|mut t| t.remove("v"));
+        let parsed =
+            toml::from_str::<toml::Table>(&format!("v = {item}")).ok().and_then(|mut t| t.remove("v"));
         values.push(parsed.unwrap_or_else(|| toml::Value::String(item.to_string())));
     }
     Ok((key.trim().to_string(), values))

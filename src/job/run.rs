@@ -91,11 +91,18 @@ impl Summary {
     /// An error if any frame failed or the run was cancelled.
     pub fn into_result(self) -> Result<Summary> {
         if let Some((frame, why)) = self.failed.first() {
-            let more = if self.failed.len() > 1 { format!(" (and {} more)", self.failed.len() - 1) } else { String::new() };
+            let more = if self.failed.len() > 1 {
+                format!(" (and {} more)", self.failed.len() - 1)
+            } else {
+                String::new()
+            };
             return Err(Error::Unsupported(format!("frame {frame} failed: {why}{more}")));
         }
         if self.cancelled {
-            return Err(Error::Unsupported(format!("cancelled after {} frame(s); --resume goes on", self.written)));
+            return Err(Error::Unsupported(format!(
+                "cancelled after {} frame(s); --resume goes on",
+                self.written
+            )));
         }
         Ok(self)
     }
@@ -123,7 +130,12 @@ struct Collectors {
 }
 
 /// Renders `job`'s frames of `options.shard`, calling `on_event` as it goes.
-pub fn run(renderer: &mut Renderer, job: &Job, options: &RunOptions, on_event: &mut dyn FnMut(Event)) -> Result<Summary> {
+pub fn run(
+    renderer: &mut Renderer,
+    job: &Job,
+    options: &RunOptions,
+    on_event: &mut dyn FnMut(Event),
+) -> Result<Summary> {
     job.check()?;
     let all: Vec<usize> = (0..job.frame_count()).filter(|&k| options.shard.owns(k)).collect();
     let manifest_path = job.outputs.manifest.as_ref().map(|m| options.shard.file_name(&job.resolve(m)));
@@ -160,7 +172,8 @@ pub fn run(renderer: &mut Renderer, job: &Job, options: &RunOptions, on_event: &
                 }
             }
         }
-        let mut render = Render { job, renderer, work: &work_tx, scenes: Vec::new(), meshes: MeshCache::default() };
+        let mut render =
+            Render { job, renderer, work: &work_tx, scenes: Vec::new(), meshes: MeshCache::default() };
         let mut in_flight = VecDeque::new();
         for &k in &todo {
             if options.cancel.as_ref().is_some_and(|c| c.load(Ordering::Relaxed)) {
@@ -197,13 +210,23 @@ pub fn run(renderer: &mut Renderer, job: &Job, options: &RunOptions, on_event: &
         }
     });
     let collectors = Arc::try_unwrap(collectors).ok().expect("the encoders have finished");
-    finish_collectors(collectors, animation_thread, !summary.failed.is_empty() || summary.cancelled, on_event)?;
+    finish_collectors(
+        collectors,
+        animation_thread,
+        !summary.failed.is_empty() || summary.cancelled,
+        on_event,
+    )?;
     Ok(summary)
 }
 
 /// Records what an encoder (or the renderer) reports: the manifest line of a written frame, or
 /// the failure.
-fn report(done: Done, summary: &mut Summary, manifest: &mut Option<Manifest>, on_event: &mut dyn FnMut(Event)) {
+fn report(
+    done: Done,
+    summary: &mut Summary,
+    manifest: &mut Option<Manifest>,
+    on_event: &mut dyn FnMut(Event),
+) {
     let (frame, error) = match done {
         Done::Written(line) => match manifest.as_mut().map_or(Ok(()), |m| m.append(&line)) {
             Ok(()) => {
@@ -277,7 +300,9 @@ impl Render<'_> {
                 .sweeps
                 .iter()
                 .zip(&p.frame.values)
-                .map(|(s, &v)| (s.key.path().to_string(), serde_json::to_value(&s.values[v]).unwrap_or_default()))
+                .map(|(s, &v)| {
+                    (s.key.path().to_string(), serde_json::to_value(&s.values[v]).unwrap_or_default())
+                })
                 .collect(),
             camera: camera_record(&p.scene),
             render_ms,
@@ -286,7 +311,9 @@ impl Render<'_> {
         };
         let path = path.map(|p| self.job.resolve(p));
         let work = Work::Encode { rendered, encoding: p.scene.image.color, path, line };
-        self.work.send(work).map_err(|_| Done::Failed(index, Error::Unsupported("the encoders stopped".into())))
+        self.work
+            .send(work)
+            .map_err(|_| Done::Failed(index, Error::Unsupported("the encoders stopped".into())))
     }
 }
 
@@ -331,7 +358,13 @@ impl Collectors {
         let rgba8 = to_rgba8(pixels, encoding);
         if let Some((sheet, _, labels)) = &self.sheet {
             let labels = &labels[frame];
-            sheet.lock().unwrap_or_else(|e| e.into_inner()).set_panel(frame, &rgba8, pixels.width, pixels.height, labels);
+            sheet.lock().unwrap_or_else(|e| e.into_inner()).set_panel(
+                frame,
+                &rgba8,
+                pixels.width,
+                pixels.height,
+                labels,
+            );
         }
         if let Some(tx) = &self.animation {
             let _ = tx.send((frame, Some(rgba8)));
@@ -375,10 +408,13 @@ fn finished_frames(job: &Job, path: Option<&Path>) -> Result<Vec<ManifestLine>> 
     let mut files = vec![path.to_path_buf()];
     if let (Some(dir), Some(stem)) = (path.parent(), path.file_stem()) {
         let prefix = format!("{}.shard-", stem.to_string_lossy());
-        if let Ok(entries) = std::fs::read_dir(if dir.as_os_str().is_empty() { Path::new(".") } else { dir }) {
+        if let Ok(entries) = std::fs::read_dir(if dir.as_os_str().is_empty() { Path::new(".") } else { dir })
+        {
             let mut shards: Vec<PathBuf> = entries
                 .filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|p| p != path && p.file_name().is_some_and(|n| n.to_string_lossy().starts_with(&prefix)))
+                .filter(|p| {
+                    p != path && p.file_name().is_some_and(|n| n.to_string_lossy().starts_with(&prefix))
+                })
                 .collect();
             shards.sort();
             files.extend(shards);
@@ -419,7 +455,13 @@ fn collectors(
         let columns = if combos > 1 { combos } else { (job.frame_count() as f64).sqrt().ceil() as u32 };
         let panel_width = 256.min(w).max(1);
         let panel_height = ((u64::from(panel_width) * u64::from(h)).div_ceil(u64::from(w)) as u32).max(1);
-        let layout = SheetLayout::for_frames(job.frame_count(), columns, panel_width, panel_height, 1 + job.sweeps.len() as u32);
+        let layout = SheetLayout::for_frames(
+            job.frame_count(),
+            columns,
+            panel_width,
+            panel_height,
+            1 + job.sweeps.len() as u32,
+        );
         let labels = (0..job.frame_count()).map(|k| job.labels(&job.frame(k))).collect();
         c.sheet = Some((Mutex::new(ContactSheet::new(layout)?), job.resolve(path), labels));
     }
@@ -428,7 +470,13 @@ fn collectors(
         if job.views.iter().any(|v| v.size.is_some_and(|s| s != (w, h))) {
             on_event(Event::Note("the frames differ in size: no animation"));
         } else {
-            let writer = ApngWriter::create(&job.resolve(path), w, h, job.frame_count() as u32, job.outputs.animation_delay_ms)?;
+            let writer = ApngWriter::create(
+                &job.resolve(path),
+                w,
+                h,
+                job.frame_count() as u32,
+                job.outputs.animation_delay_ms,
+            )?;
             let (tx, rx) = channel::<(usize, Option<Vec<u8>>)>();
             c.animation = Some(tx);
             thread = Some(std::thread::spawn(move || animate(writer, rx)));
@@ -471,7 +519,9 @@ fn finish_collectors(
         let result = thread.join().expect("the animation thread does not panic");
         match result {
             Ok(()) => {}
-            Err(_) if incomplete => on_event(Event::Note("frames are missing: the animation was not written")),
+            Err(_) if incomplete => {
+                on_event(Event::Note("frames are missing: the animation was not written"))
+            }
             Err(e) => return Err(e),
         }
     }
@@ -508,9 +558,12 @@ fn transforms_views(job: &Job) -> Result<Vec<TransformsView>> {
         let k_camera = scene.camera.intrinsics(w, h).ok_or_else(|| {
             InputError::new("transforms.json holds pinhole cameras: an orthographic camera has none")
         })?;
-        let image = job.path_for(&frame).ok_or_else(|| InputError::new("transforms needs [output] path: the images it lists"))?;
+        let image = job
+            .path_for(&frame)
+            .ok_or_else(|| InputError::new("transforms needs [output] path: the images it lists"))?;
         let image = job.resolve(image);
-        let file_path = transforms::relative_path(&image, &dir).unwrap_or_else(|| image.display().to_string());
+        let file_path =
+            transforms::relative_path(&image, &dir).unwrap_or_else(|| image.display().to_string());
         let c2w = scene.camera.camera_to_world_opengl().transpose().to_cols_array_2d();
         views.push(TransformsView {
             file_path,

@@ -33,7 +33,10 @@ impl Shard {
             return Err("the shard count must be at least 1".into());
         }
         if index >= count {
-            return Err(format!("shard index {index} is out of range: shards are 0 to {} of {count}", count - 1));
+            return Err(format!(
+                "shard index {index} is out of range: shards are 0 to {} of {count}",
+                count - 1
+            ));
         }
         Ok(Shard { index, count })
     }
@@ -41,7 +44,8 @@ impl Shard {
     /// Parses `I/N`.
     pub fn parse(text: &str) -> Result<Shard, String> {
         let (i, n) = text.split_once('/').ok_or_else(|| format!("`{text}` is not I/N (e.g. 0/4)"))?;
-        let number = |s: &str| s.trim().parse::<usize>().map_err(|_| format!("`{text}` is not I/N (e.g. 0/4)"));
+        let number =
+            |s: &str| s.trim().parse::<usize>().map_err(|_| format!("`{text}` is not I/N (e.g. 0/4)"));
         Shard::new(number(i)?, number(n)?)
     }
 
@@ -65,13 +69,20 @@ impl Shard {
         let number = |name: &str| -> Result<Option<usize>, String> {
             match var(name).filter(|v| !v.is_empty()) {
                 None => Ok(None),
-                Some(v) => v.trim().parse().map(Some).map_err(|_| format!("{name}={v} is not a whole number")),
+                Some(v) => {
+                    v.trim().parse().map(Some).map_err(|_| format!("{name}={v} is not a whole number"))
+                }
             }
         };
         if let Some(id) = number("SLURM_ARRAY_TASK_ID")? {
-            let need = |name: &str| number(name)?.ok_or_else(|| format!("{name} is not set, but SLURM_ARRAY_TASK_ID is"));
-            let (min, max, count) =
-                (need("SLURM_ARRAY_TASK_MIN")?, need("SLURM_ARRAY_TASK_MAX")?, need("SLURM_ARRAY_TASK_COUNT")?);
+            let need = |name: &str| {
+                number(name)?.ok_or_else(|| format!("{name} is not set, but SLURM_ARRAY_TASK_ID is"))
+            };
+            let (min, max, count) = (
+                need("SLURM_ARRAY_TASK_MIN")?,
+                need("SLURM_ARRAY_TASK_MAX")?,
+                need("SLURM_ARRAY_TASK_COUNT")?,
+            );
             let step = number("SLURM_ARRAY_TASK_STEP")?.unwrap_or(1);
             if step != 1 || max < min || max - min + 1 != count {
                 return Err(format!(
@@ -80,8 +91,11 @@ impl Shard {
                     count.max(1) - 1
                 ));
             }
-            let shard = Shard::new(id.checked_sub(min).ok_or("SLURM_ARRAY_TASK_ID is below SLURM_ARRAY_TASK_MIN")?, count)
-                .map_err(|e| format!("SLURM_ARRAY_TASK_ID: {e}"))?;
+            let shard = Shard::new(
+                id.checked_sub(min).ok_or("SLURM_ARRAY_TASK_ID is below SLURM_ARRAY_TASK_MIN")?,
+                count,
+            )
+            .map_err(|e| format!("SLURM_ARRAY_TASK_ID: {e}"))?;
             return Ok(Some((shard, "Slurm array")));
         }
         if let Some(index) = number("JOB_COMPLETION_INDEX")? {
@@ -118,7 +132,8 @@ mod tests {
     use super::*;
 
     fn env(pairs: &[(&str, &str)]) -> impl Fn(&str) -> Option<String> {
-        let map: HashMap<String, String> = pairs.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect();
+        let map: HashMap<String, String> =
+            pairs.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect();
         move |k| map.get(k).cloned()
     }
 
@@ -147,7 +162,10 @@ mod tests {
             }
             Shard::from_env(env(&v))
         };
-        assert_eq!(slurm("5", "3", "6", "4", None).unwrap(), Some((Shard { index: 2, count: 4 }, "Slurm array")));
+        assert_eq!(
+            slurm("5", "3", "6", "4", None).unwrap(),
+            Some((Shard { index: 2, count: 4 }, "Slurm array"))
+        );
         assert_eq!(slurm("0", "0", "3", "4", Some("1")).unwrap().unwrap().0, Shard { index: 0, count: 4 });
         assert!(slurm("2", "0", "8", "5", Some("2")).unwrap_err().contains("dense array"), "--array=0-9:2");
         assert!(slurm("3", "1", "5", "3", None).unwrap_err().contains("dense array"), "--array=1,3,5");
@@ -158,7 +176,9 @@ mod tests {
     fn reads_kubernetes_indexed_jobs_with_the_count_from_vkshade_shards() {
         let k8s = Shard::from_env(env(&[("JOB_COMPLETION_INDEX", "2"), ("VKSHADE_SHARDS", "8")])).unwrap();
         assert_eq!(k8s, Some((Shard { index: 2, count: 8 }, "Kubernetes Indexed Job")));
-        assert!(Shard::from_env(env(&[("JOB_COMPLETION_INDEX", "2")])).unwrap_err().contains("VKSHADE_SHARDS"));
+        assert!(
+            Shard::from_env(env(&[("JOB_COMPLETION_INDEX", "2")])).unwrap_err().contains("VKSHADE_SHARDS")
+        );
         let over = Shard::from_env(env(&[("JOB_COMPLETION_INDEX", "8"), ("VKSHADE_SHARDS", "8")]));
         assert!(over.unwrap_err().contains("out of range"));
         assert_eq!(Shard::from_env(env(&[])).unwrap(), None);

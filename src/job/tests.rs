@@ -18,9 +18,8 @@ fn sweep(scene: &Scene, key: &str, values: &[&str]) -> Sweep {
 
 fn job(views: usize, sweeps: &[(&str, &[&str])], path: Option<&str>) -> Job {
     let scene = Scene::demo();
-    let views = (0..views)
-        .map(|i| View { name: format!("v{i}"), camera: scene.camera, size: None })
-        .collect();
+    let views =
+        (0..views).map(|i| View { name: format!("v{i}"), camera: scene.camera, size: None }).collect();
     let sweeps = sweeps.iter().map(|(k, v)| sweep(&scene, k, v)).collect();
     let outputs = Outputs { path: path.map(|p| Template::parse(p).unwrap()), ..Outputs::default() };
     Job { scene, views, sweeps, outputs, base: PathBuf::from("."), mesh_name: "demo".into() }
@@ -28,7 +27,14 @@ fn job(views: usize, sweeps: &[(&str, &[&str])], path: Option<&str>) -> Job {
 
 #[test]
 fn frames_are_views_times_values_view_major_last_sweep_fastest() {
-    let j = job(2, &[("materials.gold.shininess", &["1", "10", "100"]), ("shading.interpolation", &["\"faceted\"", "\"phong\""])], None);
+    let j = job(
+        2,
+        &[
+            ("materials.gold.shininess", &["1", "10", "100"]),
+            ("shading.interpolation", &["\"faceted\"", "\"phong\""]),
+        ],
+        None,
+    );
     assert_eq!(j.frame_count(), 12);
     assert_eq!(j.frame(0), FrameSpec { index: 0, view: 0, values: vec![0, 0] });
     assert_eq!(j.frame(1), FrameSpec { index: 1, view: 0, values: vec![0, 1] });
@@ -42,7 +48,11 @@ fn frames_are_views_times_values_view_major_last_sweep_fastest() {
 
 #[test]
 fn templates_name_views_frames_and_swept_values() {
-    let j = job(2, &[("materials.gold.shininess", &["1", "0.25"]), ("shading.interpolation", &["\"gouraud\""])], Some("out/{view:03}-{shininess}-{interpolation}-{frame}-{mesh}.png"));
+    let j = job(
+        2,
+        &[("materials.gold.shininess", &["1", "0.25"]), ("shading.interpolation", &["\"gouraud\""])],
+        Some("out/{view:03}-{shininess}-{interpolation}-{frame}-{mesh}.png"),
+    );
     j.check().unwrap();
     assert_eq!(j.path_for(&j.frame(1)).unwrap(), "out/000-0.25-gouraud-1-demo.png");
     assert_eq!(j.path_for(&j.frame(2)).unwrap(), "out/001-1-gouraud-2-demo.png");
@@ -58,7 +68,10 @@ fn checks_before_rendering() {
     assert!(unknown.check().unwrap_err().to_string().contains("unknown placeholder `{viewpoint}`"));
     let bad_value = job(1, &[("materials.gold.shininess", &["1", "-3"])], None);
     let e = bad_value.check().unwrap_err().to_string();
-    assert!(e.contains("test: values[1] = -3: materials.gold.shininess: must be a finite number >= 0"), "{e}");
+    assert!(
+        e.contains("test: values[1] = -3: materials.gold.shininess: must be a finite number >= 0"),
+        "{e}"
+    );
     let empty = job(1, &[("materials.gold.shininess", &[])], None);
     assert!(empty.check().unwrap_err().to_string().contains("`values` is empty"));
     let twice = job(1, &[("materials.gold.shininess", &["1"]), ("materials.floor.shininess", &["2"])], None);

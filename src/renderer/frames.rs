@@ -26,7 +26,7 @@ use crate::vulkan::render_pass::RenderPass;
 use crate::vulkan::target::{RenderTarget, TargetDesc};
 
 /// Idle frame slots, shared with the frames handed out so that they can come back.
-pub(crate) type SlotPool = Mutex<Vec<FrameSlot>>;
+pub(crate) type SlotPool = Mutex<Vec<Box<FrameSlot>>>;
 
 /// What a slot last rendered: enough to read it back.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -53,8 +53,8 @@ pub(crate) struct FrameSlot {
 
 impl FrameSlot {
     /// An empty slot; its target and buffers are made for the first frame it renders.
-    pub fn new(device: &Arc<Device>, layout: &PipelineLayout) -> Result<FrameSlot> {
-        Ok(FrameSlot {
+    pub fn new(device: &Arc<Device>, layout: &PipelineLayout) -> Result<Box<FrameSlot>> {
+        Ok(Box::new(FrameSlot {
             geometry: None,
             descriptors: ViewDescriptors::new(device, layout)?,
             view: None,
@@ -63,7 +63,7 @@ impl FrameSlot {
             target: None,
             commands: CommandBuffer::new(device, "frame commands")?,
             shape: None,
-        })
+        }))
     }
 
     /// Makes the target and readback buffers fit `desc` (a slot is reused at one size and
@@ -124,19 +124,19 @@ fn fit_buffer(device: &Arc<Device>, buffer: &mut Option<Buffer>, name: &str, siz
 /// A frame submitted to the GPU. [`SubmittedFrame::wait`] gives its pixels; dropping it
 /// waits for the GPU and returns its slot.
 pub struct SubmittedFrame {
-    slot: Option<FrameSlot>,
+    slot: Option<Box<FrameSlot>>,
     pool: Arc<SlotPool>,
 }
 
 /// A rendered frame whose pixels are in mapped readback memory. Dropping it returns its slot to
 /// the renderer (it may be sent to another thread, encoded there and dropped there).
 pub struct RenderedFrame {
-    slot: Option<FrameSlot>,
+    slot: Option<Box<FrameSlot>>,
     pool: Arc<SlotPool>,
 }
 
 impl SubmittedFrame {
-    pub(crate) fn new(slot: FrameSlot, pool: Arc<SlotPool>) -> SubmittedFrame {
+    pub(crate) fn new(slot: Box<FrameSlot>, pool: Arc<SlotPool>) -> SubmittedFrame {
         SubmittedFrame { slot: Some(slot), pool }
     }
 
@@ -201,6 +201,6 @@ impl Drop for RenderedFrame {
 }
 
 /// Returns an idle slot to the pool.
-fn give_back(pool: &SlotPool, slot: FrameSlot) {
+fn give_back(pool: &SlotPool, slot: Box<FrameSlot>) {
     pool.lock().unwrap_or_else(|e| e.into_inner()).push(slot);
 }

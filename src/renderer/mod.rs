@@ -214,7 +214,7 @@ impl Renderer {
     }
 
     /// An idle frame slot: one given back, or a new one.
-    fn take_slot(&mut self) -> Result<FrameSlot> {
+    fn take_slot(&mut self) -> Result<Box<FrameSlot>> {
         let idle = self.slots.lock().unwrap_or_else(|e| e.into_inner()).pop();
         match idle {
             Some(slot) => Ok(slot),

@@ -2,15 +2,16 @@
 //! subcommand does, one file per subcommand beside this one.
 
 use std::path::{Path, PathBuf};
-use std::time::Instant;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
 mod bench;
+mod progress;
+mod render;
 
 use vkshade::error::{Error, InputError, Result};
 use vkshade::frame::RenderOptions;
-use vkshade::output::{self, OutputKind};
+use vkshade::output;
 use vkshade::renderer::{Renderer, RendererDesc};
 use vkshade::scene::{DEMO_TOML, Scene};
 use vkshade::shading::Interpolation;
@@ -30,7 +31,7 @@ pub struct Cli {
 pub enum Command {
     /// Render a scene (.toml), a mesh (.obj or a built-in: sphere, plane, cube), or, with no
     /// input, the built-in demo scene.
-    Render(RenderArgs),
+    Render(Box<render::RenderArgs>),
     /// List the Vulkan devices (`*` marks the one picked by default).
     Devices(DevicesArgs),
     /// Print the built-in demo scene (a starting point for your own scene file).
@@ -50,32 +51,6 @@ pub fn mode_arg() -> impl clap::builder::TypedValueParser<Value = Interpolation>
     use clap::builder::TypedValueParser;
     clap::builder::PossibleValuesParser::new(Interpolation::ALL.map(Interpolation::name))
         .map(|s| s.parse::<Interpolation>().expect("a possible value"))
-}
-
-#[derive(Debug, clap::Args)]
-pub struct RenderArgs {
-    /// Scene file (.toml) or mesh (.obj, or sphere / plane / cube); none: the demo scene.
-    pub input: Option<String>,
-    /// Output file: .png (8-bit) or .exr (linear, unclamped float).
-    #[arg(short, long, default_value = "vkshade.png")]
-    pub output: PathBuf,
-    /// Interpolation mode (overrides the scene's).
-    #[arg(long, value_parser = mode_arg())]
-    pub mode: Option<Interpolation>,
-    /// Image size, WIDTHxHEIGHT (overrides the scene's).
-    #[arg(long, value_parser = parse_size)]
-    pub size: Option<(u32, u32)>,
-    /// Samples per pixel (overrides the scene's).
-    #[arg(long, value_parser = ["1", "4"])]
-    pub samples: Option<String>,
-    #[command(flatten)]
-    pub device: DeviceArgs,
-    /// Treat warnings (unresolved materials, missing MTL files) as errors.
-    #[arg(long)]
-    pub strict: bool,
-    /// Render with the CPU reference instead of Vulkan.
-    #[arg(long)]
-    pub cpu: bool,
 }
 
 #[derive(Debug, clap::Args)]
@@ -173,7 +148,7 @@ impl DeviceArgs {
 /// Runs the command line; the error is printed by `main`.
 pub fn run(cli: Cli) -> Result<()> {
     match cli.command {
-        Command::Render(args) => render(&args),
+        Command::Render(args) => render::run(&args),
         Command::Devices(args) => devices(&args),
         Command::DemoScene => {
             print!("{DEMO_TOML}");
@@ -203,54 +178,6 @@ pub fn load_input(input: Option<&str>, size: Option<(u32, u32)>) -> Result<Scene
             "{input}: not a scene (.toml), a mesh (.obj) or a built-in mesh (sphere, plane, cube)"
         ))
         .into()),
-    }
-}
-
-fn render(args: &RenderArgs) -> Result<()> {
-    let start = Instant::now();
-    let kind = OutputKind::for_path(&args.output)?;
-    let mut scene = load_input(args.input.as_deref(), args.size)?;
-    for w in &scene.warnings {
-        eprintln!("warning: {w}");
-    }
-    if args.strict && !scene.warnings.is_empty() {
-        return Err(InputError::new(format!("{} warning(s) with --strict", scene.warnings.len())).into());
-    }
-    if let Some(mode) = args.mode {
-        scene.shading.interpolation = mode;
-    }
-    if let Some(samples) = &args.samples {
-        scene.image.samples = samples.parse().expect("clap allows only 1 and 4");
-    }
-    let options = RenderOptions { format: kind.pixel_format(), read_depth: false };
-    let (frame, name) = if args.cpu {
-        (vkshade::reference::render(&scene, &options), "the CPU reference".to_string())
-    } else {
-        let mut renderer = Renderer::new(&args.device.renderer_desc())?;
-        renderer.check_image(&scene.image, options.format).map_err(|e| size_context(e, args))?;
-        let frame = renderer.render(&scene, &options)?;
-        fail_on_validation(&renderer)?;
-        (frame, renderer.adapter().name.clone())
-    };
-    output::save(&frame.color, &args.output)?;
-    eprintln!(
-        "wrote {}: {}x{}, {:?}, {} sample(s), {} triangles, {name}, {:.2} s",
-        args.output.display(),
-        scene.image.width,
-        scene.image.height,
-        scene.shading.interpolation,
-        scene.image.samples,
-        scene.triangle_count(),
-        start.elapsed().as_secs_f64()
-    );
-    Ok(())
-}
-
-/// Names where an unsupported size came from.
-fn size_context(e: Error, args: &RenderArgs) -> Error {
-    match (&e, args.size) {
-        (Error::Unsupported(m), Some(_)) => InputError::new(m.clone()).key("--size").into(),
-        _ => e,
     }
 }
 

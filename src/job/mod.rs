@@ -5,13 +5,14 @@
 //! flight, and files encoded on worker threads; sharded over processes, each renders the frames
 //! `k` with `k mod N` its index ([`Shard`]).
 
+pub mod load;
 pub mod manifest;
 pub mod run;
 pub mod shard;
 pub mod template;
 pub mod transforms;
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use crate::camera::Camera;
 use crate::error::{InputError, Result};
@@ -20,6 +21,7 @@ use crate::scene::Scene;
 use crate::scene::keys::{MeshCache, SceneKey};
 use crate::shading::Interpolation;
 
+pub use load::{JobSource, ViewsSpec, load};
 pub use run::{Event, RunOptions, Summary, run};
 pub use shard::Shard;
 pub use template::{Template, TemplateValue};
@@ -34,8 +36,6 @@ pub struct Job {
     /// In order; their values multiply.
     pub sweeps: Vec<Sweep>,
     pub outputs: Outputs,
-    /// Relative output paths start here (the scene file's directory, or the working directory).
-    pub base: PathBuf,
     /// `{mesh}` in templates: the input's file name without extension.
     pub mesh_name: String,
 }
@@ -59,7 +59,7 @@ pub struct Sweep {
     pub origin: String,
 }
 
-/// What a job writes. Relative paths start at [`Job::base`].
+/// What a job writes (relative paths start at the working directory).
 #[derive(Debug, Clone, Default)]
 pub struct Outputs {
     /// Each frame's image (`.png` or `.exr`); `None` writes no images (a library caller gets
@@ -144,15 +144,10 @@ impl Job {
         if exr { PixelFormat::Rgba32Float } else { PixelFormat::Rgba8 }
     }
 
-    /// The image path of `frame` as the template gives it (relative to [`Self::base`]).
+    /// The image path of `frame`, as the template gives it.
     pub fn path_for(&self, frame: &FrameSpec) -> Option<String> {
         let template = self.outputs.path.as_ref()?;
         Some(template.render(|name| self.template_value(frame, name)))
-    }
-
-    /// `path` (from the template or an output key) on disk.
-    pub fn resolve(&self, path: impl AsRef<Path>) -> PathBuf {
-        self.base.join(path)
     }
 
     fn template_value(&self, frame: &FrameSpec, name: &str) -> Option<TemplateValue> {
@@ -169,9 +164,13 @@ impl Job {
         }
     }
 
-    /// The labels of `frame`'s contact-sheet panel: its view, then each swept value.
+    /// The labels of `frame`'s contact-sheet panel: its view (if there are several), then each
+    /// swept value.
     pub fn labels(&self, frame: &FrameSpec) -> Vec<String> {
-        let mut labels = vec![format!("view {}: {}", frame.view, self.views[frame.view].name)];
+        let mut labels = Vec::new();
+        if self.views.len() > 1 {
+            labels.push(format!("view {}: {}", frame.view, self.views[frame.view].name));
+        }
         for (sweep, &v) in self.sweeps.iter().zip(&frame.values) {
             labels.push(format!("{} = {}", sweep.key.name(), value_text(&sweep.values[v])));
         }
@@ -210,6 +209,13 @@ impl Job {
             }
         }
         if let Some(template) = &self.outputs.path {
+            let text = template.to_string().to_ascii_lowercase();
+            if !(text.ends_with(".png") || text.ends_with(".exr")) {
+                return Err(InputError::new(format!(
+                    "{template}: unsupported output type (use .png for 8-bit or .exr for linear float)"
+                ))
+                .into());
+            }
             let mut known: Vec<&str> = TEMPLATE_NAMES.to_vec();
             known.extend(self.sweeps.iter().map(|s| s.key.name()));
             template

@@ -138,11 +138,19 @@ pub fn run(
 ) -> Result<Summary> {
     job.check()?;
     let all: Vec<usize> = (0..job.frame_count()).filter(|&k| options.shard.owns(k)).collect();
-    let manifest_path = job.outputs.manifest.as_ref().map(|m| options.shard.file_name(&job.resolve(m)));
-    let done = if options.resume { finished_frames(job, manifest_path.as_deref())? } else { Vec::new() };
+    let manifest_path = job.outputs.manifest.as_ref().map(|m| options.shard.file_name(m));
+    let listed = Listing::new(manifest_path.as_deref());
+    let done =
+        if options.resume { finished_frames(job, manifest_path.as_deref(), &listed)? } else { Vec::new() };
     let done_set: HashSet<usize> = done.iter().map(|l| l.frame).collect();
     let kept: Vec<ManifestLine> = done.iter().filter(|l| options.shard.owns(l.frame)).cloned().collect();
     let todo: Vec<usize> = all.iter().copied().filter(|k| !done_set.contains(k)).collect();
+    for path in [&manifest_path, &job.outputs.transforms, &job.outputs.sheet, &job.outputs.animation]
+        .into_iter()
+        .flatten()
+    {
+        make_parent(path)?;
+    }
     let mut manifest = match &manifest_path {
         Some(path) => Some(Manifest::create(path, &kept)?),
         None => None,
@@ -150,7 +158,7 @@ pub fn run(
     let mut summary = Summary { skipped: all.len() - todo.len(), ..Summary::default() };
     on_event(Event::Started { total: todo.len(), skipped: summary.skipped });
     if let Some(path) = &job.outputs.transforms {
-        transforms::save(&job.resolve(path), &transforms_views(job)?)?;
+        transforms::save(path, &transforms_views(job)?)?;
     }
 
     let (collectors, animation_thread) = collectors(job, options, on_event)?;
@@ -168,12 +176,18 @@ pub fn run(
         if collectors.sheet.is_some() || collectors.animation.is_some() {
             for &k in all.iter().filter(|k| done_set.contains(k)) {
                 if let Some(path) = job.path_for(&job.frame(k)) {
-                    let _ = work_tx.send(Work::Load { frame: k, path: job.resolve(path) });
+                    let _ = work_tx.send(Work::Load { frame: k, path: PathBuf::from(path) });
                 }
             }
         }
-        let mut render =
-            Render { job, renderer, work: &work_tx, scenes: Vec::new(), meshes: MeshCache::default() };
+        let mut render = Render {
+            job,
+            renderer,
+            work: &work_tx,
+            listed: &listed,
+            scenes: Vec::new(),
+            meshes: MeshCache::default(),
+        };
         let mut in_flight = VecDeque::new();
         for &k in &todo {
             if options.cancel.as_ref().is_some_and(|c| c.load(Ordering::Relaxed)) {
@@ -255,6 +269,7 @@ struct Render<'a> {
     job: &'a Job,
     renderer: &'a mut Renderer,
     work: &'a SyncSender<Work>,
+    listed: &'a Listing,
     /// Geometry uploaded so far; a frame whose meshes differ (a crease angle swept) adds one.
     scenes: Vec<GpuScene>,
     meshes: MeshCache,
@@ -294,7 +309,7 @@ impl Render<'_> {
         let line = ManifestLine {
             frame: index,
             view: p.frame.view,
-            files: path.iter().cloned().collect(),
+            files: path.iter().map(|p| self.listed.name(p)).collect(),
             values: self
                 .job
                 .sweeps
@@ -309,7 +324,7 @@ impl Render<'_> {
             encode_ms: 0.0,
             complete: true,
         };
-        let path = path.map(|p| self.job.resolve(p));
+        let path = path.map(PathBuf::from);
         let work = Work::Encode { rendered, encoding: p.scene.image.color, path, line };
         self.work
             .send(work)
@@ -327,7 +342,9 @@ fn encode_loop(work: &Mutex<Receiver<Work>>, done: &Sender<Done>, collectors: &C
                 let started = Instant::now();
                 let frame = line.frame;
                 let pixels = rendered.color();
-                let written = path.as_ref().map_or(Ok(()), |p| crate::output::save_view(pixels, p));
+                let written = path
+                    .as_ref()
+                    .map_or(Ok(()), |p| make_parent(p).and_then(|()| crate::output::save_view(pixels, p)));
                 if written.is_ok() {
                     collectors.add(frame, pixels, encoding);
                 }
@@ -401,9 +418,9 @@ fn srgb(c: f32) -> f32 {
 
 /// The frames done according to the manifest at `path` and, for a whole-job run, its shards'
 /// manifests beside it (so that a run after a job array makes the sheet from their files).
-fn finished_frames(job: &Job, path: Option<&Path>) -> Result<Vec<ManifestLine>> {
+fn finished_frames(job: &Job, path: Option<&Path>, listed: &Listing) -> Result<Vec<ManifestLine>> {
     let Some(path) = path else {
-        return Err(InputError::new("--resume needs a manifest: set [output] manifest").into());
+        return Err(InputError::new("--resume needs a manifest: set [output] manifest or --manifest").into());
     };
     let mut files = vec![path.to_path_buf()];
     if let (Some(dir), Some(stem)) = (path.parent(), path.file_stem()) {
@@ -425,13 +442,44 @@ fn finished_frames(job: &Job, path: Option<&Path>) -> Result<Vec<ManifestLine>> 
         for line in manifest::read(&file)? {
             // A line counts only for the frame of this job it describes: same index, same files.
             let current = line.frame < job.frame_count()
-                && line.files == job.path_for(&job.frame(line.frame)).into_iter().collect::<Vec<_>>();
-            if current && line.is_done(&job.base) {
+                && line.files
+                    == job
+                        .path_for(&job.frame(line.frame))
+                        .iter()
+                        .map(|p| listed.name(p))
+                        .collect::<Vec<_>>();
+            if current && line.is_done(&listed.dir) {
                 lines.insert(line.frame, line);
             }
         }
     }
     Ok(lines.into_values().collect())
+}
+
+/// How the manifest names a frame's files: relative to its own directory, as transforms.json
+/// does, so that the output folder can move.
+struct Listing {
+    dir: PathBuf,
+}
+
+impl Listing {
+    fn new(manifest: Option<&Path>) -> Listing {
+        let dir = manifest.and_then(Path::parent).map(Path::to_path_buf).unwrap_or_default();
+        Listing { dir: std::path::absolute(&dir).unwrap_or(dir) }
+    }
+
+    fn name(&self, path: &str) -> String {
+        let absolute = std::path::absolute(path).unwrap_or_else(|_| PathBuf::from(path));
+        transforms::relative_path(&absolute, &self.dir).unwrap_or_else(|| path.to_string())
+    }
+}
+
+/// Makes the directory `path` goes in, as a job writes into folders of its own.
+fn make_parent(path: &Path) -> Result<()> {
+    match path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        Some(dir) => std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e)),
+        None => Ok(()),
+    }
 }
 
 /// The sheet and the animation, if the job asks for them and this run can make them.
@@ -451,8 +499,12 @@ fn collectors(
     }
     let (w, h) = (job.scene.image.width, job.scene.image.height);
     if let Some(path) = &job.outputs.sheet {
-        let combos = job.combinations() as u32;
-        let columns = if combos > 1 { combos } else { (job.frame_count() as f64).sqrt().ceil() as u32 };
+        // Views down and the last sweep's values across, the other sweeps' values down within
+        // each view; with no sweep, a square-ish grid of views.
+        let columns = match job.sweeps.last() {
+            Some(last) => last.values.len() as u32,
+            None => (job.frame_count() as f64).sqrt().ceil() as u32,
+        };
         let panel_width = 256.min(w).max(1);
         let panel_height = ((u64::from(panel_width) * u64::from(h)).div_ceil(u64::from(w)) as u32).max(1);
         let layout = SheetLayout::for_frames(
@@ -463,20 +515,15 @@ fn collectors(
             1 + job.sweeps.len() as u32,
         );
         let labels = (0..job.frame_count()).map(|k| job.labels(&job.frame(k))).collect();
-        c.sheet = Some((Mutex::new(ContactSheet::new(layout)?), job.resolve(path), labels));
+        c.sheet = Some((Mutex::new(ContactSheet::new(layout)?), path.clone(), labels));
     }
     let mut thread = None;
     if let Some(path) = &job.outputs.animation {
         if job.views.iter().any(|v| v.size.is_some_and(|s| s != (w, h))) {
             on_event(Event::Note("the frames differ in size: no animation"));
         } else {
-            let writer = ApngWriter::create(
-                &job.resolve(path),
-                w,
-                h,
-                job.frame_count() as u32,
-                job.outputs.animation_delay_ms,
-            )?;
+            let writer =
+                ApngWriter::create(path, w, h, job.frame_count() as u32, job.outputs.animation_delay_ms)?;
             let (tx, rx) = channel::<(usize, Option<Vec<u8>>)>();
             c.animation = Some(tx);
             thread = Some(std::thread::spawn(move || animate(writer, rx)));
@@ -547,7 +594,6 @@ fn camera_record(scene: &Scene) -> serde_json::Value {
 /// Every frame of the job as a transforms.json camera, its image path relative to the file.
 fn transforms_views(job: &Job) -> Result<Vec<TransformsView>> {
     let Some(file) = &job.outputs.transforms else { return Ok(Vec::new()) };
-    let file = job.resolve(file);
     let dir = file.parent().map(Path::to_path_buf).unwrap_or_default();
     let mut meshes = MeshCache::default();
     let mut views = Vec::new();
@@ -561,9 +607,7 @@ fn transforms_views(job: &Job) -> Result<Vec<TransformsView>> {
         let image = job
             .path_for(&frame)
             .ok_or_else(|| InputError::new("transforms needs [output] path: the images it lists"))?;
-        let image = job.resolve(image);
-        let file_path =
-            transforms::relative_path(&image, &dir).unwrap_or_else(|| image.display().to_string());
+        let file_path = transforms::relative_path(Path::new(&image), &dir).unwrap_or(image);
         let c2w = scene.camera.camera_to_world_opengl().transpose().to_cols_array_2d();
         views.push(TransformsView {
             file_path,

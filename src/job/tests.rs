@@ -22,7 +22,7 @@ fn job(views: usize, sweeps: &[(&str, &[&str])], path: Option<&str>) -> Job {
         (0..views).map(|i| View { name: format!("v{i}"), camera: scene.camera, size: None }).collect();
     let sweeps = sweeps.iter().map(|(k, v)| sweep(&scene, k, v)).collect();
     let outputs = Outputs { path: path.map(|p| Template::parse(p).unwrap()), ..Outputs::default() };
-    Job { scene, views, sweeps, outputs, base: PathBuf::from("."), mesh_name: "demo".into() }
+    Job { scene, views, sweeps, outputs, mesh_name: "demo".into() }
 }
 
 #[test]
@@ -57,6 +57,8 @@ fn templates_name_views_frames_and_swept_values() {
     assert_eq!(j.path_for(&j.frame(1)).unwrap(), "out/000-0.25-gouraud-1-demo.png");
     assert_eq!(j.path_for(&j.frame(2)).unwrap(), "out/001-1-gouraud-2-demo.png");
     assert_eq!(j.labels(&j.frame(1)), ["view 0: v0", "shininess = 0.25", "interpolation = gouraud"]);
+    let one_view = job(1, &[("materials.gold.shininess", &["1"])], None);
+    assert_eq!(one_view.labels(&one_view.frame(0)), ["shininess = 1"], "one view goes without saying");
 }
 
 #[test]

@@ -150,12 +150,13 @@ impl Scene {
     /// A scene of one mesh (OBJ path or built-in name), auto-framed and lit by
     /// [`default_lights`], at `width`×`height`.
     pub fn from_mesh(mesh: &str, width: u32, height: u32) -> Result<Scene> {
-        let text = format!(
-            "[image]\nwidth = {width}\nheight = {height}\n[[objects]]\nmesh = {}\n",
-            toml_string(mesh)
-        );
         // The mesh path is relative to the working directory, like any command-line path.
-        parse::parse_with_base(&text, None, None)
+        parse::parse_with_base(&Scene::mesh_toml(mesh, width, height), None, None)
+    }
+
+    /// The scene file of [`Scene::from_mesh`].
+    pub fn mesh_toml(mesh: &str, width: u32, height: u32) -> String {
+        format!("[image]\nwidth = {width}\nheight = {height}\n[[objects]]\nmesh = {}\n", toml_string(mesh))
     }
 
     /// Looks through `camera`; the default light rig, if the scene has it, turns with it.

@@ -1,0 +1,334 @@
+//! `vkshade render`: one image, or a job of many (views × sweeps), from a scene file, a mesh or
+//! the demo, with the scene's `[views]`, `[[sweep]]` and `[output]` or the flags below.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
+use std::time::Instant;
+
+use vkshade::camera::{CameraSpec, Up, UpAxis, View};
+use vkshade::error::{Error, InputError, Result};
+use vkshade::frame::RenderOptions;
+use vkshade::job::{self, Event, Job, JobSource, RunOptions, Shard, ViewsSpec};
+use vkshade::renderer::Renderer;
+use vkshade::shading::Interpolation;
+
+use super::progress::Progress;
+use super::{DeviceArgs, fail_on_validation, mode_arg, parse_size};
+
+#[derive(Debug, clap::Args)]
+pub struct RenderArgs {
+    /// Scene file (.toml) or mesh (.obj, or sphere / plane / cube); none: the demo scene.
+    pub input: Option<String>,
+    /// Output file, .png (8-bit) or .exr (linear, unclamped float); for many frames a template:
+    /// {view:03}, {frame}, {mesh}, {name} and the last key of each swept path, e.g.
+    /// 'out/{view:03}-{shininess}.png'. Default: the scene's [output] path, else vkshade.png.
+    #[arg(short, long)]
+    pub output: Option<String>,
+    /// Interpolation mode (overrides the scene's).
+    #[arg(long, value_parser = mode_arg())]
+    pub mode: Option<Interpolation>,
+    /// Image size, WIDTHxHEIGHT (overrides the scene's).
+    #[arg(long, value_parser = parse_size)]
+    pub size: Option<(u32, u32)>,
+    /// Samples per pixel (overrides the scene's).
+    #[arg(long, value_parser = ["1", "4"])]
+    pub samples: Option<String>,
+    #[command(flatten)]
+    pub device: DeviceArgs,
+    /// Treat warnings (unresolved materials, missing MTL files) as errors.
+    #[arg(long)]
+    pub strict: bool,
+    /// Render with the CPU reference instead of Vulkan (one image).
+    #[arg(long)]
+    pub cpu: bool,
+    #[command(flatten)]
+    pub camera: CameraArgs,
+    #[command(flatten)]
+    pub views: ViewArgs,
+    /// Sweep a scene value: KEY=V1,V2,... (KEY as in the scene file: materials.NAME.shininess,
+    /// lights[0].intensity, shading.interpolation, ...). Repeatable; the values multiply.
+    #[arg(long = "sweep", value_name = "KEY=V1,V2,...")]
+    pub sweeps: Vec<String>,
+    /// Write one JSON line per finished frame here (a shard's gets .shard-I-of-N in its name).
+    #[arg(long)]
+    pub manifest: Option<PathBuf>,
+    /// Write the frames' cameras here in nerfstudio's transforms.json format.
+    #[arg(long)]
+    pub transforms: Option<PathBuf>,
+    /// Write a contact sheet here: one labelled panel per frame.
+    #[arg(long)]
+    pub sheet: Option<PathBuf>,
+    /// Write an animated PNG of the frames here.
+    #[arg(long)]
+    pub animation: Option<PathBuf>,
+    #[command(flatten)]
+    pub run: RunArgs,
+    /// Print each view's camera as a [camera] block (with its K and [R|t]) to stdout.
+    #[arg(long)]
+    pub print_camera: bool,
+}
+
+/// Where the camera looks from, relative to the framed bounding sphere.
+#[derive(Debug, Default, clap::Args)]
+pub struct CameraArgs {
+    /// A named view: front, back, left, right, top, bottom, iso.
+    #[arg(long, value_parser = clap::value_parser!(View))]
+    pub view: Option<View>,
+    /// The world's up axis: +y (default), +z (STL and CAD files), -y, -z, +x, -x.
+    #[arg(long, value_parser = clap::value_parser!(UpAxis), allow_hyphen_values = true)]
+    pub up: Option<UpAxis>,
+    /// Orbit: degrees around the up axis from the front view (with --orbit: of the first view).
+    #[arg(long, allow_hyphen_values = true)]
+    pub azimuth: Option<f32>,
+    /// Orbit: degrees above the equator, -90..90.
+    #[arg(long, allow_hyphen_values = true)]
+    pub elevation: Option<f32>,
+    /// A factor of the framing distance (default 1).
+    #[arg(long)]
+    pub distance: Option<f32>,
+}
+
+/// Many cameras, one frame each (replacing the scene's [views]).
+#[derive(Debug, Default, clap::Args)]
+pub struct ViewArgs {
+    /// N views evenly around the framing (a turntable), at --elevation and --distance.
+    #[arg(long, value_name = "N")]
+    pub orbit: Option<usize>,
+    /// Named views, comma-separated: front,iso,top.
+    #[arg(long, value_delimiter = ',')]
+    pub views: Vec<String>,
+    /// The cameras of a nerfstudio / instant-ngp transforms.json.
+    #[arg(long)]
+    pub views_file: Option<PathBuf>,
+}
+
+/// How a job runs.
+#[derive(Debug, Default, clap::Args)]
+pub struct RunArgs {
+    /// Render only frames k with k mod N == I (default: from a Slurm job array or a Kubernetes
+    /// Indexed Job with VKSHADE_SHARDS, else all).
+    #[arg(long, value_name = "I/N", value_parser = Shard::parse)]
+    pub shard: Option<Shard>,
+    /// Skip frames the manifest records complete and whose files exist.
+    #[arg(long)]
+    pub resume: bool,
+    /// Go on after a frame fails (the exit status still says it failed).
+    #[arg(long)]
+    pub keep_going: bool,
+    /// No progress output.
+    #[arg(long, short)]
+    pub quiet: bool,
+    /// Frames on the GPU at once.
+    #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u32).range(1..=16))]
+    pub frames_in_flight: u32,
+    /// Threads encoding files (default: one per core, at most 8).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=64))]
+    pub encoders: Option<u32>,
+}
+
+/// Runs `vkshade render`.
+pub fn run(args: &RenderArgs) -> Result<()> {
+    let start = Instant::now();
+    let mut job = job::load(&source(args)?)?;
+    for w in &job.scene.warnings {
+        eprintln!("warning: {w}");
+    }
+    if args.strict && !job.scene.warnings.is_empty() {
+        return Err(InputError::new(format!("{} warning(s) with --strict", job.scene.warnings.len())).into());
+    }
+    if let Some(mode) = args.mode {
+        job.scene.shading.interpolation = mode;
+    }
+    if let Some(samples) = &args.samples {
+        job.scene.image.samples = samples.parse().expect("clap allows only 1 and 4");
+    }
+    if args.print_camera {
+        print_cameras(&job);
+    }
+    if args.cpu {
+        return render_cpu(&job, start);
+    }
+    let mut renderer = Renderer::new(&args.device.renderer_desc())?;
+    let batch = job::load::is_batch(&job);
+    if !batch {
+        renderer.check_image(&job.scene.image, job.pixel_format()).map_err(|e| size_context(e, args))?;
+    }
+    let options = run_options(args)?;
+    let mut progress = Progress::new(args.run.quiet || !batch);
+    let summary = job::run(&mut renderer, &job, &options, &mut |event| {
+        if let Event::Failed { frame, error } = &event {
+            eprintln!("error: frame {frame}: {error}");
+        }
+        if let Event::Note(note) = &event {
+            eprintln!("note: {note}");
+        }
+        progress.event(&event);
+    })?;
+    progress.finish();
+    fail_on_validation(&renderer)?;
+    let device = renderer.adapter().name.clone();
+    let failed = !summary.failed.is_empty();
+    let cancelled = summary.cancelled;
+    let summary = summary.into_result();
+    if cancelled && !failed {
+        eprintln!("vkshade: cancelled; the frames in flight were finished (--resume goes on)");
+        std::process::exit(130);
+    }
+    let summary = summary?;
+    let seconds = start.elapsed().as_secs_f64();
+    if batch {
+        eprintln!(
+            "wrote {} frame(s){} in {seconds:.2} s ({:.1} images/s), {device}",
+            summary.written,
+            if summary.skipped > 0 { format!(", skipped {} done", summary.skipped) } else { String::new() },
+            summary.written as f64 / seconds.max(1e-9),
+        );
+    } else if let Some(path) = job.path_for(&job.frame(0)) {
+        let scene = &job.scene;
+        eprintln!(
+            "wrote {path}: {}x{}, {:?}, {} sample(s), {} triangles, {device}, {seconds:.2} s",
+            scene.image.width,
+            scene.image.height,
+            scene.shading.interpolation,
+            scene.image.samples,
+            scene.triangle_count(),
+        );
+    }
+    Ok(())
+}
+
+/// The job the flags describe over the input.
+fn source(args: &RenderArgs) -> Result<JobSource> {
+    let c = &args.camera;
+    let v = &args.views;
+    let flag = |name: &str| InputError::new("").key(name);
+    let mut camera =
+        CameraSpec { view: c.view, up: c.up.map(Up::Axis), distance: c.distance, ..Default::default() };
+    let views = if let Some(count) = v.orbit {
+        if c.view.is_some() {
+            return Err(InputError::new("--view places one camera; --orbit places many: give one of them")
+                .key("--view")
+                .into());
+        }
+        let orbit =
+            job::load::OrbitSpec { count, elevation: c.elevation, start: c.azimuth, distance: c.distance };
+        camera.distance = None;
+        Some(ViewsSpec { orbit: Some(orbit), ..Default::default() })
+    } else {
+        camera.azimuth = c.azimuth;
+        camera.elevation = c.elevation;
+        match (&v.views[..], &v.views_file) {
+            ([], None) => None,
+            ([], Some(file)) => Some(ViewsSpec { file: Some(file.clone()), ..Default::default() }),
+            (names, None) => Some(ViewsSpec { named: Some(names.to_vec()), ..Default::default() }),
+            (_, Some(_)) => {
+                let mut e = flag("--views");
+                e.message = "--views and --views-file both give the views: use one".into();
+                return Err(e.into());
+            }
+        }
+    };
+    let camera = (camera != CameraSpec::default()).then_some(camera);
+    let sweeps = args
+        .sweeps
+        .iter()
+        .map(|s| job::parse_sweep_arg(s).map_err(|m| InputError::new(m).key("--sweep").into()))
+        .collect::<Result<Vec<_>>>()?;
+    Ok(JobSource {
+        input: args.input.clone(),
+        size: args.size,
+        camera,
+        views,
+        sweeps,
+        path: args.output.clone(),
+        manifest: args.manifest.clone(),
+        transforms: args.transforms.clone(),
+        sheet: args.sheet.clone(),
+        animation: args.animation.clone(),
+        default_path: Some("vkshade.png".into()),
+    })
+}
+
+/// The run's options: the shard from `--shard`, else from the batch system.
+fn run_options(args: &RenderArgs) -> Result<RunOptions> {
+    let shard = match args.run.shard {
+        Some(s) => s,
+        None => match Shard::from_env(|k| std::env::var(k).ok()).map_err(InputError::new)? {
+            Some((shard, from)) => {
+                if !args.run.quiet {
+                    eprintln!("vkshade: shard {shard} from the {from}");
+                }
+                shard
+            }
+            None => Shard::ALL,
+        },
+    };
+    let cancel = Arc::new(AtomicBool::new(false));
+    for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
+        // A second signal while the first is being honoured ends the process at once.
+        let _ = signal_hook::flag::register_conditional_shutdown(signal, 130, cancel.clone());
+        let _ = signal_hook::flag::register(signal, cancel.clone());
+    }
+    let mut options = RunOptions {
+        shard,
+        resume: args.run.resume,
+        keep_going: args.run.keep_going,
+        frames_in_flight: args.run.frames_in_flight as usize,
+        cancel: Some(cancel),
+        ..RunOptions::default()
+    };
+    if let Some(n) = args.run.encoders {
+        options.encoders = n as usize;
+    }
+    Ok(options)
+}
+
+/// `--print-camera`: each view's camera as a `[camera]` block a scene file takes, after its
+/// K and [R|t] as comments.
+fn print_cameras(job: &Job) {
+    for (i, view) in job.views.iter().enumerate() {
+        let (w, h) = view.size.unwrap_or((job.scene.image.width, job.scene.image.height));
+        if job.views.len() > 1 {
+            println!("# view {i}: {}", view.name);
+        }
+        for line in view.camera.opencv_text(w, h).lines() {
+            println!("# {line}");
+        }
+        print!("{}", view.camera.to_toml());
+        println!();
+    }
+}
+
+/// `--cpu`: the CPU reference renders the one frame.
+fn render_cpu(job: &Job, start: Instant) -> Result<()> {
+    if job::load::is_batch(job) {
+        return Err(InputError::new("--cpu renders one image: drop the views, sweeps and job outputs")
+            .key("--cpu")
+            .into());
+    }
+    let frame = job.frame(0);
+    let scene = job.scene_for(&frame, &mut Default::default()).map_err(InputError::new)?;
+    let options = RenderOptions { format: job.pixel_format(), read_depth: false };
+    let pixels = vkshade::reference::render(&scene, &options);
+    let path = job.path_for(&frame).expect("render always has an output path");
+    vkshade::output::save(&pixels.color, path.as_ref())?;
+    eprintln!(
+        "wrote {path}: {}x{}, {:?}, {} sample(s), {} triangles, the CPU reference, {:.2} s",
+        scene.image.width,
+        scene.image.height,
+        scene.shading.interpolation,
+        scene.image.samples,
+        scene.triangle_count(),
+        start.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
+
+/// Names where an unsupported size came from.
+fn size_context(e: Error, args: &RenderArgs) -> Error {
+    match (&e, args.size) {
+        (Error::Unsupported(m), Some(_)) => InputError::new(m.clone()).key("--size").into(),
+        _ => e,
+    }
+}

@@ -1,0 +1,399 @@
+//! A job from a scene file's `[views]`, `[[sweep]]` and `[output]`, and from the command line's
+//! flags, which win over the file's. Every error names the file, line and key (or the flag).
+//!
+//! Paths in the file are relative to its directory, like its meshes; paths from the command
+//! line are relative to the working directory.
+
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+
+use super::transforms;
+use super::{Job, Outputs, Sweep, Template, View};
+use crate::camera::{CameraSpec, Intrinsics};
+use crate::error::{Error, InputError, Result};
+use crate::scene::keys::SceneKey;
+use crate::scene::locate::{KeyPath, line_column, locate};
+use crate::scene::parse::{self, DEFAULT_SIZE, ParseOptions};
+use crate::scene::{DEMO_TOML, Scene};
+
+/// Frames shown per second in an animation, when `[output]` gives none.
+pub const DEFAULT_ANIMATION_FPS: f32 = 12.0;
+
+/// Where a job comes from: an input and what the command line says over it.
+#[derive(Debug, Clone, Default)]
+pub struct JobSource {
+    /// A scene file (`.toml`), a mesh (`.obj`) or a built-in mesh name; `None`: the demo.
+    pub input: Option<String>,
+    /// Image size over the scene's.
+    pub size: Option<(u32, u32)>,
+    /// Camera keys over the scene's `[camera]` (`--view`, `--azimuth`, ...).
+    pub camera: Option<CameraSpec>,
+    /// Views replacing the file's `[views]` (`--orbit`, `--views`, `--views-file`).
+    pub views: Option<ViewsSpec>,
+    /// Sweeps after the file's (`--sweep KEY=V,...`).
+    pub sweeps: Vec<(String, Vec<toml::Value>)>,
+    /// Outputs over the file's `[output]`, each relative to the working directory.
+    pub path: Option<String>,
+    pub manifest: Option<PathBuf>,
+    pub transforms: Option<PathBuf>,
+    pub sheet: Option<PathBuf>,
+    pub animation: Option<PathBuf>,
+    /// The image path when neither the command line nor `[output]` gives one (`vkshade.png`
+    /// for the binary; `None`: no images, the pixels go to the caller only).
+    pub default_path: Option<String>,
+}
+
+/// `[views]`: exactly one of its keys.
+#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ViewsSpec {
+    /// Evenly spaced azimuths around the framing.
+    pub orbit: Option<OrbitSpec>,
+    /// Named views: `front`, `iso`, ...
+    pub named: Option<Vec<String>>,
+    /// A nerfstudio / instant-ngp `transforms.json`.
+    pub file: Option<PathBuf>,
+    /// Camera tables, each laid over the scene's `[camera]`.
+    pub cameras: Option<Vec<CameraSpec>>,
+}
+
+/// `orbit = { count = 36, elevation = 20.0 }`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OrbitSpec {
+    pub count: usize,
+    /// Degrees above the equator (default 0).
+    pub elevation: Option<f32>,
+    /// Azimuth of the first view, degrees (default 0, the front).
+    pub start: Option<f32>,
+    /// A factor of the framing distance (default 1).
+    pub distance: Option<f32>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+struct RawJob {
+    camera: Option<CameraSpec>,
+    image: Option<RawImageSize>,
+    views: Option<ViewsSpec>,
+    #[serde(default)]
+    sweep: Vec<RawSweep>,
+    output: Option<RawOutput>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+struct RawImageSize {
+    width: Option<u32>,
+    height: Option<u32>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawSweep {
+    key: String,
+    values: Option<Vec<toml::Value>>,
+    range: Option<RawRange>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawRange {
+    from: f64,
+    to: f64,
+    count: usize,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawOutput {
+    path: Option<String>,
+    manifest: Option<PathBuf>,
+    transforms: Option<PathBuf>,
+    sheet: Option<PathBuf>,
+    animation: Option<PathBuf>,
+    /// Frames per second of the animation.
+    fps: Option<f32>,
+}
+
+/// The text of an input, the file it came from and the directory its paths start at.
+struct Input {
+    text: String,
+    file: Option<PathBuf>,
+    base: PathBuf,
+    name: String,
+}
+
+/// Loads the job `source` describes.
+pub fn load(source: &JobSource) -> Result<Job> {
+    let input = read_input(source.input.as_deref(), source.size)?;
+    let file = input.file.as_deref();
+    let fail = |path: &KeyPath, message: String| -> Error {
+        let mut e = InputError::new(message).key(path.to_string());
+        if let Some(f) = file {
+            e = e.in_file(f);
+        }
+        if let Some((line, column)) = locate(&input.text, path) {
+            e = e.at(line, Some(column));
+        }
+        e.into()
+    };
+    let raw: RawJob = toml::from_str(&input.text).map_err(|e| {
+        let mut err = InputError::new(e.message());
+        if let Some(span) = e.span() {
+            let (line, column) = line_column(&input.text, span.start);
+            err = err.at(line, Some(column));
+        }
+        if let Some(f) = file {
+            err = err.in_file(f);
+        }
+        Error::from(err)
+    })?;
+    let options = ParseOptions { base: Some(&input.base), size: source.size, camera: source.camera.as_ref() };
+    let scene = parse::parse_with(&input.text, file, &options).map_err(|e| flag_context(e, source))?;
+    let file_camera = raw.camera.clone().unwrap_or_default();
+    let camera = source.camera.as_ref().map_or(file_camera.clone(), |c| c.over(&file_camera));
+    let sized =
+        source.size.is_some() || raw.image.as_ref().is_some_and(|i| i.width.is_some() || i.height.is_some());
+    let views = match (&source.views, &raw.views) {
+        (Some(v), _) => views(&scene, &camera, v, Path::new(""), sized)
+            .map_err(|m| InputError::new(m).key("--orbit/--views/--views-file"))?,
+        (None, Some(v)) => {
+            views(&scene, &camera, v, &input.base, sized).map_err(|m| fail(&KeyPath::root("views"), m))?
+        }
+        (None, None) => vec![View { name: "camera".into(), camera: scene.camera, size: None }],
+    };
+    let mut sweeps = Vec::new();
+    for (i, s) in raw.sweep.iter().enumerate() {
+        let at = KeyPath::root("sweep").index(i);
+        let origin = match (file, locate(&input.text, &at)) {
+            (Some(f), Some((line, _))) => format!("{}:{line}: sweep[{i}]", f.display()),
+            _ => format!("sweep[{i}]"),
+        };
+        let key = SceneKey::parse(&s.key, &scene).map_err(|m| fail(&at.key("key"), m))?;
+        let values = match (&s.values, &s.range) {
+            (Some(v), None) => v.clone(),
+            (None, Some(r)) => range(r).map_err(|m| fail(&at.key("range"), m))?,
+            _ => {
+                return Err(fail(
+                    &at,
+                    "a sweep gives `values` or `range = { from, to, count }`, one of them".into(),
+                ));
+            }
+        };
+        sweeps.push(Sweep { key, values, origin });
+    }
+    for (key, values) in &source.sweeps {
+        let key = SceneKey::parse(key, &scene).map_err(|m| InputError::new(m).key("--sweep"))?;
+        sweeps.push(Sweep { key, values: values.clone(), origin: "--sweep".into() });
+    }
+    let out = raw.output.unwrap_or_default();
+    let from_file = |p: &Option<PathBuf>| p.as_ref().map(|p| input.base.join(p));
+    let from_flags = |p: &Option<PathBuf>| p.clone();
+    let fps = out.fps.unwrap_or(DEFAULT_ANIMATION_FPS);
+    if !(fps.is_finite() && fps > 0.0 && fps <= 1000.0) {
+        return Err(fail(&KeyPath::root("output").key("fps"), format!("must be in (0, 1000] (got {fps})")));
+    }
+    let path = match (&source.path, &out.path) {
+        (Some(p), _) => Some(template_at(Path::new(""), p).map_err(|m| InputError::new(m).key("--output"))?),
+        (None, Some(p)) => {
+            Some(template_at(&input.base, p).map_err(|m| fail(&KeyPath::root("output").key("path"), m))?)
+        }
+        (None, None) => match &source.default_path {
+            Some(p) => Some(template_at(Path::new(""), p).map_err(InputError::new)?),
+            None => None,
+        },
+    };
+    let outputs = Outputs {
+        path,
+        manifest: from_flags(&source.manifest).or_else(|| from_file(&out.manifest)),
+        transforms: from_flags(&source.transforms).or_else(|| from_file(&out.transforms)),
+        sheet: from_flags(&source.sheet).or_else(|| from_file(&out.sheet)),
+        animation: from_flags(&source.animation).or_else(|| from_file(&out.animation)),
+        animation_delay_ms: (1000.0 / fps).round().clamp(1.0, 65535.0) as u16,
+    };
+    let job = Job { scene, views, sweeps, outputs, mesh_name: input.name };
+    job.check()?;
+    Ok(job)
+}
+
+/// Whether `source` makes more than a single image: views, sweeps or job outputs.
+pub fn is_batch(job: &Job) -> bool {
+    let o = &job.outputs;
+    job.frame_count() > 1
+        || o.manifest.is_some()
+        || o.transforms.is_some()
+        || o.sheet.is_some()
+        || o.animation.is_some()
+}
+
+/// The input's text: a scene file as it is; a mesh as a one-object scene.
+fn read_input(input: Option<&str>, size: Option<(u32, u32)>) -> Result<Input> {
+    let Some(input) = input else {
+        return Ok(Input {
+            text: DEMO_TOML.to_string(),
+            file: None,
+            base: PathBuf::new(),
+            name: "demo".into(),
+        });
+    };
+    let path = Path::new(input);
+    let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    let name = path.file_stem().map_or(input.to_string(), |s| s.to_string_lossy().into_owned());
+    match ext.as_deref() {
+        Some("toml") => {
+            let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+            let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
+            Ok(Input { text, file: Some(path.to_path_buf()), base, name })
+        }
+        _ if ext.as_deref() == Some("obj") || crate::mesh::builtin::builtin(input).is_some() => {
+            if !path.exists() && ext.is_some() {
+                return Err(InputError::new("cannot read: no such file").in_file(path).into());
+            }
+            let (w, h) = size.unwrap_or(DEFAULT_SIZE);
+            let text = Scene::mesh_toml(input, w, h);
+            Ok(Input { text, file: None, base: PathBuf::new(), name })
+        }
+        _ => Err(InputError::new(format!(
+            "{input}: not a scene (.toml), a mesh (.obj) or a built-in mesh (sphere, plane, cube)"
+        ))
+        .into()),
+    }
+}
+
+/// An error about a command-line override (no file, a `camera.KEY` key) named by its flag.
+fn flag_context(e: Error, source: &JobSource) -> Error {
+    match e {
+        Error::Input(mut e) if e.file.is_none() && source.camera.is_some() => {
+            if let Some(key) = e.key.as_deref().and_then(|k| k.strip_prefix("camera.")) {
+                e.key = Some(format!("--{}", key.replace('_', "-")));
+            }
+            Error::Input(e)
+        }
+        e => e,
+    }
+}
+
+/// The views of `spec`, each camera laid over `camera` (the scene's, with the flags').
+fn views(
+    scene: &Scene,
+    camera: &CameraSpec,
+    spec: &ViewsSpec,
+    base: &Path,
+    sized: bool,
+) -> std::result::Result<Vec<View>, String> {
+    let given = [spec.orbit.is_some(), spec.named.is_some(), spec.file.is_some(), spec.cameras.is_some()];
+    if given.iter().filter(|&&g| g).count() != 1 {
+        return Err("give exactly one of orbit, named, file, cameras".into());
+    }
+    let (w, h) = (scene.image.width, scene.image.height);
+    let bounds = scene.bounding_sphere();
+    let resolve = |name: String, spec: CameraSpec, size: Option<(u32, u32)>| {
+        let (vw, vh) = size.unwrap_or((w, h));
+        let camera =
+            spec.over(camera).resolve(bounds, vw, vh).map_err(|(key, m)| format!("{name}: {key}: {m}"))?;
+        Ok::<View, String>(View { name, camera, size })
+    };
+    if let Some(orbit) = spec.orbit {
+        if orbit.count == 0 {
+            return Err("orbit.count must be at least 1".into());
+        }
+        let start = orbit.start.unwrap_or(0.0);
+        return (0..orbit.count)
+            .map(|k| {
+                let azimuth = start + 360.0 * k as f32 / orbit.count as f32;
+                let spec = CameraSpec {
+                    azimuth: Some(azimuth),
+                    elevation: Some(orbit.elevation.unwrap_or(0.0)),
+                    distance: orbit.distance,
+                    ..CameraSpec::default()
+                };
+                resolve(format!("azimuth {}", super::template::format_float(f64::from(azimuth))), spec, None)
+            })
+            .collect();
+    }
+    if let Some(names) = &spec.named {
+        if names.is_empty() {
+            return Err("named is empty".into());
+        }
+        return names
+            .iter()
+            .map(|n| {
+                let view = n.parse().map_err(|e: String| format!("named: {e}"))?;
+                resolve(n.clone(), CameraSpec { view: Some(view), ..CameraSpec::default() }, None)
+            })
+            .collect();
+    }
+    if let Some(cameras) = &spec.cameras {
+        if cameras.is_empty() {
+            return Err("cameras is empty".into());
+        }
+        return cameras
+            .iter()
+            .enumerate()
+            .map(|(i, c)| resolve(format!("cameras[{i}]"), c.clone(), None))
+            .collect();
+    }
+    let file = base.join(spec.file.as_ref().expect("one of the four"));
+    let read = transforms::read(&file, sized.then_some((w, h))).map_err(|e| e.to_string())?;
+    for warning in &read.warnings {
+        eprintln!("warning: {warning}");
+    }
+    read.views
+        .iter()
+        .map(|v| {
+            let intrinsics =
+                Intrinsics { fx: v.fx as f32, fy: v.fy as f32, cx: v.cx as f32, cy: v.cy as f32 };
+            let spec = CameraSpec {
+                intrinsics: Some(intrinsics),
+                world_to_camera: Some(world_to_camera(&v.camera_to_world)),
+                ..CameraSpec::default()
+            };
+            let size = (!sized).then_some((v.width, v.height));
+            resolve(v.file_path.clone(), spec, size)
+        })
+        .collect()
+}
+
+/// OpenCV world→camera `[R|t]` from an OpenGL-axes camera→world matrix: `R = D·Rcᵀ`,
+/// `t = −D·Rcᵀ·c`, with `D = diag(1, −1, −1)` turning y up, z back into y down, z forward.
+fn world_to_camera(c2w: &[[f64; 4]; 4]) -> [[f32; 4]; 3] {
+    let mut out = [[0.0f32; 4]; 3];
+    let flip = [1.0, -1.0, -1.0];
+    for (i, row) in out.iter_mut().enumerate() {
+        let mut t = 0.0;
+        for j in 0..3 {
+            // Row i of Rcᵀ is column i of Rc.
+            let r = flip[i] * c2w[j][i];
+            row[j] = r as f32;
+            t -= r * c2w[j][3];
+        }
+        row[3] = t as f32;
+    }
+    out
+}
+
+/// The values of `range`: `count` evenly spaced from `from` to `to`, both included.
+fn range(r: &RawRange) -> std::result::Result<Vec<toml::Value>, String> {
+    if r.count == 0 {
+        return Err("count must be at least 1".into());
+    }
+    if !(r.from.is_finite() && r.to.is_finite()) {
+        return Err("from and to must be finite".into());
+    }
+    let step = if r.count > 1 { (r.to - r.from) / (r.count - 1) as f64 } else { 0.0 };
+    Ok((0..r.count)
+        .map(|i| {
+            toml::Value::Float(if i + 1 == r.count && r.count > 1 { r.to } else { r.from + step * i as f64 })
+        })
+        .collect())
+}
+
+/// The template `text`, relative to `dir` (whose braces are escaped) unless it is absolute.
+fn template_at(dir: &Path, text: &str) -> std::result::Result<Template, String> {
+    let template = |t: &str| Template::parse(t).map_err(|e| format!("`{text}`: {e}"));
+    if Path::new(text).is_absolute() || dir.as_os_str().is_empty() {
+        return template(text);
+    }
+    let dir = dir.to_string_lossy().replace('{', "{{").replace('}', "}}");
+    template(&format!("{}/{text}", dir.trim_end_matches('/')))
+}

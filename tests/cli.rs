@@ -5,21 +5,8 @@
 mod common;
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
-fn vkshade(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_vkshade"))
-        .args(args)
-        .current_dir(dir)
-        .env("VKSHADE_DEVICE", common::test_device())
-        .env("VKSHADE_CACHE_DIR", dir.join("cache"))
-        .output()
-        .expect("vkshade runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+use common::{stderr, vkshade};
 
 /// Runs a successful render with validation on; returns the decoded PNG.
 fn render_ok(args: &[&str], dir: &Path, out: &str) -> image::RgbaImage {
@@ -109,11 +96,7 @@ fn fails_with_env(dir: &Path, args: &[&str], needles: &[&str], env: &[(&str, &st
     std::fs::write(&out, b"precious").unwrap();
     let mut all = vec!["render", "-o", "out.png"];
     all.extend_from_slice(args);
-    let mut cmd = Command::new(env!("CARGO_BIN_EXE_vkshade"));
-    cmd.args(&all)
-        .current_dir(dir)
-        .env("VKSHADE_DEVICE", common::test_device())
-        .env("VKSHADE_CACHE_DIR", dir.join("cache"));
+    let mut cmd = common::vkshade_command(&all, dir);
     for (k, v) in env {
         cmd.env(k, v);
     }

@@ -136,7 +136,7 @@ fn lit_scene(lights: &str) -> Scene {
 fn aim(scene: &mut Scene) -> (&mut Vec3, &mut Vec3) {
     match &mut scene.camera.pose {
         Pose::LookAt { eye, target, .. } => (eye, target),
-        Pose::WorldToCamera(_) => panic!("a look-at camera"),
+        Pose::WorldToCamera(_) | Pose::CameraToWorld { .. } => panic!("a look-at camera"),
     }
 }
 

@@ -45,13 +45,18 @@ pub enum Pose {
     /// OpenCV extrinsics `[R|t]`, rows of world → camera: `x_cam = R·x_world + t` with camera
     /// axes x right, y down, z forward. R is orthonormal with det +1 (see [`Camera::check`]).
     WorldToCamera([[f32; 4]; 3]),
+    /// Camera → world in OpenGL / Blender camera axes (nerfstudio's `transform_matrix`): the
+    /// orientation's columns right, up, back, and the eye. The view matrix is built from them
+    /// as look-at builds it from its axes, so a look-at camera written this way (by
+    /// [`Camera::camera_to_world_opengl`]) reads back to the same view matrix, bit for bit.
+    CameraToWorld { orientation: Mat3, eye: Vec3 },
 }
 
 impl Pose {
     /// The eye (the centre of projection) in world space: `−Rᵀt` for extrinsics.
     pub fn eye(&self) -> Vec3 {
         match *self {
-            Pose::LookAt { eye, .. } => eye,
+            Pose::LookAt { eye, .. } | Pose::CameraToWorld { eye, .. } => eye,
             Pose::WorldToCamera(m) => {
                 let (r, t) = opencv::split(m);
                 -(r.transpose() * t)
@@ -109,6 +114,7 @@ impl Camera {
                 let (r, _) = opencv::split(m);
                 Mat3::from_cols(r.row(0), -r.row(1), -r.row(2))
             }
+            Pose::CameraToWorld { orientation, .. } => orientation,
         }
     }
 
@@ -117,13 +123,9 @@ impl Camera {
         match self.pose {
             Pose::LookAt { eye, target, up } => {
                 let (right, up, forward) = look_at_axes(eye, target, up);
-                Mat4::from_cols(
-                    Vec4::new(right.x, up.x, -forward.x, 0.0),
-                    Vec4::new(right.y, up.y, -forward.y, 0.0),
-                    Vec4::new(right.z, up.z, -forward.z, 0.0),
-                    Vec4::new(-right.dot(eye), -up.dot(eye), forward.dot(eye), 1.0),
-                )
+                view_from_axes(right, up, forward, eye)
             }
+            Pose::CameraToWorld { orientation: r, eye } => view_from_axes(r.x_axis, r.y_axis, -r.z_axis, eye),
             // diag(1, −1, −1) · [R|t]: OpenCV's y down and z forward become y up and z back.
             Pose::WorldToCamera([r0, r1, r2]) => Mat4::from_cols(
                 Vec4::new(r0[0], -r1[0], -r2[0], 0.0),
@@ -172,6 +174,7 @@ impl Camera {
         match self.pose {
             Pose::LookAt { eye, target, .. } => (eye - target).normalize(),
             Pose::WorldToCamera(m) => -opencv::split(m).0.row(2).normalize(),
+            Pose::CameraToWorld { orientation, .. } => orientation.z_axis,
         }
     }
 
@@ -192,7 +195,7 @@ impl Camera {
     /// camera; exactly as given for a camera made by [`Camera::from_opencv`].
     pub fn world_to_camera_opencv(&self) -> [[f32; 4]; 3] {
         match self.pose {
-            Pose::LookAt { .. } => {
+            Pose::LookAt { .. } | Pose::CameraToWorld { .. } => {
                 let m = self.view();
                 // The view's rows 0, 1, 2 with rows 1 and 2 negated (exact).
                 let row = |i: usize, sign: f32| {
@@ -233,6 +236,10 @@ impl Camera {
                 }
             }
             Pose::WorldToCamera(m) => opencv::check_world_to_camera(m).map_err(|m| ("world_to_camera", m))?,
+            Pose::CameraToWorld { .. } => {
+                let m = self.world_to_camera_opencv();
+                opencv::check_world_to_camera(m).map_err(|m| ("camera_to_world", m))?;
+            }
         }
         if !self.near.is_finite() || self.near <= 0.0 {
             return Err(("near", format!("near must be positive (got {})", self.near)));
@@ -263,6 +270,17 @@ impl Camera {
         let far = distance + 1.5 * radius;
         Camera::look_at(Projection::Perspective { fov_y_degrees }, eye, center, Vec3::Y, near, far)
     }
+}
+
+/// World → view from the camera's axes in world space and its eye: rows right, up, −forward,
+/// translated by the eye.
+fn view_from_axes(right: Vec3, up: Vec3, forward: Vec3, eye: Vec3) -> Mat4 {
+    Mat4::from_cols(
+        Vec4::new(right.x, up.x, -forward.x, 0.0),
+        Vec4::new(right.y, up.y, -forward.y, 0.0),
+        Vec4::new(right.z, up.z, -forward.z, 0.0),
+        Vec4::new(-right.dot(eye), -up.dot(eye), forward.dot(eye), 1.0),
+    )
 }
 
 /// The look-at frame: right, up (both unit) and forward, computed as `view` always has.

@@ -40,6 +40,10 @@ impl From<&Camera> for CameraSpec {
                 spec.up = Some(Up::Vector(up.to_array()));
             }
             Pose::WorldToCamera(m) => spec.world_to_camera = Some(m),
+            Pose::CameraToWorld { .. } => {
+                let rows = camera.camera_to_world_opengl().transpose().to_cols_array_2d();
+                spec.camera_to_world = Some(rows);
+            }
         }
         match camera.projection {
             Projection::Perspective { fov_y_degrees } => spec.fov_y = Some(fov_y_degrees),
@@ -91,6 +95,10 @@ impl CameraSpec {
         }
         if let Some([r0, r1, r2]) = self.world_to_camera {
             key("world_to_camera", format!("[\n    {},\n    {},\n    {},\n]", row(&r0), row(&r1), row(&r2)));
+        }
+        if let Some(rows) = self.camera_to_world {
+            let rows: Vec<String> = rows.iter().map(|r| format!("    {},\n", row(r))).collect();
+            key("camera_to_world", format!("[\n{}]", rows.concat()));
         }
         if let Some(v) = self.view {
             key("view", quoted(v.name()));

@@ -2,7 +2,7 @@
 //! each optional — laid over another ([`CameraSpec::over`]) and resolved against a scene's
 //! bounding sphere and image size ([`CameraSpec::resolve`]).
 //!
-//! A camera is *placed* in one of four ways, and *projects* in one of three:
+//! A camera is *placed* in one of five ways, and *projects* in one of three:
 //!
 //! | placed by | keys | also takes |
 //! |---|---|---|
@@ -10,6 +10,7 @@
 //! | a named view | `view` | `up` (axis name), `distance` |
 //! | an orbit | `azimuth`, `elevation` | `up` (axis name), `distance` |
 //! | OpenCV extrinsics | `world_to_camera` | — |
+//! | camera → world, OpenGL / Blender axes (nerfstudio's `transform_matrix`) | `camera_to_world` | — |
 //!
 //! | projects by | keys |
 //! |---|---|
@@ -52,6 +53,8 @@ pub struct CameraSpec {
     /// OpenCV `[R|t]`, rows.
     #[serde(default, deserialize_with = "world_to_camera")]
     pub world_to_camera: Option<[[f32; 4]; 3]>,
+    /// Camera → world, OpenGL / Blender axes (x right, y up, looking down −z), 4 rows.
+    pub camera_to_world: Option<[[f32; 4]; 4]>,
     pub view: Option<View>,
     /// Degrees.
     pub azimuth: Option<f32>,
@@ -61,6 +64,21 @@ pub struct CameraSpec {
     pub distance: Option<f32>,
     pub near: Option<f32>,
     pub far: Option<f32>,
+}
+
+/// The pose of a camera → world matrix (rows; OpenGL axes), checked: finite, last row
+/// `[0, 0, 0, 1]`, the rotation orthonormal with det +1.
+fn camera_to_world(m: [[f32; 4]; 4]) -> Result<Pose, KeyError> {
+    let key = "camera_to_world";
+    if m.iter().flatten().any(|v| !v.is_finite()) {
+        return Err((key, format!("entries must be finite numbers (got {m:?})")));
+    }
+    if m[3] != [0.0, 0.0, 0.0, 1.0] {
+        return Err((key, format!("the last row must be [0, 0, 0, 1] (got {:?})", m[3])));
+    }
+    let column = |j: usize| Vec3::new(m[0][j], m[1][j], m[2][j]);
+    let orientation = glam::Mat3::from_cols(column(0), column(1), column(2));
+    Ok(Pose::CameraToWorld { orientation, eye: column(3) })
 }
 
 /// `projection = "perspective" | "orthographic"`; a pinhole camera is perspective.
@@ -85,6 +103,7 @@ enum Placement {
     View,
     Orbit,
     WorldToCamera,
+    CameraToWorld,
 }
 
 impl CameraSpec {
@@ -110,6 +129,7 @@ impl CameraSpec {
             height: self.height.or(base.height),
             intrinsics: self.intrinsics.or(base.intrinsics),
             world_to_camera: self.world_to_camera.or(base.world_to_camera),
+            camera_to_world: self.camera_to_world.or(base.camera_to_world),
             view: self.view.or(base.view),
             azimuth: self.azimuth.or(base.azimuth),
             elevation: self.elevation.or(base.elevation),
@@ -130,6 +150,7 @@ impl CameraSpec {
             "height" => self.height.is_some(),
             "intrinsics" => self.intrinsics.is_some(),
             "world_to_camera" => self.world_to_camera.is_some(),
+            "camera_to_world" => self.camera_to_world.is_some(),
             "view" => self.view.is_some(),
             "azimuth" => self.azimuth.is_some(),
             "elevation" => self.elevation.is_some(),
@@ -211,6 +232,7 @@ impl CameraSpec {
             Some(Placement::WorldToCamera) => {
                 Pose::WorldToCamera(self.world_to_camera.expect("the placement"))
             }
+            Some(Placement::CameraToWorld) => camera_to_world(self.camera_to_world.expect("the placement"))?,
             Some(around) => {
                 let frame = axis.unwrap_or(UpAxis::PlusY).frame();
                 let (towards_eye, up) = match (around, self.view) {
@@ -267,6 +289,7 @@ impl CameraSpec {
             (Placement::Orbit, "azimuth", self.azimuth.is_some()),
             (Placement::Orbit, "elevation", self.elevation.is_some()),
             (Placement::WorldToCamera, "world_to_camera", self.world_to_camera.is_some()),
+            (Placement::CameraToWorld, "camera_to_world", self.camera_to_world.is_some()),
         ]
         .into_iter()
         .filter(|(_, _, given)| *given)
@@ -282,7 +305,7 @@ impl CameraSpec {
                 key,
                 format!(
                     "conflicts with `{first_key}`: place the camera by one of eye/target, view, \
-                     azimuth/elevation or world_to_camera"
+                     azimuth/elevation, world_to_camera or camera_to_world"
                 ),
             )),
             None => Ok(Some(first)),
@@ -296,6 +319,9 @@ impl CameraSpec {
             (Some(Placement::WorldToCamera), Some(_)) => {
                 return Err(("up", "world_to_camera gives the camera's orientation; remove up".into()));
             }
+            (Some(Placement::CameraToWorld), Some(_)) => {
+                return Err(("up", "camera_to_world gives the camera's orientation; remove up".into()));
+            }
             (_, Some(Up::Vector(_))) if around_sphere => {
                 let message = "a named view or an orbit turns about a world axis: give up as \
                                \"+y\", \"-y\", \"+z\", \"-z\", \"+x\" or \"-x\"";
@@ -304,7 +330,10 @@ impl CameraSpec {
             _ => {}
         }
         if let Some(d) = self.distance {
-            if matches!(placement, Some(Placement::LookAt | Placement::WorldToCamera)) {
+            if matches!(
+                placement,
+                Some(Placement::LookAt | Placement::WorldToCamera | Placement::CameraToWorld)
+            ) {
                 let message =
                     "distance places a named view, an orbit or the default camera; here the eye is given";
                 return Err(("distance", message.into()));
@@ -354,8 +383,11 @@ impl CameraSpec {
         if placement != Placement::WorldToCamera {
             self.world_to_camera = None;
         }
+        if placement != Placement::CameraToWorld {
+            self.camera_to_world = None;
+        }
         match placement {
-            Placement::WorldToCamera => (self.up, self.distance) = (None, None),
+            Placement::WorldToCamera | Placement::CameraToWorld => (self.up, self.distance) = (None, None),
             Placement::LookAt => self.distance = None,
             Placement::View | Placement::Orbit => {
                 if matches!(self.up, Some(Up::Vector(_))) {

@@ -691,3 +691,41 @@ fn a_spec_deserialises_with_errors_that_name_the_key() {
         assert!(e.message().contains(needle), "{text}: `{needle}` missing from {}", e.message());
     }
 }
+
+#[test]
+fn a_camera_to_world_matrix_gives_back_the_look_at_camera_it_came_from() {
+    for spec in [
+        CameraSpec { azimuth: Some(37.0), elevation: Some(21.0), ..CameraSpec::default() },
+        CameraSpec { view: Some(View::Iso), up: Some(Up::Axis(UpAxis::PlusZ)), ..CameraSpec::default() },
+        CameraSpec { eye: Some([1.5, -2.0, 3.25]), target: Some([0.1, 0.2, 0.3]), ..CameraSpec::default() },
+    ] {
+        let camera = resolve(&spec, 64, 48);
+        let rows = camera.camera_to_world_opengl().transpose().to_cols_array_2d();
+        let again = CameraSpec { camera_to_world: Some(rows), fov_y: Some(30.0), ..CameraSpec::default() };
+        let again = resolve(&again, 64, 48);
+        assert_eq!(bits(again.view()), bits(camera.view()), "{spec:?}");
+        assert_eq!(again.eye().to_array().map(f32::to_bits), camera.eye().to_array().map(f32::to_bits));
+        assert_eq!(
+            again.backward().to_array().map(f32::to_bits),
+            camera.backward().to_array().map(f32::to_bits)
+        );
+        assert_eq!(again.orientation(), camera.orientation(), "so the default light rig is the same");
+        assert_eq!(bits(again.view_proj(64, 48)), bits(camera.view_proj(64, 48)));
+        let printed: CameraSpec = toml::from_str(&again.to_toml().replace("[camera]\n", "")).unwrap();
+        assert_eq!(bits(resolve(&printed, 64, 48).view()), bits(again.view()), "printed and read back");
+    }
+    let mut rows = look_at(Projection::Perspective { fov_y_degrees: 40.0 })
+        .camera_to_world_opengl()
+        .transpose()
+        .to_cols_array_2d();
+    let spec = |rows| CameraSpec { camera_to_world: Some(rows), ..CameraSpec::default() };
+    rows[3] = [0.0, 0.0, 1.0, 1.0];
+    assert!(spec(rows).resolve((Vec3::ZERO, 1.0), 8, 8).unwrap_err().1.contains("last row"));
+    rows[3] = [0.0, 0.0, 0.0, 1.0];
+    rows[0][0] *= 1.5;
+    let (key, message) = spec(rows).resolve((Vec3::ZERO, 1.0), 8, 8).unwrap_err();
+    assert_eq!(key, "camera_to_world");
+    assert!(message.contains("orthonormal"), "{message}");
+    let conflict = CameraSpec { eye: Some([0.0, 0.0, 5.0]), ..spec(rows) };
+    assert!(conflict.resolve((Vec3::ZERO, 1.0), 8, 8).is_err());
+}

@@ -118,6 +118,9 @@ struct RawOutput {
 /// The text of an input, the file it came from and the directory its paths start at.
 struct Input {
     text: String,
+    /// Whether the size is the user's (a scene file's `[image]`, `--size`), not a default:
+    /// a transforms.json's own image size gives way only to that.
+    sized: bool,
     file: Option<PathBuf>,
     base: PathBuf,
     name: String,
@@ -152,8 +155,7 @@ pub fn load(source: &JobSource) -> Result<Job> {
     let scene = parse::parse_with(&input.text, file, &options).map_err(|e| flag_context(e, source))?;
     let file_camera = raw.camera.clone().unwrap_or_default();
     let camera = source.camera.as_ref().map_or(file_camera.clone(), |c| c.over(&file_camera));
-    let sized =
-        source.size.is_some() || raw.image.as_ref().is_some_and(|i| i.width.is_some() || i.height.is_some());
+    let sized = input.sized;
     let views = match (&source.views, &raw.views) {
         (Some(v), _) => views(&scene, &camera, v, Path::new(""), sized)
             .map_err(|m| InputError::new(m).key("--orbit/--views/--views-file"))?,
@@ -231,6 +233,7 @@ fn read_input(input: Option<&str>, size: Option<(u32, u32)>) -> Result<Input> {
     let Some(input) = input else {
         return Ok(Input {
             text: DEMO_TOML.to_string(),
+            sized: true,
             file: None,
             base: PathBuf::new(),
             name: "demo".into(),
@@ -243,7 +246,8 @@ fn read_input(input: Option<&str>, size: Option<(u32, u32)>) -> Result<Input> {
         Some("toml") => {
             let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
             let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
-            Ok(Input { text, file: Some(path.to_path_buf()), base, name })
+            let sized = size.is_some() || image_size_given(&text);
+            Ok(Input { text, sized, file: Some(path.to_path_buf()), base, name })
         }
         _ if ext.as_deref() == Some("obj") || crate::mesh::builtin::builtin(input).is_some() => {
             if !path.exists() && ext.is_some() {
@@ -251,13 +255,19 @@ fn read_input(input: Option<&str>, size: Option<(u32, u32)>) -> Result<Input> {
             }
             let (w, h) = size.unwrap_or(DEFAULT_SIZE);
             let text = Scene::mesh_toml(input, w, h);
-            Ok(Input { text, file: None, base: PathBuf::new(), name })
+            Ok(Input { text, sized: size.is_some(), file: None, base: PathBuf::new(), name })
         }
         _ => Err(InputError::new(format!(
             "{input}: not a scene (.toml), a mesh (.obj) or a built-in mesh (sphere, plane, cube)"
         ))
         .into()),
     }
+}
+
+/// Whether a scene file's `[image]` gives a width or height.
+fn image_size_given(text: &str) -> bool {
+    let image = toml::from_str::<RawJob>(text).ok().and_then(|r| r.image);
+    image.is_some_and(|i| i.width.is_some() || i.height.is_some())
 }
 
 /// An error about a command-line override (no file, a `camera.KEY` key) named by its flag.
@@ -343,33 +353,21 @@ fn views(
         .map(|v| {
             let intrinsics =
                 Intrinsics { fx: v.fx as f32, fy: v.fy as f32, cx: v.cx as f32, cy: v.cy as f32 };
+            // vkshade's own perspective cameras come back as they were, where the file's K is
+            // still theirs (not scaled to another size, not edited).
+            let fov_y = v.fov_y_degrees.map(|f| f as f32).filter(|&f| {
+                f > 0.0 && f < 180.0 && Intrinsics::from_fov_y(f, v.width, v.height) == intrinsics
+            });
             let spec = CameraSpec {
-                intrinsics: Some(intrinsics),
-                world_to_camera: Some(world_to_camera(&v.camera_to_world)),
+                intrinsics: fov_y.is_none().then_some(intrinsics),
+                fov_y,
+                camera_to_world: Some(v.camera_to_world.map(|row| row.map(|x| x as f32))),
                 ..CameraSpec::default()
             };
             let size = (!sized).then_some((v.width, v.height));
             resolve(v.file_path.clone(), spec, size)
         })
         .collect()
-}
-
-/// OpenCV world→camera `[R|t]` from an OpenGL-axes camera→world matrix: `R = D·Rcᵀ`,
-/// `t = −D·Rcᵀ·c`, with `D = diag(1, −1, −1)` turning y up, z back into y down, z forward.
-fn world_to_camera(c2w: &[[f64; 4]; 4]) -> [[f32; 4]; 3] {
-    let mut out = [[0.0f32; 4]; 3];
-    let flip = [1.0, -1.0, -1.0];
-    for (i, row) in out.iter_mut().enumerate() {
-        let mut t = 0.0;
-        for j in 0..3 {
-            // Row i of Rcᵀ is column i of Rc.
-            let r = flip[i] * c2w[j][i];
-            row[j] = r as f32;
-            t -= r * c2w[j][3];
-        }
-        row[3] = t as f32;
-    }
-    out
 }
 
 /// The values of `range`: `count` evenly spaced from `from` to `to`, both included.

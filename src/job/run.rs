@@ -20,6 +20,7 @@ use super::manifest::{self, Manifest, ManifestLine};
 use super::transforms::{self, TransformsView};
 use super::{FrameSpec, Job, Shard};
 use crate::animation::ApngWriter;
+use crate::camera::Projection;
 use crate::error::{Error, InputError, Result};
 use crate::frame::{PixelFormat, PixelView, RenderOptions};
 use crate::renderer::{GpuScene, RenderedFrame, Renderer};
@@ -618,6 +619,10 @@ fn transforms_views(job: &Job) -> Result<Vec<TransformsView>> {
             width: w,
             height: h,
             camera_to_world: c2w.map(|row| row.map(f64::from)),
+            fov_y_degrees: match scene.camera.projection {
+                Projection::Perspective { fov_y_degrees } => Some(f64::from(fov_y_degrees)),
+                _ => None,
+            },
         });
     }
     Ok(views)

@@ -57,6 +57,10 @@ pub struct TransformsView {
     pub height: u32,
     /// Camera to world, OpenGL axes (x right, y up, looking down −z), `[row][column]`.
     pub camera_to_world: [[f64; 4]; 4],
+    /// `vkshade_fov_y`: the vertical field of view (degrees) of the perspective camera vkshade
+    /// rendered the frame with. Other tools ignore the key; vkshade reads it back to rebuild
+    /// that camera exactly (K alone gives the same image only to a rounding of the matrix).
+    pub fov_y_degrees: Option<f64>,
 }
 
 /// A transforms.json, read.
@@ -132,7 +136,8 @@ fn read_frame(
     let matrix = frame.get("transform_matrix").ok_or_else(|| (key("transform_matrix"), "missing".into()))?;
     let camera_to_world = rigid_matrix(matrix).map_err(|m| (key("transform_matrix"), m))?;
     let (fx, fy, cx, cy, width, height) = intrinsics(&lens, top, size).map_err(|(k, m)| (key(k), m))?;
-    Ok(TransformsView { file_path, fx, fy, cx, cy, width, height, camera_to_world })
+    let fov_y_degrees = lens.fov_y.or(top.fov_y);
+    Ok(TransformsView { file_path, fx, fy, cx, cy, width, height, camera_to_world, fov_y_degrees })
 }
 
 /// The intrinsics one level (top or frame) gives.
@@ -145,6 +150,8 @@ struct Lens {
     cy: Option<f64>,
     w: Option<u32>,
     h: Option<u32>,
+    /// `vkshade_fov_y`.
+    fov_y: Option<f64>,
     /// The first non-zero distortion coefficient, by key.
     distortion: Option<(&'static str, f64)>,
     camera_model: Option<String>,
@@ -201,6 +208,7 @@ impl Lens {
             cy: number("cy")?,
             w: pixels("w")?,
             h: pixels("h")?,
+            fov_y: positive("vkshade_fov_y")?,
             distortion,
             camera_model: obj.get("camera_model").and_then(Value::as_str).map(str::to_string),
         })
@@ -341,6 +349,8 @@ struct LensOut {
     cy: f64,
     w: u32,
     h: u32,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    vkshade_fov_y: Option<f64>,
 }
 
 impl LensOut {
@@ -352,6 +362,7 @@ impl LensOut {
             cy: v.cy + HALF_PIXEL,
             w: v.width,
             h: v.height,
+            vkshade_fov_y: v.fov_y_degrees,
         }
     }
 }

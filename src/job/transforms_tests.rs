@@ -183,6 +183,7 @@ fn views(shared: bool) -> Vec<TransformsView> {
                 width: 640 + u32::from(i) * u32::from(!shared),
                 height: 480,
                 camera_to_world: orbit(f32::from(i) * 0.7, 0.3),
+                fov_y_degrees: shared.then_some(30.0),
             }
         })
         .collect()

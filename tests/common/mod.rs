@@ -5,6 +5,7 @@
 #![allow(dead_code)] // each test binary uses a different part
 
 use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
 
 use vkshade::frame::{Frame, RenderOptions};
 use vkshade::renderer::{Renderer, RendererDesc};
@@ -75,4 +76,24 @@ pub fn scratch(name: &str) -> PathBuf {
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
+}
+
+/// Runs the `vkshade` binary in `dir` on the test device, with a pipeline cache of its own.
+pub fn vkshade(args: &[&str], dir: &Path) -> Output {
+    vkshade_command(args, dir).output().expect("vkshade runs")
+}
+
+/// The command [`vkshade`] runs, to add to (environment, stdio) before running it.
+pub fn vkshade_command(args: &[&str], dir: &Path) -> Command {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_vkshade"));
+    cmd.args(args)
+        .current_dir(dir)
+        .env("VKSHADE_DEVICE", test_device())
+        .env("VKSHADE_CACHE_DIR", dir.join("cache"));
+    cmd
+}
+
+/// What a run printed on stderr.
+pub fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
 }

@@ -127,7 +127,7 @@ enum Done {
 struct Collectors {
     /// The sheet, where it goes, and each frame's panel labels.
     sheet: Option<(Mutex<ContactSheet>, PathBuf, Vec<Vec<String>>)>,
-    animation: Option<Sender<(usize, Option<Vec<u8>>)>>,
+    animation: Option<SyncSender<(usize, Option<Vec<u8>>)>>,
 }
 
 /// Renders `job`'s frames of `options.shard`, calling `on_event` as it goes.
@@ -525,7 +525,9 @@ fn collectors(
         } else {
             let writer =
                 ApngWriter::create(path, w, h, job.frame_count() as u32, job.outputs.animation_delay_ms)?;
-            let (tx, rx) = channel::<(usize, Option<Vec<u8>>)>();
+            // Bounded like the encoders' queue: a slow animation holds the encoders back
+            // rather than piling up frames.
+            let (tx, rx) = sync_channel::<(usize, Option<Vec<u8>>)>(2 * options.encoders.max(1));
             c.animation = Some(tx);
             thread = Some(std::thread::spawn(move || animate(writer, rx)));
         }

@@ -26,8 +26,11 @@ impl Progress {
 
     fn with_bar(mut self, bar: bool) -> Progress {
         if bar {
-            let style = ProgressStyle::with_template("{bar:40} {pos}/{len} frames  {per_sec}  eta {eta}")
-                .expect("a valid template");
+            let style = ProgressStyle::with_template("{bar:40} {pos}/{len} frames  {rate}  eta {eta}")
+                .expect("a valid template")
+                .with_key("rate", |state: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
+                    let _ = write!(w, "{:.1} images/s", state.per_sec());
+                });
             self.bar = Some(ProgressBar::hidden().with_style(style));
         }
         self

@@ -307,6 +307,7 @@ fn render_cpu(job: &Job, start: Instant) -> Result<()> {
             .key("--cpu")
             .into());
     }
+    job.check()?;
     let frame = job.frame(0);
     let scene = job.scene_for(&frame, &mut Default::default()).map_err(InputError::new)?;
     let options = RenderOptions { format: job.pixel_format(), read_depth: false };

@@ -213,9 +213,8 @@ pub fn load(source: &JobSource) -> Result<Job> {
         animation: from_flags(&source.animation).or_else(|| from_file(&out.animation)),
         animation_delay_ms: (1000.0 / fps).round().clamp(1.0, 65535.0) as u16,
     };
-    let job = Job { scene, views, sweeps, outputs, mesh_name: input.name };
-    job.check()?;
-    Ok(job)
+    // Checked (swept values, templates, collisions) by `run`, before anything renders.
+    Ok(Job { scene, views, sweeps, outputs, mesh_name: input.name })
 }
 
 /// Whether `source` makes more than a single image: views, sweeps or job outputs.

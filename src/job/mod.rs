@@ -181,7 +181,12 @@ impl Job {
     /// names are distinct, the template names only what exists, and no two frames write the
     /// same file.
     pub fn check(&self) -> Result<()> {
-        let mut meshes = MeshCache::default();
+        self.check_with(&mut MeshCache::default())
+    }
+
+    /// [`Self::check`], loading meshes a swept crease angle needs into `meshes` (where the
+    /// run that follows finds them).
+    pub fn check_with(&self, meshes: &mut MeshCache) -> Result<()> {
         for (i, sweep) in self.sweeps.iter().enumerate() {
             if sweep.values.is_empty() {
                 return Err(InputError::new(format!(
@@ -204,7 +209,7 @@ impl Job {
                 let mut scene = self.scene.clone();
                 sweep
                     .key
-                    .set(&mut scene, value, &mut meshes)
+                    .set(&mut scene, value, meshes)
                     .map_err(|e| InputError::new(sweep.describe(v, &e)))?;
             }
         }

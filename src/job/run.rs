@@ -137,7 +137,8 @@ pub fn run(
     options: &RunOptions,
     on_event: &mut dyn FnMut(Event),
 ) -> Result<Summary> {
-    job.check()?;
+    let mut meshes = MeshCache::default();
+    job.check_with(&mut meshes)?;
     let all: Vec<usize> = (0..job.frame_count()).filter(|&k| options.shard.owns(k)).collect();
     let manifest_path = job.outputs.manifest.as_ref().map(|m| options.shard.file_name(m));
     let listed = Listing::new(manifest_path.as_deref());
@@ -159,7 +160,7 @@ pub fn run(
     let mut summary = Summary { skipped: all.len() - todo.len(), ..Summary::default() };
     on_event(Event::Started { total: todo.len(), skipped: summary.skipped });
     if let Some(path) = &job.outputs.transforms {
-        transforms::save(path, &transforms_views(job)?)?;
+        transforms::save(path, &transforms_views(job, &mut meshes)?)?;
     }
 
     let (collectors, animation_thread) = collectors(job, options, on_event)?;
@@ -187,7 +188,7 @@ pub fn run(
             work: &work_tx,
             listed: &listed,
             scenes: Vec::new(),
-            meshes: MeshCache::default(),
+            meshes,
         };
         let mut in_flight = VecDeque::new();
         for &k in &todo {
@@ -595,14 +596,13 @@ fn camera_record(scene: &Scene) -> serde_json::Value {
 }
 
 /// Every frame of the job as a transforms.json camera, its image path relative to the file.
-fn transforms_views(job: &Job) -> Result<Vec<TransformsView>> {
+fn transforms_views(job: &Job, meshes: &mut MeshCache) -> Result<Vec<TransformsView>> {
     let Some(file) = &job.outputs.transforms else { return Ok(Vec::new()) };
     let dir = file.parent().map(Path::to_path_buf).unwrap_or_default();
-    let mut meshes = MeshCache::default();
     let mut views = Vec::new();
     for k in 0..job.frame_count() {
         let frame = job.frame(k);
-        let scene = job.scene_for(&frame, &mut meshes).map_err(InputError::new)?;
+        let scene = job.scene_for(&frame, meshes).map_err(InputError::new)?;
         let (w, h) = (scene.image.width, scene.image.height);
         let k_camera = scene.camera.intrinsics(w, h).ok_or_else(|| {
             InputError::new("transforms.json holds pinhole cameras: an orthographic camera has none")

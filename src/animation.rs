@@ -10,7 +10,6 @@
 use std::fs::File;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU32, Ordering};
 
 use crate::error::{Error, Result};
 
@@ -42,9 +41,7 @@ impl ApngWriter {
         }
         let frame_bytes = usize::try_from(u64::from(width) * u64::from(height) * 4)
             .map_err(|_| encode(format!("{width}×{height} frames are too large")))?;
-        let temp = temp_path(path)?;
-        let file =
-            File::options().write(true).create_new(true).open(&temp).map_err(|e| Error::io(path, e))?;
+        let (file, temp) = crate::output::create_temp(path)?;
         let mut this = ApngWriter {
             writer: None,
             file,
@@ -111,15 +108,6 @@ impl Drop for ApngWriter {
             let _ = std::fs::remove_file(&self.temp);
         }
     }
-}
-
-/// A name beside `path` that no other writer in any process picks: the pid and a counter.
-fn temp_path(path: &Path) -> Result<PathBuf> {
-    static COUNTER: AtomicU32 = AtomicU32::new(0);
-    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let name = path.file_name().ok_or_else(|| Error::io(path, std::io::Error::other("not a file name")))?;
-    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
-    Ok(dir.join(format!(".{}.{}.apng{n}.tmp", name.to_string_lossy(), std::process::id())))
 }
 
 #[cfg(test)]

@@ -182,14 +182,8 @@ pub fn run(
                 }
             }
         }
-        let mut render = Render {
-            job,
-            renderer,
-            work: &work_tx,
-            listed: &listed,
-            scenes: Vec::new(),
-            meshes,
-        };
+        let mut render =
+            Render { job, renderer, work: &work_tx, listed: &listed, scenes: Vec::new(), meshes };
         let mut in_flight = VecDeque::new();
         for &k in &todo {
             if options.cancel.as_ref().is_some_and(|c| c.load(Ordering::Relaxed)) {

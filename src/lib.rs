@@ -27,9 +27,9 @@
 //!   in **world space**.
 //! - **One clip convention**, stated in [`camera`]: Vulkan's, y down and z in 0..1;
 //!   counter-clockwise triangles (as seen) are front faces.
-//! - **Both renderers draw the same bytes**: [`draw::DrawList`] is built once from a
+//! - **Both renderers draw the same bytes**: `draw::DrawList` is built once from a
 //!   [`scene::Scene`] and read by the Vulkan path ([`renderer`]) and by the CPU reference
-//!   ([`mod@reference`]); the GPU-visible layouts are in [`gpu_types`], twin of
+//!   ([`mod@reference`]); the GPU-visible layouts are in `gpu_types`, twin of
 //!   `glsl/interface.glsl`.
 //! - **The Vulkan objects are visible**: [`vulkan`] has one file per object in lifecycle order;
 //!   every wrapper destroys its handle on drop and holds an `Arc` of its parent. All `unsafe`

@@ -11,7 +11,7 @@
 //! - [`opencv`]: intrinsics K, extrinsics [R|t], the pinhole projection.
 //! - [`views`]: up axes, named views and orbits around a bounding sphere.
 //! - [`spec`]: [`CameraSpec`], the camera as a user describes it, resolved against a scene.
-//! - [`print`]: a camera as a `[camera]` TOML block, and as K and [R|t].
+//! - [`mod@print`]: a camera as a `[camera]` TOML block, and as K and [R|t].
 
 pub mod opencv;
 pub mod print;

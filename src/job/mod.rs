@@ -1,6 +1,6 @@
 //! Many images from one run. A [`Job`] is a scene, its views (cameras), its sweeps (scene values
 //! by key path, each a list of values) and what to write; its frames are every view × every
-//! combination of sweep values, view-major (the last sweep varies fastest). [`run`] renders them
+//! combination of sweep values, view-major (the last sweep varies fastest). [`run()`] renders them
 //! with one device, one set of pipelines and one upload per distinct geometry, frames in
 //! flight, and files encoded on worker threads; sharded over processes, each renders the frames
 //! `k` with `k mod N` its index ([`Shard`]).

@@ -23,8 +23,8 @@
 //! The rules it follows to match lavapipe (`shared/research/lavapipe-conformance.md`):
 //! every float operation in the order and rounding llvmpipe uses (vtn-order `M·v`,
 //! `v / sqrt(dot)`, `dot` as `(x + y) + z`), FMA exactly at llvmpipe's `llvm.fmuladd` sites
-//! and only when the host has FMA ([`crate::fmath::mad`]), llvmpipe's polynomial `pow`
-//! ([`crate::fmath::pow`]), NIR's rewrites where it makes them (see `shading::attenuation`), and
+//! and only when the host has FMA (`fmath::mad`), llvmpipe's polynomial `pow`
+//! (`fmath::pow`), NIR's rewrites where it makes them (see `shading::attenuation`), and
 //! llvmpipe's own output encoders. Measured against lavapipe 22.3.6 on this machine, with and
 //! without FMA (`GALLIUM_OVERRIDE_CPU_CAPS=sse4.1`): identical colour and depth bits in every
 //! scene tried, unclipped and clipped, UNORM, sRGB and float, 1 and 4 samples

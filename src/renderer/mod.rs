@@ -3,7 +3,7 @@
 //! - **device** ([`Renderer`]): instance, device, the pipeline layout, render passes, pipelines
 //!   and their cache ([`pipelines`]), the command buffer for uploads, the pool of frame slots;
 //! - **scene** ([`GpuScene`], [`scene`]): the geometry of a scene's meshes, uploaded once;
-//! - **view** ([`crate::view::ViewData`]): camera, lights, materials and draws of one frame,
+//! - **view** (`view::ViewData`): camera, lights, materials and draws of one frame,
 //!   built from a [`Scene`] on the CPU and written into a frame slot — so one prepared scene
 //!   draws any number of cameras, light rigs and material values without re-uploading a mesh;
 //! - **frame** ([`frames`]): a slot per frame in flight (command buffer, fence, target,

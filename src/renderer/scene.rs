@@ -1,6 +1,6 @@
 //! The scene lifetime: a scene's geometry on the device — the vertex and index buffers of each
 //! distinct mesh it places — uploaded once and drawn from any number of views. No camera,
-//! lights or materials live here: those are per view ([`crate::view`]), so changing them never
+//! lights or materials live here: those are per view (`view::ViewData`), so changing them never
 //! re-uploads a mesh.
 
 use std::sync::Arc;

@@ -23,7 +23,7 @@ pub struct RawScene {
     pub materials: BTreeMap<String, RawMaterial>,
     #[serde(default)]
     pub objects: Vec<RawObject>,
-    /// `[views]`, `[[sweep]]` and `[output]` belong to a job ([`crate::job::load`]), which
+    /// `[views]`, `[[sweep]]` and `[output]` belong to a job ([`crate::job::load()`]), which
     /// reads and checks them; a scene ignores them.
     pub views: Option<toml::Value>,
     pub sweep: Option<toml::Value>,

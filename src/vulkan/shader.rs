@@ -36,7 +36,7 @@ impl Program {
         }
     }
 
-    /// Whether it reads [`crate::gpu_types::FacetedVertex`] (else `SmoothVertex`).
+    /// Whether it reads `FacetedVertex` (else `SmoothVertex`).
     pub fn faceted_vertices(self) -> bool {
         self == Program::Shaded(Interpolation::Faceted)
     }

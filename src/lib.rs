@@ -31,9 +31,19 @@
 //!   [`scene::Scene`] and read by the Vulkan path ([`renderer`]) and by the CPU reference
 //!   ([`mod@reference`]); the GPU-visible layouts are in `gpu_types`, twin of
 //!   `glsl/interface.glsl`.
+//! - **Types by lifetime** ([`renderer`]): the device's (`Renderer`: pipelines, passes,
+//!   cache), the scene's (`GpuScene`: only mesh buffers), the view's (camera, lights, materials
+//!   and draws, built per frame on the CPU and written into a frame slot) and the frame's (a
+//!   pool of slots: command buffer, fence, target, readback; `submit` returns at once). One
+//!   upload draws any number of views.
+//! - **Many images from one run** ([`job`]): views × sweeps of scene values by key path, frames
+//!   in flight, encoding on worker threads with a bounded queue, a manifest, resumable and
+//!   sharded (Slurm arrays, Kubernetes Indexed Jobs).
 //! - **The Vulkan objects are visible**: [`vulkan`] has one file per object in lifecycle order;
 //!   every wrapper destroys its handle on drop and holds an `Arc` of its parent. All `unsafe`
-//!   lives there; the rest of the API is safe.
+//!   lives there (recording too, through its safe encoder), but for two CPU intrinsics of the
+//!   reference's float model (`fmath`); the rest of the API is safe. The command line is a
+//!   client of the library, in the binary (`src/app/`).
 //! - **Inputs are checked once, at the door**: a [`scene::Scene`] that exists is valid, and
 //!   bad input is an [`InputError`] naming its file, line and key. Vulkan failures name the
 //!   call that failed. Bugs panic; inputs never do.

@@ -4,7 +4,10 @@
 //! Stages: setup (instance + device), pipeline creation with a cold and a warm pipeline
 //! cache, mesh load (OBJ parse + normals), upload, steady-state frame (render + readback) next
 //! to an unlit unlit pipeline drawing the same mesh, the CPU reference rendering the
-//! same frame, PNG encode, and the whole `vkshade render` command as a child process.
+//! same frame, PNG encode, and the whole `vkshade render` command as a child process; then a
+//! batch of orbit views written as PNGs by one job and by one process per view ([`batch`]).
+
+mod batch;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -34,6 +37,10 @@ pub struct BenchArgs {
     /// Only these modes (default: all three).
     #[arg(long, value_parser = super::mode_arg())]
     pub mode: Vec<Interpolation>,
+    /// Views in the batch section (an orbit written as PNGs by one job, and by one process per
+    /// view); 0 skips it.
+    #[arg(long, default_value_t = 50)]
+    pub batch_views: usize,
     #[command(flatten)]
     pub device: super::DeviceArgs,
 }
@@ -69,6 +76,8 @@ pub fn run_with(args: &BenchArgs, exe: &Path) -> Result<()> {
     let options = RenderOptions::default();
     let modes: Vec<Interpolation> =
         if args.mode.is_empty() { Interpolation::ALL.to_vec() } else { args.mode.clone() };
+    // A job renders in the scene's own mode: the batch compares with that mode's frame.
+    let job_mode = scene.shading.interpolation;
     for mode in modes {
         scene.shading.interpolation = mode;
         let upload = median(runs, || renderer.prepare(&scene).map(drop))?;
@@ -110,6 +119,21 @@ pub fn run_with(args: &BenchArgs, exe: &Path) -> Result<()> {
         );
         println!("  PNG encode                     {}", ms(encode));
         println!("  whole `vkshade render`         {}", ms(whole));
+    }
+    if args.batch_views > 0 {
+        let batch = batch::Batch {
+            exe,
+            mesh: &args.mesh,
+            size: args.size,
+            views: args.batch_views,
+            desc: &desc,
+            device: args.device.device.as_deref(),
+            scratch: &scratch,
+        };
+        scene.shading.interpolation = job_mode;
+        let gpu = renderer.prepare(&scene)?;
+        let times = batch.measure(runs, &mut renderer, &gpu, &scene)?;
+        batch::print_table(&times, &batch, runs);
     }
     let _ = std::fs::remove_dir_all(&scratch);
     Ok(())

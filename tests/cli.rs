@@ -96,6 +96,22 @@ fn lists_devices_and_prints_the_demo_scene() {
     assert!(vkshade::scene::parse::parse(&text, None).is_ok());
 }
 
+#[test]
+fn the_bench_runs_small_with_its_batch_section() {
+    // What CI can afford: one run of each stage, a tiny frame, three views in the batch.
+    let dir = common::scratch("cli-bench");
+    let args =
+        ["bench", "sphere", "--size", "64x48", "--runs", "1", "--mode", "faceted", "--batch-views", "3"];
+    let o = vkshade(&args, &dir);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}\n{out}", stderr(&o));
+    for needle in
+        ["faceted:", "batch: 3 orbit views at 64x48", "3 processes, one view each", "speed-up over 3"]
+    {
+        assert!(out.contains(needle), "no `{needle}` in:\n{out}");
+    }
+}
+
 // ---- bad input -------------------------------------------------------------------------
 
 /// Runs `render` with `args` over an existing `out.png`, expects failure with one line

@@ -433,3 +433,59 @@ fn bad_job_input_is_one_line_naming_where() {
     fails(&dir, &["cube", "--azimuth", "10", "--elevation", "95", "-o", "out/a.png"], &["--elevation"]);
     fails(&dir, &["cube", "--orbit", "3", "-o", "out/{frame}.jpg"], &["unsupported output type"]);
 }
+
+#[test]
+fn every_camera_form_is_a_flag_too_and_renders_as_the_scene_files_camera() {
+    let dir = scratch("job-camera-flags");
+    let forms: &[(&[&str], &str)] = &[
+        (
+            &[
+                "--eye", "1,2,4", "--target", "0,0.2,0", "--up", "0,1,0.1", "--fov-y", "40", "--near", "0.5",
+                "--far", "20",
+            ],
+            "eye = [1, 2, 4]\ntarget = [0, 0.2, 0]\nup = [0, 1, 0.1]\nfov_y = 40\nnear = 0.5\nfar = 20\n",
+        ),
+        (
+            &["--ortho", "--view", "top", "--up", "+z"],
+            "projection = \"orthographic\"\nview = \"top\"\nup = \"+z\"\n",
+        ),
+        (&["--ortho-height", "3"], "projection = \"orthographic\"\nheight = 3\n"),
+        (
+            &["--azimuth", "30", "--elevation", "-20", "--distance", "1.5"],
+            "azimuth = 30\nelevation = -20\ndistance = 1.5\n",
+        ),
+        (
+            &["--intrinsics", "60,50,30.5,20", "--world-to-camera", "1,0,0,0,0,-1,0,0,0,0,-1,4"],
+            "intrinsics = { fx = 60, fy = 50, cx = 30.5, cy = 20 }\nworld_to_camera = [[1, 0, 0, 0], [0, -1, 0, 0], [0, 0, -1, 4]]\n",
+        ),
+    ];
+    let mut images = Vec::new();
+    for (i, (flags, camera)) in forms.iter().enumerate() {
+        let a = format!("flags-{i}.png");
+        let mut args = vec!["cube", "--size", "64x48", "-o", &a];
+        args.extend_from_slice(flags);
+        render(&dir, &args);
+        let scene =
+            format!("[image]\nwidth = 64\nheight = 48\n[camera]\n{camera}[[objects]]\nmesh = \"cube\"\n");
+        std::fs::write(dir.join("scene.toml"), scene).unwrap();
+        let b = format!("file-{i}.png");
+        render(&dir, &["scene.toml", "-o", &b]);
+        let (a, b) = (std::fs::read(dir.join(&a)).unwrap(), std::fs::read(dir.join(&b)).unwrap());
+        assert!(a == b, "form {i}: {flags:?} renders as [camera] {camera:?}");
+        assert!(!images.contains(&a), "form {i} differs from the others");
+        images.push(a);
+    }
+    for (flags, needle) in [
+        (&["--intrinsics", "0,50,30,20"][..], "--intrinsics"),
+        (&["--ortho", "--fov-y", "30"][..], "--fov-y"),
+        (&["--world-to-camera", "2,0,0,0,0,1,0,0,0,0,1,4"][..], "--world-to-camera"),
+        (&["--eye", "1,2"][..], "--eye"),
+    ] {
+        let mut args = vec!["render", "cube", "-o", "out/x.png"];
+        args.extend_from_slice(flags);
+        let o = vkshade(&args, &dir);
+        let err = stderr(&o);
+        assert!(matches!(o.status.code(), Some(1 | 2)) && err.lines().count() == 1, "{flags:?}: {err}");
+        assert!(err.contains(needle), "{flags:?}: {err}");
+    }
+}

@@ -6,7 +6,7 @@ use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
-use vkshade::camera::{CameraSpec, Up, UpAxis, View};
+use vkshade::camera::{CameraSpec, Intrinsics, ProjectionKind, Up, UpAxis, View};
 use vkshade::error::{Error, InputError, Result};
 use vkshade::frame::RenderOptions;
 use vkshade::job::{self, Event, Job, JobSource, RunOptions, Shard, ViewsSpec};
@@ -69,15 +69,22 @@ pub struct RenderArgs {
     pub print_camera: bool,
 }
 
-/// Where the camera looks from, relative to the framed bounding sphere.
+/// The camera, over the scene's [camera]: the keys of that table as flags.
 #[derive(Debug, Default, clap::Args)]
 pub struct CameraArgs {
+    /// Look-at: the eye, X,Y,Z (world units).
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3, allow_hyphen_values = true)]
+    pub eye: Option<[f32; 3]>,
+    /// Look-at: the point looked at, X,Y,Z (default: the bounding sphere's centre).
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3, allow_hyphen_values = true)]
+    pub target: Option<[f32; 3]>,
     /// A named view: front, back, left, right, top, bottom, iso.
     #[arg(long, value_parser = clap::value_parser!(View))]
     pub view: Option<View>,
-    /// The world's up axis: +y (default), +z (STL and CAD files), -y, -z, +x, -x.
-    #[arg(long, value_parser = clap::value_parser!(UpAxis), allow_hyphen_values = true)]
-    pub up: Option<UpAxis>,
+    /// The world's up axis: +y (default), +z (STL and CAD files), -y, -z, +x, -x; or, for
+    /// look-at, an up vector X,Y,Z.
+    #[arg(long, value_parser = parse_up, allow_hyphen_values = true)]
+    pub up: Option<Up>,
     /// Orbit: degrees around the up axis from the front view (with --orbit: of the first view).
     #[arg(long, allow_hyphen_values = true)]
     pub azimuth: Option<f32>,
@@ -87,6 +94,80 @@ pub struct CameraArgs {
     /// A factor of the framing distance (default 1).
     #[arg(long)]
     pub distance: Option<f32>,
+    /// OpenCV extrinsics [R|t], world to camera: 12 numbers, row by row (r11,r12,r13,t1,...).
+    #[arg(long, value_name = "R11,...,T3", value_parser = parse_world_to_camera, allow_hyphen_values = true)]
+    pub world_to_camera: Option<[[f32; 4]; 3]>,
+    /// Perspective: the vertical field of view, degrees (default 30).
+    #[arg(long)]
+    pub fov_y: Option<f32>,
+    /// Orthographic projection (its height fitted to the scene unless --ortho-height).
+    #[arg(long)]
+    pub ortho: bool,
+    /// Orthographic: the visible height in world units.
+    #[arg(long)]
+    pub ortho_height: Option<f32>,
+    /// OpenCV intrinsics in pixels: FX,FY,CX,CY ((0, 0) is the centre of the top-left pixel).
+    #[arg(long, value_name = "FX,FY,CX,CY", value_parser = parse_intrinsics)]
+    pub intrinsics: Option<Intrinsics>,
+    /// The near and far planes' distances (default: the bounding sphere's, seen from the eye).
+    #[arg(long)]
+    pub near: Option<f32>,
+    #[arg(long)]
+    pub far: Option<f32>,
+}
+
+impl CameraArgs {
+    /// The camera keys these flags give (placement by orbit aside, which `source` sets).
+    fn spec(&self) -> CameraSpec {
+        let ortho = self.ortho || self.ortho_height.is_some();
+        CameraSpec {
+            eye: self.eye,
+            target: self.target,
+            view: self.view,
+            up: self.up,
+            distance: self.distance,
+            world_to_camera: self.world_to_camera,
+            fov_y: self.fov_y,
+            projection: ortho.then_some(ProjectionKind::Orthographic),
+            height: self.ortho_height,
+            intrinsics: self.intrinsics,
+            near: self.near,
+            far: self.far,
+            ..CameraSpec::default()
+        }
+    }
+}
+
+/// `n` comma-separated numbers.
+fn numbers<const N: usize>(s: &str, what: &str) -> std::result::Result<[f32; N], String> {
+    let values: Vec<f32> = s
+        .split(',')
+        .map(|v| v.trim().parse::<f32>())
+        .collect::<std::result::Result<_, _>>()
+        .map_err(|_| format!("`{s}` is not {what}"))?;
+    <[f32; N]>::try_from(values).map_err(|_| format!("`{s}` is not {what}"))
+}
+
+fn parse_vec3(s: &str) -> std::result::Result<[f32; 3], String> {
+    numbers(s, "X,Y,Z (three numbers)")
+}
+
+fn parse_up(s: &str) -> std::result::Result<Up, String> {
+    match s.parse::<UpAxis>() {
+        Ok(axis) => Ok(Up::Axis(axis)),
+        Err(_) if s.contains(',') => parse_vec3(s).map(Up::Vector),
+        Err(e) => Err(e),
+    }
+}
+
+fn parse_intrinsics(s: &str) -> std::result::Result<Intrinsics, String> {
+    let [fx, fy, cx, cy] = numbers(s, "FX,FY,CX,CY (four numbers, pixels)")?;
+    Ok(Intrinsics { fx, fy, cx, cy })
+}
+
+fn parse_world_to_camera(s: &str) -> std::result::Result<[[f32; 4]; 3], String> {
+    let m: [f32; 12] = numbers(s, "12 numbers, [R|t] row by row")?;
+    Ok([[m[0], m[1], m[2], m[3]], [m[4], m[5], m[6], m[7]], [m[8], m[9], m[10], m[11]]])
 }
 
 /// Many cameras, one frame each (replacing the scene's [views]).
@@ -203,8 +284,7 @@ fn source(args: &RenderArgs) -> Result<JobSource> {
     let c = &args.camera;
     let v = &args.views;
     let flag = |name: &str| InputError::new("").key(name);
-    let mut camera =
-        CameraSpec { view: c.view, up: c.up.map(Up::Axis), distance: c.distance, ..Default::default() };
+    let mut camera = c.spec();
     let views = if let Some(count) = v.orbit {
         if c.view.is_some() {
             return Err(InputError::new("--view places one camera; --orbit places many: give one of them")

@@ -274,7 +274,12 @@ fn flag_context(e: Error, source: &JobSource) -> Error {
     match e {
         Error::Input(mut e) if e.file.is_none() && source.camera.is_some() => {
             if let Some(key) = e.key.as_deref().and_then(|k| k.strip_prefix("camera.")) {
-                e.key = Some(format!("--{}", key.replace('_', "-")));
+                let key = key.split('.').next().unwrap_or(key);
+                e.key = Some(match key {
+                    "height" => "--ortho-height".to_string(),
+                    "projection" => "--ortho".to_string(),
+                    key => format!("--{}", key.replace('_', "-")),
+                });
             }
             Error::Input(e)
         }

@@ -283,7 +283,6 @@ pub fn run(args: &RenderArgs) -> Result<()> {
 fn source(args: &RenderArgs) -> Result<JobSource> {
     let c = &args.camera;
     let v = &args.views;
-    let flag = |name: &str| InputError::new("").key(name);
     let mut camera = c.spec();
     let views = if let Some(count) = v.orbit {
         if c.view.is_some() {
@@ -303,9 +302,8 @@ fn source(args: &RenderArgs) -> Result<JobSource> {
             ([], Some(file)) => Some(ViewsSpec { file: Some(file.clone()), ..Default::default() }),
             (names, None) => Some(ViewsSpec { named: Some(names.to_vec()), ..Default::default() }),
             (_, Some(_)) => {
-                let mut e = flag("--views");
-                e.message = "--views and --views-file both give the views: use one".into();
-                return Err(e.into());
+                let message = "--views and --views-file both give the views: use one";
+                return Err(InputError::new(message).key("--views").into());
             }
         }
     };

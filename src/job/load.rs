@@ -118,9 +118,9 @@ struct RawOutput {
 /// The text of an input, the file it came from and the directory its paths start at.
 struct Input {
     text: String,
-    /// Whether the size is the user's (a scene file's `[image]`, `--size`), not a default:
-    /// a transforms.json's own image size gives way only to that.
-    sized: bool,
+    /// Whether the text's `[image]` size is the user's (a scene file's, the demo's), not the
+    /// default one a bare mesh's scene is made with.
+    own_size: bool,
     file: Option<PathBuf>,
     base: PathBuf,
     name: String,
@@ -155,7 +155,9 @@ pub fn load(source: &JobSource) -> Result<Job> {
     let scene = parse::parse_with(&input.text, file, &options).map_err(|e| flag_context(e, source))?;
     let file_camera = raw.camera.clone().unwrap_or_default();
     let camera = source.camera.as_ref().map_or(file_camera.clone(), |c| c.over(&file_camera));
-    let sized = input.sized;
+    // A transforms.json's own image size gives way only to one the user chose.
+    let image_sized = raw.image.as_ref().is_some_and(|i| i.width.is_some() || i.height.is_some());
+    let sized = source.size.is_some() || (input.own_size && image_sized);
     let views = match (&source.views, &raw.views) {
         (Some(v), _) => views(&scene, &camera, v, Path::new(""), sized)
             .map_err(|m| InputError::new(m).key("--orbit/--views/--views-file"))?,
@@ -232,7 +234,7 @@ fn read_input(input: Option<&str>, size: Option<(u32, u32)>) -> Result<Input> {
     let Some(input) = input else {
         return Ok(Input {
             text: DEMO_TOML.to_string(),
-            sized: true,
+            own_size: true,
             file: None,
             base: PathBuf::new(),
             name: "demo".into(),
@@ -245,8 +247,7 @@ fn read_input(input: Option<&str>, size: Option<(u32, u32)>) -> Result<Input> {
         Some("toml") => {
             let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
             let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
-            let sized = size.is_some() || image_size_given(&text);
-            Ok(Input { text, sized, file: Some(path.to_path_buf()), base, name })
+            Ok(Input { text, own_size: true, file: Some(path.to_path_buf()), base, name })
         }
         _ if ext.as_deref() == Some("obj") || crate::mesh::builtin::builtin(input).is_some() => {
             if !path.exists() && ext.is_some() {
@@ -254,19 +255,13 @@ fn read_input(input: Option<&str>, size: Option<(u32, u32)>) -> Result<Input> {
             }
             let (w, h) = size.unwrap_or(DEFAULT_SIZE);
             let text = Scene::mesh_toml(input, w, h);
-            Ok(Input { text, sized: size.is_some(), file: None, base: PathBuf::new(), name })
+            Ok(Input { text, own_size: false, file: None, base: PathBuf::new(), name })
         }
         _ => Err(InputError::new(format!(
             "{input}: not a scene (.toml), a mesh (.obj) or a built-in mesh (sphere, plane, cube)"
         ))
         .into()),
     }
-}
-
-/// Whether a scene file's `[image]` gives a width or height.
-fn image_size_given(text: &str) -> bool {
-    let image = toml::from_str::<RawJob>(text).ok().and_then(|r| r.image);
-    image.is_some_and(|i| i.width.is_some() || i.height.is_some())
 }
 
 /// An error about a command-line override (no file, a `camera.KEY` key) named by its flag.

@@ -42,8 +42,8 @@ pub(crate) struct FrameSlot {
     /// The geometry the recorded draws read, kept alive until the fence has signalled.
     pub(crate) geometry: Option<Arc<SceneGeometry>>,
     pub(crate) descriptors: ViewDescriptors,
-    /// The view buffer and where its regions are (what `descriptors` points at).
-    view: Option<(Buffer, ViewRegions)>,
+    /// The view buffer, and the regions `descriptors` points at in it (none yet).
+    view: Option<(Buffer, Option<ViewRegions>)>,
     pub(crate) color: Option<Buffer>,
     pub(crate) depth: Option<Buffer>,
     pub(crate) target: Option<RenderTarget>,
@@ -95,14 +95,12 @@ impl FrameSlot {
                 usage: vk::BufferUsageFlags::UNIFORM_BUFFER | vk::BufferUsageFlags::STORAGE_BUFFER,
                 memory: MemoryUse::Upload,
             };
-            self.view = Some((Buffer::new(device, &desc)?, regions));
-            let (buffer, _) = self.view.as_ref().expect("just made");
-            self.descriptors.point_at(buffer, &regions);
+            self.view = Some((Buffer::new(device, &desc)?, None));
         }
         let (buffer, pointed) = self.view.as_mut().expect("made above");
-        if *pointed != regions {
+        if *pointed != Some(regions) {
             self.descriptors.point_at(buffer, &regions);
-            *pointed = regions;
+            *pointed = Some(regions);
         }
         let offsets = [regions.frame, regions.lights, regions.materials, regions.light_products];
         for (region, bytes) in offsets.iter().zip(bytes) {

@@ -189,18 +189,25 @@ fn pipeline_times(
 
 fn whole_command(exe: &Path, args: &BenchArgs, mode: Interpolation, scratch: &Path) -> Result<()> {
     let out: PathBuf = scratch.join("whole.png");
-    let mut cmd = Command::new(exe);
-    cmd.arg("render").arg(&args.mesh).arg("-o").arg(&out);
-    cmd.arg("--size").arg(format!("{}x{}", args.size.0, args.size.1));
-    cmd.arg("--mode").arg(format!("{mode:?}").to_lowercase());
-    if let Some(d) = &args.device.device {
-        cmd.arg("--device").arg(d);
-    }
+    let mut cmd = render_command(exe, &args.mesh, args.size, args.device.device.as_deref());
+    cmd.arg("-o").arg(&out).arg("--mode").arg(mode.name());
     let status = cmd.stderr(std::process::Stdio::null()).status().map_err(|e| Error::io(exe, e))?;
     if !status.success() {
         return Err(Error::Unsupported(format!("`{} render` failed during the benchmark", exe.display())));
     }
     Ok(())
+}
+
+/// `exe render MESH --size WxH [--device D]`, with no batch system's shard variables (they
+/// would split the job being timed).
+fn render_command(exe: &Path, mesh: &str, (w, h): (u32, u32), device: Option<&str>) -> Command {
+    let mut cmd = Command::new(exe);
+    cmd.arg("render").arg(mesh).arg("--size").arg(format!("{w}x{h}"));
+    cmd.env_remove("SLURM_ARRAY_TASK_ID").env_remove("JOB_COMPLETION_INDEX");
+    if let Some(d) = device {
+        cmd.arg("--device").arg(d);
+    }
+    cmd
 }
 
 fn median(runs: usize, mut f: impl FnMut() -> Result<()>) -> Result<Duration> {
@@ -213,9 +220,9 @@ fn median(runs: usize, mut f: impl FnMut() -> Result<()>) -> Result<Duration> {
     Ok(median_of(times))
 }
 
-fn median_of(mut times: Vec<Duration>) -> Duration {
-    times.sort();
-    times[times.len() / 2]
+fn median_of<T: PartialOrd + Copy>(mut values: Vec<T>) -> T {
+    values.sort_by(|a, b| a.partial_cmp(b).expect("no NaN"));
+    values[values.len() / 2]
 }
 
 fn ms(d: Duration) -> String {

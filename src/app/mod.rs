@@ -13,7 +13,7 @@ use vkshade::error::{Error, InputError, Result};
 use vkshade::frame::RenderOptions;
 use vkshade::output;
 use vkshade::renderer::{Renderer, RendererDesc};
-use vkshade::scene::{DEMO_TOML, Scene};
+use vkshade::scene::DEMO_TOML;
 use vkshade::shading::Interpolation;
 use vkshade::vulkan::adapter::{self, AdapterInfo};
 use vkshade::vulkan::instance::{Instance, InstanceDesc};
@@ -160,27 +160,6 @@ pub fn run(cli: Cli) -> Result<()> {
     }
 }
 
-/// Loads what the `render` input names, with the flags' overrides applied.
-pub fn load_input(input: Option<&str>, size: Option<(u32, u32)>) -> Result<Scene> {
-    let Some(input) = input else { return Ok(Scene::demo_sized(size)) };
-    let path = Path::new(input);
-    let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
-    match ext.as_deref() {
-        Some("toml") => Scene::load_sized(path, size),
-        _ if ext.as_deref() == Some("obj") || vkshade::mesh::builtin::builtin(input).is_some() => {
-            if !path.exists() && ext.is_some() {
-                return Err(InputError::new("cannot read: no such file").in_file(path).into());
-            }
-            let (w, h) = size.unwrap_or(vkshade::scene::parse::DEFAULT_SIZE);
-            Scene::from_mesh(input, w, h)
-        }
-        _ => Err(InputError::new(format!(
-            "{input}: not a scene (.toml), a mesh (.obj) or a built-in mesh (sphere, plane, cube)"
-        ))
-        .into()),
-    }
-}
-
 /// With validation on, any message from the layer is an error.
 pub fn fail_on_validation(renderer: &Renderer) -> Result<()> {
     let Some(log) = renderer.validation_log() else { return Ok(()) };
@@ -268,7 +247,7 @@ fn compare(args: &CompareArgs) -> Result<()> {
 
 fn check(args: &CheckArgs) -> Result<()> {
     use vkshade::conformance::{self, Tier};
-    let mut scene = load_input(args.input.as_deref(), args.size)?;
+    let mut scene = vkshade::job::load::scene(args.input.as_deref(), args.size)?;
     for w in &scene.warnings {
         eprintln!("warning: {w}");
     }

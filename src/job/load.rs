@@ -219,6 +219,14 @@ pub fn load(source: &JobSource) -> Result<Job> {
     Ok(Job { scene, views, sweeps, outputs, mesh_name: input.name })
 }
 
+/// The scene of an input (a scene file, a mesh, a built-in mesh; `None`: the demo) at `size`,
+/// without its job: what `vkshade check` reads.
+pub fn scene(input: Option<&str>, size: Option<(u32, u32)>) -> Result<Scene> {
+    let input = read_input(input, size)?;
+    let options = ParseOptions { base: Some(&input.base), size, camera: None };
+    parse::parse_with(&input.text, input.file.as_deref(), &options)
+}
+
 /// Whether `source` makes more than a single image: views, sweeps or job outputs.
 pub fn is_batch(job: &Job) -> bool {
     let o = &job.outputs;

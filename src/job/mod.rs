@@ -17,6 +17,7 @@ use std::path::PathBuf;
 use crate::camera::Camera;
 use crate::error::{InputError, Result};
 use crate::frame::PixelFormat;
+use crate::output::OutputKind;
 use crate::scene::Scene;
 use crate::scene::keys::{MeshCache, SceneKey};
 use crate::shading::Interpolation;
@@ -139,9 +140,8 @@ impl Job {
 
     /// The pixel format of its images: float for `.exr`, else 8-bit.
     pub fn pixel_format(&self) -> PixelFormat {
-        let exr =
-            self.outputs.path.as_ref().is_some_and(|t| t.to_string().to_ascii_lowercase().ends_with(".exr"));
-        if exr { PixelFormat::Rgba32Float } else { PixelFormat::Rgba8 }
+        let kind = self.outputs.path.as_ref().and_then(|t| output_kind(t).ok());
+        kind.map_or(PixelFormat::Rgba8, OutputKind::pixel_format)
     }
 
     /// The image path of `frame`, as the template gives it.
@@ -214,13 +214,7 @@ impl Job {
             }
         }
         if let Some(template) = &self.outputs.path {
-            let text = template.to_string().to_ascii_lowercase();
-            if !(text.ends_with(".png") || text.ends_with(".exr")) {
-                return Err(InputError::new(format!(
-                    "{template}: unsupported output type (use .png for 8-bit or .exr for linear float)"
-                ))
-                .into());
-            }
+            output_kind(template)?;
             let mut known: Vec<&str> = TEMPLATE_NAMES.to_vec();
             known.extend(self.sweeps.iter().map(|s| s.key.name()));
             template
@@ -245,6 +239,11 @@ impl Sweep {
     fn describe(&self, v: usize, message: &str) -> String {
         format!("{}: values[{v}] = {}: {}: {message}", self.origin, self.values[v], self.key)
     }
+}
+
+/// The kind of file a template names, by its extension (as for a single `-o` file).
+fn output_kind(template: &Template) -> std::result::Result<OutputKind, InputError> {
+    OutputKind::for_path(std::path::Path::new(&template.to_string()))
 }
 
 /// A swept value in a file name: numbers in shortest form, strings as written, arrays joined

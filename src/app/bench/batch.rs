@@ -16,7 +16,7 @@
 //! moves less.
 
 use std::path::Path;
-use std::process::{Command, Stdio};
+use std::process::Stdio;
 use std::time::{Duration, Instant};
 
 use vkshade::error::{Error, Result};
@@ -25,6 +25,8 @@ use vkshade::job::load::OrbitSpec;
 use vkshade::job::{self, JobSource, RunOptions, ViewsSpec};
 use vkshade::renderer::{GpuScene, Renderer, RendererDesc};
 use vkshade::scene::Scene;
+
+use super::median_of;
 
 /// The job must be at least this many times faster than one process per view (issue 7).
 const MIN_SPEED_UP: f64 = 2.9;
@@ -118,7 +120,7 @@ impl Batch<'_> {
                 }
                 Ok(())
             })?;
-            let frame = Cost { wall: median(walls), cpu: all.cpu.map(|c| c / STEADY_DRAWS as u32) };
+            let frame = Cost { wall: median_of(walls), cpu: all.cpu.map(|c| c / STEADY_DRAWS as u32) };
             let mut library_parts = LibraryParts::default();
             let library = cost(|| self.library_run().map(|p| library_parts = p))?;
             let process = cost(|| self.process_run())?;
@@ -126,7 +128,7 @@ impl Batch<'_> {
             runs_seen.push(Run { frame, library, library_parts, process, processes });
         }
         let n = self.views as f64;
-        let ratio = |f: &dyn Fn(&Run) -> f64| median(runs_seen.iter().map(f).collect());
+        let ratio = |f: &dyn Fn(&Run) -> f64| median_of(runs_seen.iter().map(f).collect());
         let cpu = |c: Cost| c.cpu.map(secs);
         // a / (times × b) in CPU time, where it is known.
         let cpu_ratio = |a: fn(&Run) -> Cost, b: fn(&Run) -> Cost, times: f64| {
@@ -140,11 +142,11 @@ impl Batch<'_> {
         by_library.sort();
         let (library, library_parts) = by_library[by_library.len() / 2];
         Ok(BatchTimes {
-            frame: median(runs_seen.iter().map(|r| r.frame).collect()),
+            frame: median_of(runs_seen.iter().map(|r| r.frame).collect()),
             library,
             library_parts,
-            process: median(runs_seen.iter().map(|r| r.process).collect()),
-            processes: median(runs_seen.iter().map(|r| r.processes).collect()),
+            process: median_of(runs_seen.iter().map(|r| r.process).collect()),
+            processes: median_of(runs_seen.iter().map(|r| r.processes).collect()),
             speed_up: ratio(&|r| secs(r.processes.wall) / secs(r.process.wall)),
             speed_up_library: ratio(&|r| secs(r.processes.wall) / secs(r.library.wall)),
             speed_up_cpu,
@@ -202,17 +204,10 @@ impl Batch<'_> {
 
     /// Runs `vkshade render` on the orbit into `dir`: every view, or shard `k` of N.
     fn render(&self, dir: &Path, shard: Option<usize>) -> Result<()> {
-        let mut cmd = Command::new(self.exe);
-        cmd.arg("render").arg(self.mesh).arg("--orbit").arg(self.views.to_string());
-        cmd.arg("--size").arg(format!("{}x{}", self.size.0, self.size.1));
-        cmd.arg("-o").arg(template(dir)).arg("--quiet");
-        match shard {
-            Some(k) => cmd.arg("--shard").arg(format!("{k}/{}", self.views)),
-            // A batch system's shard variables would split the whole job.
-            None => cmd.env_remove("SLURM_ARRAY_TASK_ID").env_remove("JOB_COMPLETION_INDEX"),
-        };
-        if let Some(d) = self.device {
-            cmd.arg("--device").arg(d);
+        let mut cmd = super::render_command(self.exe, self.mesh, self.size, self.device);
+        cmd.arg("--orbit").arg(self.views.to_string()).arg("-o").arg(template(dir)).arg("--quiet");
+        if let Some(k) = shard {
+            cmd.arg("--shard").arg(format!("{k}/{}", self.views));
         }
         let status = cmd.stderr(Stdio::null()).status().map_err(|e| Error::io(self.exe, e))?;
         if !status.success() {
@@ -317,11 +312,6 @@ fn cpu_time() -> Option<Duration> {
     let fields: Vec<&str> = stat.rsplit_once(')')?.1.split_whitespace().collect();
     let ticks: u64 = fields.get(11..15)?.iter().map(|f| f.parse::<u64>().ok()).sum::<Option<u64>>()?;
     Some(Duration::from_millis(ticks * 10))
-}
-
-fn median<T: PartialOrd + Copy>(mut values: Vec<T>) -> T {
-    values.sort_by(|a, b| a.partial_cmp(b).expect("no NaN"));
-    values[values.len() / 2]
 }
 
 fn secs(d: Duration) -> f64 {

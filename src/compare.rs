@@ -322,7 +322,11 @@ mod tests {
     fn frame(pixels: &[[u8; 4]], w: u32) -> Frame {
         let h = pixels.len() as u32 / w;
         let raw = pixels.iter().flatten().copied().collect();
-        Frame { color: Pixels::Rgba8(RgbaImage::from_raw(w, h, raw).unwrap()), depth: None }
+        Frame {
+            color: Pixels::Rgba8(RgbaImage::from_raw(w, h, raw).unwrap()),
+            depth: None,
+            passes: Vec::new(),
+        }
     }
 
     fn mask(bits: &[bool], w: u32) -> Mask {

@@ -3,6 +3,8 @@
 
 use image::{Rgba32FImage, RgbaImage};
 
+use crate::passes::{Pass, PassImage, Passes};
+
 /// The pixel format of a render.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum PixelFormat {
@@ -17,13 +19,16 @@ pub enum PixelFormat {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct RenderOptions {
     pub format: PixelFormat,
-    /// Also return the depth buffer (single-sample renders only).
+    /// Also return the D32 depth buffer, window z in 0..1 (single-sample renders only; the
+    /// `depth` pass is the metric one).
     pub read_depth: bool,
+    /// The passes to render besides colour ([`Pass::Color`] in it or not, colour is rendered).
+    pub passes: Passes,
 }
 
 impl Default for RenderOptions {
     fn default() -> Self {
-        RenderOptions { format: PixelFormat::Rgba8, read_depth: false }
+        RenderOptions { format: PixelFormat::Rgba8, read_depth: false, passes: Passes::COLOR }
     }
 }
 
@@ -40,6 +45,15 @@ pub struct Frame {
     pub color: Pixels,
     /// D32 depth values, row-major, row 0 at the top (when asked for and single-sampled).
     pub depth: Option<Vec<f32>>,
+    /// The passes asked for other than colour, in [`Pass::ALL`] order.
+    pub passes: Vec<PassImage>,
+}
+
+impl Frame {
+    /// The pass `pass`, if it was rendered.
+    pub fn pass(&self, pass: Pass) -> Option<&PassImage> {
+        self.passes.iter().find(|p| p.pass == pass)
+    }
 }
 
 impl Pixels {

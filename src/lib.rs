@@ -66,6 +66,7 @@ pub mod light;
 pub mod material;
 pub mod mesh;
 pub mod output;
+pub mod passes;
 pub mod reference;
 pub mod renderer;
 pub mod scene;

@@ -30,7 +30,7 @@ fn a_prepared_scene_draws_many_times_in_every_format() {
             scene.shading.interpolation = mode;
             let gpu = r.prepare(&scene).unwrap();
             let png = RenderOptions::default();
-            let exr = RenderOptions { format: PixelFormat::Rgba32Float, read_depth: false };
+            let exr = RenderOptions { format: PixelFormat::Rgba32Float, ..RenderOptions::default() };
             let depth = RenderOptions { read_depth: true, ..png };
             let first = r.draw(&gpu, &scene, &png).unwrap();
             for _ in 0..5 {

@@ -210,8 +210,8 @@ fn compare(args: &CompareArgs) -> Result<()> {
         bits: expected.pixels().map(|p| p.0 != background).collect(),
     };
     let (expected, actual) = (
-        Frame { color: Pixels::Rgba8(expected), depth: None },
-        Frame { color: Pixels::Rgba8(actual), depth: None },
+        Frame { color: Pixels::Rgba8(expected), depth: None, passes: Vec::new() },
+        Frame { color: Pixels::Rgba8(actual), depth: None, passes: Vec::new() },
     );
     // Without the scene there is no edge band: every coverage difference counts.
     let masks = Masks { expected_coverage: &coverage, actual_coverage: None, edge_band: None };

@@ -388,7 +388,7 @@ fn render_cpu(job: &Job, start: Instant) -> Result<()> {
     job.check()?;
     let frame = job.frame(0);
     let scene = job.scene_for(&frame, &mut Default::default()).map_err(InputError::new)?;
-    let options = RenderOptions { format: job.pixel_format(), read_depth: false };
+    let options = RenderOptions { format: job.pixel_format(), ..RenderOptions::default() };
     let pixels = vkshade::reference::render(&scene, &options);
     let path = job.path_for(&frame).expect("render always has an output path");
     vkshade::output::save(&pixels.color, path.as_ref())?;

@@ -289,7 +289,7 @@ impl Render<'_> {
                 self.scenes.last().expect("pushed")
             }
         };
-        let options = RenderOptions { format: self.job.pixel_format(), read_depth: false };
+        let options = RenderOptions { format: self.job.pixel_format(), ..RenderOptions::default() };
         let started = Instant::now();
         let submitted = self.renderer.submit(gpu, &scene, &options)?;
         Ok(Pending { frame, scene, submitted, started })

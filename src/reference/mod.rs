@@ -151,7 +151,7 @@ fn render_pipeline(scene: &Scene, options: &RenderOptions, with_band: bool) -> R
         _ => Pixels::Rgba8(out.color_u8.expect("8-bit target")),
     };
     Rendered {
-        frame: Frame { color, depth: out.depth },
+        frame: Frame { color, depth: out.depth, passes: Vec::new() },
         coverage: out.coverage,
         edge_band: out.edge_band,
         clipped,

@@ -109,7 +109,8 @@ fn rgba8(frame: &Frame) -> &image::RgbaImage {
     frame.color.as_rgba8().expect("8-bit frame")
 }
 
-const OPTIONS: RenderOptions = RenderOptions { format: PixelFormat::Rgba8, read_depth: true };
+const OPTIONS: RenderOptions =
+    RenderOptions { format: PixelFormat::Rgba8, read_depth: true, passes: crate::passes::Passes::COLOR };
 
 #[test]
 fn a_quad_beyond_the_view_covers_every_pixel() {
@@ -169,7 +170,8 @@ fn geometry_outside_the_view_volume_is_clipped_away() {
 #[test]
 fn the_result_does_not_depend_on_the_thread_count() {
     let s = lit_scene();
-    let options = RenderOptions { format: PixelFormat::Rgba32Float, read_depth: true };
+    let options =
+        RenderOptions { format: PixelFormat::Rgba32Float, read_depth: true, ..RenderOptions::default() };
     let run = |threads: usize| {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
         pool.install(|| render_with_masks(&s, &options))

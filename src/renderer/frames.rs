@@ -186,7 +186,7 @@ impl RenderedFrame {
 
     /// An owned copy of the pixels.
     pub fn to_frame(&self) -> Frame {
-        Frame { color: self.color().to_pixels(), depth: self.depth() }
+        Frame { color: self.color().to_pixels(), depth: self.depth(), passes: Vec::new() }
     }
 }
 

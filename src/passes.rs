@@ -1,0 +1,373 @@
+//! Render passes: what a frame can hold besides its colour — depth, distance, normals,
+//! positions, object and material IDs, coverage, and each term of the shading equation — all
+//! from the same draw, aligned pixel for pixel.
+//!
+//! A [`Passes`] set travels with [`crate::RenderOptions`] into the render pass (which colour
+//! attachments exist), the target (their images) and the readback (their buffers); the frame
+//! comes back with one [`PassImage`] per pass asked for. How each is made:
+//!
+//! | pass | attachment | with 4 samples |
+//! |---|---|---|
+//! | `color` | the colour target | resolved (averaged) |
+//! | `position` | `RGBA32F` world position | one sample's (see below) |
+//! | `depth`, `distance` | from `position` and the camera, on the host | one sample's |
+//! | `normal` | `RGBA32F` shading normal | one sample's |
+//! | `object_id`, `material_id` | `RGBA32UI` (object, material, covered samples) | one sample's |
+//! | `mask` | covered samples / samples, from the same `RGBA32UI` | the fraction covered |
+//! | `emissive` … `specular` | `RGBA32F` each | resolved (averaged) |
+//!
+//! **Which sample.** With 4 samples the labels (`object_id`, `material_id`) and the geometry
+//! (`position`, `depth`, `distance`, `normal`) are never averaged: a second subpass takes,
+//! for each pixel, the first covered sample in Vulkan's sample order 0, 1, 2, 3 (covered: its
+//! object ID is not 0), and its values. The fragment shader runs once per pixel, at the pixel
+//! centre, so that sample's values are those of the triangle that covers it, evaluated at the
+//! centre.
+
+use std::fmt;
+
+/// One render pass.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Pass {
+    /// What is rendered today: RGBA (8-bit for PNG, linear float for EXR and `.npy`).
+    Color,
+    /// Distance along the camera's view axis, in scene units; `+inf` on background.
+    Depth,
+    /// Euclidean distance from the eye; `+inf` on background.
+    Distance,
+    /// World-space shading normal as the lighting used it (after the two-sided flip); 0 on
+    /// background.
+    Normal,
+    /// World-space surface position; 0 on background.
+    Position,
+    /// 1-based index of the scene's `[[objects]]` entry; 0 on background.
+    ObjectId,
+    /// 1-based index of the material; 0 on background.
+    MaterialId,
+    /// Coverage: 1 covered, 0 not, fractional only with 4 samples.
+    Mask,
+    /// `k_e`, linear, unclamped.
+    Emissive,
+    /// `k_a·I_La + Σ f_att·f_spot·k_a·I_a,j`, linear, unclamped.
+    Ambient,
+    /// `Σ f_att·f_spot·B·k_d·I_d,j·(N·L)`, linear, unclamped.
+    Diffuse,
+    /// `Σ f_att·f_spot·B·k_s·I_s,j·S`, linear, unclamped.
+    Specular,
+}
+
+/// How a pass's values are stored.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PassType {
+    F32,
+    U32,
+}
+
+impl Pass {
+    /// Every pass, in the order files list them.
+    pub const ALL: [Pass; 12] = [
+        Pass::Color,
+        Pass::Depth,
+        Pass::Distance,
+        Pass::Normal,
+        Pass::Position,
+        Pass::ObjectId,
+        Pass::MaterialId,
+        Pass::Mask,
+        Pass::Emissive,
+        Pass::Ambient,
+        Pass::Diffuse,
+        Pass::Specular,
+    ];
+
+    /// The four term passes, in the equation's order.
+    pub const TERMS: [Pass; 4] = [Pass::Emissive, Pass::Ambient, Pass::Diffuse, Pass::Specular];
+
+    /// The name on the command line, in `passes = [...]` and in file names.
+    pub fn name(self) -> &'static str {
+        match self {
+            Pass::Color => "color",
+            Pass::Depth => "depth",
+            Pass::Distance => "distance",
+            Pass::Normal => "normal",
+            Pass::Position => "position",
+            Pass::ObjectId => "object_id",
+            Pass::MaterialId => "material_id",
+            Pass::Mask => "mask",
+            Pass::Emissive => "emissive",
+            Pass::Ambient => "ambient",
+            Pass::Diffuse => "diffuse",
+            Pass::Specular => "specular",
+        }
+    }
+
+    /// Values per pixel (colour: RGBA).
+    pub fn channels(self) -> usize {
+        match self {
+            Pass::Color => 4,
+            Pass::Depth | Pass::Distance | Pass::ObjectId | Pass::MaterialId | Pass::Mask => 1,
+            Pass::Normal
+            | Pass::Position
+            | Pass::Emissive
+            | Pass::Ambient
+            | Pass::Diffuse
+            | Pass::Specular => 3,
+        }
+    }
+
+    /// Float or integer values.
+    pub fn value_type(self) -> PassType {
+        match self {
+            Pass::ObjectId | Pass::MaterialId => PassType::U32,
+            _ => PassType::F32,
+        }
+    }
+
+    /// Whether it is a label (an ID): never averaged, never filtered, shown in false colour.
+    pub fn is_id(self) -> bool {
+        self.value_type() == PassType::U32
+    }
+
+    /// Whether 4-sample renders average it (else one sample's value is taken).
+    pub fn averaged(self) -> bool {
+        matches!(
+            self,
+            Pass::Color | Pass::Mask | Pass::Emissive | Pass::Ambient | Pass::Diffuse | Pass::Specular
+        )
+    }
+
+    /// Whether it needs the geometry attachments (position, normal, IDs).
+    pub fn needs_geometry(self) -> bool {
+        matches!(
+            self,
+            Pass::Depth
+                | Pass::Distance
+                | Pass::Normal
+                | Pass::Position
+                | Pass::ObjectId
+                | Pass::MaterialId
+                | Pass::Mask
+        )
+    }
+
+    /// Whether it is one of the term passes.
+    pub fn is_term(self) -> bool {
+        Pass::TERMS.contains(&self)
+    }
+
+    /// The value a pixel no triangle covers holds.
+    pub fn background(self) -> f32 {
+        match self {
+            Pass::Depth | Pass::Distance => f32::INFINITY,
+            _ => 0.0,
+        }
+    }
+
+    fn bit(self) -> u16 {
+        1 << (self as u16)
+    }
+}
+
+impl fmt::Display for Pass {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for Pass {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Pass, String> {
+        Pass::ALL.into_iter().find(|p| p.name() == s).ok_or_else(|| {
+            let known: Vec<&str> = Pass::ALL.iter().map(|p| p.name()).collect();
+            format!("unknown pass `{s}` (known: {})", known.join(", "))
+        })
+    }
+}
+
+/// A set of passes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct Passes(u16);
+
+impl Passes {
+    /// No pass.
+    pub const NONE: Passes = Passes(0);
+    /// Colour only: what a render is unless more is asked for.
+    pub const COLOR: Passes = Passes(1);
+
+    /// Every pass.
+    pub fn all() -> Passes {
+        Pass::ALL.into_iter().collect()
+    }
+
+    /// Whether `pass` is in the set.
+    pub fn contains(self, pass: Pass) -> bool {
+        self.0 & pass.bit() != 0
+    }
+
+    /// The set with `pass` added.
+    pub fn with(self, pass: Pass) -> Passes {
+        Passes(self.0 | pass.bit())
+    }
+
+    /// The set with `pass` removed.
+    pub fn without(self, pass: Pass) -> Passes {
+        Passes(self.0 & !pass.bit())
+    }
+
+    /// Whether the set is empty.
+    pub fn is_empty(self) -> bool {
+        self.0 == 0
+    }
+
+    /// Number of passes.
+    pub fn len(self) -> usize {
+        self.0.count_ones() as usize
+    }
+
+    /// The passes, in [`Pass::ALL`] order.
+    pub fn iter(self) -> impl Iterator<Item = Pass> {
+        Pass::ALL.into_iter().filter(move |&p| self.contains(p))
+    }
+
+    /// Whether any pass needs the geometry attachments (position, normal, IDs).
+    pub fn needs_geometry(self) -> bool {
+        self.iter().any(Pass::needs_geometry)
+    }
+
+    /// Whether any term pass is in the set.
+    pub fn needs_terms(self) -> bool {
+        self.iter().any(Pass::is_term)
+    }
+
+    /// Parses a comma-separated list (`color,depth,normal`); an empty list is an error.
+    pub fn parse_list(list: &str) -> Result<Passes, String> {
+        Self::from_names(list.split(',').map(str::trim))
+    }
+
+    /// The set of the passes named; unknown and repeated names are errors.
+    pub fn from_names<'a>(names: impl IntoIterator<Item = &'a str>) -> Result<Passes, String> {
+        let mut set = Passes::NONE;
+        for name in names {
+            let pass: Pass = name.parse()?;
+            if set.contains(pass) {
+                return Err(format!("pass `{name}` is listed twice"));
+            }
+            set = set.with(pass);
+        }
+        if set.is_empty() {
+            return Err("no pass named".to_string());
+        }
+        Ok(set)
+    }
+
+    /// The names, comma-separated.
+    pub fn names(self) -> String {
+        self.iter().map(Pass::name).collect::<Vec<_>>().join(",")
+    }
+}
+
+impl Default for Passes {
+    fn default() -> Self {
+        Passes::COLOR
+    }
+}
+
+impl FromIterator<Pass> for Passes {
+    fn from_iter<I: IntoIterator<Item = Pass>>(iter: I) -> Passes {
+        iter.into_iter().fold(Passes::NONE, Passes::with)
+    }
+}
+
+/// The values of one pass, row-major, row 0 at the top, [`Pass::channels`] per pixel.
+#[derive(Debug, Clone, PartialEq)]
+pub enum PassData {
+    F32(Vec<f32>),
+    U32(Vec<u32>),
+}
+
+/// One pass of a frame.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PassImage {
+    pub pass: Pass,
+    pub width: u32,
+    pub height: u32,
+    pub data: PassData,
+}
+
+impl PassImage {
+    /// A pass image of `data`, which must hold `width`×`height`×channels values of the pass's type.
+    pub fn new(pass: Pass, width: u32, height: u32, data: PassData) -> PassImage {
+        let n = width as usize * height as usize * pass.channels();
+        let (len, ty) = match &data {
+            PassData::F32(v) => (v.len(), PassType::F32),
+            PassData::U32(v) => (v.len(), PassType::U32),
+        };
+        assert_eq!(len, n, "{pass}: {width}x{height}x{} values", pass.channels());
+        assert_eq!(ty, pass.value_type(), "{pass}: value type");
+        PassImage { pass, width, height, data }
+    }
+
+    /// Values per pixel.
+    pub fn channels(&self) -> usize {
+        self.pass.channels()
+    }
+
+    /// The float values (panics for an ID pass).
+    pub fn f32s(&self) -> &[f32] {
+        match &self.data {
+            PassData::F32(v) => v,
+            PassData::U32(_) => panic!("{} holds integers", self.pass),
+        }
+    }
+
+    /// The integer values (panics for a float pass).
+    pub fn u32s(&self) -> &[u32] {
+        match &self.data {
+            PassData::U32(v) => v,
+            PassData::F32(_) => panic!("{} holds floats", self.pass),
+        }
+    }
+
+    /// The values of pixel `(x, y)`, as f32 (IDs converted).
+    pub fn pixel(&self, x: u32, y: u32) -> Vec<f32> {
+        let c = self.channels();
+        let i = (y as usize * self.width as usize + x as usize) * c;
+        match &self.data {
+            PassData::F32(v) => v[i..i + c].to_vec(),
+            PassData::U32(v) => v[i..i + c].iter().map(|&u| u as f32).collect(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_round_trip_and_lists_parse() {
+        for p in Pass::ALL {
+            assert_eq!(p.name().parse::<Pass>(), Ok(p));
+        }
+        let set = Passes::parse_list("color, depth,object_id").unwrap();
+        assert_eq!(set.iter().collect::<Vec<_>>(), [Pass::Color, Pass::Depth, Pass::ObjectId]);
+        assert_eq!(set.names(), "color,depth,object_id");
+        assert!(set.needs_geometry() && !set.needs_terms());
+        assert!(Passes::parse_list("color,colour").unwrap_err().contains("unknown pass `colour`"));
+        assert!(Passes::parse_list("depth,depth").unwrap_err().contains("twice"));
+        assert!(Passes::parse_list("").is_err());
+        assert_eq!(Passes::all().len(), 12);
+        assert!(!Passes::COLOR.needs_geometry() && !Passes::COLOR.needs_terms());
+    }
+
+    #[test]
+    fn ids_are_integers_and_never_averaged() {
+        for p in Pass::ALL {
+            if p.is_id() {
+                assert!(!p.averaged());
+            }
+        }
+        assert_eq!(Pass::Depth.background(), f32::INFINITY);
+        let img = PassImage::new(Pass::ObjectId, 2, 1, PassData::U32(vec![0, 3]));
+        assert_eq!(img.pixel(1, 0), [3.0]);
+    }
+}

@@ -27,10 +27,25 @@ fn main() {
     sources.sort();
     for source in &sources {
         let name = source.file_name().unwrap().to_string_lossy();
-        let output = out_dir.join(format!("{name}.spv"));
-        compile(source, &output);
+        let stem = source.file_stem().unwrap().to_string_lossy();
+        let ext = source.extension().unwrap().to_string_lossy();
+        compile(source, &out_dir.join(format!("{name}.spv")), &[]);
+        // A mode's shaders again with the pass outputs compiled in: `-g` the geometry passes,
+        // `-t` the term passes, `-gt` both (src/vulkan/shader.rs picks the variant).
+        if MODES.contains(&stem.as_ref()) {
+            for (suffix, defines) in PASS_VARIANTS {
+                compile(source, &out_dir.join(format!("{stem}{suffix}.{ext}.spv")), defines);
+            }
+        }
     }
 }
+
+/// The shaders of the interpolation modes, which have pass variants.
+const MODES: [&str; 3] = ["faceted", "gouraud", "phong"];
+
+/// File suffix and extra macros of each pass variant.
+const PASS_VARIANTS: [(&str, &[&str]); 3] =
+    [("-g", &["PASS_GEOMETRY"]), ("-t", &["PASS_TERMS"]), ("-gt", &["PASS_GEOMETRY", "PASS_TERMS"])];
 
 fn fail(message: &str) -> ! {
     eprintln!("{message}");
@@ -38,13 +53,16 @@ fn fail(message: &str) -> ! {
 }
 
 #[cfg(not(feature = "shaderc"))]
-fn compile(source: &Path, output: &Path) {
+fn compile(source: &Path, output: &Path, extra: &[&str]) {
     use std::process::Command;
     let glslc = std::env::var("GLSLC").unwrap_or_else(|_| "glslc".to_string());
     let mut cmd = Command::new(&glslc);
     cmd.arg("--target-env=vulkan1.0").arg("-O").arg("-Werror").arg("-Iglsl");
     for (name, value) in defines::SHADER_DEFINES {
         cmd.arg(format!("-D{name}={value}"));
+    }
+    for name in extra {
+        cmd.arg(format!("-D{name}"));
     }
     cmd.arg("-o").arg(output).arg(source);
     let result = cmd.output().unwrap_or_else(|e| {
@@ -63,7 +81,7 @@ fn compile(source: &Path, output: &Path) {
 }
 
 #[cfg(feature = "shaderc")]
-fn compile(source: &Path, output: &Path) {
+fn compile(source: &Path, output: &Path, extra: &[&str]) {
     let text =
         std::fs::read_to_string(source).unwrap_or_else(|e| fail(&format!("{}: {e}", source.display())));
     let kind = match source.extension().and_then(|e| e.to_str()) {
@@ -77,6 +95,9 @@ fn compile(source: &Path, output: &Path) {
     options.set_warnings_as_errors();
     for (name, value) in defines::SHADER_DEFINES {
         options.add_macro_definition(name, Some(&value.to_string()));
+    }
+    for name in extra {
+        options.add_macro_definition(name, None);
     }
     options.set_include_callback(|name, _, _, _| {
         let path = Path::new("glsl").join(name);

@@ -30,6 +30,10 @@ struct Material {
     float shininess;     // n_s
     vec3 diffuse;        // k_d, read only by the unlit benchmark baseline
     float pad0;
+    vec3 emissive;       // k_e if its term is on, for the term passes
+    float pad1;
+    vec3 scene_ambient;  // k_a·I_La if its term is on, for the term passes
+    float pad2;
 };
 
 // One material's coefficients times one light's intensities (OpenGL's gl_FrontLightProduct).
@@ -61,6 +65,7 @@ layout(push_constant, std430) uniform Object {
     mat4 model;          // object -> world
     mat3 normal_matrix;  // inverse transpose of model's upper 3x3
     uint material;       // index into materials[] (and row of light_products[])
+    uint object_id;      // 1-based index of the scene's object, for the object_id pass
 } object;
 
 // Fixed when a pipeline is created. lavapipe executes both sides of every branch, so a

@@ -1,8 +1,10 @@
 #version 450
-// Phong: the interpolated normal is renormalised and the model evaluated per fragment.
+// Phong: the interpolated normal is renormalised and the model evaluated per fragment; the
+// passes (when compiled in) from the same position, normal and evaluation.
 // Twin: src/reference/stages.rs (phong_fragment).
 #include "interface.glsl"
 #include "shading.glsl"
+#include "passes.glsl"
 
 layout(location = 0) in vec3 in_p_world;
 layout(location = 1) in vec3 in_n_world;
@@ -14,5 +16,12 @@ void main() {
         n = -n;
     }
     vec3 v = view_vector(in_p_world);
-    out_color = vec4(saturate(shade(object.material, in_p_world, n, v)), 1.0);
+    Terms terms;
+    out_color = vec4(saturate(shade_terms(object.material, in_p_world, n, v, terms)), 1.0);
+#ifdef PASS_GEOMETRY
+    write_geometry(in_p_world, n);
+#endif
+#ifdef PASS_TERMS
+    write_terms(terms.emissive, terms.ambient, terms.diffuse, terms.specular);
+#endif
 }

@@ -54,10 +54,18 @@ vec3 view_vector(vec3 p) {
     return normalize(frame.eye.xyz - p);
 }
 
-// Light j's term: f_att·f_spot·[k_a·I_a,j + B_j·(k_d·I_d,j·(N·L_j) + k_s·I_s,j·S_j)], with the
-// products k·I of the material and this light in `k`. `kind`, and `ambient` (false: I_a,j = 0,
-// so k.ambient is zero and need not be read), are passed apart so that they can be constants.
-vec3 light_term(Light light, uint kind, bool ambient, LightProduct k, float shininess, vec3 p, vec3 n, vec3 v) {
+// Light j's parts before they are summed: f = f_att·f_spot and the bracket's three terms.
+struct LightParts {
+    float f;
+    vec3 ambient;   // k_a·I_a,j
+    vec3 diffuse;   // B_j·k_d·I_d,j·(N·L_j)
+    vec3 specular;  // B_j·k_s·I_s,j·S_j
+};
+
+// Light j's parts, with the products k·I of the material and this light in `k`. `kind`, and
+// `ambient` (false: I_a,j = 0, so k.ambient is zero and need not be read), are passed apart so
+// that they can be constants.
+LightParts light_parts(Light light, uint kind, bool ambient, LightProduct k, float shininess, vec3 p, vec3 n, vec3 v) {
     vec3 l;
     float d = 0.0;
     if (kind == LIGHT_DIRECTIONAL) {
@@ -80,15 +88,34 @@ vec3 light_term(Light light, uint kind, bool ambient, LightProduct k, float shin
         }
     }
     float f = attenuation(light, kind, d) * spot(light, kind, l);
-    return f * (light_ambient + (diffuse + specular));
+    return LightParts(f, light_ambient, diffuse, specular);
+}
+
+// Each term's sum over the lights, for the term passes: k_e; k_a·I_La + Σ f·k_a·I_a,j;
+// Σ f·diffuse_j; Σ f·specular_j.
+struct Terms {
+    vec3 emissive;
+    vec3 ambient;
+    vec3 diffuse;
+    vec3 specular;
+};
+
+// Adds light j to the colour (f·[ambient + (diffuse + specular)]) and to each term's sum.
+void add_light(inout vec3 color, inout Terms terms, LightParts j) {
+    color += j.f * (j.ambient + (j.diffuse + j.specular));
+    terms.ambient += j.f * j.ambient;
+    terms.diffuse += j.f * j.diffuse;
+    terms.specular += j.f * j.specular;
 }
 
 // The unclamped intensity I of material `material` at point p with unit normal n and unit view
-// vector v.
-vec3 shade(uint material, vec3 p, vec3 n, vec3 v) {
+// vector v, and each term's part of it in `terms` (unused outside the term passes, where the
+// compiler drops it).
+vec3 shade_terms(uint material, vec3 p, vec3 n, vec3 v, out Terms terms) {
     Material m = materials[material];
     uint products = material * LIGHT_COUNT;
     vec3 color = m.scene_color; // k_e + k_a·I_La
+    terms = Terms(m.emissive, m.scene_ambient, vec3(0.0), vec3(0.0));
     // The first SPECIALISED_LIGHTS (src/shader_defines.rs) unrolled, each reading its light at a
     // constant offset with its kind known; any further ones in a plain loop. Either way summed in order, j = 0, 1, 2, ...
     [[unroll]] for (uint j = 0u; j < uint(SPECIALISED_LIGHTS); ++j) {
@@ -96,13 +123,20 @@ vec3 shade(uint material, vec3 p, vec3 n, vec3 v) {
             uint kind = (LIGHT_KINDS >> (2u * j)) & 3u;
             bool ambient = ((LIGHT_AMBIENT >> j) & 1u) != 0u;
             LightProduct k = light_products[products + j];
-            color += light_term(lights[j], kind, ambient, k, m.shininess, p, n, v);
+            add_light(color, terms, light_parts(lights[j], kind, ambient, k, m.shininess, p, n, v));
         }
     }
     for (uint j = uint(SPECIALISED_LIGHTS); j < LIGHT_COUNT; ++j) {
-        color += light_term(lights[j], lights[j].kind, true, light_products[products + j], m.shininess, p, n, v);
+        LightParts parts = light_parts(lights[j], lights[j].kind, true, light_products[products + j], m.shininess, p, n, v);
+        add_light(color, terms, parts);
     }
     return color;
+}
+
+// The unclamped intensity I (see shade_terms).
+vec3 shade(uint material, vec3 p, vec3 n, vec3 v) {
+    Terms unused;
+    return shade_terms(material, p, n, v, unused);
 }
 
 // The final clamp to [0, 1], skipped for unclamped float output.

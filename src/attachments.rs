@@ -54,3 +54,103 @@ impl ColorFormat {
         }
     }
 }
+
+/// The attachments of the render passes ([`crate::passes`]) beyond colour and depth, each at
+/// the fragment output location of the same number (`glsl/passes.glsl` is the twin).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum PassAttachment {
+    /// `RGBA32F`: world position in xyz.
+    Position = 1,
+    /// `RGBA32F`: the shading normal in xyz.
+    Normal = 2,
+    /// `RGBA32UI`: object ID, material ID, covered samples.
+    Ids = 3,
+    /// `RGBA32F` each: one term of the equation in rgb.
+    Emissive = 4,
+    Ambient = 5,
+    Diffuse = 6,
+    Specular = 7,
+}
+
+impl PassAttachment {
+    /// The geometry group: made together, never averaged.
+    pub const GEOMETRY: [PassAttachment; 3] = [PassAttachment::Position, PassAttachment::Normal, PassAttachment::Ids];
+    /// The term group: made together, averaged with 4 samples.
+    pub const TERMS: [PassAttachment; 4] =
+        [PassAttachment::Emissive, PassAttachment::Ambient, PassAttachment::Diffuse, PassAttachment::Specular];
+
+    /// The fragment output location, and index in the subpass's colour attachments.
+    pub fn location(self) -> u32 {
+        self as u32
+    }
+
+    /// Whether it holds integers (`RGBA32UI`) rather than floats (`RGBA32F`).
+    pub fn is_integer(self) -> bool {
+        self == PassAttachment::Ids
+    }
+
+    /// Whether 4-sample renders resolve (average) it; the others are picked, one sample's.
+    pub fn averaged(self) -> bool {
+        PassAttachment::TERMS.contains(&self)
+    }
+
+    /// Bytes per pixel (four 32-bit channels).
+    pub fn bytes_per_pixel(self) -> u64 {
+        16
+    }
+
+    /// A name for debug labels.
+    pub fn name(self) -> &'static str {
+        match self {
+            PassAttachment::Position => "position",
+            PassAttachment::Normal => "normal",
+            PassAttachment::Ids => "ids",
+            PassAttachment::Emissive => "emissive",
+            PassAttachment::Ambient => "ambient",
+            PassAttachment::Diffuse => "diffuse",
+            PassAttachment::Specular => "specular",
+        }
+    }
+}
+
+/// Which groups of [`PassAttachment`]s a render pass has: what a set of passes needs. Each
+/// group is all or nothing, so that each mode has four shader variants, not one per set.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub struct PassGroups {
+    /// Position, normal and IDs (for depth, distance, normal, position, IDs and mask).
+    pub geometry: bool,
+    /// The four terms.
+    pub terms: bool,
+}
+
+impl PassGroups {
+    /// Colour and depth only.
+    pub const NONE: PassGroups = PassGroups { geometry: false, terms: false };
+
+    /// The groups `passes` need.
+    pub fn for_passes(passes: crate::passes::Passes) -> PassGroups {
+        PassGroups { geometry: passes.needs_geometry(), terms: passes.needs_terms() }
+    }
+
+    /// The attachments, in location order.
+    pub fn attachments(self) -> Vec<PassAttachment> {
+        let geometry = PassAttachment::GEOMETRY.iter().filter(|_| self.geometry);
+        let terms = PassAttachment::TERMS.iter().filter(|_| self.terms);
+        geometry.chain(terms).copied().collect()
+    }
+
+    /// Colour attachments of the drawing subpass: one past the highest location used.
+    pub fn color_slots(self) -> u32 {
+        self.attachments().last().map_or(1, |a| a.location() + 1)
+    }
+
+    /// The shader variant's file suffix (`build.rs`): `""`, `-g`, `-t` or `-gt`.
+    pub fn shader_suffix(self) -> &'static str {
+        match (self.geometry, self.terms) {
+            (false, false) => "",
+            (true, false) => "-g",
+            (false, true) => "-t",
+            (true, true) => "-gt",
+        }
+    }
+}

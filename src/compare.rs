@@ -14,6 +14,7 @@ use std::fmt;
 use image::{Rgba, RgbaImage};
 
 use crate::frame::{Frame, Pixels};
+use crate::passes::{Pass, PassData, PassImage};
 use crate::reference::{Mask, Rendered};
 use crate::shading::Interpolation;
 
@@ -268,6 +269,97 @@ pub fn max_depth_difference(expected: &Frame, actual: &Frame, masks: &Masks) -> 
 /// up to 8.6e-5 with an FMA mismatch between the reference and the driver
 /// (`shared/research/lavapipe-conformance.md` §4.3); 2e-4 bounds both with margin.
 pub const DEPTH_TOLERANCE: f32 = 2e-4;
+
+/// How one pass of two frames differs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PassDiff {
+    pub pass: Pass,
+    /// Values (channels) that are not bit-identical, anywhere.
+    pub values: usize,
+    /// Pixels the reference covered, outside the edge band, that differ beyond the tolerant
+    /// tier's bound for the pass ([`pass_tolerance`]).
+    pub beyond_tolerance: usize,
+    /// Pixels the reference covered outside the edge band.
+    pub compared: usize,
+    /// The largest difference there (IDs: 1 if any differs).
+    pub max: f32,
+}
+
+impl PassDiff {
+    /// Whether the tolerant gate holds: at most [`PASS_OUTLIERS`] of the compared pixels beyond
+    /// the bound (a depth-test tie between two surfaces can flip a label or a position).
+    pub fn within_tolerance(&self) -> bool {
+        self.beyond_tolerance as f64 <= PASS_OUTLIERS * self.compared as f64
+    }
+}
+
+impl fmt::Display for PassDiff {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{}: {} values differ, {} of {} pixels beyond tolerance, max {:.2e}",
+            self.pass, self.values, self.beyond_tolerance, self.compared, self.max
+        )
+    }
+}
+
+/// Share of compared pixels a pass may have beyond its bound in the tolerant tier.
+pub const PASS_OUTLIERS: f64 = 1e-3;
+
+/// The tolerant tier's bound on `|expected − actual|` for a value `expected` of `pass`: IDs
+/// and the mask exact; positions, depth and distance 1e-4 relative (floats of a few ULP after
+/// a transform; scene units); normals 1e-3; terms 2e-3 relative, a 1/255 LSB over a range of 0..2.
+pub fn pass_tolerance(pass: Pass, expected: f32) -> f32 {
+    let relative = |r: f32| r * expected.abs().max(1.0);
+    match pass {
+        Pass::ObjectId | Pass::MaterialId | Pass::Mask | Pass::Color => 0.0,
+        Pass::Depth | Pass::Distance | Pass::Position => relative(1e-4),
+        Pass::Normal => 1e-3,
+        Pass::Emissive | Pass::Ambient | Pass::Diffuse | Pass::Specular => relative(2e-3),
+    }
+}
+
+/// Compares every pass of `expected` (other than colour) with the same pass of `actual`.
+/// Panics if `actual` lacks one.
+pub fn pass_diffs(expected: &Frame, actual: &Frame, masks: &Masks) -> Vec<PassDiff> {
+    let w = masks.expected_coverage.width as usize;
+    let outside_band = |i: usize| {
+        let (x, y) = ((i % w) as u32, (i / w) as u32);
+        masks.expected_coverage.get(x, y) && !masks.edge_band.is_some_and(|b| b.get(x, y))
+    };
+    expected
+        .passes
+        .iter()
+        .map(|e| {
+            let a = actual.pass(e.pass).unwrap_or_else(|| panic!("the {} pass was not rendered", e.pass));
+            let c = e.channels();
+            let (ev, av) = (values_of(e), values_of(a));
+            let values = ev.iter().zip(&av).filter(|(x, y)| x.to_bits() != y.to_bits()).count();
+            let mut diff = PassDiff { pass: e.pass, values, beyond_tolerance: 0, compared: 0, max: 0.0 };
+            for i in (0..ev.len() / c).filter(|&i| outside_band(i)) {
+                diff.compared += 1;
+                let (x, y) = (&ev[i * c..(i + 1) * c], &av[i * c..(i + 1) * c]);
+                let mut beyond = false;
+                for (x, y) in x.iter().zip(y) {
+                    let d = if x == y { 0.0 } else { (x - y).abs() };
+                    let d = if d.is_nan() { f32::INFINITY } else { d };
+                    diff.max = diff.max.max(d);
+                    beyond |= d > pass_tolerance(e.pass, *x);
+                }
+                diff.beyond_tolerance += beyond as usize;
+            }
+            diff
+        })
+        .collect()
+}
+
+/// A pass's values as f64-free floats (IDs converted exactly: they stay below 2^24).
+fn values_of(image: &PassImage) -> Vec<f32> {
+    match &image.data {
+        PassData::F32(v) => v.clone(),
+        PassData::U32(v) => v.iter().map(|&u| u as f32).collect(),
+    }
+}
 
 /// Colours of the heat map.
 pub mod heat {

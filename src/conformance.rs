@@ -9,7 +9,7 @@
 
 use std::path::Path;
 
-use crate::compare::{self, DEPTH_TOLERANCE, ExactDiff, Masks, Metrics};
+use crate::compare::{self, DEPTH_TOLERANCE, ExactDiff, Masks, Metrics, PassDiff};
 use crate::error::Result;
 use crate::frame::{Frame, Pixels, RenderOptions};
 use crate::reference::{self, Rendered};
@@ -42,6 +42,8 @@ pub struct Check {
     pub exact: ExactDiff,
     /// Largest depth difference outside the band (single-sample renders).
     pub max_depth_difference: Option<f32>,
+    /// How each pass asked for (besides colour) differs.
+    pub passes: Vec<PassDiff>,
     pub tier: Tier,
     /// Every bound that failed, in words; empty when the check passed.
     pub failures: Vec<String>,
@@ -78,6 +80,9 @@ impl std::fmt::Display for Check {
         if let Some(dz) = self.max_depth_difference {
             write!(f, "; max |Δdepth| {dz:.2e}")?;
         }
+        for p in &self.passes {
+            write!(f, "; {p}")?;
+        }
         if self.expected.clipped {
             f.write_str("; clipped")?;
         }
@@ -86,7 +91,7 @@ impl std::fmt::Display for Check {
 }
 
 /// Renders `scene` on `renderer` and with the reference, and judges the difference at `tier`.
-/// Depth is compared too for single-sample scenes.
+/// Depth is compared too for single-sample scenes, and every pass of `options.passes`.
 pub fn check(renderer: &mut Renderer, scene: &Scene, options: &RenderOptions, tier: Tier) -> Result<Check> {
     let options = RenderOptions { read_depth: scene.image.samples == 1, ..*options };
     let actual = renderer.render(scene, &options)?;
@@ -108,7 +113,15 @@ pub fn check(renderer: &mut Renderer, scene: &Scene, options: &RenderOptions, ti
             exact.pixels, exact.depth_values
         ));
     }
-    Ok(Check { expected, actual, metrics, exact, max_depth_difference, tier, failures })
+    let passes = compare::pass_diffs(&expected.frame, &actual, &masks);
+    for p in &passes {
+        if !p.within_tolerance() {
+            failures.push(format!("{p} (allowed: {:.1}%)", 100.0 * compare::PASS_OUTLIERS));
+        } else if tier == Tier::Exact && p.values > 0 {
+            failures.push(format!("not bit-exact: {p}"));
+        }
+    }
+    Ok(Check { expected, actual, metrics, exact, max_depth_difference, passes, tier, failures })
 }
 
 /// 8-bit pixels for a PNG: float frames are clamped and quantised (for looking, not judging).

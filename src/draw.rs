@@ -78,7 +78,7 @@ impl Geometries {
 /// `geometries`. Panics if an object's mesh is not among them (see [`Geometries::covers`]).
 pub fn draws(scene: &Scene, geometries: &Geometries) -> Vec<Draw> {
     let mut draws = Vec::new();
-    for object in &scene.objects {
+    for (index, object) in scene.objects.iter().enumerate() {
         let geometry = geometries
             .index(&object.mesh, object.transform.mirrors())
             .expect("the scene's meshes are the ones its geometry was made for");
@@ -92,7 +92,7 @@ pub fn draws(scene: &Scene, geometries: &Geometries) -> Vec<Draw> {
                 geometry,
                 first: group.first,
                 count: group.count,
-                push: ObjectPush::new(model, normal_matrix, material),
+                push: ObjectPush::new(model, normal_matrix, material, index + 1),
             });
         }
     }

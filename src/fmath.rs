@@ -9,6 +9,10 @@
 //!   libm's `powf` differs from it by up to ~100 ULP at high exponents.
 //! * [`rsqrt_approx`] is the x86 `rsqrtps` instruction that `lp_build_fast_rsqrt` emits. Its
 //!   12-bit result is defined by the CPU, not by IEEE, so the reference runs the same instruction.
+//! * [`DenormalsFlushed`]: llvmpipe's rasterizer threads (fragment stage, interpolation,
+//!   resolve) run with the CPU's FTZ and DAZ bits set (`lp_rast.c`,
+//!   `util_fpstate_set_denorms_to_zero`); the vertex stage and triangle setup do not. The
+//!   reference sets the same bits around its per-pixel back end.
 
 use std::sync::OnceLock;
 
@@ -35,6 +39,55 @@ fn cpu_has_fma_and_avx() -> bool {
 #[cfg(not(target_arch = "x86_64"))]
 fn cpu_has_fma_and_avx() -> bool {
     false
+}
+
+/// While alive, the current thread flushes denormal results to zero and reads denormal inputs
+/// as zero (MXCSR FTZ | DAZ, x86-64; elsewhere nothing changes), as llvmpipe's rasterizer
+/// threads do. Dropping it restores the previous state.
+pub struct DenormalsFlushed {
+    #[cfg(target_arch = "x86_64")]
+    saved: u32,
+}
+
+#[cfg(target_arch = "x86_64")]
+impl DenormalsFlushed {
+    /// MXCSR's flush-to-zero (bit 15) and denormals-are-zero (bit 6).
+    const FTZ_DAZ: u32 = 0x8040;
+
+    pub fn new() -> DenormalsFlushed {
+        let mut saved = 0u32;
+        // SAFETY: stmxcsr/ldmxcsr read and write the SSE control register through pointers to
+        // live locals; FTZ and DAZ change only how denormals round, which the reference wants.
+        unsafe {
+            std::arch::asm!("stmxcsr [{}]", in(reg) &mut saved, options(nostack, preserves_flags));
+            let flushed = saved | Self::FTZ_DAZ;
+            std::arch::asm!("ldmxcsr [{}]", in(reg) &flushed, options(nostack, preserves_flags, readonly));
+        }
+        DenormalsFlushed { saved }
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+impl Drop for DenormalsFlushed {
+    fn drop(&mut self) {
+        // SAFETY: restores the value saved in `new`, from a live field.
+        unsafe {
+            std::arch::asm!("ldmxcsr [{}]", in(reg) &self.saved, options(nostack, preserves_flags, readonly));
+        }
+    }
+}
+
+#[cfg(not(target_arch = "x86_64"))]
+impl DenormalsFlushed {
+    pub fn new() -> DenormalsFlushed {
+        DenormalsFlushed {}
+    }
+}
+
+impl Default for DenormalsFlushed {
+    fn default() -> Self {
+        Self::new()
+    }
 }
 
 /// `llvm.fmuladd(a, b, c)`: `a * b + c`, fused iff [`host_fma`].
@@ -163,6 +216,24 @@ pub fn rsqrt_approx(x: f32) -> f32 {
 #[cfg(not(target_arch = "x86_64"))]
 pub fn rsqrt_approx(x: f32) -> f32 {
     1.0 / x.sqrt()
+}
+
+#[cfg(test)]
+mod denormal_tests {
+    use super::DenormalsFlushed;
+
+    #[test]
+    #[cfg(target_arch = "x86_64")]
+    fn denormals_flush_only_while_the_guard_lives() {
+        let tiny = std::hint::black_box(f32::MIN_POSITIVE);
+        let half = std::hint::black_box(0.5f32);
+        assert!(tiny * half > 0.0, "denormal kept by default");
+        {
+            let _flushed = DenormalsFlushed::new();
+            assert_eq!(std::hint::black_box(tiny * half), 0.0);
+        }
+        assert!(std::hint::black_box(tiny * half) > 0.0, "restored");
+    }
 }
 
 #[cfg(test)]

@@ -60,6 +60,12 @@ pub struct GpuMaterial {
     /// `k_d`, for the unlit benchmark baseline.
     pub diffuse: [f32; 3],
     pub pad0: f32,
+    /// `k_e` (if its term is on), for the term passes.
+    pub emissive: [f32; 3],
+    pub pad1: f32,
+    /// `k_a·I_La` (if its term is on), for the term passes.
+    pub scene_ambient: [f32; 3],
+    pub pad2: f32,
 }
 
 /// One element of `light_products[]`: material `i`'s coefficients times light `j`'s
@@ -83,6 +89,8 @@ pub struct ObjectPush {
     /// Columns of the 3×3 normal matrix, each padded to 16 bytes (std430 `mat3`).
     pub normal_matrix: [[f32; 4]; 3],
     pub material: u32,
+    /// 1-based index of the scene's object (the `object_id` pass).
+    pub object_id: u32,
 }
 
 /// A vertex of the Gouraud, Phong and constant pipelines.
@@ -106,9 +114,9 @@ const _: () = {
     assert!(size_of::<FrameUniforms>() == 96);
     assert!(size_of::<ShaderConstants>() == 16);
     assert!(size_of::<GpuLight>() == 48);
-    assert!(size_of::<GpuMaterial>() == 32);
+    assert!(size_of::<GpuMaterial>() == 64);
     assert!(size_of::<GpuLightProduct>() == 48);
-    assert!(size_of::<ObjectPush>() == 116);
+    assert!(size_of::<ObjectPush>() == 120);
     assert!(size_of::<SmoothVertex>() == 24);
     assert!(size_of::<FacetedVertex>() == 36);
 };
@@ -182,6 +190,8 @@ impl GpuMaterial {
             scene_color: products.scene_color.to_array(),
             shininess: products.shininess,
             diffuse: material.diffuse.to_array(),
+            emissive: products.emissive.to_array(),
+            scene_ambient: products.scene_ambient.to_array(),
             ..Zeroable::zeroed()
         }
     }
@@ -199,14 +209,16 @@ impl From<&LightProduct> for GpuLightProduct {
 }
 
 impl ObjectPush {
-    /// Push constants for a draw with `model`, `normal_matrix` and material index `material`.
-    pub fn new(model: Mat4, normal_matrix: Mat3, material: usize) -> Self {
+    /// Push constants for a draw of object `object_id` (1-based) with `model`, `normal_matrix`
+    /// and material index `material`.
+    pub fn new(model: Mat4, normal_matrix: Mat3, material: usize, object_id: usize) -> Self {
         let c = normal_matrix.to_cols_array_2d();
         let pad = |v: [f32; 3]| [v[0], v[1], v[2], 0.0];
         ObjectPush {
             model: model.to_cols_array_2d(),
             normal_matrix: [pad(c[0]), pad(c[1]), pad(c[2])],
             material: material as u32,
+            object_id: object_id as u32,
         }
     }
 

@@ -339,6 +339,91 @@ impl PassImage {
     }
 }
 
+/// Where the camera is, for the `depth` and `distance` passes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Viewpoint {
+    /// The eye, in world space.
+    pub eye: [f64; 3],
+    /// The unit view axis (the way the camera looks), in world space.
+    pub forward: [f64; 3],
+}
+
+impl Viewpoint {
+    /// The viewpoint of `camera`.
+    pub fn of(camera: &crate::camera::Camera) -> Viewpoint {
+        let forward = -camera.orientation().z_axis;
+        Viewpoint { eye: camera.eye().as_dvec3().to_array(), forward: forward.as_dvec3().normalize().to_array() }
+    }
+
+    /// Distance of `p` along the view axis, and from the eye, in f64 rounded once to f32.
+    fn depth_and_distance(&self, p: &[f32]) -> (f32, f32) {
+        let d = [0, 1, 2].map(|k| p[k] as f64 - self.eye[k]);
+        let along = d[0] * self.forward[0] + d[1] * self.forward[1] + d[2] * self.forward[2];
+        let distance = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+        (along as f32, distance as f32)
+    }
+}
+
+/// The pass attachments' final single-sample values (four 32-bit channels per pixel, as
+/// read back; `crate::attachments::PassAttachment`), from which both renderers make their
+/// passes — so the derived ones (depth, distance, mask) are computed by the same code.
+pub(crate) struct Attachments<'a> {
+    pub width: u32,
+    pub height: u32,
+    pub samples: u32,
+    pub viewpoint: Viewpoint,
+    pub position: Option<&'a [f32]>,
+    pub normal: Option<&'a [f32]>,
+    /// Object ID, material ID, covered samples, 0.
+    pub ids: Option<&'a [u32]>,
+    /// Emissive, ambient, diffuse, specular.
+    pub terms: [Option<&'a [f32]>; 4],
+}
+
+impl Attachments<'_> {
+    /// The image of `pass` (not colour), or `None` if its attachment was not rendered.
+    pub fn pass(&self, pass: Pass) -> Option<PassImage> {
+        let n = self.width as usize * self.height as usize;
+        let rgb = |v: &[f32]| -> Vec<f32> { v.chunks_exact(4).flat_map(|c| [c[0], c[1], c[2]]).collect() };
+        let ids = || self.ids.map(|ids| ids.chunks_exact(4));
+        let data = match pass {
+            Pass::Color => return None,
+            Pass::Depth | Pass::Distance => {
+                let (positions, ids) = (self.position?, self.ids?);
+                let values = positions.chunks_exact(4).zip(ids.chunks_exact(4)).map(|(p, id)| {
+                    if id[0] == 0 {
+                        return f32::INFINITY;
+                    }
+                    let (along, distance) = self.viewpoint.depth_and_distance(p);
+                    if pass == Pass::Depth { along } else { distance }
+                });
+                PassData::F32(values.collect())
+            }
+            Pass::Normal => PassData::F32(rgb(self.normal?)),
+            Pass::Position => PassData::F32(rgb(self.position?)),
+            Pass::ObjectId => PassData::U32(ids()?.map(|id| id[0]).collect()),
+            Pass::MaterialId => PassData::U32(ids()?.map(|id| id[1]).collect()),
+            Pass::Mask => PassData::F32(ids()?.map(|id| id[2] as f32 / self.samples as f32).collect()),
+            Pass::Emissive | Pass::Ambient | Pass::Diffuse | Pass::Specular => {
+                let k = Pass::TERMS.iter().position(|&t| t == pass).expect("a term");
+                // `+ 0.0` makes −0 +0: a sum's sign of zero depends on an order of operations
+                // that the shader compiler may change, and a contribution of −0 means nothing.
+                PassData::F32(rgb(self.terms[k]?).into_iter().map(|x| x + 0.0).collect())
+            }
+        };
+        debug_assert!(match &data {
+            PassData::F32(v) => v.len() == n * pass.channels(),
+            PassData::U32(v) => v.len() == n,
+        });
+        Some(PassImage::new(pass, self.width, self.height, data))
+    }
+
+    /// The images of every pass of `passes` but colour.
+    pub fn passes(&self, passes: Passes) -> Vec<PassImage> {
+        passes.iter().filter_map(|p| self.pass(p)).collect()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -180,6 +180,10 @@ impl Shading {
 pub struct MaterialProducts {
     /// `k_e + k_a·I_La`, each only if its term is on (`gl_FrontLightModelProduct.sceneColor`).
     pub scene_color: Vec3,
+    /// `k_e` if its term is on (the emissive pass).
+    pub emissive: Vec3,
+    /// `k_a·I_La` if its term is on (the ambient pass starts from it).
+    pub scene_ambient: Vec3,
     /// `n_s`.
     pub shininess: f32,
     /// One per light, in order (`gl_FrontLightProduct[j]`).
@@ -195,6 +199,39 @@ pub struct LightProduct {
     pub diffuse: Vec3,
     /// `k_s·I_s,j`.
     pub specular: Vec3,
+}
+
+/// Light j's parts before they are summed (GLSL's `LightParts`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LightParts {
+    /// `f_att·f_spot`.
+    pub f: f32,
+    /// `k_a·I_a,j`.
+    pub ambient: Vec3,
+    /// `B_j·k_d·I_d,j·(N·L_j)`.
+    pub diffuse: Vec3,
+    /// `B_j·k_s·I_s,j·S_j`.
+    pub specular: Vec3,
+}
+
+/// Each term's sum over the lights (GLSL's `Terms`): what the term passes hold.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct TermSums {
+    /// `k_e`.
+    pub emissive: Vec3,
+    /// `k_a·I_La + Σ f·k_a·I_a,j`.
+    pub ambient: Vec3,
+    /// `Σ f·B·k_d·I_d,j·(N·L)`.
+    pub diffuse: Vec3,
+    /// `Σ f·B·k_s·I_s,j·S`.
+    pub specular: Vec3,
+}
+
+impl TermSums {
+    /// The four sums, in the equation's order.
+    pub fn to_array(self) -> [Vec3; 4] {
+        [self.emissive, self.ambient, self.diffuse, self.specular]
+    }
 }
 
 /// Everything the equation reads besides the surface: the twin of GLSL's `Frame` + `lights[]`.
@@ -239,18 +276,41 @@ impl Environment<'_> {
                 specular: m.specular * light.specular,
             })
             .collect();
-        MaterialProducts { scene_color: emissive + ambient, shininess: m.shininess, lights }
+        MaterialProducts {
+            scene_color: emissive + ambient,
+            emissive,
+            scene_ambient: ambient,
+            shininess: m.shininess,
+            lights,
+        }
     }
 
     /// The unclamped intensity `I` of material `m` at point `p` with unit normal `n` and unit
     /// view vector `v`.
     pub fn shade(&self, m: &MaterialProducts, p: Vec3, n: Vec3, v: Vec3) -> Vec3 {
+        self.shade_terms(m, p, n, v).0
+    }
+
+    /// [`Self::shade`], and each term's part of it (the term passes).
+    pub fn shade_terms(&self, m: &MaterialProducts, p: Vec3, n: Vec3, v: Vec3) -> (Vec3, TermSums) {
         let mut color = m.scene_color; // k_e + k_a·I_La
+        let mut terms = TermSums { emissive: m.emissive, ambient: m.scene_ambient, ..TermSums::default() };
         // Summed in order; the GLSL unrolls the first lights, which changes nothing here.
-        for (light, k) in self.lights.iter().zip(&m.lights) {
-            color += self.light_term(light, k, m.shininess, p, n, v);
+        for (i, (light, k)) in self.lights.iter().zip(&m.lights).enumerate() {
+            let j = self.light_parts(light, k, m.shininess, p, n, v);
+            // add_light
+            color += j.f * (j.ambient + (j.diffuse + j.specular));
+            terms.ambient += j.f * j.ambient;
+            if i == 0 {
+                // The GLSL starts these sums at the constant 0.0, and NIR folds `0.0 + x` to
+                // `x`, which keeps a −0 that the addition would make +0.
+                (terms.diffuse, terms.specular) = (j.f * j.diffuse, j.f * j.specular);
+            } else {
+                terms.diffuse += j.f * j.diffuse;
+                terms.specular += j.f * j.specular;
+            }
         }
-        color
+        (color, terms)
     }
 
     /// Light j's term: `f_att·f_spot·[k_a·I_a,j + B_j·(k_d·I_d,j·(N·L_j) + k_s·I_s,j·S_j)]`,
@@ -264,6 +324,20 @@ impl Environment<'_> {
         n: Vec3,
         v: Vec3,
     ) -> Vec3 {
+        let j = self.light_parts(light, k, shininess, p, n, v);
+        j.f * (j.ambient + (j.diffuse + j.specular))
+    }
+
+    /// Light j's parts before they are summed: `f = f_att·f_spot` and the bracket's terms.
+    pub fn light_parts(
+        &self,
+        light: &Light,
+        k: &LightProduct,
+        shininess: f32,
+        p: Vec3,
+        n: Vec3,
+        v: Vec3,
+    ) -> LightParts {
         let (l, d) = match light.kind {
             LightKind::Directional { direction } => (-direction, 0.0),
             LightKind::Point { position } | LightKind::Spot { position, .. } => {
@@ -275,7 +349,7 @@ impl Environment<'_> {
         let n_dot_l = dot(n, l);
         // The GLSL skips reading `k.ambient` for a light whose `I_a,j` is zero (LIGHT_AMBIENT);
         // the product is then +0 and adding it changes no bit, so the twin simply adds it.
-        let light_ambient = if self.has_flag(TERM_AMBIENT) { k.ambient } else { Vec3::ZERO };
+        let ambient = if self.has_flag(TERM_AMBIENT) { k.ambient } else { Vec3::ZERO };
         let mut diffuse = Vec3::ZERO;
         let mut specular = Vec3::ZERO;
         if n_dot_l > 0.0 {
@@ -288,7 +362,7 @@ impl Environment<'_> {
             }
         }
         let f = attenuation(light, d) * spot(light, l);
-        f * (light_ambient + (diffuse + specular))
+        LightParts { f, ambient, diffuse, specular }
     }
 
     /// `S_j`: Blinn-Phong `max(N·H, 0)^n_s`, or Phong `max(V·R, 0)^n_s`, `R = 2(N·L)N − L`.

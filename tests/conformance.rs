@@ -449,3 +449,52 @@ fn cameras() {
 fn the_demo_scene() {
     run("demo", vec![cell("as-shipped", Scene::demo())]);
 }
+
+/// Every pass from the same draw, held to the reference's (bit for bit on lavapipe 22.3, IDs and
+/// depth included): single-sample, 4 samples (terms and mask resolved, geometry and IDs picked
+/// from the first covered sample), float colour, two-sided back faces, clipping, orthographic.
+#[test]
+fn passes() {
+    let all = |name: &str, scene: Scene| {
+        let mut c = cell(name, scene);
+        c.options.passes = vkshade::passes::Passes::all();
+        c
+    };
+    let base = || {
+        lit_scene(&light(
+            "point",
+            "position = [1.2, 2.0, 1.8]\nintensity = 1.8\nattenuation = [1, 0.1, 0.05]",
+        ))
+    };
+    let mut cells = vec![all("lit", base()), all("demo", Scene::demo())];
+    let mut s = base();
+    s.image.samples = 4;
+    cells.push(all("msaa4", s));
+    let mut c = all("float", base());
+    c.options.format = PixelFormat::Rgba32Float;
+    cells.push(c);
+    let mut s = lit_scene(&light("point", "position = [0.8, -1.5, 1.0]\nintensity = 2"));
+    let (eye, target) = aim(&mut s);
+    (*eye, *target) = (Vec3::new(0.6, -2.0, 3.5), Vec3::new(0.0, 0.2, 0.0));
+    s.shading.two_sided = true;
+    cells.push(all("two-sided-from-below", s.clone()));
+    s.image.samples = 4;
+    cells.push(all("two-sided-from-below-msaa4", s));
+    let mut s = mesh_scene("cow.obj", 96, 72);
+    let (eye, target) = aim(&mut s);
+    *eye = *target + (*eye - *target) * 0.15;
+    s.camera.near = 0.01;
+    s.shading.two_sided = true;
+    cells.push(all("clipped", s));
+    let mut s = base();
+    s.camera.projection = vkshade::camera::Projection::Orthographic { height: 3.0 };
+    cells.push(all("orthographic", s));
+    // Only some passes: one group of attachments without the other.
+    let mut c = cell("geometry-only", base());
+    c.options.passes = vkshade::passes::Passes::parse_list("depth,object_id").unwrap();
+    cells.push(c);
+    let mut c = cell("terms-only", base());
+    c.options.passes = vkshade::passes::Passes::parse_list("diffuse,specular").unwrap();
+    cells.push(c);
+    run("passes", cells);
+}

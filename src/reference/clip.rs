@@ -59,7 +59,7 @@ fn interp(viewport: &Viewport, t: f32, out: &PostVertex, inside: &PostVertex) ->
 /// triangles of the clipped polygon's fan, in order. Empty if nothing is left.
 pub fn clip_triangle(
     viewport: &Viewport,
-    flat: bool,
+    flat: usize,
     v: [&PostVertex; 3],
     masks: [u8; 3],
 ) -> Vec<[PostVertex; 3]> {
@@ -119,9 +119,9 @@ pub fn clip_triangle(
         return Vec::new();
     }
     let mut first = arena[inlist[0]];
-    if flat && inlist[0] != 0 {
+    if flat > 0 && inlist[0] != 0 {
         // copy_flat: the polygon's first vertex takes the provoking vertex's flat values.
-        first.varyings = arena[0].varyings;
+        first.varyings[..flat].copy_from_slice(&arena[0].varyings[..flat]);
     }
     (2..inlist.len()).map(|i| [first, arena[inlist[i - 1]], arena[inlist[i]]]).collect()
 }
@@ -129,9 +129,10 @@ pub fn clip_triangle(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::reference::stages::VARYINGS;
 
     fn vertex(viewport: &Viewport, clip: Vec4) -> PostVertex {
-        PostVertex { clip, window: viewport.window(clip), varyings: [clip.z; 8] }
+        PostVertex { clip, window: viewport.window(clip), varyings: [clip.z; crate::reference::stages::VARYINGS] }
     }
 
     #[test]
@@ -150,7 +151,7 @@ mod tests {
         let b = vertex(&vp, Vec4::new(0.5, 0.0, 0.5, 1.0));
         let c = vertex(&vp, Vec4::new(0.0, 0.5, 0.5, 1.0));
         let masks = [a, b, c].map(|v| clip_mask(v.clip));
-        let tris = clip_triangle(&vp, false, [&a, &b, &c], masks);
+        let tris = clip_triangle(&vp, 0, [&a, &b, &c], masks);
         assert_eq!(tris.len(), 2, "one vertex cut off leaves a quadrilateral");
         for t in &tris {
             for v in t {
@@ -160,7 +161,7 @@ mod tests {
             }
         }
         // The fan's first vertex is a new one on the plane; flat varyings come from `a`.
-        let flat = clip_triangle(&vp, true, [&a, &b, &c], masks);
+        let flat = clip_triangle(&vp, VARYINGS, [&a, &b, &c], masks);
         assert!(flat.iter().all(|t| t[0].varyings == a.varyings));
     }
 }

@@ -15,7 +15,7 @@
 //! A fragment reads `a = fmuladd(dady, y, fmuladd(dadx, x, a0'))` at the integer pixel
 //! coordinates (MSAA: plus the pixel-centre or sample offset). Perspective-correct varyings are
 //! multiplied by each vertex's `1/w` before setup and by `1 / interpolated(1/w)` after. Flat
-//! varyings are the provoking (first) vertex's.
+//! varyings (which come first) are the provoking (first) vertex's.
 
 use super::raster::{PostVertex, SetupState};
 use super::stages::{VARYINGS, Varyings};
@@ -76,25 +76,17 @@ impl PlaneSetup {
     }
 }
 
-/// The varyings of one triangle: constant or perspective planes.
-#[derive(Debug, Clone, Copy)]
-pub enum VaryingPlanes {
-    Flat(Varyings),
-    /// The first `used` planes are the varyings the fragment stage reads.
-    Perspective {
-        planes: [Plane; VARYINGS],
-        used: usize,
-    },
-}
-
 /// Everything a fragment of the triangle interpolates.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub struct Interpolants {
     /// Window z, linear.
     pub z: Plane,
     /// `1/w`, linear.
     pub oow: Plane,
-    pub varyings: VaryingPlanes,
+    /// The flat varyings (the first [`SetupState::flat`]): the provoking vertex's values.
+    pub flat: Box<[f32]>,
+    /// The perspective-correct varyings after them, up to [`SetupState::varyings`].
+    pub smooth: Box<[Plane]>,
 }
 
 impl Interpolants {
@@ -104,18 +96,11 @@ impl Interpolants {
         let setup = PlaneSetup::new(v, if state.samples > 1 { 0.0 } else { 0.5 });
         let z = setup.plane(v.map(|p| p.window[2]));
         let oow = setup.plane(v.map(|p| p.window[3]));
-        let varyings = if state.flat {
-            VaryingPlanes::Flat(v[0].varyings)
-        } else {
-            // apply_perspective_corr: each vertex value times that vertex's 1/w.
-            let used = state.varyings;
-            let mut planes = [Plane { a0: 0.0, dadx: 0.0, dady: 0.0 }; VARYINGS];
-            for (i, plane) in planes.iter_mut().enumerate().take(used) {
-                *plane = setup.plane(v.map(|p| p.varyings[i] * p.window[3]));
-            }
-            VaryingPlanes::Perspective { planes, used }
-        };
-        Interpolants { z, oow, varyings }
+        let flat = v[0].varyings[..state.flat].into();
+        // apply_perspective_corr: each vertex value times that vertex's 1/w.
+        let smooth =
+            (state.flat..state.varyings).map(|i| setup.plane(v.map(|p| p.varyings[i] * p.window[3]))).collect();
+        Interpolants { z, oow, flat, smooth }
     }
 
     /// Depth at `(x, y)`: the plane, `min(z, 1)` (the FIXME clamp of `attribs_update_simple`,
@@ -126,20 +111,19 @@ impl Interpolants {
         self.z.at(x, y).min(1.0).max(0.0)
     }
 
-    /// The varyings at `(x, y)`; perspective ones divided by the interpolated `1/w`.
+    /// The varyings at `(x, y)`: the flat ones, then the perspective ones divided by the
+    /// interpolated `1/w`.
     pub fn varyings(&self, x: f32, y: f32) -> Varyings {
-        match &self.varyings {
-            VaryingPlanes::Flat(v) => *v,
-            VaryingPlanes::Perspective { planes, used } => {
-                // lp_build_rcp is a true division (RCPPS is never used).
-                let w = 1.0 / self.oow.at(x, y);
-                let mut out = [0.0; VARYINGS];
-                for (o, p) in out.iter_mut().zip(&planes[..*used]) {
-                    *o = p.at(x, y) * w;
-                }
-                out
+        let mut out = [0.0; VARYINGS];
+        out[..self.flat.len()].copy_from_slice(&self.flat);
+        if !self.smooth.is_empty() {
+            // lp_build_rcp is a true division (RCPPS is never used).
+            let w = 1.0 / self.oow.at(x, y);
+            for (o, p) in out[self.flat.len()..].iter_mut().zip(&self.smooth) {
+                *o = p.at(x, y) * w;
             }
         }
+        out
     }
 }
 
@@ -161,8 +145,9 @@ mod tests {
             viewport: Viewport::full(64, 64),
             samples: 1,
             cull: Cull::None,
-            flat: false,
+            flat: 0,
             varyings: VARYINGS,
+            groups: crate::attachments::PassGroups::NONE,
         }
     }
 
@@ -178,8 +163,8 @@ mod tests {
         let value = planes.varyings(31.5, -0.5)[0];
         // 1/w is linear on screen: at the midpoint 1/w = (1 + 1/4)/2, so w = 1.6.
         assert!((value - 1.6).abs() < 1e-5, "{value}");
-        let linear = Interpolants { varyings: VaryingPlanes::Flat([0.0; VARYINGS]), ..planes };
-        assert_eq!(linear.varyings(3.0, 3.0), [0.0; VARYINGS]);
+        let flat = Interpolants { flat: vec![0.0; VARYINGS].into(), smooth: Box::new([]), ..planes };
+        assert_eq!(flat.varyings(3.0, 3.0), [0.0; VARYINGS]);
     }
 
     #[test]

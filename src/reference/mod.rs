@@ -30,8 +30,10 @@
 //! scene tried, unclipped and clipped, UNORM, sRGB and float, 1 and 4 samples
 //! (`examples/ref_vs_gpu.rs`). The gates of [`crate::compare`] stay tolerant all the same:
 //! a Mesa upgrade, a shader edit or another CPU (`rsqrtps` differs between vendors) can move
-//! single LSBs. Known residual difference: denormals (llvmpipe's fragment threads flush
-//! them, the reference does not).
+//! single LSBs. Denormals: llvmpipe runs its shaders and triangle setup with the CPU's FTZ
+//! and DAZ bits set (measured: the vertex stage flushes too, whatever the source comments
+//! say), and so does the reference ([`crate::fmath::DenormalsFlushed`]) — visible only in
+//! the unclamped term passes, where a specular term of 1e-39 would otherwise survive.
 //!
 //! Work is split into 64×64-pixel tiles rendered in parallel (rayon); every tile sees the
 //! triangles in submission order, so the result does not depend on the thread count. The
@@ -56,10 +58,11 @@ use crate::scene::Scene;
 use crate::shading::Interpolation;
 use crate::view;
 
-use crate::attachments::ColorFormat;
+use crate::attachments::{ColorFormat, PassGroups};
+use crate::passes::{Attachments, Viewpoint};
 use clip::{clip_mask, clip_triangle};
 use raster::{PostVertex, SetupState, Triangle, Viewport, setup_triangle};
-use stages::{Uniforms, VertexOut};
+use stages::{Layout, Uniforms, VertexOut};
 
 /// A per-pixel yes/no image, row 0 at the top.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -121,18 +124,23 @@ fn render_pipeline(scene: &Scene, options: &RenderOptions, with_band: bool) -> R
     let interpolation = scene.shading.interpolation;
     let list = DrawList::new(scene, interpolation);
     let materials = view::material_products(scene);
+    let groups = PassGroups::for_passes(options.passes);
+    let layout = Layout::new(interpolation, groups);
     let uniforms = Uniforms {
         view_proj: glam::Mat4::from_cols_array_2d(&view::frame_uniforms(scene).view_proj),
         env: view::environment(scene),
         materials: &materials,
         clamp,
+        layout,
+        groups,
     };
     let state = SetupState {
         viewport: Viewport::full(image.width, image.height),
         samples: image.samples,
         cull: scene.shading.cull,
-        flat: interpolation == Interpolation::Faceted,
-        varyings: stages::varying_count(interpolation),
+        flat: layout.flat,
+        varyings: layout.total,
+        groups,
     };
     let (triangles, clipped) = geometry(&list, &uniforms, &state);
     let tiles = tiles::Raster {
@@ -146,12 +154,23 @@ fn render_pipeline(scene: &Scene, options: &RenderOptions, with_band: bool) -> R
         read_depth: options.read_depth && image.samples == 1,
     };
     let out = tiles.run();
+    let attachments = Attachments {
+        width: image.width,
+        height: image.height,
+        samples: image.samples,
+        viewpoint: Viewpoint::of(&scene.camera),
+        position: out.position.as_deref(),
+        normal: out.normal.as_deref(),
+        ids: out.ids.as_deref(),
+        terms: [0, 1, 2, 3].map(|k| out.terms[k].as_deref()),
+    };
+    let passes = attachments.passes(options.passes);
     let color = match target {
         ColorFormat::Float32 => Pixels::Rgba32F(out.color_f32.expect("float target")),
         _ => Pixels::Rgba8(out.color_u8.expect("8-bit target")),
     };
     Rendered {
-        frame: Frame { color, depth: out.depth, passes: Vec::new() },
+        frame: Frame { color, depth: out.depth, passes },
         coverage: out.coverage,
         edge_band: out.edge_band,
         clipped,
@@ -182,6 +201,7 @@ fn geometry(list: &DrawList, u: &Uniforms, state: &SetupState) -> (Vec<Triangle>
     for (draw_index, d) in list.draws.iter().enumerate() {
         let (vertices, corners) = vertex_stage(list, d, u, &state.viewport);
         let assembled = corners.par_chunks_exact(3).flat_map_iter(|t| {
+            let _f = crate::fmath::DenormalsFlushed::new();
             assemble(state, [&vertices[t[0]], &vertices[t[1]], &vertices[t[2]]], draw_index as u32)
         });
         triangles.par_extend(assembled.map(|(t, was_clipped)| {
@@ -212,11 +232,12 @@ fn vertex_stage(
             .flat_map_iter(|t| {
                 let shared =
                     t.iter().all(|v| v.centroid == t[0].centroid && v.face_normal == t[0].face_normal);
-                let colors = shared.then(|| stages::faceted_colors(u, &d.push, &t[0]));
+                let _f = crate::fmath::DenormalsFlushed::new();
+                let flat = shared.then(|| stages::faceted_flat(u, &d.push, &t[0]));
                 t.iter().map(move |v| {
-                    let varyings = colors.unwrap_or_else(|| stages::faceted_colors(u, &d.push, v));
-                    let out = VertexOut { clip: stages::faceted_position(u, &d.push, v), varyings };
-                    ShadedVertex::new(out, viewport)
+                    let mut varyings = flat.unwrap_or_else(|| stages::faceted_flat(u, &d.push, v));
+                    let clip = stages::faceted_position(u, &d.push, v, &mut varyings);
+                    ShadedVertex::new(VertexOut { clip, varyings }, viewport)
                 })
             })
             .collect();
@@ -231,7 +252,10 @@ fn vertex_stage(
     };
     let vertices = geometry.vertices[lo..=hi]
         .par_iter()
-        .map(|v| ShadedVertex::new(stage(u, &d.push, v), viewport))
+        .map(|v| {
+            let _f = crate::fmath::DenormalsFlushed::new();
+            ShadedVertex::new(stage(u, &d.push, v), viewport)
+        })
         .collect();
     (vertices, indices.iter().map(|&i| i as usize - lo).collect())
 }

@@ -153,10 +153,12 @@ pub struct SetupState {
     pub viewport: Viewport,
     pub samples: u32,
     pub cull: Cull,
-    /// The varyings are `flat` (faceted): take the provoking vertex's.
-    pub flat: bool,
+    /// How many of the varyings, from the first, are `flat`: the provoking vertex's.
+    pub flat: usize,
     /// How many varyings the fragment stage reads.
     pub varyings: usize,
+    /// The pass attachments the fragment stage writes.
+    pub groups: crate::attachments::PassGroups,
 }
 
 impl SetupState {
@@ -264,11 +266,18 @@ mod tests {
     use super::*;
 
     fn vertex(x: f32, y: f32) -> PostVertex {
-        PostVertex { clip: Vec4::new(x, y, 0.5, 1.0), window: [x, y, 0.5, 1.0], varyings: [0.0; 8] }
+        PostVertex { clip: Vec4::new(x, y, 0.5, 1.0), window: [x, y, 0.5, 1.0], varyings: [0.0; crate::reference::stages::VARYINGS] }
     }
 
     fn state(width: u32, height: u32, cull: Cull) -> SetupState {
-        SetupState { viewport: Viewport::full(width, height), samples: 1, cull, flat: false, varyings: 8 }
+        SetupState {
+            viewport: Viewport::full(width, height),
+            samples: 1,
+            cull,
+            flat: 0,
+            varyings: 8,
+            groups: crate::attachments::PassGroups::NONE,
+        }
     }
 
     /// Pixels whose centre the triangle covers.

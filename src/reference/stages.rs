@@ -9,16 +9,66 @@
 //!   them as NIR does (`(x·x' + y·y') + z·z'`, `v / sqrt(dot(v, v))`).
 //! * `pow` is llvmpipe's polynomial (`fmath::pow`, called by `shading::power`).
 //!
-//! Varyings travel as plain `[f32; 8]` arrays in the order the shaders declare them: two
-//! `vec4` colours (faceted, Gouraud) or two `vec3` (Phong: `p_world`, `n_world`, then unused).
+//! Varyings travel as plain `[f32; VARYINGS]` arrays, the `flat` ones first ([`Layout`]):
+//! two `vec4` colours (faceted, Gouraud) or two `vec3` (Phong: `p_world`, `n_world`), then
+//! what the pass variants add (`glsl/passes.glsl`): world position and normal, and the four
+//! terms front and back.
 
 use glam::{Mat3, Mat4, Vec3, Vec4};
 
+use crate::attachments::PassGroups;
 use crate::gpu_types::{FacetedVertex, ObjectPush, SmoothVertex};
-use crate::shading::{Environment, MaterialProducts, normalize, saturate};
+use crate::shading::{Environment, Interpolation, MaterialProducts, TermSums, normalize, saturate};
 
-/// Room for the float varyings of every pipeline (at most two `vec4`).
-pub const VARYINGS: usize = 8;
+/// Room for the float varyings of every pipeline: two colours, position, normal, and the four
+/// terms front and back.
+pub const VARYINGS: usize = 8 + 6 + 24;
+
+/// Where each output of a pipeline's vertex stage sits in the varyings: the flat ones first.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Layout {
+    /// The first `flat` are `flat` (faceted: colours, face normal, terms).
+    pub flat: usize,
+    /// How many the fragment stage reads.
+    pub total: usize,
+    /// World position (`vec3`), if the stage passes it on.
+    pub position: Option<usize>,
+    /// World normal (`vec3`).
+    pub normal: Option<usize>,
+    /// Front terms then back terms (8 `vec3`), when lit per vertex (faceted, Gouraud).
+    pub terms: Option<usize>,
+}
+
+impl Layout {
+    /// The layout of `mode`'s shaders with the outputs of `groups`.
+    pub fn new(mode: Interpolation, groups: PassGroups) -> Layout {
+        let (g, t) = (groups.geometry, groups.terms);
+        match mode {
+            Interpolation::Phong => Layout { flat: 0, total: 6, position: Some(0), normal: Some(3), terms: None },
+            Interpolation::Gouraud => {
+                let terms = 8 + if g { 6 } else { 0 };
+                Layout {
+                    flat: 0,
+                    total: terms + if t { 24 } else { 0 },
+                    position: g.then_some(8),
+                    normal: g.then_some(11),
+                    terms: t.then_some(terms),
+                }
+            }
+            Interpolation::Faceted => {
+                let terms = 8 + if g { 3 } else { 0 };
+                let flat = terms + if t { 24 } else { 0 };
+                Layout {
+                    flat,
+                    total: flat + if g { 3 } else { 0 },
+                    position: g.then_some(flat),
+                    normal: g.then_some(8),
+                    terms: t.then_some(terms),
+                }
+            }
+        }
+    }
+}
 
 /// The varyings of one vertex or fragment.
 pub type Varyings = [f32; VARYINGS];
@@ -42,6 +92,22 @@ pub struct Uniforms<'a> {
     pub materials: &'a [MaterialProducts],
     /// `FLAG_CLAMP`: `saturate` clamps (every target but unclamped float).
     pub clamp: bool,
+    /// Where the vertex stage puts what.
+    pub layout: Layout,
+    /// The pass attachments the fragment stage writes.
+    pub groups: PassGroups,
+}
+
+/// What the fragment stage writes: the colour and, in the pass variants, the pass attachments.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FragmentOut {
+    pub color: Vec4,
+    /// World position (geometry passes).
+    pub position: Vec3,
+    /// Shading normal as lit, after the two-sided flip (geometry passes).
+    pub normal: Vec3,
+    /// Emissive, ambient, diffuse, specular (term passes).
+    pub terms: [Vec3; 4],
 }
 
 /// `M * vec4(p, 1.0)`: `c0·x + (c1·y + (c2·z + c3))`.
@@ -65,93 +131,143 @@ impl Uniforms<'_> {
         if self.clamp { saturate(color) } else { color }
     }
 
-    /// The front colour and (two-sided: flipped-normal) back colour at `p_world`, `n_world`.
-    fn front_and_back(&self, m: &MaterialProducts, p_world: Vec3, n_world: Vec3) -> (Vec3, Vec3) {
+    /// The front colour and (two-sided: flipped-normal) back colour at `p_world`, `n_world`,
+    /// with their terms.
+    fn front_and_back(&self, m: &MaterialProducts, p_world: Vec3, n_world: Vec3) -> [(Vec3, TermSums); 2] {
         let v = self.env.view_vector(p_world);
-        let front = self.saturate(self.env.shade(m, p_world, n_world, v));
-        let back =
-            if self.env.two_sided() { self.saturate(self.env.shade(m, p_world, -n_world, v)) } else { front };
-        (front, back)
+        let (color, terms) = self.env.shade_terms(m, p_world, n_world, v);
+        let front = (self.saturate(color), terms);
+        let back = if self.env.two_sided() {
+            let (color, terms) = self.env.shade_terms(m, p_world, -n_world, v);
+            (self.saturate(color), terms)
+        } else {
+            front
+        };
+        [front, back]
+    }
+
+    /// The vertex stage's lit outputs: both colours, and the terms if the layout has them.
+    fn lit_varyings(&self, out: &mut Varyings, lit: [(Vec3, TermSums); 2]) {
+        let [(front, front_terms), (back, back_terms)] = lit;
+        out[..8].copy_from_slice(&[front.x, front.y, front.z, 1.0, back.x, back.y, back.z, 1.0]);
+        if let Some(at) = self.layout.terms {
+            for (k, t) in front_terms.to_array().into_iter().chain(back_terms.to_array()).enumerate() {
+                put3(out, at + 3 * k, t);
+            }
+        }
     }
 }
 
-/// Packs two `vec3` outputs (Phong) as the varyings array.
-fn pack3(a: Vec3, b: Vec3) -> Varyings {
-    [a.x, a.y, a.z, b.x, b.y, b.z, 0.0, 0.0]
+/// Writes `v` at `out[at..at + 3]`.
+fn put3(out: &mut Varyings, at: usize, v: Vec3) {
+    out[at..at + 3].copy_from_slice(&v.to_array());
 }
 
-/// Packs two `vec4` colour outputs `vec4(c, 1.0)` as the varyings array.
-fn pack_colors(front: Vec3, back: Vec3) -> Varyings {
-    [front.x, front.y, front.z, 1.0, back.x, back.y, back.z, 1.0]
+/// Reads the `vec3` at `v[at..at + 3]`.
+fn get3(v: &Varyings, at: usize) -> Vec3 {
+    Vec3::new(v[at], v[at + 1], v[at + 2])
 }
 
 /// How many varyings a pipeline's fragment stage reads.
-pub fn varying_count(interpolation: crate::shading::Interpolation) -> usize {
-    match interpolation {
-        crate::shading::Interpolation::Phong => 6,
-        _ => 8,
-    }
+pub fn varying_count(interpolation: Interpolation) -> usize {
+    Layout::new(interpolation, PassGroups::NONE).total
 }
 
 /// `faceted.vert`: the triangle lit once at its centroid with its face normal; `flat` out.
 pub fn faceted_vertex(u: &Uniforms, push: &ObjectPush, vertex: &FacetedVertex) -> VertexOut {
-    VertexOut { clip: faceted_position(u, push, vertex), varyings: faceted_colors(u, push, vertex) }
+    let mut varyings = faceted_flat(u, push, vertex);
+    let clip = faceted_position(u, push, vertex, &mut varyings);
+    VertexOut { clip, varyings }
 }
 
 /// The outputs of `faceted.vert` that depend only on the centroid and face normal, which
 /// the three vertices of a triangle share: the same for each of them, bit for bit.
-pub fn faceted_colors(u: &Uniforms, push: &ObjectPush, vertex: &FacetedVertex) -> Varyings {
+pub fn faceted_flat(u: &Uniforms, push: &ObjectPush, vertex: &FacetedVertex) -> Varyings {
     let p_world = transform_point(&push.model(), Vec3::from_array(vertex.centroid)).truncate();
     let n_world = normalize(transform3(&push.normal_matrix(), Vec3::from_array(vertex.face_normal)));
     let m = &u.materials[push.material as usize];
-    let (front, back) = u.front_and_back(m, p_world, n_world);
-    pack_colors(front, back)
+    let mut out = [0.0; VARYINGS];
+    u.lit_varyings(&mut out, u.front_and_back(m, p_world, n_world));
+    if let Some(at) = u.layout.normal {
+        put3(&mut out, at, n_world);
+    }
+    out
 }
 
-/// `gl_Position` of `faceted.vert`.
-pub fn faceted_position(u: &Uniforms, push: &ObjectPush, vertex: &FacetedVertex) -> Vec4 {
-    transform(&u.view_proj, transform_point(&push.model(), Vec3::from_array(vertex.position)))
+/// `gl_Position` of `faceted.vert`, and the world position into `varyings` if the layout
+/// has it.
+pub fn faceted_position(u: &Uniforms, push: &ObjectPush, vertex: &FacetedVertex, varyings: &mut Varyings) -> Vec4 {
+    let position = transform_point(&push.model(), Vec3::from_array(vertex.position));
+    if let Some(at) = u.layout.position {
+        put3(varyings, at, position.truncate());
+    }
+    transform(&u.view_proj, position)
 }
 
-/// `gouraud.vert`: lit per vertex; the clamped colours are interpolated.
+/// `gouraud.vert`: lit per vertex; the clamped colours (and the terms) are interpolated.
 pub fn gouraud_vertex(u: &Uniforms, push: &ObjectPush, vertex: &SmoothVertex) -> VertexOut {
     let p_world = transform_point(&push.model(), Vec3::from_array(vertex.position));
     let n_world = normalize(transform3(&push.normal_matrix(), Vec3::from_array(vertex.normal)));
     let m = &u.materials[push.material as usize];
-    let (front, back) = u.front_and_back(m, p_world.truncate(), n_world);
-    VertexOut { clip: transform(&u.view_proj, p_world), varyings: pack_colors(front, back) }
+    let mut varyings = [0.0; VARYINGS];
+    u.lit_varyings(&mut varyings, u.front_and_back(m, p_world.truncate(), n_world));
+    if let (Some(p), Some(n)) = (u.layout.position, u.layout.normal) {
+        put3(&mut varyings, p, p_world.truncate());
+        put3(&mut varyings, n, n_world);
+    }
+    VertexOut { clip: transform(&u.view_proj, p_world), varyings }
 }
 
 /// `phong.vert`: world position and unit world normal out, to be interpolated.
 pub fn phong_vertex(u: &Uniforms, push: &ObjectPush, vertex: &SmoothVertex) -> VertexOut {
     let p_world = transform_point(&push.model(), Vec3::from_array(vertex.position));
     let n_world = normalize(transform3(&push.normal_matrix(), Vec3::from_array(vertex.normal)));
-    VertexOut { clip: transform(&u.view_proj, p_world), varyings: pack3(p_world.truncate(), n_world) }
+    let mut varyings = [0.0; VARYINGS];
+    put3(&mut varyings, 0, p_world.truncate());
+    put3(&mut varyings, 3, n_world);
+    VertexOut { clip: transform(&u.view_proj, p_world), varyings }
 }
 
-/// `faceted.frag` and `gouraud.frag`: the front or back colour by `gl_FrontFacing`.
+/// `faceted.frag` and `gouraud.frag`: the front or back colour by `gl_FrontFacing`; the
+/// passes from the interpolated position, the normal (Gouraud: renormalised; faceted: the
+/// flat face normal as is), flipped for two-sided back faces, and the front or back terms.
 /// The alpha written as 1.0 is interpolated like the rest (perspective-correct Gouraud
 /// alpha can come out as 0.99999994, which a float target shows).
-pub fn color_fragment(v: &Varyings, front_facing: bool) -> Vec4 {
+pub fn color_fragment(u: &Uniforms, v: &Varyings, front_facing: bool, renormalise: bool) -> FragmentOut {
     let half = if front_facing { 0 } else { 4 };
-    Vec4::new(v[half], v[half + 1], v[half + 2], v[half + 3])
+    let color = Vec4::new(v[half], v[half + 1], v[half + 2], v[half + 3]);
+    let mut out = FragmentOut { color, position: Vec3::ZERO, normal: Vec3::ZERO, terms: [Vec3::ZERO; 4] };
+    if let (Some(p), Some(n)) = (u.layout.position, u.layout.normal) {
+        out.position = get3(v, p);
+        let mut n = if renormalise { normalize(get3(v, n)) } else { get3(v, n) };
+        if u.env.two_sided() && !front_facing {
+            n = -n;
+        }
+        out.normal = n;
+    }
+    if let Some(at) = u.layout.terms {
+        let side = if front_facing { at } else { at + 12 };
+        out.terms = [0, 1, 2, 3].map(|k| get3(v, side + 3 * k));
+    }
+    out
 }
 
-/// `phong.frag`: renormalise, flip for two-sided back faces, evaluate the model.
+/// `phong.frag`: renormalise, flip for two-sided back faces, evaluate the model (and its terms).
 pub fn phong_fragment(
     u: &Uniforms,
     material: &MaterialProducts,
     varyings: &Varyings,
     front_facing: bool,
-) -> Vec4 {
-    let p_world = Vec3::new(varyings[0], varyings[1], varyings[2]);
-    let n_world = Vec3::new(varyings[3], varyings[4], varyings[5]);
+) -> FragmentOut {
+    let p_world = get3(varyings, 0);
+    let n_world = get3(varyings, 3);
     let mut n = normalize(n_world);
     if u.env.two_sided() && !front_facing {
         n = -n;
     }
     let v = u.env.view_vector(p_world);
-    u.saturate(u.env.shade(material, p_world, n, v)).extend(1.0)
+    let (color, terms) = u.env.shade_terms(material, p_world, n, v);
+    FragmentOut { color: u.saturate(color).extend(1.0), position: p_world, normal: n, terms: terms.to_array() }
 }
 
 #[cfg(test)]

@@ -8,9 +8,10 @@ use rayon::prelude::*;
 
 use super::output::Texel;
 use super::raster::{FIXED_ONE, PixelRect, SAMPLE_POSITIONS_4X, SetupState, Triangle, sample_positions};
-use super::stages::{self, Uniforms};
+use super::stages::{self, FragmentOut, Uniforms};
 use super::{EDGE_BAND_PX, Mask};
 use crate::attachments::{ColorFormat, DEPTH_CLEAR};
+use crate::fmath::DenormalsFlushed;
 use crate::draw::DrawList;
 use crate::shading::Interpolation;
 
@@ -39,6 +40,20 @@ pub(super) struct Output {
     pub depth: Option<Vec<f32>>,
     pub coverage: Mask,
     pub edge_band: Mask,
+    /// The pass attachments' single-sample values, four channels per pixel.
+    pub position: Option<Vec<f32>>,
+    pub normal: Option<Vec<f32>>,
+    pub ids: Option<Vec<u32>>,
+    pub terms: [Option<Vec<f32>>; 4],
+}
+
+/// One pixel's values of the pass attachments.
+#[derive(Debug, Clone, Copy, Default)]
+struct PassTexels {
+    position: [f32; 4],
+    normal: [f32; 4],
+    ids: [u32; 4],
+    terms: [[f32; 4]; 4],
 }
 
 /// A tile's depth buffer and, per sample, the triangle visible there (`NONE`: none).
@@ -57,6 +72,8 @@ struct TileOut {
     depth: Vec<f32>,
     coverage: Vec<bool>,
     band: Vec<bool>,
+    /// Empty without pass attachments.
+    passes: Vec<PassTexels>,
 }
 
 impl Raster<'_> {
@@ -110,6 +127,8 @@ impl Raster<'_> {
     }
 
     fn tile(&self, rect: PixelRect, bin: &[u32]) -> TileOut {
+        // The rasterizer threads' FTZ and DAZ (see `fmath`).
+        let _flushed = DenormalsFlushed::new();
         let samples = self.state.samples as usize;
         let tw = (rect.x1 - rect.x0 + 1) as usize;
         let th = (rect.y1 - rect.y0 + 1) as usize;
@@ -127,22 +146,27 @@ impl Raster<'_> {
         }
         let TileDepth { depth, visible, .. } = buffer;
         let clear = self.target.clear(self.background);
+        let groups = self.state.groups;
+        let with_passes = groups.geometry || groups.terms;
         let mut texels = Vec::with_capacity(tw * th);
+        let mut passes = Vec::with_capacity(if with_passes { tw * th } else { 0 });
         let mut coverage = vec![false; tw * th];
         let mut sample_texels = vec![clear; samples];
+        let mut sample_outs: Vec<Option<FragmentOut>> = vec![None; samples];
         for py in rect.y0..=rect.y1 {
             for px in rect.x0..=rect.x1 {
                 let p = (py - rect.y0) as usize * tw + (px - rect.x0) as usize;
                 let ids = &visible[p * samples..(p + 1) * samples];
-                let mut last: Option<(u32, Texel)> = None;
+                let mut last: Option<(u32, Texel, FragmentOut)> = None;
                 for (s, &id) in ids.iter().enumerate() {
-                    sample_texels[s] = match (id, last) {
-                        (NONE, _) => clear,
-                        (id, Some((prev, texel))) if prev == id => texel,
+                    (sample_texels[s], sample_outs[s]) = match (id, last) {
+                        (NONE, _) => (clear, None),
+                        (id, Some((prev, texel, out))) if prev == id => (texel, Some(out)),
                         (id, _) => {
-                            let texel = self.target.store(self.fragment(id, px, py));
-                            last = Some((id, texel));
-                            texel
+                            let out = self.fragment(id, px, py);
+                            let texel = self.target.store(out.color);
+                            last = Some((id, texel, out));
+                            (texel, Some(out))
                         }
                     };
                 }
@@ -152,11 +176,45 @@ impl Raster<'_> {
                 } else {
                     self.target.resolve(&sample_texels)
                 });
+                if with_passes {
+                    passes.push(self.pass_texels(ids, &sample_outs));
+                }
             }
         }
         let band = if self.with_band { self.band(&rect, bin, tw, th) } else { Vec::new() };
         let depth = if self.read_depth { depth } else { Vec::new() };
-        TileOut { rect, texels, depth, coverage, band }
+        TileOut { rect, texels, depth, coverage, band, passes }
+    }
+
+    /// The pass attachments of one pixel from its samples' triangles (`ids`) and fragments.
+    /// The terms are resolved like a float colour target (zeros where no triangle is); the
+    /// geometry comes from the first covered sample in sample order (`glsl/pick.frag`), its
+    /// IDs' third channel counting the covered samples.
+    fn pass_texels(&self, ids: &[u32], outs: &[Option<FragmentOut>]) -> PassTexels {
+        let mut texels = PassTexels::default();
+        let groups = self.state.groups;
+        if groups.terms {
+            for (k, term) in texels.terms.iter_mut().enumerate() {
+                let samples: Vec<Texel> = outs
+                    .iter()
+                    .map(|o| Texel::F32(o.map_or([0.0; 4], |o| o.terms[k].extend(0.0).to_array())))
+                    .collect();
+                let resolved = if samples.len() == 1 { samples[0] } else { ColorFormat::Float32.resolve(&samples) };
+                let Texel::F32(v) = resolved else { unreachable!("a float texel") };
+                *term = v;
+            }
+        }
+        if groups.geometry {
+            let covered = ids.iter().filter(|&&id| id != NONE).count() as u32;
+            if let Some(first) = ids.iter().position(|&id| id != NONE) {
+                let out = outs[first].expect("a covered sample has its fragment");
+                let push = &self.list.draws[self.triangles[ids[first] as usize].draw as usize].push;
+                texels.position = out.position.extend(0.0).to_array();
+                texels.normal = out.normal.extend(0.0).to_array();
+                texels.ids = [push.object_id, push.material + 1, covered, 0];
+            }
+        }
+        texels
     }
 
     /// Coverage and the depth test (LESS, write on) of one triangle over `r` ⊂ the tile.
@@ -218,14 +276,13 @@ impl Raster<'_> {
 
     /// The fragment stage of triangle `id` at pixel `(px, py)`: interpolated at the pixel
     /// centre (1x: the integer grid point; 4x: a0 is at the corner, so +0.5).
-    fn fragment(&self, id: u32, px: i32, py: i32) -> Vec4 {
+    fn fragment(&self, id: u32, px: i32, py: i32) -> FragmentOut {
         let t = &self.triangles[id as usize];
         let centre = if self.state.samples == 1 { 0.0 } else { 0.5 };
         let varyings = t.interpolants.varyings(px as f32 + centre, py as f32 + centre);
         match self.list.interpolation {
-            Interpolation::Faceted | Interpolation::Gouraud => {
-                stages::color_fragment(&varyings, t.front_facing)
-            }
+            Interpolation::Faceted => stages::color_fragment(self.uniforms, &varyings, t.front_facing, false),
+            Interpolation::Gouraud => stages::color_fragment(self.uniforms, &varyings, t.front_facing, true),
             Interpolation::Phong => {
                 let material = self.list.draws[t.draw as usize].push.material as usize;
                 let material = &self.uniforms.materials[material];
@@ -263,6 +320,11 @@ impl Raster<'_> {
         let mut coverage = Mask::new(width, height);
         let mut edge_band = Mask::new(width, height);
         let mut depth = self.read_depth.then(|| vec![DEPTH_CLEAR; n]);
+        let groups = self.state.groups;
+        let floats = |on: bool| on.then(|| vec![0f32; 4 * n]);
+        let (mut position, mut normal) = (floats(groups.geometry), floats(groups.geometry));
+        let mut ids = groups.geometry.then(|| vec![0u32; 4 * n]);
+        let mut terms = [(); 4].map(|_| floats(groups.terms));
         let mut u8s = vec![0u8; if self.target == ColorFormat::Float32 { 0 } else { 4 * n }];
         let mut f32s = vec![0f32; if self.target == ColorFormat::Float32 { 4 * n } else { 0 }];
         for t in tiles {
@@ -276,6 +338,21 @@ impl Raster<'_> {
                 if let Some(d) = depth.as_mut() {
                     d[global.clone()].copy_from_slice(&t.depth[local.clone()]);
                 }
+                if !t.passes.is_empty() {
+                    for (i, texels) in global.clone().zip(&t.passes[local.clone()]) {
+                        let at = 4 * i..4 * i + 4;
+                        if let (Some(p), Some(nm), Some(id)) = (&mut position, &mut normal, &mut ids) {
+                            p[at.clone()].copy_from_slice(&texels.position);
+                            nm[at.clone()].copy_from_slice(&texels.normal);
+                            id[at.clone()].copy_from_slice(&texels.ids);
+                        }
+                        for (term, values) in terms.iter_mut().zip(&texels.terms) {
+                            if let Some(term) = term {
+                                term[at.clone()].copy_from_slice(values);
+                            }
+                        }
+                    }
+                }
                 for (i, texel) in global.zip(&t.texels[local]) {
                     match texel {
                         Texel::U8(b) => u8s[4 * i..4 * i + 4].copy_from_slice(b),
@@ -288,7 +365,7 @@ impl Raster<'_> {
             ColorFormat::Float32 => (None, Rgba32FImage::from_raw(width, height, f32s)),
             _ => (RgbaImage::from_raw(width, height, u8s), None),
         };
-        Output { color_u8, color_f32, depth, coverage, edge_band }
+        Output { color_u8, color_f32, depth, coverage, edge_band, position, normal, ids, terms }
     }
 }
 

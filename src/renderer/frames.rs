@@ -13,9 +13,10 @@ use std::sync::{Arc, Mutex};
 use ash::vk;
 
 use super::scene::SceneGeometry;
-use crate::attachments::{ColorFormat, DEPTH_BYTES};
+use crate::attachments::{ColorFormat, DEPTH_BYTES, PassAttachment};
 use crate::error::Result;
 use crate::frame::{Frame, PixelView};
+use crate::passes::{Attachments, Pass, PassImage, Passes, Viewpoint};
 use crate::view::ViewData;
 use crate::vulkan::commands::CommandBuffer;
 use crate::vulkan::descriptors::{ViewDescriptors, ViewRegions};
@@ -29,12 +30,16 @@ use crate::vulkan::target::{RenderTarget, TargetDesc};
 pub(crate) type SlotPool = Mutex<Vec<Box<FrameSlot>>>;
 
 /// What a slot last rendered: enough to read it back.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct FrameShape {
     pub width: u32,
     pub height: u32,
     pub format: ColorFormat,
     pub depth: bool,
+    pub samples: u32,
+    /// The passes asked for.
+    pub passes: Passes,
+    pub viewpoint: Viewpoint,
 }
 
 /// Everything one frame in flight uses. Fields are declared child-first.
@@ -46,6 +51,8 @@ pub(crate) struct FrameSlot {
     view: Option<(Buffer, Option<ViewRegions>)>,
     pub(crate) color: Option<Buffer>,
     pub(crate) depth: Option<Buffer>,
+    /// One readback buffer per pass attachment of the target, in location order.
+    pub(crate) pass_buffers: Vec<(PassAttachment, Buffer)>,
     pub(crate) target: Option<RenderTarget>,
     pub(crate) commands: CommandBuffer,
     pub(crate) shape: Option<FrameShape>,
@@ -60,6 +67,7 @@ impl FrameSlot {
             view: None,
             color: None,
             depth: None,
+            pass_buffers: Vec::new(),
             target: None,
             commands: CommandBuffer::new(device, "frame commands")?,
             shape: None,
@@ -68,16 +76,33 @@ impl FrameSlot {
 
     /// Makes the target and readback buffers fit `desc` (a slot is reused at one size and
     /// format as long as they stay the same).
-    pub fn fit(&mut self, device: &Arc<Device>, pass: &RenderPass, desc: &TargetDesc) -> Result<()> {
+    pub fn fit(
+        &mut self,
+        device: &Arc<Device>,
+        pass: &RenderPass,
+        desc: &TargetDesc,
+        pick_layout: vk::DescriptorSetLayout,
+    ) -> Result<()> {
         if self.target.as_ref().map(|t| t.desc) != Some(*desc) {
             self.target = None;
-            self.target = Some(RenderTarget::new(device, pass, desc)?);
+            self.target = Some(RenderTarget::new(device, pass, desc, Some(pick_layout))?);
         }
         let pixels = u64::from(desc.width) * u64::from(desc.height);
         let color_bytes = pixels * desc.pass.color_format.bytes_per_pixel();
         fit_buffer(device, &mut self.color, "colour readback", color_bytes)?;
         if desc.pass.keep_depth {
             fit_buffer(device, &mut self.depth, "depth readback", pixels * DEPTH_BYTES)?;
+        }
+        let attachments = desc.pass.groups.attachments();
+        let size = |a: PassAttachment| pixels * a.bytes_per_pixel();
+        let fits = self.pass_buffers.len() == attachments.len()
+            && self.pass_buffers.iter().zip(&attachments).all(|((a, b), &want)| *a == want && b.size == size(want));
+        if !fits {
+            self.pass_buffers.clear();
+            for a in attachments {
+                let buffer = Buffer::new(device, &BufferDesc::readback(&format!("{} readback", a.name()), size(a)))?;
+                self.pass_buffers.push((a, buffer));
+            }
         }
         Ok(())
     }
@@ -184,9 +209,44 @@ impl RenderedFrame {
             .then(|| bytemuck::pod_collect_to_vec(slot.depth.as_ref().expect("read back").mapped()))
     }
 
-    /// An owned copy of the pixels.
+    /// The pass attachments' mapped values, ready to be made into passes.
+    fn attachments(&self) -> Attachments<'_> {
+        let shape = self.shape();
+        let slot = self.slot.as_ref().expect("a rendered frame has its slot");
+        let floats = |a: PassAttachment| {
+            slot.pass_buffers.iter().find(|(b, _)| *b == a).map(|(_, b)| bytemuck::cast_slice::<u8, f32>(b.mapped()))
+        };
+        let ids = slot
+            .pass_buffers
+            .iter()
+            .find(|(b, _)| *b == PassAttachment::Ids)
+            .map(|(_, b)| bytemuck::cast_slice::<u8, u32>(b.mapped()));
+        Attachments {
+            width: shape.width,
+            height: shape.height,
+            samples: shape.samples,
+            viewpoint: shape.viewpoint,
+            position: floats(PassAttachment::Position),
+            normal: floats(PassAttachment::Normal),
+            ids,
+            terms: PassAttachment::TERMS.map(floats),
+        }
+    }
+
+    /// The passes asked for.
+    pub fn passes_asked(&self) -> Passes {
+        self.shape().passes
+    }
+
+    /// The image of `pass` (not colour: see [`Self::color`]), if it was asked for.
+    pub fn pass(&self, pass: Pass) -> Option<PassImage> {
+        self.shape().passes.contains(pass).then(|| self.attachments().pass(pass)).flatten()
+    }
+
+    /// An owned copy of the pixels and passes.
     pub fn to_frame(&self) -> Frame {
-        Frame { color: self.color().to_pixels(), depth: self.depth(), passes: Vec::new() }
+        let passes = self.attachments().passes(self.shape().passes);
+        Frame { color: self.color().to_pixels(), depth: self.depth(), passes }
     }
 }
 

@@ -22,10 +22,11 @@ pub mod scene;
 use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
 
-use crate::attachments::{ColorFormat, DEPTH_CLEAR};
+use crate::attachments::{ColorFormat, DEPTH_CLEAR, PassGroups};
 use crate::error::Result;
 use crate::frame::{Frame, PixelFormat, RenderOptions};
 use crate::gpu_types::{FacetedVertex, SmoothVertex};
+use crate::passes::{Pass, Viewpoint};
 use crate::scene::{ImageSettings, Scene};
 use crate::shading::Interpolation;
 use crate::view::ViewData;
@@ -37,7 +38,7 @@ use crate::vulkan::encoder::Clear;
 use crate::vulkan::instance::{Instance, InstanceDesc};
 use crate::vulkan::pipeline::PipelineDesc;
 use crate::vulkan::pipeline_cache::CacheLocation;
-use crate::vulkan::render_pass::RenderPassDesc;
+use crate::vulkan::render_pass::{RenderPassDesc, Role};
 use crate::vulkan::shader::Program;
 use crate::vulkan::target::TargetDesc;
 
@@ -45,7 +46,7 @@ pub use frames::{RenderedFrame, SubmittedFrame};
 pub use scene::GpuScene;
 
 use frames::{FrameShape, FrameSlot, SlotPool};
-use pipelines::Pipelines;
+use pipelines::{Bound, Pipelines};
 
 /// How to open the renderer.
 #[derive(Debug, Clone, Default)]
@@ -184,6 +185,7 @@ impl Renderer {
         let format = ColorFormat::new(options.format, image.color);
         capabilities::check_image(&self.device.info, image, format)?;
         let view = ViewData::new(scene, &gpu.geometry.keys, format);
+        let samples = image.samples;
         let desc = pipeline_desc(scene, options, program);
         debug_assert_eq!(desc.constants, view.constants);
         let pass = desc.pass;
@@ -194,8 +196,15 @@ impl Renderer {
         match recorded.and_then(|()| slot.commands.submit()) {
             Ok(()) => {
                 slot.geometry = Some(gpu.geometry.clone());
-                let shape =
-                    FrameShape { width: image.width, height: image.height, format, depth: pass.keep_depth };
+                let shape = FrameShape {
+                    width: image.width,
+                    height: image.height,
+                    format,
+                    depth: pass.keep_depth,
+                    samples,
+                    passes: options.passes.with(Pass::Color),
+                    viewpoint: Viewpoint::of(&scene.camera),
+                };
                 slot.shape = Some(shape);
                 Ok(SubmittedFrame::new(slot, self.slots.clone()))
             }
@@ -233,13 +242,15 @@ impl Renderer {
         clear: Clear,
     ) -> Result<()> {
         let device = &self.device;
-        let (pipeline, pass, layout) = self.pipelines.get(device, desc)?;
-        slot.fit(device, pass, target)?;
+        let pick_layout = self.pipelines.pick_layout.set_layout;
+        let Bound { pipeline, pass, layout, pick } = self.pipelines.get(device, desc)?;
+        slot.fit(device, pass, target, pick_layout)?;
         slot.write_view(device, view)?;
         let faceted = desc.program.faceted_vertices();
         let geometry = &gpu.geometry.buffers;
         let (rt, descriptors) = (slot.target.as_ref().expect("fitted"), &slot.descriptors);
         let (color, depth) = (slot.color.as_ref().expect("fitted"), slot.depth.as_ref());
+        let pass_buffers = &slot.pass_buffers;
         slot.commands.record(|encoder| {
             encoder.render_pass(pass, rt, clear, |p| {
                 p.bind_pipeline(pipeline, layout, descriptors);
@@ -263,12 +274,19 @@ impl Renderer {
                         p.draw_indexed(draw.first, draw.count);
                     }
                 }
+                if let Some((pipeline, layout)) = pick {
+                    p.pick(pipeline, layout, rt.pick.as_ref().expect("a target with a pick subpass has its inputs"));
+                }
             });
             let bytes_per_pixel = desc.pass.color_format.bytes_per_pixel();
-            encoder.read_back(rt.output(), color, ash::vk::ImageAspectFlags::COLOR, bytes_per_pixel);
+            let color_aspect = ash::vk::ImageAspectFlags::COLOR;
+            encoder.read_back(rt.output(Role::Color), color, color_aspect, bytes_per_pixel);
+            for (a, buffer) in pass_buffers {
+                encoder.read_back(rt.output(Role::Pass(*a)), buffer, color_aspect, a.bytes_per_pixel());
+            }
             if let Some(depth) = depth.filter(|_| desc.pass.keep_depth) {
                 encoder.read_back(
-                    &rt.depth,
+                    rt.image(Role::Depth),
                     depth,
                     ash::vk::ImageAspectFlags::DEPTH,
                     crate::attachments::DEPTH_BYTES,
@@ -283,7 +301,12 @@ fn pipeline_desc(scene: &Scene, options: &RenderOptions, program: Program) -> Pi
     let image = &scene.image;
     let format = ColorFormat::new(options.format, image.color);
     let keep_depth = options.read_depth && image.samples == 1;
-    let pass = RenderPassDesc { color_format: format, samples: image.samples, keep_depth };
+    // The unlit baseline draws colour only.
+    let groups = match program {
+        Program::Shaded(_) => PassGroups::for_passes(options.passes),
+        Program::Unlit => PassGroups::NONE,
+    };
+    let pass = RenderPassDesc { color_format: format, samples: image.samples, keep_depth, groups };
     let constants = crate::view::shader_constants(scene, format.clamps());
     PipelineDesc { program, cull: scene.shading.cull, constants, pass }
 }

@@ -7,6 +7,7 @@ use std::sync::Arc;
 
 use crate::error::Result;
 use crate::vulkan::device::Device;
+use crate::vulkan::pick::{PickLayout, PickPipeline};
 use crate::vulkan::pipeline::{Pipeline, PipelineDesc, PipelineLayout};
 use crate::vulkan::pipeline_cache::{CacheLocation, PipelineCache};
 use crate::vulkan::render_pass::{RenderPass, RenderPassDesc};
@@ -15,9 +16,20 @@ use crate::vulkan::render_pass::{RenderPass, RenderPassDesc};
 pub struct Pipelines {
     // Declared child-first: pipelines go before their passes, cache and layout.
     pipelines: HashMap<PipelineDesc, Pipeline>,
+    picks: HashMap<RenderPassDesc, PickPipeline>,
     passes: HashMap<RenderPassDesc, RenderPass>,
     cache: PipelineCache,
     pub(crate) layout: PipelineLayout,
+    pub(crate) pick_layout: PickLayout,
+}
+
+/// What recording a frame needs of [`Pipelines`]: the pipeline, its render pass and layout,
+/// and (4 samples with geometry passes) the pick's pipeline and layout.
+pub struct Bound<'a> {
+    pub pipeline: &'a Pipeline,
+    pub pass: &'a RenderPass,
+    pub layout: &'a PipelineLayout,
+    pub pick: Option<(&'a PickPipeline, &'a PickLayout)>,
 }
 
 impl Pipelines {
@@ -25,9 +37,11 @@ impl Pipelines {
     pub fn new(device: &Arc<Device>, location: &CacheLocation) -> Result<Pipelines> {
         Ok(Pipelines {
             pipelines: HashMap::new(),
+            picks: HashMap::new(),
             passes: HashMap::new(),
             cache: PipelineCache::new(device, location)?,
             layout: PipelineLayout::new(device)?,
+            pick_layout: PickLayout::new(device)?,
         })
     }
 
@@ -41,20 +55,30 @@ impl Pipelines {
 
     /// The pipeline for `desc`, its render pass and the layout, made if new. A new pipeline is saved to
     /// the cache file at once: a later run is then warm even if this one is killed.
-    pub fn get(
-        &mut self,
-        device: &Arc<Device>,
-        desc: &PipelineDesc,
-    ) -> Result<(&Pipeline, &RenderPass, &PipelineLayout)> {
+    pub fn get(&mut self, device: &Arc<Device>, desc: &PipelineDesc) -> Result<Bound<'_>> {
         self.pass(device, &desc.pass)?;
+        let mut made = false;
         if !self.pipelines.contains_key(desc) {
             let pipeline = Pipeline::new(device, &self.layout, &self.passes[&desc.pass], &self.cache, desc)?;
             self.pipelines.insert(*desc, pipeline);
+            made = true;
+        }
+        if desc.pass.picks() && !self.picks.contains_key(&desc.pass) {
+            let pick = PickPipeline::new(device, &self.pick_layout, &self.passes[&desc.pass], &self.cache)?;
+            self.picks.insert(desc.pass, pick);
+            made = true;
+        }
+        if made {
             if let Err(e) = self.cache.save() {
                 eprintln!("warning: pipeline cache not saved: {e}");
             }
         }
-        Ok((&self.pipelines[desc], &self.passes[&desc.pass], &self.layout))
+        Ok(Bound {
+            pipeline: &self.pipelines[desc],
+            pass: &self.passes[&desc.pass],
+            layout: &self.layout,
+            pick: self.picks.get(&desc.pass).map(|p| (p, &self.pick_layout)),
+        })
     }
 
     /// Bytes of pipeline cache found on disk when the renderer opened (0: cold cache).

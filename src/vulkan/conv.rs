@@ -2,7 +2,7 @@
 
 use ash::vk;
 
-use crate::attachments::ColorFormat;
+use crate::attachments::{ColorFormat, PassAttachment};
 use crate::shading::Cull;
 
 /// The colour attachment's Vulkan format.
@@ -12,6 +12,11 @@ pub fn map_color_format(format: ColorFormat) -> vk::Format {
         ColorFormat::Srgb8 => vk::Format::R8G8B8A8_SRGB,
         ColorFormat::Float32 => vk::Format::R32G32B32A32_SFLOAT,
     }
+}
+
+/// A pass attachment's Vulkan format: four 32-bit floats, or four 32-bit unsigned integers.
+pub fn map_pass_format(attachment: PassAttachment) -> vk::Format {
+    if attachment.is_integer() { vk::Format::R32G32B32A32_UINT } else { vk::Format::R32G32B32A32_SFLOAT }
 }
 
 /// The cull mode.

@@ -14,7 +14,8 @@ use ash::vk;
 use super::descriptors::ViewDescriptors;
 use super::memory::{Buffer, Image};
 use super::pipeline::{Pipeline, PipelineLayout};
-use super::render_pass::RenderPass;
+use super::pick::{PickInputs, PickLayout, PickPipeline};
+use super::render_pass::{RenderPass, Role};
 use super::target::RenderTarget;
 
 /// Clear values of a render pass: the colour (linear RGBA) and the depth.
@@ -46,10 +47,20 @@ impl<'a> Encoder<'a> {
     ) -> T {
         assert_eq!(target.desc.pass, pass.desc, "the target was made for this render pass");
         let (w, h) = (target.desc.width, target.desc.height);
-        let clear = [
-            vk::ClearValue { color: vk::ClearColorValue { float32: clear.color } },
-            vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: clear.depth, stencil: 0 } },
-        ];
+        // Pass attachments clear to zeros (float and integer alike); single-sample images
+        // are not cleared, so their value is ignored.
+        let clear: Vec<_> = pass
+            .desc
+            .roles()
+            .into_iter()
+            .map(|role| match role {
+                Role::Color => vk::ClearValue { color: vk::ClearColorValue { float32: clear.color } },
+                Role::Depth => vk::ClearValue {
+                    depth_stencil: vk::ClearDepthStencilValue { depth: clear.depth, stencil: 0 },
+                },
+                _ => vk::ClearValue { color: vk::ClearColorValue { uint32: [0; 4] } },
+            })
+            .collect();
         let area =
             vk::Rect2D { offset: vk::Offset2D { x: 0, y: 0 }, extent: vk::Extent2D { width: w, height: h } };
         let begin = vk::RenderPassBeginInfo::default()
@@ -72,9 +83,16 @@ impl<'a> Encoder<'a> {
             self.device.cmd_set_viewport(self.cmd, 0, &[viewport]);
             self.device.cmd_set_scissor(self.cmd, 0, &[area]);
         }
-        let mut encoder =
-            PassEncoder { device: self.device, cmd: self.cmd, vertices: 0, indices: 0, push: 0 };
+        let mut encoder = PassEncoder {
+            device: self.device,
+            cmd: self.cmd,
+            vertices: 0,
+            indices: 0,
+            push: 0,
+            subpasses_left: pass.desc.picks() as u32,
+        };
         let out = draw(&mut encoder);
+        assert_eq!(encoder.subpasses_left, 0, "every subpass recorded");
         // SAFETY: the pass begun above.
         unsafe { self.device.cmd_end_render_pass(self.cmd) };
         out
@@ -173,6 +191,8 @@ pub struct PassEncoder<'a> {
     vertices: u64,
     indices: u64,
     push: u32,
+    /// Subpasses after the current one.
+    subpasses_left: u32,
 }
 
 impl PassEncoder<'_> {
@@ -214,6 +234,28 @@ impl PassEncoder<'_> {
         let stages = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
         // SAFETY: recording inside the pass; the range lies within the layout's (asserted).
         unsafe { self.device.cmd_push_constants(self.cmd, layout.raw, stages, 0, bytemuck::bytes_of(value)) };
+    }
+
+    /// Moves to the pick subpass and records it: one fullscreen triangle reading `inputs`.
+    pub fn pick(&mut self, pipeline: &PickPipeline, layout: &PickLayout, inputs: &PickInputs) {
+        assert!(self.subpasses_left > 0, "the render pass has a pick subpass");
+        self.subpasses_left -= 1;
+        // SAFETY: recording inside the pass, which has a next subpass (asserted); the pipeline
+        // was made for it with `layout`, whose set 0 `inputs` was allocated for; the fullscreen
+        // triangle reads no vertex buffer.
+        unsafe {
+            self.device.cmd_next_subpass(self.cmd, vk::SubpassContents::INLINE);
+            self.device.cmd_bind_pipeline(self.cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.raw);
+            self.device.cmd_bind_descriptor_sets(
+                self.cmd,
+                vk::PipelineBindPoint::GRAPHICS,
+                layout.raw,
+                0,
+                &[inputs.set],
+                &[],
+            );
+            self.device.cmd_draw(self.cmd, 3, 1, 0, 0);
+        }
     }
 
     /// Draws `count` vertices of the bound vertex buffer from `first`.

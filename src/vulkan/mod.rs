@@ -22,6 +22,7 @@ pub mod encoder;
 pub mod instance;
 pub mod memory;
 pub mod pipeline;
+pub mod pick;
 pub mod pipeline_cache;
 pub mod render_pass;
 pub mod shader;

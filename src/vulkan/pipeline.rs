@@ -103,7 +103,7 @@ impl Pipeline {
         desc: &PipelineDesc,
     ) -> Result<Pipeline> {
         let name = desc.program.name();
-        let (vert_spv, frag_spv) = desc.program.spirv();
+        let (vert_spv, frag_spv) = desc.program.spirv(desc.pass.groups);
         let vert = ShaderModule::new(device, vert_spv, &format!("{name}.vert"))?;
         let frag = ShaderModule::new(device, frag_spv, &format!("{name}.frag"))?;
         let entries =
@@ -130,9 +130,12 @@ impl Pipeline {
         let multisample = vk::PipelineMultisampleStateCreateInfo::default()
             .rasterization_samples(map_samples(desc.pass.samples));
         let depth_stencil = depth_stencil_state();
-        let blend_attachments =
-            [vk::PipelineColorBlendAttachmentState::default()
-                .color_write_mask(vk::ColorComponentFlags::RGBA)];
+        // One per colour slot of the drawing subpass (slots without an attachment included).
+        let blend_attachments: Vec<_> = (0..desc.pass.groups.color_slots())
+            .map(|_| {
+                vk::PipelineColorBlendAttachmentState::default().color_write_mask(vk::ColorComponentFlags::RGBA)
+            })
+            .collect();
         let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);
         let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
         let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);

@@ -1,13 +1,16 @@
-//! The one render pass: colour + D32 depth, 1 sample, or 4 samples resolved into a
-//! single-sample image. Whatever is read back ends in `TRANSFER_SRC_OPTIMAL`.
+//! The render passes: colour + D32 depth, plus the pass attachments a set of passes needs
+//! ([`crate::attachments::PassGroups`]); 1 sample, or 4 samples resolved into single-sample
+//! images. With 4 samples and the geometry attachments a second subpass picks one sample of
+//! each (`glsl/pick.frag`), since labels and positions must not be averaged. Whatever is read
+//! back ends in `TRANSFER_SRC_OPTIMAL`.
 
 use std::sync::Arc;
 
 use ash::vk;
 
-use super::conv::map_color_format;
+use super::conv::{map_color_format, map_pass_format};
 use super::device::Device;
-use crate::attachments::ColorFormat;
+use crate::attachments::{ColorFormat, PassAttachment, PassGroups};
 use crate::error::{Result, vk_err};
 
 /// The depth format: 32-bit float ([`crate::attachments`]: cleared to `DEPTH_CLEAR`, tested LESS).
@@ -21,12 +24,121 @@ pub struct RenderPassDesc {
     pub samples: u32,
     /// Store depth and leave it ready to copy (single-sample only).
     pub keep_depth: bool,
+    /// The pass attachments beyond colour and depth.
+    pub groups: PassGroups,
+}
+
+/// The part an attachment plays, in the order of the render pass's (and framebuffer's)
+/// attachments: [`RenderPassDesc::roles`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Role {
+    /// The colour image drawn into (multisampled with 4 samples).
+    Color,
+    Depth,
+    /// The single-sample colour image (4 samples).
+    ColorResolve,
+    /// A pass attachment drawn into (multisampled with 4 samples).
+    Pass(PassAttachment),
+    /// Its single-sample image (4 samples): resolved for the terms, picked for the geometry.
+    PassSingle(PassAttachment),
 }
 
 impl RenderPassDesc {
-    /// Whether a resolve attachment is needed.
+    /// Whether resolve attachments are needed.
     pub fn multisampled(&self) -> bool {
         self.samples > 1
+    }
+
+    /// Whether the second subpass picks the geometry attachments' samples.
+    pub fn picks(&self) -> bool {
+        self.multisampled() && self.groups.geometry
+    }
+
+    /// Every attachment, in order.
+    pub fn roles(&self) -> Vec<Role> {
+        let ms = self.multisampled();
+        let mut roles = vec![Role::Color, Role::Depth];
+        if ms {
+            roles.push(Role::ColorResolve);
+        }
+        for a in self.groups.attachments() {
+            roles.push(Role::Pass(a));
+            if ms {
+                roles.push(Role::PassSingle(a));
+            }
+        }
+        roles
+    }
+
+    /// The index of `role` among the attachments.
+    pub fn index(&self, role: Role) -> Option<u32> {
+        self.roles().iter().position(|&r| r == role).map(|i| i as u32)
+    }
+
+    /// The single-sample image that holds the final values of `role` (`Color` or `Pass`).
+    pub fn output(&self, role: Role) -> Role {
+        match (self.multisampled(), role) {
+            (false, r) => r,
+            (true, Role::Color) => Role::ColorResolve,
+            (true, Role::Pass(a)) => Role::PassSingle(a),
+            (true, r) => r,
+        }
+    }
+
+    /// The Vulkan format and sample count of `role`'s image.
+    pub fn image_format(&self, role: Role) -> (vk::Format, u32) {
+        match role {
+            Role::Color => (map_color_format(self.color_format), self.samples),
+            Role::ColorResolve => (map_color_format(self.color_format), 1),
+            Role::Depth => (DEPTH_FORMAT, self.samples),
+            Role::Pass(a) => (map_pass_format(a), self.samples),
+            Role::PassSingle(a) => (map_pass_format(a), 1),
+        }
+    }
+
+    /// The attachment description of `role`.
+    fn description(&self, role: Role) -> vk::AttachmentDescription {
+        let ms = self.multisampled();
+        let (format, samples) = self.image_format(role);
+        let (load, store, final_layout) = match role {
+            Role::Color | Role::Pass(_) if !ms => {
+                (vk::AttachmentLoadOp::CLEAR, vk::AttachmentStoreOp::STORE, vk::ImageLayout::TRANSFER_SRC_OPTIMAL)
+            }
+            // Read by the pick subpass, then no longer needed.
+            Role::Pass(a) if !a.averaged() => (
+                vk::AttachmentLoadOp::CLEAR,
+                vk::AttachmentStoreOp::DONT_CARE,
+                vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+            ),
+            Role::Color | Role::Pass(_) => (
+                vk::AttachmentLoadOp::CLEAR,
+                vk::AttachmentStoreOp::DONT_CARE,
+                vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
+            ),
+            Role::Depth if self.keep_depth && !ms => {
+                (vk::AttachmentLoadOp::CLEAR, vk::AttachmentStoreOp::STORE, vk::ImageLayout::TRANSFER_SRC_OPTIMAL)
+            }
+            Role::Depth => (
+                vk::AttachmentLoadOp::CLEAR,
+                vk::AttachmentStoreOp::DONT_CARE,
+                vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL,
+            ),
+            // Every pixel is written by the resolve or the pick.
+            Role::ColorResolve | Role::PassSingle(_) => (
+                vk::AttachmentLoadOp::DONT_CARE,
+                vk::AttachmentStoreOp::STORE,
+                vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+            ),
+        };
+        vk::AttachmentDescription::default()
+            .format(format)
+            .samples(vk::SampleCountFlags::from_raw(samples))
+            .load_op(load)
+            .store_op(store)
+            .stencil_load_op(vk::AttachmentLoadOp::DONT_CARE)
+            .stencil_store_op(vk::AttachmentStoreOp::DONT_CARE)
+            .initial_layout(vk::ImageLayout::UNDEFINED)
+            .final_layout(final_layout)
     }
 }
 
@@ -37,68 +149,56 @@ pub struct RenderPass {
     device: Arc<Device>,
 }
 
+/// A reference to attachment `role`, or `VK_ATTACHMENT_UNUSED`.
+fn reference(desc: &RenderPassDesc, role: Option<Role>, layout: vk::ImageLayout) -> vk::AttachmentReference {
+    let attachment = role.and_then(|r| desc.index(r)).unwrap_or(vk::ATTACHMENT_UNUSED);
+    vk::AttachmentReference { attachment, layout }
+}
+
 impl RenderPass {
     /// Creates the render pass for `desc`.
     pub fn new(device: &Arc<Device>, desc: &RenderPassDesc) -> Result<RenderPass> {
         let ms = desc.multisampled();
-        let keep_depth = desc.keep_depth && !ms;
-        let samples = vk::SampleCountFlags::from_raw(desc.samples);
-        let color = vk::AttachmentDescription::default()
-            .format(map_color_format(desc.color_format))
-            .samples(samples)
-            .load_op(vk::AttachmentLoadOp::CLEAR)
-            .store_op(if ms { vk::AttachmentStoreOp::DONT_CARE } else { vk::AttachmentStoreOp::STORE })
-            .initial_layout(vk::ImageLayout::UNDEFINED)
-            .final_layout(if ms {
-                vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL
-            } else {
-                vk::ImageLayout::TRANSFER_SRC_OPTIMAL
-            });
-        let depth = vk::AttachmentDescription::default()
-            .format(DEPTH_FORMAT)
-            .samples(samples)
-            .load_op(vk::AttachmentLoadOp::CLEAR)
-            .store_op(if keep_depth {
-                vk::AttachmentStoreOp::STORE
-            } else {
-                vk::AttachmentStoreOp::DONT_CARE
-            })
-            .stencil_load_op(vk::AttachmentLoadOp::DONT_CARE)
-            .stencil_store_op(vk::AttachmentStoreOp::DONT_CARE)
-            .initial_layout(vk::ImageLayout::UNDEFINED)
-            .final_layout(if keep_depth {
-                vk::ImageLayout::TRANSFER_SRC_OPTIMAL
-            } else {
-                vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL
-            });
-        let resolve = vk::AttachmentDescription::default()
-            .format(map_color_format(desc.color_format))
-            .samples(vk::SampleCountFlags::TYPE_1)
-            .load_op(vk::AttachmentLoadOp::DONT_CARE)
-            .store_op(vk::AttachmentStoreOp::STORE)
-            .initial_layout(vk::ImageLayout::UNDEFINED)
-            .final_layout(vk::ImageLayout::TRANSFER_SRC_OPTIMAL);
-        let mut attachments = vec![color, depth];
-        if ms {
-            attachments.push(resolve);
-        }
-        let color_ref =
-            [vk::AttachmentReference { attachment: 0, layout: vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL }];
-        let depth_ref = vk::AttachmentReference {
-            attachment: 1,
-            layout: vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL,
+        let attachments: Vec<_> = desc.roles().into_iter().map(|r| desc.description(r)).collect();
+        let color_layout = vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL;
+        // Subpass 0 draws: slot 0 is colour, slot L the pass attachment at location L.
+        let slot = |location: u32| {
+            if location == 0 {
+                return Some(Role::Color);
+            }
+            desc.groups.attachments().into_iter().find(|a| a.location() == location).map(Role::Pass)
         };
-        let resolve_ref =
-            [vk::AttachmentReference { attachment: 2, layout: vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL }];
-        let mut subpass = vk::SubpassDescription::default()
+        let slots = 0..desc.groups.color_slots();
+        let color_refs: Vec<_> = slots.clone().map(|l| reference(desc, slot(l), color_layout)).collect();
+        let resolve_refs: Vec<_> = slots
+            .map(|l| {
+                let single = match slot(l) {
+                    Some(Role::Color) => Some(Role::ColorResolve),
+                    Some(Role::Pass(a)) if a.averaged() => Some(Role::PassSingle(a)),
+                    _ => None,
+                };
+                reference(desc, single, color_layout)
+            })
+            .collect();
+        let depth_ref = reference(desc, Some(Role::Depth), vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL);
+        let mut draw = vk::SubpassDescription::default()
             .pipeline_bind_point(vk::PipelineBindPoint::GRAPHICS)
-            .color_attachments(&color_ref)
+            .color_attachments(&color_refs)
             .depth_stencil_attachment(&depth_ref);
         if ms {
-            subpass = subpass.resolve_attachments(&resolve_ref);
+            draw = draw.resolve_attachments(&resolve_refs);
         }
-        let dependencies = dependencies();
-        let subpasses = [subpass];
+        // Subpass 1 (picks only) reads the geometry samples and writes one of each.
+        let geometry = PassAttachment::GEOMETRY;
+        let input_refs = geometry
+            .map(|a| reference(desc, Some(Role::Pass(a)), vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL));
+        let pick_refs = geometry.map(|a| reference(desc, Some(Role::PassSingle(a)), color_layout));
+        let pick = vk::SubpassDescription::default()
+            .pipeline_bind_point(vk::PipelineBindPoint::GRAPHICS)
+            .input_attachments(&input_refs)
+            .color_attachments(&pick_refs);
+        let subpasses = if desc.picks() { vec![draw, pick] } else { vec![draw] };
+        let dependencies = dependencies(desc.picks());
         let info = vk::RenderPassCreateInfo::default()
             .attachments(&attachments)
             .subpasses(&subpasses)
@@ -106,20 +206,31 @@ impl RenderPass {
         // SAFETY: the device is alive and `info` points at live locals.
         let raw =
             unsafe { device.raw.create_render_pass(&info, None) }.map_err(vk_err("vkCreateRenderPass"))?;
-        device.set_name(raw, &format!("render pass {:?} x{}", desc.color_format, desc.samples));
+        let groups = desc.groups.shader_suffix();
+        device.set_name(raw, &format!("render pass {:?} x{} {groups}", desc.color_format, desc.samples));
         Ok(RenderPass { raw, desc: *desc, device: device.clone() })
     }
 }
 
 /// Before: the previous frame's copy-out must finish reading before this frame writes.
-/// After: attachment writes must land before the copy to the readback buffer reads them.
-fn dependencies() -> [vk::SubpassDependency; 2] {
+/// Between (picks): the drawn samples must land before the pick reads them.
+/// After: attachment writes (and resolves) must land before the copy to the readback buffers.
+fn dependencies(picks: bool) -> Vec<vk::SubpassDependency> {
     let attachment_stages = vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT
         | vk::PipelineStageFlags::EARLY_FRAGMENT_TESTS
         | vk::PipelineStageFlags::LATE_FRAGMENT_TESTS;
     let attachment_writes =
         vk::AccessFlags::COLOR_ATTACHMENT_WRITE | vk::AccessFlags::DEPTH_STENCIL_ATTACHMENT_WRITE;
-    [
+    let to_transfer = |subpass| {
+        vk::SubpassDependency::default()
+            .src_subpass(subpass)
+            .dst_subpass(vk::SUBPASS_EXTERNAL)
+            .src_stage_mask(attachment_stages)
+            .src_access_mask(attachment_writes)
+            .dst_stage_mask(vk::PipelineStageFlags::TRANSFER)
+            .dst_access_mask(vk::AccessFlags::TRANSFER_READ)
+    };
+    let mut all = vec![
         vk::SubpassDependency::default()
             .src_subpass(vk::SUBPASS_EXTERNAL)
             .dst_subpass(0)
@@ -127,14 +238,22 @@ fn dependencies() -> [vk::SubpassDependency; 2] {
             .src_access_mask(vk::AccessFlags::empty())
             .dst_stage_mask(attachment_stages)
             .dst_access_mask(attachment_writes | vk::AccessFlags::DEPTH_STENCIL_ATTACHMENT_READ),
-        vk::SubpassDependency::default()
-            .src_subpass(0)
-            .dst_subpass(vk::SUBPASS_EXTERNAL)
-            .src_stage_mask(attachment_stages)
-            .src_access_mask(attachment_writes)
-            .dst_stage_mask(vk::PipelineStageFlags::TRANSFER)
-            .dst_access_mask(vk::AccessFlags::TRANSFER_READ),
-    ]
+        to_transfer(0),
+    ];
+    if picks {
+        all.push(
+            vk::SubpassDependency::default()
+                .src_subpass(0)
+                .dst_subpass(1)
+                .src_stage_mask(vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT)
+                .src_access_mask(vk::AccessFlags::COLOR_ATTACHMENT_WRITE)
+                .dst_stage_mask(vk::PipelineStageFlags::FRAGMENT_SHADER)
+                .dst_access_mask(vk::AccessFlags::INPUT_ATTACHMENT_READ)
+                .dependency_flags(vk::DependencyFlags::BY_REGION),
+        );
+        all.push(to_transfer(1));
+    }
+    all
 }
 
 impl Drop for RenderPass {

@@ -7,12 +7,13 @@ use std::sync::Arc;
 use ash::vk;
 
 use super::device::Device;
+use crate::attachments::PassGroups;
 use crate::error::{Result, vk_err};
 use crate::shading::Interpolation;
 
 macro_rules! spirv {
-    ($name:literal) => {
-        include_bytes!(concat!(env!("OUT_DIR"), "/", $name, ".spv"))
+    ($($name:literal),+) => {
+        include_bytes!(concat!(env!("OUT_DIR"), "/", $($name),+, ".spv"))
     };
 }
 
@@ -25,14 +26,35 @@ pub enum Program {
     Unlit,
 }
 
+/// A mode's vertex and fragment SPIR-V in its four pass variants (`build.rs`).
+macro_rules! variants {
+    ($mode:literal, $groups:expr) => {
+        match $groups.shader_suffix() {
+            "" => (spirv!($mode, ".vert"), spirv!($mode, ".frag")),
+            "-g" => (spirv!($mode, "-g.vert"), spirv!($mode, "-g.frag")),
+            "-t" => (spirv!($mode, "-t.vert"), spirv!($mode, "-t.frag")),
+            _ => (spirv!($mode, "-gt.vert"), spirv!($mode, "-gt.frag")),
+        }
+    };
+}
+
+/// The sample pick of 4-sample renders with geometry passes: vertex and fragment SPIR-V.
+pub fn pick_spirv() -> (&'static [u8], &'static [u8]) {
+    (spirv!("pick.vert"), spirv!("pick.frag"))
+}
+
 impl Program {
-    /// Vertex and fragment SPIR-V.
-    pub fn spirv(self) -> (&'static [u8], &'static [u8]) {
+    /// Vertex and fragment SPIR-V, writing the pass attachments of `groups` too. The unlit
+    /// baseline has no pass outputs.
+    pub fn spirv(self, groups: PassGroups) -> (&'static [u8], &'static [u8]) {
         match self {
-            Program::Shaded(Interpolation::Faceted) => (spirv!("faceted.vert"), spirv!("faceted.frag")),
-            Program::Shaded(Interpolation::Gouraud) => (spirv!("gouraud.vert"), spirv!("gouraud.frag")),
-            Program::Shaded(Interpolation::Phong) => (spirv!("phong.vert"), spirv!("phong.frag")),
-            Program::Unlit => (spirv!("unlit.vert"), spirv!("unlit.frag")),
+            Program::Shaded(Interpolation::Faceted) => variants!("faceted", groups),
+            Program::Shaded(Interpolation::Gouraud) => variants!("gouraud", groups),
+            Program::Shaded(Interpolation::Phong) => variants!("phong", groups),
+            Program::Unlit => {
+                assert_eq!(groups, PassGroups::NONE, "the unlit baseline renders colour only");
+                (spirv!("unlit.vert"), spirv!("unlit.frag"))
+            }
         }
     }
 

@@ -1,14 +1,16 @@
-//! The offscreen render target: colour and depth images (multisampled when asked), the
-//! single-sample resolve image, and the framebuffer binding them to the render pass.
+//! The offscreen render target: one image per attachment of the render pass (colour, depth,
+//! the pass attachments; multisampled when asked, with their single-sample images), the
+//! framebuffer binding them, and the pick's descriptor set pointing at the geometry samples.
 
 use std::sync::Arc;
 
 use ash::vk;
 
-use super::conv::map_color_format;
 use super::device::Device;
 use super::memory::{Image, ImageDesc};
-use super::render_pass::{DEPTH_FORMAT, RenderPass, RenderPassDesc};
+use super::pick::PickInputs;
+use super::render_pass::{RenderPass, RenderPassDesc, Role};
+use crate::attachments::PassAttachment;
 use crate::error::{Result, vk_err};
 
 /// A target's size and format.
@@ -21,69 +23,65 @@ pub struct TargetDesc {
 
 /// Images and framebuffer of one render target.
 pub struct RenderTarget {
+    pub(crate) pick: Option<PickInputs>,
     framebuffer: vk::Framebuffer,
-    resolve: Option<Image>,
-    pub(crate) depth: Image,
-    color: Image,
+    /// In the render pass's attachment order.
+    images: Vec<(Role, Image)>,
     pub desc: TargetDesc,
     device: Arc<Device>,
 }
 
+/// How `role`'s image is used besides as an attachment.
+fn usage(desc: &RenderPassDesc, role: Role) -> vk::ImageUsageFlags {
+    let ms = desc.multisampled();
+    let copy = vk::ImageUsageFlags::TRANSFER_SRC;
+    let transient = vk::ImageUsageFlags::TRANSIENT_ATTACHMENT;
+    match role {
+        Role::Color | Role::Pass(_) if !ms => copy,
+        Role::Pass(a) if !a.averaged() => transient | vk::ImageUsageFlags::INPUT_ATTACHMENT,
+        Role::Color | Role::Pass(_) => transient,
+        Role::Depth if desc.keep_depth && !ms => copy,
+        Role::Depth => vk::ImageUsageFlags::empty(),
+        Role::ColorResolve | Role::PassSingle(_) => copy,
+    }
+}
+
 impl RenderTarget {
-    /// Creates the images and the framebuffer for `pass`.
-    pub fn new(device: &Arc<Device>, pass: &RenderPass, desc: &TargetDesc) -> Result<RenderTarget> {
-        let ms = desc.pass.multisampled();
-        let base = ImageDesc {
-            name: "colour target",
-            width: desc.width,
-            height: desc.height,
-            format: map_color_format(desc.pass.color_format),
-            samples: desc.pass.samples,
-            usage: vk::ImageUsageFlags::COLOR_ATTACHMENT,
-            aspect: vk::ImageAspectFlags::COLOR,
-        };
-        let color = Image::new(
-            device,
-            &ImageDesc {
-                usage: base.usage
-                    | if ms {
-                        vk::ImageUsageFlags::TRANSIENT_ATTACHMENT
-                    } else {
-                        vk::ImageUsageFlags::TRANSFER_SRC
-                    },
-                ..base
-            },
-        )?;
-        let depth_copy = if desc.pass.keep_depth && !ms {
-            vk::ImageUsageFlags::TRANSFER_SRC
-        } else {
-            vk::ImageUsageFlags::empty()
-        };
-        let depth = Image::new(
-            device,
-            &ImageDesc {
-                name: "depth target",
-                format: DEPTH_FORMAT,
-                usage: vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT | depth_copy,
-                aspect: vk::ImageAspectFlags::DEPTH,
-                ..base
-            },
-        )?;
-        let resolve = if ms {
-            Some(Image::new(
-                device,
-                &ImageDesc {
-                    name: "resolve target",
-                    samples: 1,
-                    usage: base.usage | vk::ImageUsageFlags::TRANSFER_SRC,
-                    ..base
-                },
-            )?)
-        } else {
-            None
-        };
-        let mut views = vec![color.view, depth.view];
-        views.extend(resolve.as_ref().map(|r| r.view));
+    /// Creates the images and the framebuffer for `pass`; a pass with a pick subpass needs the
+    /// pick's descriptor set layout, `pick_layout`.
+    pub fn new(
+        device: &Arc<Device>,
+        pass: &RenderPass,
+        desc: &TargetDesc,
+        pick_layout: Option<vk::DescriptorSetLayout>,
+    ) -> Result<RenderTarget> {
+        let p = &desc.pass;
+        let mut images = Vec::new();
+        for role in p.roles() {
+            let (format, samples) = p.image_format(role);
+            let (attachment, aspect) = match role {
+                Role::Depth => (vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT, vk::ImageAspectFlags::DEPTH),
+                _ => (vk::ImageUsageFlags::COLOR_ATTACHMENT, vk::ImageAspectFlags::COLOR),
+            };
+            let name = match role {
+                Role::Color => "colour target".to_string(),
+                Role::Depth => "depth target".to_string(),
+                Role::ColorResolve => "resolve target".to_string(),
+                Role::Pass(a) => format!("{} target", a.name()),
+                Role::PassSingle(a) => format!("{} single-sample target", a.name()),
+            };
+            let image_desc = ImageDesc {
+                name: &name,
+                width: desc.width,
+                height: desc.height,
+                format,
+                samples,
+                usage: attachment | usage(p, role),
+                aspect,
+            };
+            images.push((role, Image::new(device, &image_desc)?));
+        }
+        let views: Vec<_> = images.iter().map(|(_, i)| i.view).collect();
         let info = vk::FramebufferCreateInfo::default()
             .render_pass(pass.raw)
             .attachments(&views)
@@ -94,7 +92,13 @@ impl RenderTarget {
         let framebuffer =
             unsafe { device.raw.create_framebuffer(&info, None) }.map_err(vk_err("vkCreateFramebuffer"))?;
         device.set_name(framebuffer, "framebuffer");
-        Ok(RenderTarget { framebuffer, resolve, depth, color, desc: *desc, device: device.clone() })
+        let mut target = RenderTarget { pick: None, framebuffer, images, desc: *desc, device: device.clone() };
+        if p.picks() {
+            let layout = pick_layout.expect("a pick subpass needs the pick layout");
+            let views = PassAttachment::GEOMETRY.map(|a| target.image(Role::Pass(a)).view);
+            target.pick = Some(PickInputs::new(device, layout, views)?);
+        }
+        Ok(target)
     }
 
     /// The framebuffer.
@@ -102,9 +106,14 @@ impl RenderTarget {
         self.framebuffer
     }
 
-    /// The single-sample colour image that holds the final pixels.
-    pub(crate) fn output(&self) -> &Image {
-        self.resolve.as_ref().unwrap_or(&self.color)
+    /// The image of `role` (panics if the render pass has none).
+    pub(crate) fn image(&self, role: Role) -> &Image {
+        &self.images.iter().find(|(r, _)| *r == role).expect("an attachment of the render pass").1
+    }
+
+    /// The single-sample image that holds the final values of `role` (`Color` or `Pass`).
+    pub(crate) fn output(&self, role: Role) -> &Image {
+        self.image(self.desc.pass.output(role))
     }
 }
 

@@ -1,0 +1,7 @@
+#version 450
+// The sample pick's fullscreen triangle, from gl_VertexIndex alone (no vertex buffer).
+// It covers every pixel centre: (-1, -1), (3, -1), (-1, 3) in clip space.
+void main() {
+    vec2 p = vec2((gl_VertexIndex << 1) & 2, gl_VertexIndex & 2);
+    gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);
+}

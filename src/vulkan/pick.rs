@@ -1,0 +1,177 @@
+//! The sample pick: the second subpass of a 4-sample render pass with geometry attachments
+//! (`glsl/pick.frag`). Its pipeline draws one fullscreen triangle that reads each pixel's
+//! position, normal and ID samples as input attachments and writes one sample's values — the
+//! first covered — to single-sample images, so that labels and positions are never averaged.
+//!
+//! The layout (three input attachments) is the renderer's; the descriptor set pointing at a
+//! target's images is the target's ([`PickInputs`]).
+
+use std::sync::Arc;
+
+use ash::vk;
+
+use super::device::Device;
+use super::pipeline_cache::PipelineCache;
+use super::render_pass::RenderPass;
+use super::shader::{ShaderModule, pick_spirv};
+use crate::attachments::PassAttachment;
+use crate::error::{Result, vk_err};
+
+/// The descriptor set layout (bindings 0, 1, 2: position, normal, IDs) and pipeline layout.
+pub struct PickLayout {
+    pub(crate) raw: vk::PipelineLayout,
+    pub(crate) set_layout: vk::DescriptorSetLayout,
+    device: Arc<Device>,
+}
+
+impl PickLayout {
+    pub fn new(device: &Arc<Device>) -> Result<PickLayout> {
+        let bindings = [0, 1, 2].map(|binding| {
+            vk::DescriptorSetLayoutBinding::default()
+                .binding(binding)
+                .descriptor_type(vk::DescriptorType::INPUT_ATTACHMENT)
+                .descriptor_count(1)
+                .stage_flags(vk::ShaderStageFlags::FRAGMENT)
+        });
+        let set_info = vk::DescriptorSetLayoutCreateInfo::default().bindings(&bindings);
+        // SAFETY: the device is alive; `set_info` points at live locals.
+        let set_layout = unsafe { device.raw.create_descriptor_set_layout(&set_info, None) }
+            .map_err(vk_err("vkCreateDescriptorSetLayout"))?;
+        let mut layout = PickLayout { raw: vk::PipelineLayout::null(), set_layout, device: device.clone() };
+        let set_layouts = [set_layout];
+        let info = vk::PipelineLayoutCreateInfo::default().set_layouts(&set_layouts);
+        // SAFETY: as above.
+        layout.raw = unsafe { device.raw.create_pipeline_layout(&info, None) }
+            .map_err(vk_err("vkCreatePipelineLayout"))?;
+        device.set_name(set_layout, "pick descriptor set layout");
+        device.set_name(layout.raw, "pick pipeline layout");
+        Ok(layout)
+    }
+}
+
+impl Drop for PickLayout {
+    fn drop(&mut self) {
+        // SAFETY: pick pipelines and sets using it are dropped first.
+        unsafe {
+            self.device.raw.destroy_pipeline_layout(self.raw, None);
+            self.device.raw.destroy_descriptor_set_layout(self.set_layout, None);
+        }
+    }
+}
+
+/// The pick's graphics pipeline for subpass 1 of one render pass.
+pub struct PickPipeline {
+    pub(crate) raw: vk::Pipeline,
+    device: Arc<Device>,
+}
+
+impl PickPipeline {
+    pub fn new(
+        device: &Arc<Device>,
+        layout: &PickLayout,
+        pass: &RenderPass,
+        cache: &PipelineCache,
+    ) -> Result<PickPipeline> {
+        assert!(pass.desc.picks(), "the render pass has a pick subpass");
+        let (vert_spv, frag_spv) = pick_spirv();
+        let vert = ShaderModule::new(device, vert_spv, "pick.vert")?;
+        let frag = ShaderModule::new(device, frag_spv, "pick.frag")?;
+        let stage = |stage, module| {
+            vk::PipelineShaderStageCreateInfo::default().stage(stage).module(module).name(c"main")
+        };
+        let stages =
+            [stage(vk::ShaderStageFlags::VERTEX, vert.raw), stage(vk::ShaderStageFlags::FRAGMENT, frag.raw)];
+        let vertex_input = vk::PipelineVertexInputStateCreateInfo::default();
+        let input_assembly = vk::PipelineInputAssemblyStateCreateInfo::default()
+            .topology(vk::PrimitiveTopology::TRIANGLE_LIST);
+        let viewport = vk::PipelineViewportStateCreateInfo::default().viewport_count(1).scissor_count(1);
+        let rasterization = vk::PipelineRasterizationStateCreateInfo::default()
+            .polygon_mode(vk::PolygonMode::FILL)
+            .cull_mode(vk::CullModeFlags::NONE)
+            .line_width(1.0);
+        let multisample = vk::PipelineMultisampleStateCreateInfo::default()
+            .rasterization_samples(vk::SampleCountFlags::TYPE_1);
+        let blend_attachments = PassAttachment::GEOMETRY.map(|_| {
+            vk::PipelineColorBlendAttachmentState::default().color_write_mask(vk::ColorComponentFlags::RGBA)
+        });
+        let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);
+        let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
+        let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
+        let info = vk::GraphicsPipelineCreateInfo::default()
+            .stages(&stages)
+            .vertex_input_state(&vertex_input)
+            .input_assembly_state(&input_assembly)
+            .viewport_state(&viewport)
+            .rasterization_state(&rasterization)
+            .multisample_state(&multisample)
+            .color_blend_state(&blend)
+            .dynamic_state(&dynamic)
+            .layout(layout.raw)
+            .render_pass(pass.raw)
+            .subpass(1);
+        // SAFETY: every referenced object is alive; the layout matches the shader's interface.
+        let raw = unsafe { device.raw.create_graphics_pipelines(cache.raw, &[info], None) }
+            .map_err(|(_, result)| crate::Error::Vulkan { call: "vkCreateGraphicsPipelines", result })?[0];
+        device.set_name(raw, "pick pipeline");
+        Ok(PickPipeline { raw, device: device.clone() })
+    }
+}
+
+impl Drop for PickPipeline {
+    fn drop(&mut self) {
+        // SAFETY: the owner waits for the GPU before dropping pipelines.
+        unsafe { self.device.raw.destroy_pipeline(self.raw, None) };
+    }
+}
+
+/// A pool with one pick descriptor set, pointing at one target's multisampled position, normal
+/// and ID images.
+pub struct PickInputs {
+    pub(crate) set: vk::DescriptorSet,
+    pool: vk::DescriptorPool,
+    device: Arc<Device>,
+}
+
+impl PickInputs {
+    /// The set for `layout`, pointing at `views` (position, normal, IDs).
+    pub fn new(device: &Arc<Device>, layout: vk::DescriptorSetLayout, views: [vk::ImageView; 3]) -> Result<Self> {
+        let sizes = [vk::DescriptorPoolSize { ty: vk::DescriptorType::INPUT_ATTACHMENT, descriptor_count: 3 }];
+        let pool_info = vk::DescriptorPoolCreateInfo::default().max_sets(1).pool_sizes(&sizes);
+        // SAFETY: the device is alive.
+        let pool = unsafe { device.raw.create_descriptor_pool(&pool_info, None) }
+            .map_err(vk_err("vkCreateDescriptorPool"))?;
+        let mut inputs = PickInputs { set: vk::DescriptorSet::null(), pool, device: device.clone() };
+        let set_layouts = [layout];
+        let alloc = vk::DescriptorSetAllocateInfo::default().descriptor_pool(pool).set_layouts(&set_layouts);
+        // SAFETY: the pool has room for this one set.
+        inputs.set = unsafe { device.raw.allocate_descriptor_sets(&alloc) }
+            .map_err(vk_err("vkAllocateDescriptorSets"))?[0];
+        let infos = views.map(|view| {
+            [vk::DescriptorImageInfo::default()
+                .image_view(view)
+                .image_layout(vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL)]
+        });
+        let writes: Vec<_> = infos
+            .iter()
+            .enumerate()
+            .map(|(binding, info)| {
+                vk::WriteDescriptorSet::default()
+                    .dst_set(inputs.set)
+                    .dst_binding(binding as u32)
+                    .descriptor_type(vk::DescriptorType::INPUT_ATTACHMENT)
+                    .image_info(info)
+            })
+            .collect();
+        // SAFETY: the set is new (not in use) and the views are alive input-attachment views.
+        unsafe { device.raw.update_descriptor_sets(&writes, &[]) };
+        device.set_name(pool, "pick descriptor pool");
+        Ok(inputs)
+    }
+}
+
+impl Drop for PickInputs {
+    fn drop(&mut self) {
+        // SAFETY: the owner (a target) waits for the GPU first; destroying the pool frees the set.
+        unsafe { self.device.raw.destroy_descriptor_pool(self.pool, None) };
+    }
+}

@@ -2,6 +2,12 @@
 //! a temporary file in the same directory, which is then renamed over the target, so a
 //! failed render never leaves a broken file or destroys an existing one.
 
+pub mod exr;
+pub mod npy;
+pub mod palette;
+pub mod png16;
+pub mod synthetic;
+
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU32, Ordering};

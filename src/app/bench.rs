@@ -5,9 +5,11 @@
 //! cache, mesh load (OBJ parse + normals), upload, steady-state frame (render + readback) next
 //! to an unlit unlit pipeline drawing the same mesh, the CPU reference rendering the
 //! same frame, PNG encode, and the whole `vkshade render` command as a child process; then a
-//! batch of orbit views written as PNGs by one job and by one process per view ([`batch`]).
+//! batch of orbit views written as PNGs by one job and by one process per view ([`batch`]);
+//! then every pass of a made-up frame written as EXR, `.npy` and PNG ([`files`]).
 
 mod batch;
+mod files;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -134,6 +136,10 @@ pub fn run_with(args: &BenchArgs, exe: &Path) -> Result<()> {
         let gpu = renderer.prepare(&scene)?;
         let times = batch.measure(runs, &mut renderer, &gpu, &scene)?;
         batch::print_table(&times, &batch, runs);
+    }
+    println!("file writes (synthetic passes, encode + atomic write):");
+    for (what, time) in files::file_writes(w, h, runs, &scratch)? {
+        println!("  {what:<38}{}", ms(time));
     }
     let _ = std::fs::remove_dir_all(&scratch);
     Ok(())

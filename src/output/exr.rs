@@ -129,6 +129,20 @@ mod tests {
     }
 
     #[test]
+    fn a_plain_rgba_reader_sees_the_colour() {
+        // The `image` crate reads R, G, B, A and ignores the other layers, as viewers do.
+        let passes = synthetic_passes(6, 4);
+        let rgba = image::load_from_memory(&encode_layers(&passes).unwrap()).unwrap().into_rgba32f();
+        let color = passes[0].f32s();
+        assert_eq!(passes[0].pass, Pass::Color);
+        assert_eq!(rgba.dimensions(), (6, 4));
+        assert_eq!(
+            rgba.as_raw().iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+            color.iter().map(|x| x.to_bits()).collect::<Vec<_>>()
+        );
+    }
+
+    #[test]
     fn rows_are_top_first_and_odd_values_survive() {
         // 2×2: row 0 holds +inf and a negative value, row 1 the largest finite and -0.
         let depth =

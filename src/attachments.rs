@@ -74,10 +74,15 @@ pub enum PassAttachment {
 
 impl PassAttachment {
     /// The geometry group: made together, never averaged.
-    pub const GEOMETRY: [PassAttachment; 3] = [PassAttachment::Position, PassAttachment::Normal, PassAttachment::Ids];
+    pub const GEOMETRY: [PassAttachment; 3] =
+        [PassAttachment::Position, PassAttachment::Normal, PassAttachment::Ids];
     /// The term group: made together, averaged with 4 samples.
-    pub const TERMS: [PassAttachment; 4] =
-        [PassAttachment::Emissive, PassAttachment::Ambient, PassAttachment::Diffuse, PassAttachment::Specular];
+    pub const TERMS: [PassAttachment; 4] = [
+        PassAttachment::Emissive,
+        PassAttachment::Ambient,
+        PassAttachment::Diffuse,
+        PassAttachment::Specular,
+    ];
 
     /// The fragment output location, and index in the subpass's colour attachments.
     pub fn location(self) -> u32 {

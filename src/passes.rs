@@ -2,7 +2,7 @@
 //! positions, object and material IDs, coverage, and each term of the shading equation — all
 //! from the same draw, aligned pixel for pixel.
 //!
-//! A [`Passes`] set travels with [`crate::RenderOptions`] into the render pass (which colour
+//! A [`Passes`] set travels with [`crate::frame::RenderOptions`] into the render pass (which colour
 //! attachments exist), the target (their images) and the readback (their buffers); the frame
 //! comes back with one [`PassImage`] per pass asked for. How each is made:
 //!
@@ -239,7 +239,8 @@ impl Passes {
         self.iter().any(Pass::is_term)
     }
 
-    /// Parses a comma-separated list (`color,depth,normal`); an empty list is an error.
+    /// Parses a comma-separated list (`color,depth,normal`; `all`: every pass); an empty list
+    /// is an error.
     pub fn parse_list(list: &str) -> Result<Passes, String> {
         Self::from_names(list.split(',').map(str::trim))
     }
@@ -248,6 +249,10 @@ impl Passes {
     pub fn from_names<'a>(names: impl IntoIterator<Item = &'a str>) -> Result<Passes, String> {
         let mut set = Passes::NONE;
         for name in names {
+            if name == "all" {
+                set = Passes::all();
+                continue;
+            }
             let pass: Pass = name.parse()?;
             if set.contains(pass) {
                 return Err(format!("pass `{name}` is listed twice"));
@@ -307,6 +312,14 @@ impl PassImage {
         PassImage { pass, width, height, data }
     }
 
+    /// The colour pass of float pixels (linear RGBA); `None` for 8-bit pixels.
+    pub fn color(view: crate::frame::PixelView) -> Option<PassImage> {
+        (view.format == crate::frame::PixelFormat::Rgba32Float).then(|| {
+            let floats: Vec<f32> = bytemuck::pod_collect_to_vec(view.bytes);
+            PassImage::new(Pass::Color, view.width, view.height, PassData::F32(floats))
+        })
+    }
+
     /// Values per pixel.
     pub fn channels(&self) -> usize {
         self.pass.channels()
@@ -352,7 +365,10 @@ impl Viewpoint {
     /// The viewpoint of `camera`.
     pub fn of(camera: &crate::camera::Camera) -> Viewpoint {
         let forward = -camera.orientation().z_axis;
-        Viewpoint { eye: camera.eye().as_dvec3().to_array(), forward: forward.as_dvec3().normalize().to_array() }
+        Viewpoint {
+            eye: camera.eye().as_dvec3().to_array(),
+            forward: forward.as_dvec3().normalize().to_array(),
+        }
     }
 
     /// Distance of `p` along the view axis, and from the eye, in f64 rounded once to f32.
@@ -440,6 +456,7 @@ mod tests {
         assert!(Passes::parse_list("color,colour").unwrap_err().contains("unknown pass `colour`"));
         assert!(Passes::parse_list("depth,depth").unwrap_err().contains("twice"));
         assert!(Passes::parse_list("").is_err());
+        assert_eq!(Passes::parse_list("all"), Ok(Passes::all()));
         assert_eq!(Passes::all().len(), 12);
         assert!(!Passes::COLOR.needs_geometry() && !Passes::COLOR.needs_terms());
     }

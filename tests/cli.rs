@@ -495,3 +495,133 @@ fn every_camera_form_renders() {
         assert!(distinct.len() > 3, "{keys}: the sphere is in view");
     }
 }
+
+// ---- render passes -------------------------------------------------------------------------
+
+/// The channels of an EXR file: name and whether it holds UINT samples.
+fn exr_channels(path: &Path) -> Vec<(String, bool)> {
+    use exr::prelude::*;
+    let image = read_all_flat_layers_from_file(path).expect("a readable EXR");
+    let layer = &image.layer_data[0];
+    layer
+        .channel_data
+        .list
+        .iter()
+        .map(|c| (c.name.to_string(), matches!(c.sample_data, FlatSamples::U32(_))))
+        .collect()
+}
+
+#[test]
+fn all_passes_go_to_one_multilayer_exr() {
+    let dir = common::scratch("cli-passes-exr");
+    let o = vkshade(&["render", "--validate", "-o", "all.exr", "--passes", "all", "--size", "96x64"], &dir);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let channels = exr_channels(&dir.join("all.exr"));
+    let names: Vec<&str> = channels.iter().map(|(n, _)| n.as_str()).collect();
+    for want in
+        ["R", "G", "B", "A", "depth.Z", "distance.Z", "normal.X", "position.Z", "object_id.X", "mask.X"]
+    {
+        assert!(names.contains(&want), "{want} missing from {names:?}");
+    }
+    for want in ["emissive.R", "ambient.G", "diffuse.B", "specular.R", "material_id.X"] {
+        assert!(names.contains(&want), "{want} missing from {names:?}");
+    }
+    let uint: Vec<&str> = channels.iter().filter(|(_, u)| *u).map(|(n, _)| n.as_str()).collect();
+    assert_eq!(uint, ["material_id.X", "object_id.X"], "the IDs are UINT channels, the rest float");
+}
+
+/// The shape and dtype of a `.npy` file, and its data bytes.
+fn npy(path: &Path) -> (String, Vec<usize>, Vec<u8>) {
+    let bytes = std::fs::read(path).unwrap();
+    assert_eq!(&bytes[..8], b"\x93NUMPY\x01\x00", "npy v1.0 magic");
+    let len = u16::from_le_bytes([bytes[8], bytes[9]]) as usize;
+    let header = std::str::from_utf8(&bytes[10..10 + len]).unwrap();
+    let dtype = header.split("'descr': '").nth(1).unwrap().split('\'').next().unwrap().to_string();
+    let shape = header.split("'shape': (").nth(1).unwrap().split(')').next().unwrap();
+    let shape =
+        shape.split(',').filter(|s| !s.trim().is_empty()).map(|s| s.trim().parse().unwrap()).collect();
+    (dtype, shape, bytes[10 + len..].to_vec())
+}
+
+#[test]
+fn a_pass_template_writes_one_npy_per_pass() {
+    let dir = common::scratch("cli-passes-npy");
+    let args = ["render", "--validate", "-o", "out/{pass}.npy", "--passes", "color,depth,normal,object_id"];
+    let o = vkshade(&[&args[..], &["--size", "48x32", "--samples", "4"]].concat(), &dir);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (dtype, shape, data) = npy(&dir.join("out/depth.npy"));
+    assert_eq!((dtype.as_str(), shape.as_slice()), ("<f4", &[32, 48][..]));
+    let depth: Vec<f32> = data.chunks_exact(4).map(|b| f32::from_le_bytes(b.try_into().unwrap())).collect();
+    assert!(depth.iter().any(|d| d.is_infinite()) && depth.iter().any(|d| d.is_finite() && *d > 0.0));
+    let (dtype, shape, _) = npy(&dir.join("out/normal.npy"));
+    assert_eq!((dtype.as_str(), shape.as_slice()), ("<f4", &[32, 48, 3][..]));
+    let (dtype, shape, data) = npy(&dir.join("out/object_id.npy"));
+    assert_eq!((dtype.as_str(), shape.as_slice()), ("<u4", &[32, 48][..]));
+    let ids: std::collections::BTreeSet<u32> =
+        data.chunks_exact(4).map(|b| u32::from_le_bytes(b.try_into().unwrap())).collect();
+    assert!(ids.contains(&0) && ids.len() >= 3, "background and several objects, never blended: {ids:?}");
+    assert!(ids.iter().all(|&id| id <= 4), "the demo has four objects: {ids:?}");
+    let (_, shape, _) = npy(&dir.join("out/color.npy"));
+    assert_eq!(shape, [32, 48, 4], "colour as linear float RGBA");
+}
+
+#[test]
+fn png_passes_are_16_bit_for_normals_and_ids_with_a_preview() {
+    let dir = common::scratch("cli-passes-png");
+    let args = ["render", "--validate", "-o", "{pass}.png", "--passes", "color,normal,object_id,mask"];
+    let o = vkshade(&[&args[..], &["--size", "48x32", "--id-preview"]].concat(), &dir);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let info = |name: &str| {
+        let decoder =
+            png::Decoder::new(std::io::BufReader::new(std::fs::File::open(dir.join(name)).unwrap()));
+        let reader = decoder.read_info().unwrap();
+        let i = reader.info();
+        (i.color_type, i.bit_depth)
+    };
+    use png::{BitDepth, ColorType};
+    assert_eq!(info("color.png"), (ColorType::Rgba, BitDepth::Eight));
+    assert_eq!(info("normal.png"), (ColorType::Rgb, BitDepth::Sixteen));
+    assert_eq!(info("object_id.png"), (ColorType::Grayscale, BitDepth::Sixteen));
+    assert_eq!(info("mask.png"), (ColorType::Grayscale, BitDepth::Sixteen));
+    let preview = image::open(dir.join("object_id-preview.png")).unwrap().to_rgba8();
+    assert_eq!(preview.dimensions(), (48, 32));
+    assert_eq!(preview.get_pixel(0, 0).0, [0, 0, 0, 255], "background is black in the preview");
+}
+
+#[test]
+fn scene_file_passes_and_the_manifest_lists_every_file() {
+    let text = format!(
+        "[image]\nwidth = 32\nheight = 24\n{OBJECT}[views]\nnamed = [\"front\", \"top\"]\n[output]\npath = \
+         \"f/{{view}}-{{pass}}.npy\"\npasses = [\"depth\", \"object_id\"]\nmanifest = \"f/manifest.jsonl\"\n"
+    );
+    let dir = with_scene("cli-passes-scene", &text);
+    let o = vkshade(&["render", "--validate", "scene.toml", "--quiet"], &dir);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for f in ["0-depth.npy", "0-object_id.npy", "1-depth.npy", "1-object_id.npy"] {
+        assert!(dir.join("f").join(f).exists(), "{f}");
+    }
+    let manifest = std::fs::read_to_string(dir.join("f/manifest.jsonl")).unwrap();
+    let first: serde_json::Value = serde_json::from_str(manifest.lines().next().unwrap()).unwrap();
+    assert_eq!(first["files"], serde_json::json!(["0-depth.npy", "0-object_id.npy"]));
+    // Resuming finds every file and renders nothing.
+    let o = vkshade(&["render", "scene.toml", "--resume"], &dir);
+    assert!(o.status.success() && stderr(&o).contains("skipped 2"), "{}", stderr(&o));
+}
+
+#[test]
+fn passes_that_cannot_go_where_asked_are_refused_before_rendering() {
+    let dir = common::scratch("cli-passes-bad");
+    fails(&dir, &["--passes", "color,depth"], &["out.png", "{pass}", "color,depth"]);
+    fails(&dir, &["--passes", "object_id,color"], &["cannot share one .png"]);
+    fails(&dir, &["--passes", "colour"], &["--passes", "unknown pass `colour`"]);
+    fails(&dir, &["--passes", "depth,depth"], &["--passes", "twice"]);
+    fails(&dir, &["--passes", "color", "--id-preview"], &["needs the object_id or material_id pass"]);
+    // {pass} given, but a PNG cannot hold a metric pass: nothing is written.
+    let o = vkshade(&["render", "-o", "p/{pass}.png", "--passes", "color,depth"], &dir);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("the depth pass holds metric floats"), "{}", stderr(&o));
+    assert_eq!(stderr(&o).lines().count(), 1, "{}", stderr(&o));
+    assert!(!dir.join("p").exists(), "nothing written");
+    let scene = with_scene("cli-passes-bad-file", &format!("{OBJECT}[output]\npasses = [\"normals\"]\n"));
+    fails(&scene, &["scene.toml"], &["scene.toml:4", "output.passes", "unknown pass `normals`"]);
+}

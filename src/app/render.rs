@@ -8,8 +8,8 @@ use std::time::Instant;
 
 use vkshade::camera::{CameraSpec, Intrinsics, ProjectionKind, Up, UpAxis, View};
 use vkshade::error::{Error, InputError, Result};
-use vkshade::frame::RenderOptions;
 use vkshade::job::{self, Event, Job, JobSource, RunOptions, Shard, ViewsSpec};
+use vkshade::passes::Passes;
 use vkshade::renderer::Renderer;
 use vkshade::shading::Interpolation;
 
@@ -20,11 +20,21 @@ use super::{DeviceArgs, fail_on_validation, mode_arg, parse_size};
 pub struct RenderArgs {
     /// Scene file (.toml) or mesh (.obj, or sphere / plane / cube); none: the demo scene.
     pub input: Option<String>,
-    /// Output file, .png (8-bit) or .exr (linear, unclamped float); for many frames a template:
-    /// {view:03}, {frame}, {mesh}, {name} and the last key of each swept path, e.g.
-    /// 'out/{view:03}-{shininess}.png'. Default: the scene's [output] path, else vkshade.png.
+    /// Output file, .png (8-bit), .exr (linear, unclamped float; several passes as layers) or
+    /// .npy (one pass); for many frames a template: {view:03}, {frame}, {mesh}, {name}, {pass}
+    /// and the last key of each swept path, e.g. 'out/{view:03}-{shininess}.png'. Default: the
+    /// scene's [output] path, else vkshade.png.
     #[arg(short, long)]
     pub output: Option<String>,
+    /// Passes to write, comma-separated: color, depth, distance, normal, position, object_id,
+    /// material_id, mask, emissive, ambient, diffuse, specular. Several go to one .exr, or to
+    /// one file each with {pass} in the output path. Default: the scene's [output] passes, else
+    /// color.
+    #[arg(long, value_name = "PASS,...", value_parser = parse_passes)]
+    pub passes: Option<Passes>,
+    /// Also write a false-colour PNG of each ID pass (a stable palette), to look at.
+    #[arg(long)]
+    pub id_preview: bool,
     /// Interpolation mode (overrides the scene's).
     #[arg(long, value_parser = mode_arg())]
     pub mode: Option<Interpolation>,
@@ -146,6 +156,10 @@ fn numbers<const N: usize>(s: &str, what: &str) -> std::result::Result<[f32; N],
         .collect::<std::result::Result<_, _>>()
         .map_err(|_| format!("`{s}` is not {what}"))?;
     <[f32; N]>::try_from(values).map_err(|_| format!("`{s}` is not {what}"))
+}
+
+fn parse_passes(s: &str) -> std::result::Result<Passes, String> {
+    Passes::parse_list(s)
 }
 
 fn parse_vec3(s: &str) -> std::result::Result<[f32; 3], String> {
@@ -324,6 +338,8 @@ fn source(args: &RenderArgs) -> Result<JobSource> {
         transforms: args.transforms.clone(),
         sheet: args.sheet.clone(),
         animation: args.animation.clone(),
+        passes: args.passes,
+        id_preview: args.id_preview,
         default_path: Some("vkshade.png".into()),
     })
 }
@@ -388,10 +404,9 @@ fn render_cpu(job: &Job, start: Instant) -> Result<()> {
     job.check()?;
     let frame = job.frame(0);
     let scene = job.scene_for(&frame, &mut Default::default()).map_err(InputError::new)?;
-    let options = RenderOptions { format: job.pixel_format(), ..RenderOptions::default() };
-    let pixels = vkshade::reference::render(&scene, &options);
+    let rendered = vkshade::reference::render(&scene, &job.render_options());
     let path = job.path_for(&frame).expect("render always has an output path");
-    vkshade::output::save(&pixels.color, path.as_ref())?;
+    job::run::write_files(&job.files_for(&frame), rendered.color.view(), &|p| rendered.pass(p).cloned())?;
     eprintln!(
         "wrote {path}: {}x{}, {:?}, {} sample(s), {} triangles, the CPU reference, {:.2} s",
         scene.image.width,

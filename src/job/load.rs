@@ -12,6 +12,7 @@ use super::transforms;
 use super::{Job, Outputs, Sweep, Template, View};
 use crate::camera::{CameraSpec, Intrinsics};
 use crate::error::{Error, InputError, Result};
+use crate::passes::Passes;
 use crate::scene::keys::SceneKey;
 use crate::scene::locate::{KeyPath, line_column, locate};
 use crate::scene::parse::{self, DEFAULT_SIZE, ParseOptions};
@@ -39,6 +40,10 @@ pub struct JobSource {
     pub transforms: Option<PathBuf>,
     pub sheet: Option<PathBuf>,
     pub animation: Option<PathBuf>,
+    /// Passes over the file's `[output] passes` (`--passes`).
+    pub passes: Option<Passes>,
+    /// False-colour previews of the ID passes (`--id-preview`, `[output] id_preview`).
+    pub id_preview: bool,
     /// The image path when neither the command line nor `[output]` gives one (`vkshade.png`
     /// for the binary; `None`: no images, the pixels go to the caller only).
     pub default_path: Option<String>,
@@ -113,6 +118,10 @@ struct RawOutput {
     animation: Option<PathBuf>,
     /// Frames per second of the animation.
     fps: Option<f32>,
+    /// The passes to write.
+    passes: Option<Vec<String>>,
+    /// False-colour previews of the ID passes.
+    id_preview: Option<bool>,
 }
 
 /// The text of an input, the file it came from and the directory its paths start at.
@@ -207,7 +216,15 @@ pub fn load(source: &JobSource) -> Result<Job> {
             None => None,
         },
     };
+    let passes = match (&source.passes, &out.passes) {
+        (Some(p), _) => *p,
+        (None, Some(names)) => Passes::from_names(names.iter().map(String::as_str))
+            .map_err(|m| fail(&KeyPath::root("output").key("passes"), m))?,
+        (None, None) => Passes::COLOR,
+    };
     let outputs = Outputs {
+        passes,
+        id_preview: source.id_preview || out.id_preview.unwrap_or(false),
         path,
         manifest: from_flags(&source.manifest).or_else(|| from_file(&out.manifest)),
         transforms: from_flags(&source.transforms).or_else(|| from_file(&out.transforms)),

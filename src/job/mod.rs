@@ -16,8 +16,9 @@ use std::path::PathBuf;
 
 use crate::camera::Camera;
 use crate::error::{InputError, Result};
-use crate::frame::PixelFormat;
+use crate::frame::{PixelFormat, RenderOptions};
 use crate::output::OutputKind;
+use crate::passes::{Pass, Passes};
 use crate::scene::Scene;
 use crate::scene::keys::{MeshCache, SceneKey};
 use crate::shading::Interpolation;
@@ -76,6 +77,23 @@ pub struct Outputs {
     pub animation: Option<PathBuf>,
     /// Time each animation frame is shown.
     pub animation_delay_ms: u16,
+    /// The passes each frame writes: all in one `.exr`, or one file each with `{pass}` in
+    /// the path.
+    pub passes: Passes,
+    /// Also write a false-colour PNG of each ID pass (`{pass}` = `object_id-preview`, or the
+    /// path's stem + `.object_id-preview.png`).
+    pub id_preview: bool,
+}
+
+/// One file a frame writes.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct FrameFile {
+    pub path: String,
+    pub kind: OutputKind,
+    /// The passes it holds.
+    pub passes: Passes,
+    /// A false-colour preview of its one ID pass.
+    pub preview: bool,
 }
 
 /// One frame: which view and which value of each sweep.
@@ -89,7 +107,7 @@ pub struct FrameSpec {
 }
 
 /// Names a template may use besides the sweeps' names.
-pub const TEMPLATE_NAMES: [&str; 4] = ["view", "frame", "mesh", "name"];
+pub const TEMPLATE_NAMES: [&str; 5] = ["view", "frame", "mesh", "name", "pass"];
 
 impl Job {
     /// Number of frames: views × the product of the sweeps' lengths.
@@ -138,16 +156,67 @@ impl Job {
         modes
     }
 
-    /// The pixel format of its images: float for `.exr`, else 8-bit.
+    /// The pixel format of its images: float for `.exr` and `.npy`, else 8-bit.
     pub fn pixel_format(&self) -> PixelFormat {
         let kind = self.outputs.path.as_ref().and_then(|t| output_kind(t).ok());
         kind.map_or(PixelFormat::Rgba8, OutputKind::pixel_format)
     }
 
-    /// The image path of `frame`, as the template gives it.
+    /// The render options of its frames: the pixel format and the passes.
+    pub fn render_options(&self) -> RenderOptions {
+        RenderOptions { format: self.pixel_format(), passes: self.outputs.passes, ..RenderOptions::default() }
+    }
+
+    /// The main file of `frame`: the one holding its colour (else its first pass), as the
+    /// template gives it.
     pub fn path_for(&self, frame: &FrameSpec) -> Option<String> {
-        let template = self.outputs.path.as_ref()?;
-        Some(template.render(|name| self.template_value(frame, name)))
+        let files = self.files_for(frame);
+        let main = files.iter().find(|f| f.passes.contains(Pass::Color)).or(files.first());
+        main.map(|f| f.path.clone())
+    }
+
+    /// Every file `frame` writes: one per pass with `{pass}` in the template, else one.
+    pub fn files_for(&self, frame: &FrameSpec) -> Vec<FrameFile> {
+        let Some(template) = self.outputs.path.as_ref() else { return Vec::new() };
+        let Ok(kind) = output_kind(template) else { return Vec::new() };
+        let render = |pass: &str| {
+            template.render(|name| match name {
+                "pass" => Some(TemplateValue::Str(pass.to_string())),
+                _ => self.template_value(frame, name),
+            })
+        };
+        let passes = self.outputs.passes;
+        let mut files = Vec::new();
+        if template.uses("pass") {
+            for p in passes.iter() {
+                files.push(FrameFile {
+                    path: render(p.name()),
+                    kind,
+                    passes: Passes::NONE.with(p),
+                    preview: false,
+                });
+            }
+        } else {
+            files.push(FrameFile { path: render(""), kind, passes, preview: false });
+        }
+        if self.outputs.id_preview {
+            for p in passes.iter().filter(|p| p.is_id()) {
+                let path = if template.uses("pass") {
+                    let path = render(&format!("{p}-preview"));
+                    std::path::Path::new(&path).with_extension("png").to_string_lossy().into_owned()
+                } else {
+                    let main = std::path::PathBuf::from(render(""));
+                    main.with_extension(format!("{p}-preview.png")).to_string_lossy().into_owned()
+                };
+                files.push(FrameFile {
+                    path,
+                    kind: OutputKind::Png,
+                    passes: Passes::NONE.with(p),
+                    preview: true,
+                });
+            }
+        }
+        files
     }
 
     fn template_value(&self, frame: &FrameSpec, name: &str) -> Option<TemplateValue> {
@@ -214,14 +283,16 @@ impl Job {
             }
         }
         if let Some(template) = &self.outputs.path {
-            output_kind(template)?;
+            let kind = output_kind(template)?;
             let mut known: Vec<&str> = TEMPLATE_NAMES.to_vec();
             known.extend(self.sweeps.iter().map(|s| s.key.name()));
             template
                 .check_names(&known)
                 .map_err(|e| InputError::new(format!("output path `{template}`: {e}")))?;
-            let paths: Vec<String> =
-                (0..self.frame_count()).map(|k| self.path_for(&self.frame(k)).expect("a template")).collect();
+            self.check_passes(template, kind)?;
+            let paths: Vec<String> = (0..self.frame_count())
+                .flat_map(|k| self.files_for(&self.frame(k)).into_iter().map(|f| f.path))
+                .collect();
             if let Some((a, b, path)) = template::find_collisions(&paths) {
                 return Err(InputError::new(format!(
                     "output path `{template}` writes frames {a} and {b} to the same file `{path}`: add {{frame}}, or \
@@ -229,6 +300,35 @@ impl Job {
                 ))
                 .into());
             }
+        }
+        Ok(())
+    }
+}
+
+impl Job {
+    /// The passes fit the files: several passes need `{pass}` unless they go to one `.exr`,
+    /// and each file's kind can hold its pass.
+    fn check_passes(&self, template: &Template, kind: OutputKind) -> Result<()> {
+        let passes = self.outputs.passes;
+        let fail = |m: String| -> Result<()> {
+            Err(InputError::new(format!("output path `{template}`: {m}")).into())
+        };
+        if passes.is_empty() {
+            return fail("no pass to write".into());
+        }
+        if !template.uses("pass") && passes.len() > 1 && !kind.holds_many() {
+            return fail(format!(
+                "{} passes ({}) cannot share one .{} file: add {{pass}} to the path (one file per pass) or write one .exr",
+                passes.len(),
+                passes.names(),
+                kind.extension()
+            ));
+        }
+        if let Some(why) = passes.iter().find_map(|p| kind.refuses(p)) {
+            return fail(why);
+        }
+        if self.outputs.id_preview && !passes.iter().any(Pass::is_id) {
+            return fail("an ID preview needs the object_id or material_id pass".into());
         }
         Ok(())
     }

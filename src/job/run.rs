@@ -18,11 +18,12 @@ use std::time::Instant;
 
 use super::manifest::{self, Manifest, ManifestLine};
 use super::transforms::{self, TransformsView};
-use super::{FrameSpec, Job, Shard};
+use super::{FrameFile, FrameSpec, Job, Shard};
 use crate::animation::ApngWriter;
 use crate::camera::Projection;
 use crate::error::{Error, InputError, Result};
-use crate::frame::{PixelFormat, PixelView, RenderOptions};
+use crate::frame::{PixelFormat, PixelView};
+use crate::passes::{Pass, PassImage};
 use crate::renderer::{GpuScene, RenderedFrame, Renderer};
 use crate::scene::keys::MeshCache;
 use crate::scene::{ColorEncoding, Scene};
@@ -112,7 +113,7 @@ impl Summary {
 /// A frame handed to an encoder.
 enum Work {
     /// Encode and write a rendered frame; `line` is its manifest line so far.
-    Encode { rendered: RenderedFrame, encoding: ColorEncoding, path: Option<PathBuf>, line: ManifestLine },
+    Encode { rendered: RenderedFrame, encoding: ColorEncoding, files: Vec<FrameFile>, line: ManifestLine },
     /// A frame an earlier run wrote: read its image back for the sheet and the animation.
     Load { frame: usize, path: PathBuf },
 }
@@ -289,7 +290,7 @@ impl Render<'_> {
                 self.scenes.last().expect("pushed")
             }
         };
-        let options = RenderOptions { format: self.job.pixel_format(), ..RenderOptions::default() };
+        let options = self.job.render_options();
         let started = Instant::now();
         let submitted = self.renderer.submit(gpu, &scene, &options)?;
         Ok(Pending { frame, scene, submitted, started })
@@ -301,11 +302,11 @@ impl Render<'_> {
         let rendered = p.submitted.wait().map_err(|e| Done::Failed(index, e))?;
         let render_ms = p.started.elapsed().as_secs_f64() * 1e3;
         on_event(Event::Rendered { frame: &p.frame, scene: &p.scene, pixels: rendered.color() });
-        let path = self.job.path_for(&p.frame);
+        let files = self.job.files_for(&p.frame);
         let line = ManifestLine {
             frame: index,
             view: p.frame.view,
-            files: path.iter().map(|p| self.listed.name(p)).collect(),
+            files: files.iter().map(|f| self.listed.name(&f.path)).collect(),
             values: self
                 .job
                 .sweeps
@@ -320,12 +321,38 @@ impl Render<'_> {
             encode_ms: 0.0,
             complete: true,
         };
-        let path = path.map(PathBuf::from);
-        let work = Work::Encode { rendered, encoding: p.scene.image.color, path, line };
+        let work = Work::Encode { rendered, encoding: p.scene.image.color, files, line };
         self.work
             .send(work)
             .map_err(|_| Done::Failed(index, Error::Unsupported("the encoders stopped".into())))
     }
+}
+
+/// Writes a frame's `files` (each atomically, its directory made if needed) from its colour
+/// and its other passes (`pass`).
+pub fn write_files(
+    files: &[FrameFile],
+    color: PixelView,
+    pass: &dyn Fn(Pass) -> Option<PassImage>,
+) -> Result<()> {
+    for file in files {
+        let path = Path::new(&file.path);
+        make_parent(path)?;
+        let bytes = if file.preview {
+            let id = file.passes.iter().next().and_then(pass).ok_or_else(|| Error::Encode {
+                path: path.to_path_buf(),
+                message: "the ID pass was not rendered".into(),
+            })?;
+            let preview = crate::output::palette::id_preview(&id);
+            let view =
+                PixelView::new(preview.width(), preview.height(), PixelFormat::Rgba8, preview.as_raw());
+            crate::output::encode(view, path)?
+        } else {
+            crate::output::encode_passes(file.kind, file.passes, color, pass, path)?
+        };
+        crate::output::write_atomic(path, &bytes)?;
+    }
+    Ok(())
 }
 
 /// An encoder thread: takes work until the queue closes.
@@ -334,13 +361,11 @@ fn encode_loop(work: &Mutex<Receiver<Work>>, done: &Sender<Done>, collectors: &C
         let next = work.lock().unwrap_or_else(|e| e.into_inner()).recv();
         let Ok(item) = next else { return };
         match item {
-            Work::Encode { rendered, encoding, path, mut line } => {
+            Work::Encode { rendered, encoding, files, mut line } => {
                 let started = Instant::now();
                 let frame = line.frame;
                 let pixels = rendered.color();
-                let written = path
-                    .as_ref()
-                    .map_or(Ok(()), |p| make_parent(p).and_then(|()| crate::output::save_view(pixels, p)));
+                let written = write_files(&files, pixels, &|p| rendered.pass(p));
                 if written.is_ok() {
                     collectors.add(frame, pixels, encoding);
                 }
@@ -440,9 +465,9 @@ fn finished_frames(job: &Job, path: Option<&Path>, listed: &Listing) -> Result<V
             let current = line.frame < job.frame_count()
                 && line.files
                     == job
-                        .path_for(&job.frame(line.frame))
+                        .files_for(&job.frame(line.frame))
                         .iter()
-                        .map(|p| listed.name(p))
+                        .map(|f| listed.name(&f.path))
                         .collect::<Vec<_>>();
             if current && line.is_done(&listed.dir) {
                 lines.insert(line.frame, line);

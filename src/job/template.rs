@@ -140,6 +140,11 @@ impl Template {
         })
     }
 
+    /// Whether `{name}` appears in it.
+    pub fn uses(&self, name: &str) -> bool {
+        self.placeholders().any(|n| n == name)
+    }
+
     /// Fails on the first placeholder that is not in `known`, listing the known ones.
     pub fn check_names(&self, known: &[&str]) -> Result<(), TemplateError> {
         match self.placeholders().find(|name| !known.contains(name)) {

@@ -18,14 +18,18 @@ use image::{ExtendedColorType, ImageEncoder};
 
 use crate::error::{Error, InputError, Result};
 use crate::frame::{PixelFormat, PixelView, Pixels};
+use crate::passes::{Pass, PassImage, Passes};
 
 /// The kinds of file vkshade writes, by extension.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum OutputKind {
-    /// `.png`: 8-bit RGBA.
+    /// `.png`: colour 8-bit RGBA; the terms 8-bit RGB (clamped); normals, IDs and the mask
+    /// 16-bit ([`png16`]); metric passes not at all.
     Png,
-    /// `.exr`: 32-bit float RGBA, linear and unclamped.
+    /// `.exr`: 32-bit float, linear and unclamped; several passes as named layers ([`exr`]).
     Exr,
+    /// `.npy`: one pass as a NumPy array, float32 (IDs uint32), H×W or H×W×C ([`npy`]).
+    Npy,
 }
 
 impl OutputKind {
@@ -34,8 +38,9 @@ impl OutputKind {
         match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
             Some("png") => Ok(OutputKind::Png),
             Some("exr") => Ok(OutputKind::Exr),
+            Some("npy") => Ok(OutputKind::Npy),
             _ => Err(InputError::new(format!(
-                "{}: unsupported output type (use .png for 8-bit or .exr for linear float)",
+                "{}: unsupported output type (use .png for 8-bit, .exr for linear float, .npy for arrays)",
                 path.display()
             ))),
         }
@@ -45,8 +50,83 @@ impl OutputKind {
     pub fn pixel_format(self) -> PixelFormat {
         match self {
             OutputKind::Png => PixelFormat::Rgba8,
-            OutputKind::Exr => PixelFormat::Rgba32Float,
+            OutputKind::Exr | OutputKind::Npy => PixelFormat::Rgba32Float,
         }
+    }
+
+    /// Whether one file of this kind holds several passes.
+    pub fn holds_many(self) -> bool {
+        self == OutputKind::Exr
+    }
+
+    /// Why this kind of file cannot hold `pass`, if it cannot.
+    pub fn refuses(self, pass: Pass) -> Option<String> {
+        match self {
+            OutputKind::Png if png16::png_kind(pass).is_none() => Some(format!(
+                "the {pass} pass holds metric floats, which a PNG cannot: write it to .exr or .npy"
+            )),
+            _ => None,
+        }
+    }
+
+    /// The extension, without the dot.
+    pub fn extension(self) -> &'static str {
+        match self {
+            OutputKind::Png => "png",
+            OutputKind::Exr => "exr",
+            OutputKind::Npy => "npy",
+        }
+    }
+}
+
+/// Encodes the file of `kind` holding `passes` of a frame whose colour is `color` and whose
+/// other passes `pass` gives; `path` names it in errors. Colour goes to PNG as rendered (8-bit)
+/// and to EXR and `.npy` as linear float RGBA (render it as [`PixelFormat::Rgba32Float`]).
+pub fn encode_passes(
+    kind: OutputKind,
+    passes: Passes,
+    color: PixelView,
+    pass: &dyn Fn(Pass) -> Option<PassImage>,
+    path: &Path,
+) -> Result<Vec<u8>> {
+    let image = |p: Pass| -> Result<PassImage> {
+        if p == Pass::Color {
+            return PassImage::color(color).ok_or_else(|| Error::Encode {
+                path: path.to_path_buf(),
+                message: "colour was rendered in 8 bits, not as float".into(),
+            });
+        }
+        pass(p).ok_or_else(|| Error::Encode {
+            path: path.to_path_buf(),
+            message: format!("the {p} pass was not rendered"),
+        })
+    };
+    let single = || {
+        let mut it = passes.iter();
+        match (it.next(), it.next()) {
+            (Some(p), None) => Ok(p),
+            _ => Err(Error::Encode {
+                path: path.to_path_buf(),
+                message: format!("a .{} file holds one pass, not {}", kind.extension(), passes.names()),
+            }),
+        }
+    };
+    let relabel = |e: Error| match e {
+        Error::Encode { message, .. } => Error::Encode { path: path.to_path_buf(), message },
+        e => e,
+    };
+    match kind {
+        OutputKind::Exr if passes == Passes::COLOR => encode(color, path),
+        OutputKind::Exr => {
+            let images = passes.iter().map(image).collect::<Result<Vec<_>>>()?;
+            exr::encode_layers(&images).map_err(relabel)
+        }
+        OutputKind::Npy => Ok(npy::encode_npy(&image(single()?)?)),
+        OutputKind::Png => match single()? {
+            Pass::Color => encode(color, path),
+            p if p.is_term() => png16::encode_png8_rgb(&image(p)?).map_err(relabel),
+            p => png16::encode_png16(&image(p)?).map_err(relabel),
+        },
     }
 }
 

@@ -132,7 +132,11 @@ mod tests {
     use crate::reference::stages::VARYINGS;
 
     fn vertex(viewport: &Viewport, clip: Vec4) -> PostVertex {
-        PostVertex { clip, window: viewport.window(clip), varyings: [clip.z; crate::reference::stages::VARYINGS] }
+        PostVertex {
+            clip,
+            window: viewport.window(clip),
+            varyings: [clip.z; crate::reference::stages::VARYINGS],
+        }
     }
 
     #[test]

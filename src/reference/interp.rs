@@ -98,8 +98,9 @@ impl Interpolants {
         let oow = setup.plane(v.map(|p| p.window[3]));
         let flat = v[0].varyings[..state.flat].into();
         // apply_perspective_corr: each vertex value times that vertex's 1/w.
-        let smooth =
-            (state.flat..state.varyings).map(|i| setup.plane(v.map(|p| p.varyings[i] * p.window[3]))).collect();
+        let smooth = (state.flat..state.varyings)
+            .map(|i| setup.plane(v.map(|p| p.varyings[i] * p.window[3])))
+            .collect();
         Interpolants { z, oow, flat, smooth }
     }
 

@@ -266,7 +266,11 @@ mod tests {
     use super::*;
 
     fn vertex(x: f32, y: f32) -> PostVertex {
-        PostVertex { clip: Vec4::new(x, y, 0.5, 1.0), window: [x, y, 0.5, 1.0], varyings: [0.0; crate::reference::stages::VARYINGS] }
+        PostVertex {
+            clip: Vec4::new(x, y, 0.5, 1.0),
+            window: [x, y, 0.5, 1.0],
+            varyings: [0.0; crate::reference::stages::VARYINGS],
+        }
     }
 
     fn state(width: u32, height: u32, cull: Cull) -> SetupState {

@@ -44,7 +44,9 @@ impl Layout {
     pub fn new(mode: Interpolation, groups: PassGroups) -> Layout {
         let (g, t) = (groups.geometry, groups.terms);
         match mode {
-            Interpolation::Phong => Layout { flat: 0, total: 6, position: Some(0), normal: Some(3), terms: None },
+            Interpolation::Phong => {
+                Layout { flat: 0, total: 6, position: Some(0), normal: Some(3), terms: None }
+            }
             Interpolation::Gouraud => {
                 let terms = 8 + if g { 6 } else { 0 };
                 Layout {
@@ -196,7 +198,12 @@ pub fn faceted_flat(u: &Uniforms, push: &ObjectPush, vertex: &FacetedVertex) -> 
 
 /// `gl_Position` of `faceted.vert`, and the world position into `varyings` if the layout
 /// has it.
-pub fn faceted_position(u: &Uniforms, push: &ObjectPush, vertex: &FacetedVertex, varyings: &mut Varyings) -> Vec4 {
+pub fn faceted_position(
+    u: &Uniforms,
+    push: &ObjectPush,
+    vertex: &FacetedVertex,
+    varyings: &mut Varyings,
+) -> Vec4 {
     let position = transform_point(&push.model(), Vec3::from_array(vertex.position));
     if let Some(at) = u.layout.position {
         put3(varyings, at, position.truncate());
@@ -267,7 +274,12 @@ pub fn phong_fragment(
     }
     let v = u.env.view_vector(p_world);
     let (color, terms) = u.env.shade_terms(material, p_world, n, v);
-    FragmentOut { color: u.saturate(color).extend(1.0), position: p_world, normal: n, terms: terms.to_array() }
+    FragmentOut {
+        color: u.saturate(color).extend(1.0),
+        position: p_world,
+        normal: n,
+        terms: terms.to_array(),
+    }
 }
 
 #[cfg(test)]

@@ -11,8 +11,8 @@ use super::raster::{FIXED_ONE, PixelRect, SAMPLE_POSITIONS_4X, SetupState, Trian
 use super::stages::{self, FragmentOut, Uniforms};
 use super::{EDGE_BAND_PX, Mask};
 use crate::attachments::{ColorFormat, DEPTH_CLEAR};
-use crate::fmath::DenormalsFlushed;
 use crate::draw::DrawList;
+use crate::fmath::DenormalsFlushed;
 use crate::shading::Interpolation;
 
 /// Tile edge in pixels (llvmpipe bins into 64×64 tiles too; here it only splits the work).
@@ -199,7 +199,8 @@ impl Raster<'_> {
                     .iter()
                     .map(|o| Texel::F32(o.map_or([0.0; 4], |o| o.terms[k].extend(0.0).to_array())))
                     .collect();
-                let resolved = if samples.len() == 1 { samples[0] } else { ColorFormat::Float32.resolve(&samples) };
+                let resolved =
+                    if samples.len() == 1 { samples[0] } else { ColorFormat::Float32.resolve(&samples) };
                 let Texel::F32(v) = resolved else { unreachable!("a float texel") };
                 *term = v;
             }

@@ -96,11 +96,16 @@ impl FrameSlot {
         let attachments = desc.pass.groups.attachments();
         let size = |a: PassAttachment| pixels * a.bytes_per_pixel();
         let fits = self.pass_buffers.len() == attachments.len()
-            && self.pass_buffers.iter().zip(&attachments).all(|((a, b), &want)| *a == want && b.size == size(want));
+            && self
+                .pass_buffers
+                .iter()
+                .zip(&attachments)
+                .all(|((a, b), &want)| *a == want && b.size == size(want));
         if !fits {
             self.pass_buffers.clear();
             for a in attachments {
-                let buffer = Buffer::new(device, &BufferDesc::readback(&format!("{} readback", a.name()), size(a)))?;
+                let buffer =
+                    Buffer::new(device, &BufferDesc::readback(&format!("{} readback", a.name()), size(a)))?;
                 self.pass_buffers.push((a, buffer));
             }
         }
@@ -214,7 +219,10 @@ impl RenderedFrame {
         let shape = self.shape();
         let slot = self.slot.as_ref().expect("a rendered frame has its slot");
         let floats = |a: PassAttachment| {
-            slot.pass_buffers.iter().find(|(b, _)| *b == a).map(|(_, b)| bytemuck::cast_slice::<u8, f32>(b.mapped()))
+            slot.pass_buffers
+                .iter()
+                .find(|(b, _)| *b == a)
+                .map(|(_, b)| bytemuck::cast_slice::<u8, f32>(b.mapped()))
         };
         let ids = slot
             .pass_buffers

@@ -275,7 +275,11 @@ impl Renderer {
                     }
                 }
                 if let Some((pipeline, layout)) = pick {
-                    p.pick(pipeline, layout, rt.pick.as_ref().expect("a target with a pick subpass has its inputs"));
+                    p.pick(
+                        pipeline,
+                        layout,
+                        rt.pick.as_ref().expect("a target with a pick subpass has its inputs"),
+                    );
                 }
             });
             let bytes_per_pixel = desc.pass.color_format.bytes_per_pixel();

@@ -13,8 +13,8 @@ use ash::vk;
 
 use super::descriptors::ViewDescriptors;
 use super::memory::{Buffer, Image};
-use super::pipeline::{Pipeline, PipelineLayout};
 use super::pick::{PickInputs, PickLayout, PickPipeline};
+use super::pipeline::{Pipeline, PipelineLayout};
 use super::render_pass::{RenderPass, Role};
 use super::target::RenderTarget;
 

@@ -134,8 +134,13 @@ pub struct PickInputs {
 
 impl PickInputs {
     /// The set for `layout`, pointing at `views` (position, normal, IDs).
-    pub fn new(device: &Arc<Device>, layout: vk::DescriptorSetLayout, views: [vk::ImageView; 3]) -> Result<Self> {
-        let sizes = [vk::DescriptorPoolSize { ty: vk::DescriptorType::INPUT_ATTACHMENT, descriptor_count: 3 }];
+    pub fn new(
+        device: &Arc<Device>,
+        layout: vk::DescriptorSetLayout,
+        views: [vk::ImageView; 3],
+    ) -> Result<Self> {
+        let sizes =
+            [vk::DescriptorPoolSize { ty: vk::DescriptorType::INPUT_ATTACHMENT, descriptor_count: 3 }];
         let pool_info = vk::DescriptorPoolCreateInfo::default().max_sets(1).pool_sizes(&sizes);
         // SAFETY: the device is alive.
         let pool = unsafe { device.raw.create_descriptor_pool(&pool_info, None) }

@@ -133,7 +133,8 @@ impl Pipeline {
         // One per colour slot of the drawing subpass (slots without an attachment included).
         let blend_attachments: Vec<_> = (0..desc.pass.groups.color_slots())
             .map(|_| {
-                vk::PipelineColorBlendAttachmentState::default().color_write_mask(vk::ColorComponentFlags::RGBA)
+                vk::PipelineColorBlendAttachmentState::default()
+                    .color_write_mask(vk::ColorComponentFlags::RGBA)
             })
             .collect();
         let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);

@@ -101,9 +101,11 @@ impl RenderPassDesc {
         let ms = self.multisampled();
         let (format, samples) = self.image_format(role);
         let (load, store, final_layout) = match role {
-            Role::Color | Role::Pass(_) if !ms => {
-                (vk::AttachmentLoadOp::CLEAR, vk::AttachmentStoreOp::STORE, vk::ImageLayout::TRANSFER_SRC_OPTIMAL)
-            }
+            Role::Color | Role::Pass(_) if !ms => (
+                vk::AttachmentLoadOp::CLEAR,
+                vk::AttachmentStoreOp::STORE,
+                vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+            ),
             // Read by the pick subpass, then no longer needed.
             Role::Pass(a) if !a.averaged() => (
                 vk::AttachmentLoadOp::CLEAR,
@@ -115,9 +117,11 @@ impl RenderPassDesc {
                 vk::AttachmentStoreOp::DONT_CARE,
                 vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
             ),
-            Role::Depth if self.keep_depth && !ms => {
-                (vk::AttachmentLoadOp::CLEAR, vk::AttachmentStoreOp::STORE, vk::ImageLayout::TRANSFER_SRC_OPTIMAL)
-            }
+            Role::Depth if self.keep_depth && !ms => (
+                vk::AttachmentLoadOp::CLEAR,
+                vk::AttachmentStoreOp::STORE,
+                vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+            ),
             Role::Depth => (
                 vk::AttachmentLoadOp::CLEAR,
                 vk::AttachmentStoreOp::DONT_CARE,
@@ -190,8 +194,8 @@ impl RenderPass {
         }
         // Subpass 1 (picks only) reads the geometry samples and writes one of each.
         let geometry = PassAttachment::GEOMETRY;
-        let input_refs = geometry
-            .map(|a| reference(desc, Some(Role::Pass(a)), vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL));
+        let input_refs =
+            geometry.map(|a| reference(desc, Some(Role::Pass(a)), vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL));
         let pick_refs = geometry.map(|a| reference(desc, Some(Role::PassSingle(a)), color_layout));
         let pick = vk::SubpassDescription::default()
             .pipeline_bind_point(vk::PipelineBindPoint::GRAPHICS)

@@ -92,7 +92,8 @@ impl RenderTarget {
         let framebuffer =
             unsafe { device.raw.create_framebuffer(&info, None) }.map_err(vk_err("vkCreateFramebuffer"))?;
         device.set_name(framebuffer, "framebuffer");
-        let mut target = RenderTarget { pick: None, framebuffer, images, desc: *desc, device: device.clone() };
+        let mut target =
+            RenderTarget { pick: None, framebuffer, images, desc: *desc, device: device.clone() };
         if p.picks() {
             let layout = pick_layout.expect("a pick subpass needs the pick layout");
             let views = PassAttachment::GEOMETRY.map(|a| target.image(Role::Pass(a)).view);

@@ -46,6 +46,42 @@ impl ColorFormat {
         self != ColorFormat::Float32
     }
 
+    /// Turns pixels rendered over a premultiplied transparent background
+    /// ([`crate::scene::ImageSettings::clear_color`]) into straight alpha, in place: each colour
+    /// divided by its alpha (in linear light for sRGB), and 0 where the alpha is 0. Opaque
+    /// pixels are unchanged, bit for bit.
+    pub fn unpremultiply(self, bytes: &mut [u8]) {
+        match self {
+            ColorFormat::Float32 => {
+                for p in bytemuck::cast_slice_mut::<u8, f32>(bytes).chunks_exact_mut(4) {
+                    let a = p[3];
+                    if a != 1.0 {
+                        for c in &mut p[..3] {
+                            *c = if a > 0.0 { *c / a } else { 0.0 };
+                        }
+                    }
+                }
+            }
+            ColorFormat::Unorm8 | ColorFormat::Srgb8 => {
+                for p in bytes.chunks_exact_mut(4) {
+                    let a = p[3];
+                    if a == 255 {
+                        continue;
+                    }
+                    let alpha = a as f32 / 255.0;
+                    for c in &mut p[..3] {
+                        let value = *c as f32 / 255.0;
+                        let straight = match self {
+                            ColorFormat::Srgb8 => srgb_encode(srgb_decode(value) / alpha),
+                            _ => value / alpha,
+                        };
+                        *c = if a == 0 { 0 } else { (straight.clamp(0.0, 1.0) * 255.0).round() as u8 };
+                    }
+                }
+            }
+        }
+    }
+
     /// The pixel format read back from it.
     pub fn pixel_format(self) -> PixelFormat {
         match self {
@@ -158,4 +194,14 @@ impl PassGroups {
             (true, true) => "-gt",
         }
     }
+}
+
+/// The sRGB transfer function, linear → encoded (exact; for host-side conversions).
+pub fn srgb_encode(c: f32) -> f32 {
+    if c <= 0.003_130_8 { 12.92 * c } else { 1.055 * c.powf(1.0 / 2.4) - 0.055 }
+}
+
+/// Its inverse, encoded → linear.
+pub fn srgb_decode(c: f32) -> f32 {
+    if c <= 0.040_45 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }
 }

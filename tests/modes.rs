@@ -207,3 +207,52 @@ fn a_bare_mesh_gets_a_camera_and_lights_that_show_it() {
         }
     }
 }
+
+/// A sphere of one unlit colour (emissive only) over a transparent background.
+fn unlit_over_transparent(color: &str, samples: u32) -> String {
+    format!(
+        "[image]\nwidth = 48\nheight = 48\ncolor = \"{color}\"\nsamples = {samples}\nbackground = [0.9, 0.1, 0.1, 0]\n\
+         [shading]\nterms = [\"emissive\"]\n\
+         [materials.glow]\nemissive = [0.2, 0.4, 0.6]\n\
+         [[objects]]\nmesh = \"sphere\"\nmaterial = \"glow\"\n"
+    )
+}
+
+#[test]
+fn a_transparent_background_gives_straight_alpha() {
+    for (encoding, samples) in [("linear", 1), ("linear", 4), ("srgb", 4)] {
+        let s = scene(&unlit_over_transparent(encoding, samples));
+        let frame = render(&s);
+        let reference = vkshade::reference::render(&s, &Default::default());
+        assert_eq!(frame.color, reference.color, "{encoding} x{samples}: the reference agrees bit for bit");
+        let img = frame.color.as_rgba8().unwrap();
+        let inside = img.get_pixel(24, 24).0;
+        let mut edges = 0;
+        for p in img.pixels().map(|p| p.0) {
+            match p[3] {
+                0 => assert_eq!(p, [0, 0, 0, 0], "nothing where nothing is: {p:?}"),
+                255 => assert_eq!(p, inside, "one colour inside"),
+                _ => {
+                    // Straight: the edge keeps the sphere's colour (premultiplied it would
+                    // darken with coverage, and with the background's red mixed in).
+                    edges += 1;
+                    for c in 0..3 {
+                        let d = (p[c] as i32 - inside[c] as i32).abs();
+                        assert!(d <= 6, "{encoding} x{samples}: edge {p:?} against {inside:?}");
+                    }
+                }
+            }
+        }
+        assert_eq!(edges > 0, samples == 4, "partial alpha only at antialiased edges");
+    }
+}
+
+#[test]
+fn unlit_colours_round_trip_exactly() {
+    let s = scene(&unlit_over_transparent("linear", 1));
+    let img = render(&s).color.as_rgba8().unwrap().clone();
+    let want = [0.2f32, 0.4, 0.6].map(|k| (255.0 * k).round() as u8);
+    let covered: Vec<[u8; 4]> = img.pixels().map(|p| p.0).filter(|p| p[3] == 255).collect();
+    assert!(covered.len() > 500);
+    assert!(covered.iter().all(|p| p[..3] == want), "every covered pixel is round(255·k_e) = {want:?}");
+}

@@ -20,6 +20,7 @@ use super::manifest::{self, Manifest, ManifestLine};
 use super::transforms::{self, TransformsView};
 use super::{FrameFile, FrameSpec, Job, Shard};
 use crate::animation::ApngWriter;
+use crate::attachments::srgb_encode;
 use crate::camera::Projection;
 use crate::error::{Error, InputError, Result};
 use crate::frame::{PixelFormat, PixelView};
@@ -422,7 +423,7 @@ fn to_rgba8(pixels: PixelView, encoding: ColorEncoding) -> Vec<u8> {
                 .flat_map(|p| {
                     let encode = |c: f32, i: usize| {
                         let c = c.clamp(0.0, 1.0);
-                        let c = if i < 3 && encoding == ColorEncoding::Srgb { srgb(c) } else { c };
+                        let c = if i < 3 && encoding == ColorEncoding::Srgb { srgb_encode(c) } else { c };
                         (c * 255.0).round() as u8
                     };
                     [encode(p[0], 0), encode(p[1], 1), encode(p[2], 2), encode(p[3], 3)]
@@ -430,11 +431,6 @@ fn to_rgba8(pixels: PixelView, encoding: ColorEncoding) -> Vec<u8> {
                 .collect()
         }
     }
-}
-
-/// The sRGB transfer function.
-fn srgb(c: f32) -> f32 {
-    if c <= 0.003_130_8 { 12.92 * c } else { 1.055 * c.powf(1.0 / 2.4) - 0.055 }
 }
 
 /// The frames done according to the manifest at `path` and, for a whole-job run, its shards'

@@ -149,7 +149,7 @@ fn render_pipeline(scene: &Scene, options: &RenderOptions, with_band: bool) -> R
         list: &list,
         triangles: &triangles,
         target,
-        background: image.background,
+        background: image.clear_color(),
         with_band,
         read_depth: options.read_depth && image.samples == 1,
     };
@@ -165,10 +165,16 @@ fn render_pipeline(scene: &Scene, options: &RenderOptions, with_band: bool) -> R
         terms: [0, 1, 2, 3].map(|k| out.terms[k].as_deref()),
     };
     let passes = attachments.passes(options.passes);
-    let color = match target {
+    let mut color = match target {
         ColorFormat::Float32 => Pixels::Rgba32F(out.color_f32.expect("float target")),
         _ => Pixels::Rgba8(out.color_u8.expect("8-bit target")),
     };
+    if image.transparent() {
+        match &mut color {
+            Pixels::Rgba32F(img) => target.unpremultiply(bytemuck::cast_slice_mut(img.as_mut())),
+            Pixels::Rgba8(img) => target.unpremultiply(img.as_mut()),
+        }
+    }
     Rendered {
         frame: Frame { color, depth: out.depth, passes },
         coverage: out.coverage,

@@ -37,6 +37,8 @@ pub(crate) struct FrameShape {
     pub format: ColorFormat,
     pub depth: bool,
     pub samples: u32,
+    /// The background is transparent: the colour is turned to straight alpha once read back.
+    pub straight_alpha: bool,
     /// The passes asked for.
     pub passes: Passes,
     pub viewpoint: Viewpoint,
@@ -173,6 +175,12 @@ impl SubmittedFrame {
         let mut slot = self.slot.take().expect("a submitted frame has its slot");
         let waited = slot.commands.wait();
         slot.geometry = None;
+        if let (Ok(()), Some(shape)) = (&waited, slot.shape) {
+            if shape.straight_alpha {
+                let color = slot.color.as_mut().expect("a rendered frame has colour");
+                shape.format.unpremultiply(color.mapped_mut());
+            }
+        }
         let rendered = RenderedFrame { slot: Some(slot), pool: self.pool.clone() };
         waited.map(|()| rendered)
     }

@@ -191,7 +191,7 @@ impl Renderer {
         let pass = desc.pass;
         let target = TargetDesc { width: image.width, height: image.height, pass };
         let mut slot = self.take_slot()?;
-        let clear = Clear { color: image.background.to_array(), depth: DEPTH_CLEAR };
+        let clear = Clear { color: image.clear_color().to_array(), depth: DEPTH_CLEAR };
         let recorded = self.record(&mut slot, gpu, &view, &desc, &target, clear);
         match recorded.and_then(|()| slot.commands.submit()) {
             Ok(()) => {
@@ -202,6 +202,7 @@ impl Renderer {
                     format,
                     depth: pass.keep_depth,
                     samples,
+                    straight_alpha: image.transparent(),
                     passes: options.passes.with(Pass::Color),
                     viewpoint: Viewpoint::of(&scene.camera),
                 };

@@ -68,6 +68,26 @@ pub struct ImageSettings {
     pub color: ColorEncoding,
 }
 
+impl ImageSettings {
+    /// Whether the background is (partly) transparent: then the frame's alpha is coverage
+    /// and its colour is straight, not premultiplied ([`ImageSettings::clear_color`]).
+    pub fn transparent(&self) -> bool {
+        self.background.w < 1.0
+    }
+
+    /// The value the colour target is cleared to: the background premultiplied by its alpha,
+    /// so that a 4-sample resolve averages premultiplied colours; the frame is then turned
+    /// back to straight alpha ([`crate::attachments::ColorFormat::unpremultiply`]). An opaque
+    /// background is cleared to as it is.
+    pub fn clear_color(&self) -> Vec4 {
+        if self.transparent() {
+            (self.background.truncate() * self.background.w).extend(self.background.w)
+        } else {
+            self.background
+        }
+    }
+}
+
 /// How computed values become 8-bit pixels.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ColorEncoding {

@@ -96,6 +96,13 @@ impl Buffer {
         &slice.expect("only host-visible buffers are mapped")[..self.size as usize]
     }
 
+    /// The mapped bytes, writable (host-visible buffers only).
+    pub fn mapped_mut(&mut self) -> &mut [u8] {
+        let size = self.size as usize;
+        let slice = self.allocation.as_mut().and_then(Allocation::mapped_slice_mut);
+        &mut slice.expect("only host-visible buffers are mapped")[..size]
+    }
+
     /// Copies `bytes` to the start of an `Upload` buffer.
     pub fn write(&mut self, bytes: &[u8]) {
         self.write_at(0, bytes);

@@ -36,6 +36,10 @@
 //!   and draws, built per frame on the CPU and written into a frame slot) and the frame's (a
 //!   pool of slots: command buffer, fence, target, readback; `submit` returns at once). One
 //!   upload draws any number of views.
+//! - **Passes from the same draw** ([`passes`]): a set of passes travels with the render
+//!   options into the render pass (which colour attachments), the target (their images) and
+//!   the readback (their buffers); labels and geometry are never averaged (the first covered
+//!   sample), colour and the terms are resolved.
 //! - **Many images from one run** ([`job`]): views × sweeps of scene values by key path, frames
 //!   in flight, encoding on worker threads with a bounded queue, a manifest, resumable and
 //!   sharded (Slurm arrays, Kubernetes Indexed Jobs).

@@ -625,3 +625,22 @@ fn passes_that_cannot_go_where_asked_are_refused_before_rendering() {
     let scene = with_scene("cli-passes-bad-file", &format!("{OBJECT}[output]\npasses = [\"normals\"]\n"));
     fails(&scene, &["scene.toml"], &["scene.toml:4", "output.passes", "unknown pass `normals`"]);
 }
+
+#[test]
+fn the_cpu_reference_writes_the_same_pass_files_byte_for_byte() {
+    let dir = common::scratch("cli-passes-cpu");
+    for (out, extra) in [("gpu.exr", None), ("cpu.exr", Some("--cpu"))] {
+        let mut args = vec!["render", "--validate", "-o", out, "--passes", "all", "--size", "96x64"];
+        args.extend(extra);
+        let o = vkshade(&args, &dir);
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    let (gpu, cpu) = (std::fs::read(dir.join("gpu.exr")).unwrap(), std::fs::read(dir.join("cpu.exr")).unwrap());
+    assert_eq!(exr_channels(&dir.join("gpu.exr")), exr_channels(&dir.join("cpu.exr")));
+    let tier = common::with_renderer(|r| vkshade::conformance::Tier::for_device(r.adapter()));
+    if tier == vkshade::conformance::Tier::Exact {
+        assert!(gpu == cpu, "lavapipe 22.3 and the reference agree on every pass, 4 samples included");
+    } else {
+        eprintln!("note: not lavapipe 22.3, so the files are not compared byte for byte (the conformance suite's tolerant tier compares the passes)");
+    }
+}

@@ -3,7 +3,8 @@
 //! [`instance`] (loader, instance, validation messenger in [`debug`]) → [`adapter`] (physical
 //! devices and the choice among them) → [`device`] (logical device, queue, allocator) →
 //! [`memory`] (buffers, images) and [`upload`] (staging) → [`render_pass`] and [`target`]
-//! (offscreen images, framebuffer) → [`shader`], [`pipeline`], [`pipeline_cache`] →
+//! (offscreen images, framebuffer) → [`shader`], [`pipeline`], [`pick`] (the subpass that picks
+//! one sample of the labels), [`pipeline_cache`] →
 //! [`descriptors`] → [`commands`] (record, submit, wait) with [`encoder`] (the safe recording
 //! of draws, copies and barriers, readback included). Pure translations live in [`conv`].
 //!

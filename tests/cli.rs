@@ -635,12 +635,15 @@ fn the_cpu_reference_writes_the_same_pass_files_byte_for_byte() {
         let o = vkshade(&args, &dir);
         assert!(o.status.success(), "{}", stderr(&o));
     }
-    let (gpu, cpu) = (std::fs::read(dir.join("gpu.exr")).unwrap(), std::fs::read(dir.join("cpu.exr")).unwrap());
+    let (gpu, cpu) =
+        (std::fs::read(dir.join("gpu.exr")).unwrap(), std::fs::read(dir.join("cpu.exr")).unwrap());
     assert_eq!(exr_channels(&dir.join("gpu.exr")), exr_channels(&dir.join("cpu.exr")));
     let tier = common::with_renderer(|r| vkshade::conformance::Tier::for_device(r.adapter()));
     if tier == vkshade::conformance::Tier::Exact {
         assert!(gpu == cpu, "lavapipe 22.3 and the reference agree on every pass, 4 samples included");
     } else {
-        eprintln!("note: not lavapipe 22.3, so the files are not compared byte for byte (the conformance suite's tolerant tier compares the passes)");
+        eprintln!(
+            "note: not lavapipe 22.3, so the files are not compared byte for byte (the conformance suite's tolerant tier compares the passes)"
+        );
     }
 }

@@ -489,3 +489,38 @@ fn every_camera_form_is_a_flag_too_and_renders_as_the_scene_files_camera() {
         assert!(err.contains(needle), "{flags:?}: {err}");
     }
 }
+
+#[test]
+fn an_orbit_with_passes_writes_each_pass_and_lists_depth_and_mask_for_nerfstudio() {
+    let dir = scratch("job-passes");
+    let mut args = ORBIT.to_vec();
+    args.extend([
+        "-o",
+        "out/{view:03}-{pass}.npy",
+        "--passes",
+        "color,depth,mask",
+        "--transforms",
+        "out/t.json",
+    ]);
+    render(&dir, &args);
+    let out = files(&dir.join("out"));
+    assert_eq!(out.keys().filter(|k| k.ends_with(".npy")).count(), 18, "{:?}", out.keys());
+    let t: serde_json::Value = serde_json::from_slice(&out["t.json"]).unwrap();
+    let frame = &t["frames"][2];
+    assert_eq!(frame["file_path"], "002-color.npy");
+    assert_eq!(frame["depth_file_path"], "002-depth.npy");
+    assert!(frame.get("mask_path").is_none(), "nerfstudio reads masks as images: a .npy mask is not listed");
+    // Shards write the same files, byte for byte.
+    let whole = out;
+    let sharded = scratch("job-passes-shards");
+    for i in 0..2 {
+        let mut a = args.clone();
+        let shard = format!("{i}/2");
+        a.extend(["--shard", shard.as_str()]);
+        render(&sharded, &a);
+    }
+    let parts = files(&sharded.join("out"));
+    for (name, bytes) in whole.iter().filter(|(k, _)| k.ends_with(".npy")) {
+        assert!(parts.get(name) == Some(bytes), "{name} differs between the whole job and its shards");
+    }
+}

@@ -24,7 +24,8 @@ use crate::attachments::srgb_encode;
 use crate::camera::Projection;
 use crate::error::{Error, InputError, Result};
 use crate::frame::{PixelFormat, PixelView};
-use crate::passes::{Pass, PassImage};
+use crate::output::OutputKind;
+use crate::passes::{Pass, PassImage, Passes};
 use crate::renderer::{GpuScene, RenderedFrame, Renderer};
 use crate::scene::keys::MeshCache;
 use crate::scene::{ColorEncoding, Scene};
@@ -67,8 +68,8 @@ pub enum Event<'a> {
     /// Before the first frame: the frames this run renders, and those skipped as done.
     Started { total: usize, skipped: usize },
     /// A frame's pixels, before they are encoded (in memory, read in place from the GPU's
-    /// readback buffer).
-    Rendered { frame: &'a FrameSpec, scene: &'a Scene, pixels: PixelView<'a> },
+    /// readback buffer), and the whole frame for its other passes ([`RenderedFrame::pass`]).
+    Rendered { frame: &'a FrameSpec, scene: &'a Scene, pixels: PixelView<'a>, rendered: &'a RenderedFrame },
     /// A frame is finished: its files are written and its manifest line appended.
     Written { line: &'a ManifestLine },
     /// A frame failed.
@@ -302,7 +303,12 @@ impl Render<'_> {
         let index = p.frame.index;
         let rendered = p.submitted.wait().map_err(|e| Done::Failed(index, e))?;
         let render_ms = p.started.elapsed().as_secs_f64() * 1e3;
-        on_event(Event::Rendered { frame: &p.frame, scene: &p.scene, pixels: rendered.color() });
+        on_event(Event::Rendered {
+            frame: &p.frame,
+            scene: &p.scene,
+            pixels: rendered.color(),
+            rendered: &rendered,
+        });
         let files = self.job.files_for(&p.frame);
         let line = ManifestLine {
             frame: index,
@@ -625,7 +631,17 @@ fn transforms_views(job: &Job, meshes: &mut MeshCache) -> Result<Vec<TransformsV
         let image = job
             .path_for(&frame)
             .ok_or_else(|| InputError::new("transforms needs [output] path: the images it lists"))?;
-        let file_path = transforms::relative_path(Path::new(&image), &dir).unwrap_or(image);
+        let relative = |path: String| transforms::relative_path(Path::new(&path), &dir).unwrap_or(path);
+        let file_path = relative(image);
+        // nerfstudio reads a depth `.npy` in scene units and a mask image beside each frame.
+        let files = job.files_for(&frame);
+        let single = |pass: Pass, kind: OutputKind| {
+            let f =
+                files.iter().find(|f| f.passes == Passes::NONE.with(pass) && f.kind == kind && !f.preview)?;
+            Some(relative(f.path.clone())).filter(|p| *p != file_path)
+        };
+        let (depth_file_path, mask_path) =
+            (single(Pass::Depth, OutputKind::Npy), single(Pass::Mask, OutputKind::Png));
         let c2w = scene.camera.camera_to_world_opengl().transpose().to_cols_array_2d();
         views.push(TransformsView {
             file_path,
@@ -640,6 +656,8 @@ fn transforms_views(job: &Job, meshes: &mut MeshCache) -> Result<Vec<TransformsV
                 Projection::Perspective { fov_y_degrees } => Some(f64::from(fov_y_degrees)),
                 _ => None,
             },
+            depth_file_path,
+            mask_path,
         });
     }
     Ok(views)

@@ -61,6 +61,10 @@ pub struct TransformsView {
     /// rendered the frame with. Other tools ignore the key; vkshade reads it back to rebuild
     /// that camera exactly (K alone gives the same image only to a rounding of the matrix).
     pub fov_y_degrees: Option<f64>,
+    /// nerfstudio's optional `depth_file_path` (a `.npy` of the depth pass, scene units) and
+    /// `mask_path` (a PNG of the mask pass), relative like `file_path`.
+    pub depth_file_path: Option<String>,
+    pub mask_path: Option<String>,
 }
 
 /// A transforms.json, read.
@@ -137,7 +141,21 @@ fn read_frame(
     let camera_to_world = rigid_matrix(matrix).map_err(|m| (key("transform_matrix"), m))?;
     let (fx, fy, cx, cy, width, height) = intrinsics(&lens, top, size).map_err(|(k, m)| (key(k), m))?;
     let fov_y_degrees = lens.fov_y.or(top.fov_y);
-    Ok(TransformsView { file_path, fx, fy, cx, cy, width, height, camera_to_world, fov_y_degrees })
+    let path = |key: &str| frame.get(key).and_then(|v| v.as_str()).map(str::to_string);
+    let (depth_file_path, mask_path) = (path("depth_file_path"), path("mask_path"));
+    Ok(TransformsView {
+        file_path,
+        fx,
+        fy,
+        cx,
+        cy,
+        width,
+        height,
+        camera_to_world,
+        fov_y_degrees,
+        depth_file_path,
+        mask_path,
+    })
 }
 
 /// The intrinsics one level (top or frame) gives.
@@ -382,6 +400,10 @@ struct FileOut<'a> {
 #[derive(Serialize)]
 struct FrameOut<'a> {
     file_path: &'a str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    depth_file_path: Option<&'a str>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    mask_path: Option<&'a str>,
     transform_matrix: [[f64; 4]; 4],
     #[serde(flatten, skip_serializing_if = "Option::is_none")]
     lens: Option<LensOut>,
@@ -401,6 +423,8 @@ pub fn write(views: &[TransformsView]) -> String {
         .iter()
         .map(|v| FrameOut {
             file_path: &v.file_path,
+            depth_file_path: v.depth_file_path.as_deref(),
+            mask_path: v.mask_path.as_deref(),
             transform_matrix: v.camera_to_world,
             lens: per_frame.then(|| LensOut::of(v)),
         })

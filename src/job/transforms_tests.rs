@@ -184,6 +184,8 @@ fn views(shared: bool) -> Vec<TransformsView> {
                 height: 480,
                 camera_to_world: orbit(f32::from(i) * 0.7, 0.3),
                 fov_y_degrees: shared.then_some(30.0),
+                depth_file_path: (i == 1).then(|| format!("frames/{i:03}-depth.npy")),
+                mask_path: (i == 2).then(|| format!("frames/{i:03}-mask.png")),
             }
         })
         .collect()
@@ -206,6 +208,9 @@ fn what_vkshade_writes_it_reads_back_bit_for_bit() {
         }
         assert_eq!(json["frames"][0]["cx"].as_f64().or(json["cx"].as_f64()), Some(320.0), "corner-based");
         assert_eq!(json["frames"][2]["file_path"], "frames/002.png");
+        assert_eq!(json["frames"][1]["depth_file_path"], "frames/001-depth.npy", "nerfstudio's key");
+        assert_eq!(json["frames"][2]["mask_path"], "frames/002-mask.png");
+        assert!(json["frames"][0].get("depth_file_path").is_none(), "only where there is one");
     }
 }
 

@@ -3,7 +3,8 @@
 //!
 //! Stages: setup (instance + device), pipeline creation with a cold and a warm pipeline
 //! cache, mesh load (OBJ parse + normals), upload, steady-state frame (render + readback) next
-//! to an unlit unlit pipeline drawing the same mesh, the CPU reference rendering the
+//! to an unlit pipeline drawing the same mesh and to the same frame with every pass (and the
+//! time to make the pass images from its readback), the CPU reference rendering the
 //! same frame, PNG encode, and the whole `vkshade render` command as a child process; then a
 //! batch of orbit views written as PNGs by one job and by one process per view ([`batch`]);
 //! then every pass of a made-up frame written as EXR, `.npy` and PNG ([`files`]).
@@ -18,6 +19,7 @@ use std::time::{Duration, Instant};
 use vkshade::error::{Error, Result};
 use vkshade::frame::RenderOptions;
 use vkshade::output;
+use vkshade::passes::{Pass, Passes};
 use vkshade::renderer::{Renderer, RendererDesc};
 use vkshade::scene::Scene;
 use vkshade::shading::Interpolation;
@@ -85,13 +87,10 @@ pub fn run_with(args: &BenchArgs, exe: &Path) -> Result<()> {
         let upload = median(runs, || renderer.prepare(&scene).map(drop))?;
         let gpu = renderer.prepare(&scene)?;
         let (cold, warm) = pipeline_times(&desc, &scene, &options, &scratch.join(format!("{mode:?}")), runs)?;
-        let (frame, frame_unlit) = if mode == Interpolation::Faceted {
-            renderer.draw(&gpu, &scene, &options)?;
-            (median(runs, || renderer.draw(&gpu, &scene, &options).map(drop))?, None)
-        } else {
-            let (shaded, unlit) = interleaved(runs, &mut renderer, &gpu, &scene, &options)?;
-            (shaded, Some(unlit))
-        };
+        let frames = interleaved(runs, &mut renderer, &gpu, &scene, &options)?;
+        let frame = frames.color;
+        let pass_images =
+            median_of((0..runs).map(|_| pass_images(&mut renderer, &gpu, &scene)).collect::<Result<_>>()?);
         let reference = median(runs, || {
             vkshade::reference::render(&scene, &options);
             Ok(())
@@ -105,7 +104,7 @@ pub fn run_with(args: &BenchArgs, exe: &Path) -> Result<()> {
         println!("  pipeline, cold cache           {}", ms(cold));
         println!("  pipeline, warm cache           {}", ms(warm));
         println!("  upload                         {}", ms(upload));
-        match frame_unlit {
+        match frames.unlit {
             Some(c) => println!(
                 "  frame (render + readback)      {}   unlit pipeline {}   ratio {:.2}",
                 ms(frame),
@@ -114,6 +113,12 @@ pub fn run_with(args: &BenchArgs, exe: &Path) -> Result<()> {
             ),
             None => println!("  frame (render + readback)      {}", ms(frame)),
         }
+        println!(
+            "  frame, all passes              {}   ratio to colour only {:.2}",
+            ms(frames.all_passes),
+            frames.all_passes.as_secs_f64() / frame.as_secs_f64()
+        );
+        println!("  pass images from the readback  {}", ms(pass_images));
         println!(
             "  CPU reference frame            {}   ratio to the device's frame {:.2}",
             ms(reference),
@@ -145,28 +150,67 @@ pub fn run_with(args: &BenchArgs, exe: &Path) -> Result<()> {
     Ok(())
 }
 
-/// Median frame times of the scene's pipeline and of the unlit one, drawn
-/// alternately so that a change in the machine's load affects both alike.
+/// Median steady-state frame times (submit, render, read back, wait: no copy out of the
+/// readback memory), of each kind of frame a mode can draw.
+struct FrameTimes {
+    /// The scene's pipeline, colour only.
+    color: Duration,
+    /// The unlit pipeline (colour only) drawing the same mesh: the baseline of the smooth
+    /// modes, none for faceted.
+    unlit: Option<Duration>,
+    /// The scene's pipeline with every pass.
+    all_passes: Duration,
+}
+
+/// [`FrameTimes`], the kinds of frame drawn in turn so that a change in the machine's load
+/// affects them all alike.
 fn interleaved(
     runs: usize,
     renderer: &mut Renderer,
     gpu: &vkshade::renderer::GpuScene,
     scene: &Scene,
     options: &RenderOptions,
-) -> Result<(Duration, Duration)> {
+) -> Result<FrameTimes> {
     let shaded = Program::Shaded(scene.shading.interpolation);
-    let mut draw = |program| renderer.submit_program(gpu, scene, options, program)?.wait().map(drop);
-    draw(shaded)?;
-    draw(Program::Unlit)?;
-    let (mut shaded_times, mut unlit_times) = (Vec::new(), Vec::new());
+    let all = RenderOptions { passes: Passes::all(), ..*options };
+    let mut kinds = vec![(shaded, *options), (shaded, all)];
+    if scene.shading.interpolation != Interpolation::Faceted {
+        kinds.push((Program::Unlit, *options));
+    }
+    let mut draw = |(program, options): (Program, RenderOptions)| {
+        renderer.submit_program(gpu, scene, &options, program)?.wait().map(drop)
+    };
+    let mut times = vec![Vec::with_capacity(runs); kinds.len()];
     for _ in 0..runs {
-        for (program, times) in [(shaded, &mut shaded_times), (Program::Unlit, &mut unlit_times)] {
+        for (&kind, times) in kinds.iter().zip(&mut times) {
+            // The renderer reuses one frame slot, which remakes its target and readback
+            // buffers when the attachments change: an untimed frame first refits it, so that
+            // the timed one is steady-state.
+            draw(kind)?;
             let start = Instant::now();
-            draw(program)?;
+            draw(kind)?;
             times.push(start.elapsed());
         }
     }
-    Ok((median_of(shaded_times), median_of(unlit_times)))
+    let mut medians = times.into_iter().map(median_of);
+    let (color, all_passes) = (medians.next().expect("colour"), medians.next().expect("all passes"));
+    Ok(FrameTimes { color, unlit: medians.next(), all_passes })
+}
+
+/// Renders every pass and makes each pass's image from the readback
+/// ([`vkshade::renderer::RenderedFrame::pass`]), timing only the making.
+fn pass_images(
+    renderer: &mut Renderer,
+    gpu: &vkshade::renderer::GpuScene,
+    scene: &Scene,
+) -> Result<Duration> {
+    let options = RenderOptions { passes: Passes::all(), ..RenderOptions::default() };
+    let frame = renderer.submit(gpu, scene, &options)?.wait()?;
+    let start = Instant::now();
+    for pass in Passes::all().without(Pass::Color).iter() {
+        std::hint::black_box(frame.pass(pass).expect("asked for"));
+    }
+    Ok(start.elapsed())
 }
 
 /// Median pipeline-creation time with an empty cache directory, then with the one it filled.

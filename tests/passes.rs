@@ -721,7 +721,13 @@ fn an_emissive_only_material_round_trips_exactly() {
                     );
                 }
                 let emissive = at(&frame, Pass::Emissive, x, y);
-                if emissive != k_e {
+                // Gouraud interpolates the per-vertex k_e, and perspective-correct weights in
+                // f32 do not sum to exactly 1: a constant comes back within a few ULP (the
+                // reference agrees bit for bit: tests/conformance.rs). Per triangle and per
+                // pixel it is k_e itself.
+                let ulps = if mode == Interpolation::Gouraud { 4.0 } else { 0.0 };
+                let near = (0..3).all(|k| (emissive[k] - k_e[k]).abs() <= ulps * f32::EPSILON * k_e[k]);
+                if !near {
                     off += 1;
                     let error = (0..3).map(|k| (emissive[k] - k_e[k]).abs()).fold(0.0, f32::max);
                     if error > worst.0 {
@@ -738,7 +744,7 @@ fn an_emissive_only_material_round_trips_exactly() {
             }
         }
     }
-    assert!(wrong.is_empty(), "the emissive pass is not k_e = {k_e:?} exactly:\n{}", wrong.join("\n"));
+    assert!(wrong.is_empty(), "the emissive pass is not k_e = {k_e:?}:\n{}", wrong.join("\n"));
 }
 
 // ---------------------------------------------------------------------------------------

@@ -58,6 +58,7 @@ pub mod compare;
 pub mod conformance;
 pub(crate) mod draw;
 pub mod error;
+pub mod explain;
 pub(crate) mod fmath;
 pub mod frame;
 pub(crate) mod gpu_types;

@@ -2,7 +2,7 @@
 //! positions, object and material IDs, coverage, and each term of the shading equation — all
 //! from the same draw, aligned pixel for pixel.
 //!
-//! A [`Passes`] set travels with [`crate::RenderOptions`] into the render pass (which colour
+//! A [`Passes`] set travels with [`crate::frame::RenderOptions`] into the render pass (which colour
 //! attachments exist), the target (their images) and the readback (their buffers); the frame
 //! comes back with one [`PassImage`] per pass asked for. How each is made:
 //!
@@ -352,7 +352,10 @@ impl Viewpoint {
     /// The viewpoint of `camera`.
     pub fn of(camera: &crate::camera::Camera) -> Viewpoint {
         let forward = -camera.orientation().z_axis;
-        Viewpoint { eye: camera.eye().as_dvec3().to_array(), forward: forward.as_dvec3().normalize().to_array() }
+        Viewpoint {
+            eye: camera.eye().as_dvec3().to_array(),
+            forward: forward.as_dvec3().normalize().to_array(),
+        }
     }
 
     /// Distance of `p` along the view axis, and from the eye, in f64 rounded once to f32.

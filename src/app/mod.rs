@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use clap::{Parser, Subcommand, ValueEnum};
 
 mod bench;
+mod explain;
 mod progress;
 mod render;
 
@@ -44,6 +45,9 @@ pub enum Command {
     Check(CheckArgs),
     /// Time each stage of a render (setup, upload, frame, encode, whole command).
     Bench(bench::BenchArgs),
+    /// Explain the shading model in one labelled sheet: faceted, Gouraud and Phong columns;
+    /// rows emissive, + ambient, + diffuse, + specular, then each term alone (--sweep: per value).
+    Explain(explain::ExplainArgs),
 }
 
 /// `--mode`: an interpolation mode by its scene-file name.
@@ -157,6 +161,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Compare(args) => compare(&args),
         Command::Check(args) => check(&args),
         Command::Bench(args) => bench::run(&args),
+        Command::Explain(args) => explain::run(&args),
     }
 }
 

@@ -25,6 +25,8 @@
 
 use std::fmt;
 
+use crate::attachments::DEPTH_CLEAR;
+
 /// One render pass.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Pass {
@@ -388,6 +390,8 @@ pub(crate) struct Attachments<'a> {
     pub height: u32,
     pub samples: u32,
     pub viewpoint: Viewpoint,
+    /// The D32 depth buffer (single-sample): where it is still the clear value, no triangle is.
+    pub depth: Option<&'a [f32]>,
     pub position: Option<&'a [f32]>,
     pub normal: Option<&'a [f32]>,
     /// Object ID, material ID, covered samples, 0.
@@ -400,14 +404,25 @@ impl Attachments<'_> {
     /// The image of `pass` (not colour), or `None` if its attachment was not rendered.
     pub fn pass(&self, pass: Pass) -> Option<PassImage> {
         let n = self.width as usize * self.height as usize;
-        let rgb = |v: &[f32]| -> Vec<f32> { v.chunks_exact(4).flat_map(|c| [c[0], c[1], c[2]]).collect() };
+        // Where no triangle is — the depth buffer's clear value (1 sample), object 0 (4
+        // samples) — a value is the background's: the device clears no pass attachment but the
+        // 4-sample IDs and terms.
+        let covered = |i: usize| match (self.samples, self.depth, self.ids) {
+            (1, Some(depth), _) => depth[i] < DEPTH_CLEAR,
+            (1, None, _) => panic!("single-sample passes need the depth buffer for their coverage"),
+            (_, _, Some(ids)) => ids[4 * i] != 0,
+            (_, _, None) => true, // 4-sample terms alone: cleared and resolved
+        };
+        let rgb = |v: &[f32]| -> Vec<f32> {
+            let pixel = |(i, c): (usize, &[f32])| if covered(i) { [c[0], c[1], c[2]] } else { [0.0; 3] };
+            v.chunks_exact(4).enumerate().flat_map(pixel).collect()
+        };
         let ids = || self.ids.map(|ids| ids.chunks_exact(4));
         let data = match pass {
             Pass::Color => return None,
             Pass::Depth | Pass::Distance => {
-                let (positions, ids) = (self.position?, self.ids?);
-                let values = positions.chunks_exact(4).zip(ids.chunks_exact(4)).map(|(p, id)| {
-                    if id[0] == 0 {
+                let values = self.position?.chunks_exact(4).enumerate().map(|(i, p)| {
+                    if !covered(i) {
                         return f32::INFINITY;
                     }
                     let (along, distance) = self.viewpoint.depth_and_distance(p);
@@ -417,9 +432,19 @@ impl Attachments<'_> {
             }
             Pass::Normal => PassData::F32(rgb(self.normal?)),
             Pass::Position => PassData::F32(rgb(self.position?)),
-            Pass::ObjectId => PassData::U32(ids()?.map(|id| id[0]).collect()),
-            Pass::MaterialId => PassData::U32(ids()?.map(|id| id[1]).collect()),
-            Pass::Mask => PassData::F32(ids()?.map(|id| id[2] as f32 / self.samples as f32).collect()),
+            Pass::ObjectId | Pass::MaterialId | Pass::Mask => {
+                let channel = match pass {
+                    Pass::ObjectId => 0,
+                    Pass::MaterialId => 1,
+                    _ => 2,
+                };
+                let values = ids()?.enumerate().map(|(i, id)| if covered(i) { id[channel] } else { 0 });
+                if pass == Pass::Mask {
+                    PassData::F32(values.map(|n| n as f32 / self.samples as f32).collect())
+                } else {
+                    PassData::U32(values.collect())
+                }
+            }
             Pass::Emissive | Pass::Ambient | Pass::Diffuse | Pass::Specular => {
                 let k = Pass::TERMS.iter().position(|&t| t == pass).expect("a term");
                 // `+ 0.0` makes −0 +0: a sum's sign of zero depends on an order of operations

@@ -32,7 +32,7 @@
 //! a Mesa upgrade, a shader edit or another CPU (`rsqrtps` differs between vendors) can move
 //! single LSBs. Denormals: llvmpipe runs its shaders and triangle setup with the CPU's FTZ
 //! and DAZ bits set (measured: the vertex stage flushes too, whatever the source comments
-//! say), and so does the reference ([`crate::fmath::DenormalsFlushed`]) — visible only in
+//! say), and so does the reference (`fmath::DenormalsFlushed`) — visible only in
 //! the unclamped term passes, where a specular term of 1e-39 would otherwise survive.
 //!
 //! Work is split into 64×64-pixel tiles rendered in parallel (rayon); every tile sees the
@@ -151,7 +151,8 @@ fn render_pipeline(scene: &Scene, options: &RenderOptions, with_band: bool) -> R
         target,
         background: image.clear_color(),
         with_band,
-        read_depth: options.read_depth && image.samples == 1,
+        // The passes' coverage, single-sample (as on the device).
+        read_depth: (options.read_depth || groups != PassGroups::NONE) && image.samples == 1,
     };
     let out = tiles.run();
     let attachments = Attachments {
@@ -159,6 +160,7 @@ fn render_pipeline(scene: &Scene, options: &RenderOptions, with_band: bool) -> R
         height: image.height,
         samples: image.samples,
         viewpoint: Viewpoint::of(&scene.camera),
+        depth: out.depth.as_deref(),
         position: out.position.as_deref(),
         normal: out.normal.as_deref(),
         ids: out.ids.as_deref(),
@@ -176,7 +178,7 @@ fn render_pipeline(scene: &Scene, options: &RenderOptions, with_band: bool) -> R
         }
     }
     Rendered {
-        frame: Frame { color, depth: out.depth, passes },
+        frame: Frame { color, depth: out.depth.filter(|_| options.read_depth), passes },
         coverage: out.coverage,
         edge_band: out.edge_band,
         clipped,

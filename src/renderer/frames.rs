@@ -237,11 +237,17 @@ impl RenderedFrame {
             .iter()
             .find(|(b, _)| *b == PassAttachment::Ids)
             .map(|(_, b)| bytemuck::cast_slice::<u8, u32>(b.mapped()));
+        let depth = slot
+            .depth
+            .as_ref()
+            .filter(|_| shape.samples == 1)
+            .map(|b| bytemuck::cast_slice::<u8, f32>(b.mapped()));
         Attachments {
             width: shape.width,
             height: shape.height,
             samples: shape.samples,
             viewpoint: shape.viewpoint,
+            depth,
             position: floats(PassAttachment::Position),
             normal: floats(PassAttachment::Normal),
             ids,

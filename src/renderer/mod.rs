@@ -200,7 +200,7 @@ impl Renderer {
                     width: image.width,
                     height: image.height,
                     format,
-                    depth: pass.keep_depth,
+                    depth: options.read_depth && samples == 1,
                     samples,
                     straight_alpha: image.transparent(),
                     passes: options.passes.with(Pass::Color),
@@ -305,12 +305,12 @@ impl Renderer {
 fn pipeline_desc(scene: &Scene, options: &RenderOptions, program: Program) -> PipelineDesc {
     let image = &scene.image;
     let format = ColorFormat::new(options.format, image.color);
-    let keep_depth = options.read_depth && image.samples == 1;
     // The unlit baseline draws colour only.
     let groups = match program {
         Program::Shaded(_) => PassGroups::for_passes(options.passes),
         Program::Unlit => PassGroups::NONE,
     };
+    let keep_depth = image.samples == 1 && (options.read_depth || groups != PassGroups::NONE);
     let pass = RenderPassDesc { color_format: format, samples: image.samples, keep_depth, groups };
     let constants = crate::view::shader_constants(scene, format.clamps());
     PipelineDesc { program, cull: scene.shading.cull, constants, pass }

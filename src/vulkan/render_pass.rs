@@ -22,7 +22,8 @@ pub struct RenderPassDesc {
     pub color_format: ColorFormat,
     /// 1 or 4.
     pub samples: u32,
-    /// Store depth and leave it ready to copy (single-sample only).
+    /// Store depth and leave it ready to copy (single-sample only): asked for, or the coverage
+    /// of single-sample passes.
     pub keep_depth: bool,
     /// The pass attachments beyond colour and depth.
     pub groups: PassGroups,
@@ -100,6 +101,17 @@ impl RenderPassDesc {
     fn description(&self, role: Role) -> vk::AttachmentDescription {
         let ms = self.multisampled();
         let (format, samples) = self.image_format(role);
+        // Which pixels no triangle covers the frame reads from the depth buffer (single
+        // sample) or the IDs (4 samples), and gives them the background's values: so no pass
+        // attachment is cleared but the 4-sample IDs and terms (which a sample without a
+        // triangle must add zeros to). lavapipe clears all attachments at once only when they
+        // share one clear value, one by one otherwise (as long as drawing them).
+        let cleared = match role {
+            Role::Pass(PassAttachment::Position | PassAttachment::Normal) => false,
+            Role::Pass(_) => ms,
+            _ => true,
+        };
+        let clear = if cleared { vk::AttachmentLoadOp::CLEAR } else { vk::AttachmentLoadOp::DONT_CARE };
         let (load, store, final_layout) = match role {
             Role::Color | Role::Pass(_) if !ms => (
                 vk::AttachmentLoadOp::CLEAR,
@@ -112,11 +124,9 @@ impl RenderPassDesc {
                 vk::AttachmentStoreOp::DONT_CARE,
                 vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
             ),
-            Role::Color | Role::Pass(_) => (
-                vk::AttachmentLoadOp::CLEAR,
-                vk::AttachmentStoreOp::DONT_CARE,
-                vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
-            ),
+            Role::Color | Role::Pass(_) => {
+                (clear, vk::AttachmentStoreOp::DONT_CARE, vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+            }
             Role::Depth if self.keep_depth && !ms => (
                 vk::AttachmentLoadOp::CLEAR,
                 vk::AttachmentStoreOp::STORE,

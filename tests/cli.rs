@@ -601,7 +601,9 @@ fn scene_file_passes_and_the_manifest_lists_every_file() {
         assert!(dir.join("f").join(f).exists(), "{f}");
     }
     let manifest = std::fs::read_to_string(dir.join("f/manifest.jsonl")).unwrap();
-    let first: serde_json::Value = serde_json::from_str(manifest.lines().next().unwrap()).unwrap();
+    let lines: Vec<serde_json::Value> = manifest.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    // Lines come in the order frames finish, which encoders may swap.
+    let first = lines.iter().find(|l| l["frame"] == 0).expect("frame 0 is listed");
     assert_eq!(first["files"], serde_json::json!(["0-depth.npy", "0-object_id.npy"]));
     // Resuming finds every file and renders nothing.
     let o = vkshade(&["render", "scene.toml", "--resume"], &dir);

@@ -404,18 +404,36 @@ impl Attachments<'_> {
     /// The image of `pass` (not colour), or `None` if its attachment was not rendered.
     pub fn pass(&self, pass: Pass) -> Option<PassImage> {
         let n = self.width as usize * self.height as usize;
+        let term = |pass: Pass| Pass::TERMS.iter().position(|&t| t == pass);
+        let rendered = match pass {
+            Pass::Color => false,
+            Pass::Depth | Pass::Distance | Pass::Position => self.position.is_some(),
+            Pass::Normal => self.normal.is_some(),
+            Pass::ObjectId | Pass::MaterialId | Pass::Mask => self.ids.is_some(),
+            _ => term(pass).is_some_and(|k| self.terms[k].is_some()),
+        };
+        if !rendered {
+            return None;
+        }
         // Where no triangle is — the depth buffer's clear value (1 sample), object 0 (4
         // samples) — a value is the background's: the device clears no pass attachment but the
         // 4-sample IDs and terms.
-        let covered = |i: usize| match (self.samples, self.depth, self.ids) {
-            (1, Some(depth), _) => depth[i] < DEPTH_CLEAR,
+        let covered: Vec<bool> = match (self.samples, self.depth, self.ids) {
+            (1, Some(depth), _) => depth.iter().map(|&z| z < DEPTH_CLEAR).collect(),
             (1, None, _) => panic!("single-sample passes need the depth buffer for their coverage"),
-            (_, _, Some(ids)) => ids[4 * i] != 0,
-            (_, _, None) => true, // 4-sample terms alone: cleared and resolved
+            (_, _, Some(ids)) => ids.iter().step_by(4).map(|&id| id != 0).collect(),
+            (_, _, None) => vec![true; n], // 4-sample terms alone: cleared and resolved
         };
+        let covered = |i: usize| covered[i];
+        // RGB of the covered pixels' RGBA, 0 elsewhere; `+ 0.0` turns −0 into +0.
         let rgb = |v: &[f32]| -> Vec<f32> {
-            let pixel = |(i, c): (usize, &[f32])| if covered(i) { [c[0], c[1], c[2]] } else { [0.0; 3] };
-            v.chunks_exact(4).enumerate().flat_map(pixel).collect()
+            let mut out = vec![0.0; 3 * n];
+            for (i, (o, c)) in out.chunks_exact_mut(3).zip(v.chunks_exact(4)).enumerate() {
+                if covered(i) {
+                    o.copy_from_slice(&[c[0] + 0.0, c[1] + 0.0, c[2] + 0.0]);
+                }
+            }
+            out
         };
         let ids = || self.ids.map(|ids| ids.chunks_exact(4));
         let data = match pass {
@@ -446,10 +464,9 @@ impl Attachments<'_> {
                 }
             }
             Pass::Emissive | Pass::Ambient | Pass::Diffuse | Pass::Specular => {
-                let k = Pass::TERMS.iter().position(|&t| t == pass).expect("a term");
-                // `+ 0.0` makes −0 +0: a sum's sign of zero depends on an order of operations
-                // that the shader compiler may change, and a contribution of −0 means nothing.
-                PassData::F32(rgb(self.terms[k]?).into_iter().map(|x| x + 0.0).collect())
+                // (`rgb` makes −0 +0: a sum's sign of zero depends on an order of operations
+                // that the shader compiler may change, and a contribution of −0 means nothing.)
+                PassData::F32(rgb(self.terms[term(pass)?]?))
             }
         };
         debug_assert!(match &data {

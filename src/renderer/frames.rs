@@ -3,7 +3,9 @@
 //! set pointing into it. The renderer keeps a pool of idle slots. Submitting takes one (or
 //! makes one), records and submits, and hands it out as a [`SubmittedFrame`]; waiting turns
 //! that into a [`RenderedFrame`], whose pixels are read straight from the mapped readback
-//! memory (no copy); dropping it returns the slot to the pool, from any thread.
+//! memory (no copy) — or, for the pass attachments where the device allows it, from the
+//! target's linear images themselves (no copy on the GPU either); dropping it returns the slot
+//! to the pool, from any thread.
 //!
 //! There are as many slots as frames held at once, so whoever holds them bounds the memory:
 //! the job runner keeps a fixed number in flight and a bounded queue of frames to encode.
@@ -23,7 +25,7 @@ use crate::vulkan::descriptors::{ViewDescriptors, ViewRegions};
 use crate::vulkan::device::Device;
 use crate::vulkan::memory::{Buffer, BufferDesc, MemoryUse};
 use crate::vulkan::pipeline::PipelineLayout;
-use crate::vulkan::render_pass::RenderPass;
+use crate::vulkan::render_pass::{RenderPass, Role};
 use crate::vulkan::target::{RenderTarget, TargetDesc};
 
 /// Idle frame slots, shared with the frames handed out so that they can come back.
@@ -44,6 +46,16 @@ pub(crate) struct FrameShape {
     pub viewpoint: Viewpoint,
 }
 
+/// Where the host reads a pass attachment's final values.
+pub(crate) enum PassReadback {
+    /// From a readback buffer the image is copied into.
+    Copied(Buffer),
+    /// From the target's linear image itself ([`RenderTarget::output`]); `packed` holds its
+    /// rows packed where the image pads them (filled when the frame is waited for), and is
+    /// empty where it does not.
+    InPlace { packed: Vec<u8> },
+}
+
 /// Everything one frame in flight uses. Fields are declared child-first.
 pub(crate) struct FrameSlot {
     /// The geometry the recorded draws read, kept alive until the fence has signalled.
@@ -53,8 +65,8 @@ pub(crate) struct FrameSlot {
     view: Option<(Buffer, Option<ViewRegions>)>,
     pub(crate) color: Option<Buffer>,
     pub(crate) depth: Option<Buffer>,
-    /// One readback buffer per pass attachment of the target, in location order.
-    pub(crate) pass_buffers: Vec<(PassAttachment, Buffer)>,
+    /// Where each pass attachment of the target is read, in location order.
+    pub(crate) pass_readback: Vec<(PassAttachment, PassReadback)>,
     pub(crate) target: Option<RenderTarget>,
     pub(crate) commands: CommandBuffer,
     pub(crate) shape: Option<FrameShape>,
@@ -69,7 +81,7 @@ impl FrameSlot {
             view: None,
             color: None,
             depth: None,
-            pass_buffers: Vec::new(),
+            pass_readback: Vec::new(),
             target: None,
             commands: CommandBuffer::new(device, "frame commands")?,
             shape: None,
@@ -97,21 +109,56 @@ impl FrameSlot {
         }
         let attachments = desc.pass.groups.attachments();
         let size = |a: PassAttachment| pixels * a.bytes_per_pixel();
-        let fits = self.pass_buffers.len() == attachments.len()
-            && self
-                .pass_buffers
-                .iter()
-                .zip(&attachments)
-                .all(|((a, b), &want)| *a == want && b.size == size(want));
+        let in_place = desc.pass.passes_in_place;
+        let fits = self.pass_readback.len() == attachments.len()
+            && self.pass_readback.iter().zip(&attachments).all(|((a, r), &want)| {
+                *a == want
+                    && match r {
+                        PassReadback::Copied(b) => !in_place && b.size == size(want),
+                        PassReadback::InPlace { .. } => in_place,
+                    }
+            });
         if !fits {
-            self.pass_buffers.clear();
+            self.pass_readback.clear();
             for a in attachments {
-                let buffer =
-                    Buffer::new(device, &BufferDesc::readback(&format!("{} readback", a.name()), size(a)))?;
-                self.pass_buffers.push((a, buffer));
+                let readback = if in_place {
+                    PassReadback::InPlace { packed: Vec::new() }
+                } else {
+                    let name = format!("{} readback", a.name());
+                    PassReadback::Copied(Buffer::new(device, &BufferDesc::readback(&name, size(a)))?)
+                };
+                self.pass_readback.push((a, readback));
             }
         }
         Ok(())
+    }
+
+    /// Packs the rows of the pass images read in place whose rows the device pads (once the
+    /// frame has completed).
+    fn pack_in_place(&mut self) {
+        let Some(target) = self.target.as_ref() else { return };
+        let (width, height) = (target.desc.width as usize, target.desc.height as usize);
+        for (a, readback) in &mut self.pass_readback {
+            let PassReadback::InPlace { packed } = readback else { continue };
+            let (bytes, pitch) = target.output(Role::Pass(*a)).mapped_rows();
+            let row = width * a.bytes_per_pixel() as usize;
+            pack_rows(bytes, pitch, row, height, packed);
+        }
+    }
+
+    /// The bytes of pass attachment `a`, rows packed (if the target has it).
+    fn pass_bytes(&self, a: PassAttachment) -> Option<&[u8]> {
+        let (_, readback) = self.pass_readback.iter().find(|(b, _)| *b == a)?;
+        Some(match readback {
+            PassReadback::Copied(buffer) => buffer.mapped(),
+            PassReadback::InPlace { packed } if !packed.is_empty() => packed,
+            PassReadback::InPlace { .. } => {
+                let target = self.target.as_ref().expect("a slot reading in place has its target");
+                let (bytes, _) = target.output(Role::Pass(a)).mapped_rows();
+                let size = target.desc.width as usize * target.desc.height as usize;
+                &bytes[..size * a.bytes_per_pixel() as usize]
+            }
+        })
     }
 
     /// Writes `view` into the view buffer (grown if needed) and points the set at it.
@@ -139,6 +186,15 @@ impl FrameSlot {
             buffer.write_at(region.offset, bytes);
         }
         Ok(())
+    }
+}
+
+/// Fills `packed` with the `height` rows of `row` bytes that lie `pitch` bytes apart in
+/// `bytes`, or leaves it empty where they are packed already (`pitch == row`).
+fn pack_rows(bytes: &[u8], pitch: usize, row: usize, height: usize, packed: &mut Vec<u8>) {
+    packed.clear();
+    if pitch != row {
+        packed.extend((0..height).flat_map(|y| &bytes[y * pitch..y * pitch + row]));
     }
 }
 
@@ -176,6 +232,7 @@ impl SubmittedFrame {
         let waited = slot.commands.wait();
         slot.geometry = None;
         if let (Ok(()), Some(shape)) = (&waited, slot.shape) {
+            slot.pack_in_place();
             if shape.straight_alpha {
                 let color = slot.color.as_mut().expect("a rendered frame has colour");
                 shape.format.unpremultiply(color.mapped_mut());
@@ -226,17 +283,8 @@ impl RenderedFrame {
     fn attachments(&self) -> Attachments<'_> {
         let shape = self.shape();
         let slot = self.slot.as_ref().expect("a rendered frame has its slot");
-        let floats = |a: PassAttachment| {
-            slot.pass_buffers
-                .iter()
-                .find(|(b, _)| *b == a)
-                .map(|(_, b)| bytemuck::cast_slice::<u8, f32>(b.mapped()))
-        };
-        let ids = slot
-            .pass_buffers
-            .iter()
-            .find(|(b, _)| *b == PassAttachment::Ids)
-            .map(|(_, b)| bytemuck::cast_slice::<u8, u32>(b.mapped()));
+        let floats = |a: PassAttachment| slot.pass_bytes(a).map(bytemuck::cast_slice::<u8, f32>);
+        let ids = slot.pass_bytes(PassAttachment::Ids).map(bytemuck::cast_slice::<u8, u32>);
         let depth = slot
             .depth
             .as_ref()
@@ -283,4 +331,20 @@ impl Drop for RenderedFrame {
 /// Returns an idle slot to the pool.
 fn give_back(pool: &SlotPool, slot: Box<FrameSlot>) {
     pool.lock().unwrap_or_else(|e| e.into_inner()).push(slot);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::pack_rows;
+
+    #[test]
+    fn padded_rows_are_packed_and_packed_rows_left_alone() {
+        // Two rows of 3 bytes, 5 apart (the last row unpadded, as a linear image may end).
+        let bytes = [1, 2, 3, 0, 0, 4, 5, 6];
+        let mut packed = vec![9];
+        pack_rows(&bytes, 5, 3, 2, &mut packed);
+        assert_eq!(packed, [1, 2, 3, 4, 5, 6]);
+        pack_rows(&bytes[..6], 3, 3, 2, &mut packed);
+        assert!(packed.is_empty());
+    }
 }

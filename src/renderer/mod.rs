@@ -45,7 +45,7 @@ use crate::vulkan::target::TargetDesc;
 pub use frames::{RenderedFrame, SubmittedFrame};
 pub use scene::GpuScene;
 
-use frames::{FrameShape, FrameSlot, SlotPool};
+use frames::{FrameShape, FrameSlot, PassReadback, SlotPool};
 use pipelines::{Bound, Pipelines};
 
 /// How to open the renderer.
@@ -186,7 +186,7 @@ impl Renderer {
         capabilities::check_image(&self.device.info, image, format)?;
         let view = ViewData::new(scene, &gpu.geometry.keys, format);
         let samples = image.samples;
-        let desc = pipeline_desc(scene, options, program);
+        let desc = pipeline_desc(&self.device.info, scene, options, program);
         debug_assert_eq!(desc.constants, view.constants);
         let pass = desc.pass;
         let target = TargetDesc { width: image.width, height: image.height, pass };
@@ -219,7 +219,8 @@ impl Renderer {
     /// Makes (once) the render pass and pipeline that drawing `scene` into `options` needs, so
     /// that the first frame does not pay for compiling them.
     pub fn warm(&mut self, scene: &Scene, options: &RenderOptions) -> Result<()> {
-        let desc = pipeline_desc(scene, options, Program::Shaded(scene.shading.interpolation));
+        let program = Program::Shaded(scene.shading.interpolation);
+        let desc = pipeline_desc(&self.device.info, scene, options, program);
         self.pipelines.get(&self.device, &desc).map(drop)
     }
 
@@ -251,7 +252,7 @@ impl Renderer {
         let geometry = &gpu.geometry.buffers;
         let (rt, descriptors) = (slot.target.as_ref().expect("fitted"), &slot.descriptors);
         let (color, depth) = (slot.color.as_ref().expect("fitted"), slot.depth.as_ref());
-        let pass_buffers = &slot.pass_buffers;
+        let pass_readback = &slot.pass_readback;
         slot.commands.record(|encoder| {
             encoder.render_pass(pass, rt, clear, |p| {
                 p.bind_pipeline(pipeline, layout, descriptors);
@@ -286,8 +287,13 @@ impl Renderer {
             let bytes_per_pixel = desc.pass.color_format.bytes_per_pixel();
             let color_aspect = ash::vk::ImageAspectFlags::COLOR;
             encoder.read_back(rt.output(Role::Color), color, color_aspect, bytes_per_pixel);
-            for (a, buffer) in pass_buffers {
-                encoder.read_back(rt.output(Role::Pass(*a)), buffer, color_aspect, a.bytes_per_pixel());
+            for (a, readback) in pass_readback {
+                if let PassReadback::Copied(buffer) = readback {
+                    encoder.read_back(rt.output(Role::Pass(*a)), buffer, color_aspect, a.bytes_per_pixel());
+                }
+            }
+            if target.pass.passes_in_place && !pass_readback.is_empty() {
+                encoder.attachments_to_host();
             }
             if let Some(depth) = depth.filter(|_| desc.pass.keep_depth) {
                 encoder.read_back(
@@ -301,8 +307,13 @@ impl Renderer {
     }
 }
 
-/// The pipeline that draws `scene` into `options` with `program`.
-fn pipeline_desc(scene: &Scene, options: &RenderOptions, program: Program) -> PipelineDesc {
+/// The pipeline that draws `scene` into `options` with `program` on `device`.
+fn pipeline_desc(
+    device: &AdapterInfo,
+    scene: &Scene,
+    options: &RenderOptions,
+    program: Program,
+) -> PipelineDesc {
     let image = &scene.image;
     let format = ColorFormat::new(options.format, image.color);
     // The unlit baseline draws colour only.
@@ -311,7 +322,10 @@ fn pipeline_desc(scene: &Scene, options: &RenderOptions, program: Program) -> Pi
         Program::Unlit => PassGroups::NONE,
     };
     let keep_depth = image.samples == 1 && (options.read_depth || groups != PassGroups::NONE);
-    let pass = RenderPassDesc { color_format: format, samples: image.samples, keep_depth, groups };
+    let passes_in_place =
+        groups != PassGroups::NONE && device.reads_passes_in_place(image.width, image.height);
+    let pass =
+        RenderPassDesc { color_format: format, samples: image.samples, keep_depth, groups, passes_in_place };
     let constants = crate::view::shader_constants(scene, format.clamps());
     PipelineDesc { program, cull: scene.shading.cull, constants, pass }
 }

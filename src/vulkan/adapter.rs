@@ -31,6 +31,10 @@ pub struct AdapterInfo {
     pub device_local_bytes: u64,
     /// A queue family with graphics support, if any.
     pub graphics_queue_family: Option<u32>,
+    /// The largest linear, single-sample colour attachment of both pass formats
+    /// (`R32G32B32A32_SFLOAT` and `_UINT`), or `None` where linear images of them cannot be
+    /// drawn into: the bound on reading pass images in place ([`Self::reads_passes_in_place`]).
+    pub linear_pass_extent: Option<(u32, u32)>,
     pub(crate) raw: vk::PhysicalDevice,
 }
 
@@ -81,6 +85,7 @@ impl AdapterInfo {
             sub_pixel_precision_bits: limits.sub_pixel_precision_bits,
             device_local_bytes,
             graphics_queue_family,
+            linear_pass_extent: linear_pass_extent(instance, raw),
             raw,
         }
     }
@@ -103,6 +108,12 @@ impl AdapterInfo {
     pub fn supports_samples(&self, samples: u32) -> bool {
         let flag = vk::SampleCountFlags::from_raw(samples);
         self.color_sample_counts.contains(flag) && self.depth_sample_counts.contains(flag)
+    }
+
+    /// Whether the single-sample pass images of a `width` x `height` frame can be linear,
+    /// host-visible images read in place, rather than copied into readback buffers.
+    pub fn reads_passes_in_place(&self, width: u32, height: u32) -> bool {
+        self.linear_pass_extent.is_some_and(|(w, h)| width <= w && height <= h)
     }
 
     /// The largest image side this device renders.
@@ -143,6 +154,38 @@ impl fmt::Display for AdapterInfo {
             sample_counts(self.color_sample_counts & self.depth_sample_counts),
         )
     }
+}
+
+/// The extent bound of [`AdapterInfo::linear_pass_extent`]: the pass formats' linear tiling
+/// must offer `COLOR_ATTACHMENT`, and a linear 2D image with only that usage must be allowed.
+fn linear_pass_extent(instance: &Instance, raw: vk::PhysicalDevice) -> Option<(u32, u32)> {
+    let formats = [vk::Format::R32G32B32A32_SFLOAT, vk::Format::R32G32B32A32_UINT];
+    let mut extent = (u32::MAX, u32::MAX);
+    for format in formats {
+        // SAFETY: `raw` comes from this instance's enumeration.
+        let features = unsafe { instance.raw.get_physical_device_format_properties(raw, format) };
+        if !features.linear_tiling_features.contains(vk::FormatFeatureFlags::COLOR_ATTACHMENT) {
+            return None;
+        }
+        // SAFETY: as above; an unsupported combination is an error result, not a fault.
+        let properties = unsafe {
+            instance.raw.get_physical_device_image_format_properties(
+                raw,
+                format,
+                vk::ImageType::TYPE_2D,
+                vk::ImageTiling::LINEAR,
+                vk::ImageUsageFlags::COLOR_ATTACHMENT,
+                vk::ImageCreateFlags::empty(),
+            )
+        }
+        .ok()?;
+        if !properties.sample_counts.contains(vk::SampleCountFlags::TYPE_1) {
+            return None;
+        }
+        let max = properties.max_extent;
+        extent = (extent.0.min(max.width), extent.1.min(max.height));
+    }
+    Some(extent)
 }
 
 fn sample_counts(flags: vk::SampleCountFlags) -> Vec<u32> {

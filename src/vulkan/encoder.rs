@@ -98,6 +98,28 @@ impl<'a> Encoder<'a> {
         out
     }
 
+    /// Makes the render pass's attachment writes (resolves and picks included) visible to the
+    /// host, which reads pass images in place (left in `GENERAL` by the render pass). The
+    /// transfer stage is waited for too, to chain with the render pass's dependency to the
+    /// transfers, which orders its final layout transitions.
+    pub fn attachments_to_host(&mut self) {
+        let barrier = [vk::MemoryBarrier::default()
+            .src_access_mask(vk::AccessFlags::COLOR_ATTACHMENT_WRITE)
+            .dst_access_mask(vk::AccessFlags::HOST_READ)];
+        // SAFETY: recording outside a render pass.
+        unsafe {
+            self.device.cmd_pipeline_barrier(
+                self.cmd,
+                vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT | vk::PipelineStageFlags::TRANSFER,
+                vk::PipelineStageFlags::HOST,
+                vk::DependencyFlags::empty(),
+                &barrier,
+                &[],
+                &[],
+            )
+        };
+    }
+
     /// Copies the whole single-sample `image` (left in `TRANSFER_SRC_OPTIMAL` by the render
     /// pass) into `buffer`, rows tightly packed, and makes the bytes visible to the host.
     pub fn read_back(

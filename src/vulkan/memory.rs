@@ -137,11 +137,16 @@ pub struct ImageDesc<'a> {
     pub samples: u32,
     pub usage: vk::ImageUsageFlags,
     pub aspect: vk::ImageAspectFlags,
+    /// Linear tiling in host-visible memory, so that the host reads it in place (single-sample
+    /// colour images in `GENERAL` layout only); else optimal tiling in device-local memory.
+    pub host_read: bool,
 }
 
-/// A device-local image, its memory and a view.
+/// An image, its memory and a view.
 pub struct Image {
     pub(crate) view: vk::ImageView,
+    /// Where the texels of a `host_read` image lie in its mapped memory.
+    host_layout: Option<vk::SubresourceLayout>,
     allocation: Option<Allocation>,
     pub(crate) raw: vk::Image,
     pub format: vk::Format,
@@ -160,7 +165,7 @@ impl Image {
             .mip_levels(1)
             .array_layers(1)
             .samples(vk::SampleCountFlags::from_raw(desc.samples))
-            .tiling(vk::ImageTiling::OPTIMAL)
+            .tiling(if desc.host_read { vk::ImageTiling::LINEAR } else { vk::ImageTiling::OPTIMAL })
             .usage(desc.usage)
             .sharing_mode(vk::SharingMode::EXCLUSIVE)
             .initial_layout(vk::ImageLayout::UNDEFINED);
@@ -174,6 +179,7 @@ impl Image {
         ))?;
         let mut image = Image {
             view: vk::ImageView::null(),
+            host_layout: None,
             allocation: None,
             raw,
             format: desc.format,
@@ -184,12 +190,18 @@ impl Image {
         // SAFETY: `raw` was just created on this device.
         let requirements = unsafe { device.raw.get_image_memory_requirements(raw) };
         let scheme = AllocationScheme::DedicatedImage(raw);
-        let allocation = allocate(device, desc.name, requirements, MemoryLocation::GpuOnly, false, scheme)?;
+        let location = if desc.host_read { MemoryLocation::GpuToCpu } else { MemoryLocation::GpuOnly };
+        let allocation = allocate(device, desc.name, requirements, location, desc.host_read, scheme)?;
         // SAFETY: the memory is only bound here and freed in `Drop`, after the image.
         let (memory, offset) = (unsafe { allocation.memory() }, allocation.offset());
         image.allocation = Some(allocation);
         // SAFETY: the allocation satisfies `requirements` and is not bound elsewhere.
         unsafe { device.raw.bind_image_memory(raw, memory, offset) }.map_err(vk_err("vkBindImageMemory"))?;
+        if desc.host_read {
+            let subresource = vk::ImageSubresource { aspect_mask: desc.aspect, mip_level: 0, array_layer: 0 };
+            // SAFETY: a linear image's one level and layer.
+            image.host_layout = Some(unsafe { device.raw.get_image_subresource_layout(raw, subresource) });
+        }
         let view_info = vk::ImageViewCreateInfo::default()
             .image(raw)
             .view_type(vk::ImageViewType::TYPE_2D)
@@ -208,6 +220,17 @@ impl Image {
     /// The `VkImage` and its `VkImageView`.
     pub fn raw(&self) -> (vk::Image, vk::ImageView) {
         (self.raw, self.view)
+    }
+
+    /// The mapped texels of a `host_read` image and the bytes from one row's start to the
+    /// next's (`rowPitch`, at least a row's bytes). Valid once the GPU's writes were made
+    /// visible to the host and have completed.
+    pub fn mapped_rows(&self) -> (&[u8], usize) {
+        let layout = self.host_layout.expect("only host_read images are read in place");
+        let slice = self.allocation.as_ref().and_then(Allocation::mapped_slice);
+        let memory = slice.expect("host_read images are mapped");
+        let (offset, size) = (layout.offset as usize, layout.size as usize);
+        (&memory[offset..offset + size], layout.row_pitch as usize)
     }
 }
 

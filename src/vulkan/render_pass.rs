@@ -1,8 +1,9 @@
 //! The render passes: colour + D32 depth, plus the pass attachments a set of passes needs
 //! ([`crate::attachments::PassGroups`]); 1 sample, or 4 samples resolved into single-sample
 //! images. With 4 samples and the geometry attachments a second subpass picks one sample of
-//! each (`glsl/pick.frag`), since labels and positions must not be averaged. Whatever is read
-//! back ends in `TRANSFER_SRC_OPTIMAL`.
+//! each (`glsl/pick.frag`), since labels and positions must not be averaged. Whatever is copied
+//! out ends in `TRANSFER_SRC_OPTIMAL`; single-sample pass images read in place by the host
+//! ([`RenderPassDesc::passes_in_place`]) end in `GENERAL`.
 
 use std::sync::Arc;
 
@@ -27,6 +28,9 @@ pub struct RenderPassDesc {
     pub keep_depth: bool,
     /// The pass attachments beyond colour and depth.
     pub groups: PassGroups,
+    /// The single-sample pass images are linear and host-visible, and the host reads them in
+    /// place ([`Self::read_in_place`]); else they are copied into readback buffers.
+    pub passes_in_place: bool,
 }
 
 /// The part an attachment plays, in the order of the render pass's (and framebuffer's)
@@ -86,6 +90,16 @@ impl RenderPassDesc {
         }
     }
 
+    /// Whether `role`'s image holds final pass values that the host reads in place.
+    pub fn read_in_place(&self, role: Role) -> bool {
+        let output = match role {
+            Role::Pass(_) => !self.multisampled(),
+            Role::PassSingle(_) => true,
+            _ => false,
+        };
+        output && self.passes_in_place
+    }
+
     /// The Vulkan format and sample count of `role`'s image.
     pub fn image_format(&self, role: Role) -> (vk::Format, u32) {
         match role {
@@ -113,6 +127,11 @@ impl RenderPassDesc {
         };
         let clear = if cleared { vk::AttachmentLoadOp::CLEAR } else { vk::AttachmentLoadOp::DONT_CARE };
         let (load, store, final_layout) = match role {
+            // Read by the host where they lie (only `GENERAL` allows it), loaded as when copied.
+            r if self.read_in_place(r) => {
+                let load = if ms { vk::AttachmentLoadOp::DONT_CARE } else { vk::AttachmentLoadOp::CLEAR };
+                (load, vk::AttachmentStoreOp::STORE, vk::ImageLayout::GENERAL)
+            }
             Role::Color | Role::Pass(_) if !ms => (
                 vk::AttachmentLoadOp::CLEAR,
                 vk::AttachmentStoreOp::STORE,
@@ -228,7 +247,9 @@ impl RenderPass {
 
 /// Before: the previous frame's copy-out must finish reading before this frame writes.
 /// Between (picks): the drawn samples must land before the pick reads them.
-/// After: attachment writes (and resolves) must land before the copy to the readback buffers.
+/// After: attachment writes (and resolves) must land before the copy to the readback buffers
+/// (and before the barrier that makes pass images read in place visible to the host, which
+/// waits for the transfer stage too, so as to chain with this one).
 fn dependencies(picks: bool) -> Vec<vk::SubpassDependency> {
     let attachment_stages = vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT
         | vk::PipelineStageFlags::EARLY_FRAGMENT_TESTS

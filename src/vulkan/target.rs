@@ -33,6 +33,10 @@ pub struct RenderTarget {
 
 /// How `role`'s image is used besides as an attachment.
 fn usage(desc: &RenderPassDesc, role: Role) -> vk::ImageUsageFlags {
+    if desc.read_in_place(role) {
+        // What `AdapterInfo::linear_pass_extent` checked.
+        return vk::ImageUsageFlags::empty();
+    }
     let ms = desc.multisampled();
     let copy = vk::ImageUsageFlags::TRANSFER_SRC;
     let transient = vk::ImageUsageFlags::TRANSIENT_ATTACHMENT;
@@ -78,6 +82,7 @@ impl RenderTarget {
                 samples,
                 usage: attachment | usage(p, role),
                 aspect,
+                host_read: p.read_in_place(role),
             };
             images.push((role, Image::new(device, &image_desc)?));
         }

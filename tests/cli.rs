@@ -649,3 +649,18 @@ fn the_cpu_reference_writes_the_same_pass_files_byte_for_byte() {
         );
     }
 }
+
+#[test]
+fn the_same_frame_gives_the_same_exr_bytes_every_time() {
+    let dir = common::scratch("cli-exr-deterministic");
+    for (name, passes) in [("color", "color"), ("all", "all")] {
+        let mut files = Vec::new();
+        for run in 0..2 {
+            let out = format!("{name}-{run}.exr");
+            let o = vkshade(&["render", "-o", &out, "--passes", passes, "--size", "160x96"], &dir);
+            assert!(o.status.success(), "{}", stderr(&o));
+            files.push(std::fs::read(dir.join(&out)).unwrap());
+        }
+        assert!(files[0] == files[1], "{name}: two runs wrote different bytes (shards and --resume rely on them)");
+    }
+}

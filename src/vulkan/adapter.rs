@@ -110,10 +110,14 @@ impl AdapterInfo {
         self.color_sample_counts.contains(flag) && self.depth_sample_counts.contains(flag)
     }
 
-    /// Whether the single-sample pass images of a `width` x `height` frame can be linear,
-    /// host-visible images read in place, rather than copied into readback buffers.
+    /// Whether the single-sample pass images of a `width` x `height` frame are linear,
+    /// host-visible images read in place, rather than copied into readback buffers: on CPU
+    /// and integrated devices that can draw into such images (one memory for both, so drawing
+    /// there costs nothing and the copy is saved; a discrete GPU would draw over its bus).
     pub fn reads_passes_in_place(&self, width: u32, height: u32) -> bool {
-        self.linear_pass_extent.is_some_and(|(w, h)| width <= w && height <= h)
+        let unified =
+            matches!(self.device_type, vk::PhysicalDeviceType::CPU | vk::PhysicalDeviceType::INTEGRATED_GPU);
+        unified && self.linear_pass_extent.is_some_and(|(w, h)| width <= w && height <= h)
     }
 
     /// The largest image side this device renders.

@@ -214,6 +214,13 @@ pub struct LightParts {
     pub specular: Vec3,
 }
 
+impl LightParts {
+    /// Light j's term, `f_att·f_spot·[k_a·I_a,j + B_j·(k_d·I_d,j·(N·L_j) + k_s·I_s,j·S_j)]`.
+    pub fn term(&self) -> Vec3 {
+        self.f * (self.ambient + (self.diffuse + self.specular))
+    }
+}
+
 /// Each term's sum over the lights (GLSL's `Terms`): what the term passes hold.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct TermSums {
@@ -299,7 +306,7 @@ impl Environment<'_> {
         for (i, (light, k)) in self.lights.iter().zip(&m.lights).enumerate() {
             let j = self.light_parts(light, k, m.shininess, p, n, v);
             // add_light
-            color += j.f * (j.ambient + (j.diffuse + j.specular));
+            color += j.term();
             terms.ambient += j.f * j.ambient;
             if i == 0 {
                 // The GLSL starts these sums at the constant 0.0, and NIR folds `0.0 + x` to
@@ -311,21 +318,6 @@ impl Environment<'_> {
             }
         }
         (color, terms)
-    }
-
-    /// Light j's term: `f_att·f_spot·[k_a·I_a,j + B_j·(k_d·I_d,j·(N·L_j) + k_s·I_s,j·S_j)]`,
-    /// with the products `k·I` of the material and this light in `k`.
-    pub fn light_term(
-        &self,
-        light: &Light,
-        k: &LightProduct,
-        shininess: f32,
-        p: Vec3,
-        n: Vec3,
-        v: Vec3,
-    ) -> Vec3 {
-        let j = self.light_parts(light, k, shininess, p, n, v);
-        j.f * (j.ambient + (j.diffuse + j.specular))
     }
 
     /// Light j's parts before they are summed: `f = f_att·f_spot` and the bracket's terms.

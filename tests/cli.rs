@@ -661,6 +661,9 @@ fn the_same_frame_gives_the_same_exr_bytes_every_time() {
             assert!(o.status.success(), "{}", stderr(&o));
             files.push(std::fs::read(dir.join(&out)).unwrap());
         }
-        assert!(files[0] == files[1], "{name}: two runs wrote different bytes (shards and --resume rely on them)");
+        assert!(
+            files[0] == files[1],
+            "{name}: two runs wrote different bytes (shards and --resume rely on them)"
+        );
     }
 }

@@ -7,7 +7,7 @@ use std::sync::Arc;
 
 use crate::error::Result;
 use crate::vulkan::device::Device;
-use crate::vulkan::pick::{PickLayout, PickPipeline};
+use crate::vulkan::pick::PickPipeline;
 use crate::vulkan::pipeline::{Pipeline, PipelineDesc, PipelineLayout};
 use crate::vulkan::pipeline_cache::{CacheLocation, PipelineCache};
 use crate::vulkan::render_pass::{RenderPass, RenderPassDesc};
@@ -20,7 +20,7 @@ pub struct Pipelines {
     passes: HashMap<RenderPassDesc, RenderPass>,
     cache: PipelineCache,
     pub(crate) layout: PipelineLayout,
-    pub(crate) pick_layout: PickLayout,
+    pub(crate) pick_layout: PipelineLayout,
 }
 
 /// What recording a frame needs of [`Pipelines`]: the pipeline, its render pass and layout,
@@ -29,7 +29,7 @@ pub struct Bound<'a> {
     pub pipeline: &'a Pipeline,
     pub pass: &'a RenderPass,
     pub layout: &'a PipelineLayout,
-    pub pick: Option<(&'a PickPipeline, &'a PickLayout)>,
+    pub pick: Option<(&'a PickPipeline, &'a PipelineLayout)>,
 }
 
 impl Pipelines {
@@ -41,7 +41,7 @@ impl Pipelines {
             passes: HashMap::new(),
             cache: PipelineCache::new(device, location)?,
             layout: PipelineLayout::new(device)?,
-            pick_layout: PickLayout::new(device)?,
+            pick_layout: PipelineLayout::pick(device)?,
         })
     }
 

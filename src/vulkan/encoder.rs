@@ -13,7 +13,7 @@ use ash::vk;
 
 use super::descriptors::ViewDescriptors;
 use super::memory::{Buffer, Image};
-use super::pick::{PickInputs, PickLayout, PickPipeline};
+use super::pick::{PickInputs, PickPipeline};
 use super::pipeline::{Pipeline, PipelineLayout};
 use super::render_pass::{RenderPass, Role};
 use super::target::RenderTarget;
@@ -259,7 +259,7 @@ impl PassEncoder<'_> {
     }
 
     /// Moves to the pick subpass and records it: one fullscreen triangle reading `inputs`.
-    pub fn pick(&mut self, pipeline: &PickPipeline, layout: &PickLayout, inputs: &PickInputs) {
+    pub fn pick(&mut self, pipeline: &PickPipeline, layout: &PipelineLayout, inputs: &PickInputs) {
         assert!(self.subpasses_left > 0, "the render pass has a pick subpass");
         self.subpasses_left -= 1;
         // SAFETY: recording inside the pass, which has a next subpass (asserted); the pipeline

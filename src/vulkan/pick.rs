@@ -3,61 +3,20 @@
 //! position, normal and ID samples as input attachments and writes one sample's values — the
 //! first covered — to single-sample images, so that labels and positions are never averaged.
 //!
-//! The layout (three input attachments) is the renderer's; the descriptor set pointing at a
-//! target's images is the target's ([`PickInputs`]).
+//! The layout (three input attachments, `PipelineLayout::pick`) is the renderer's; the
+//! descriptor set pointing at a target's images is the target's ([`PickInputs`]).
 
 use std::sync::Arc;
 
 use ash::vk;
 
 use super::device::Device;
+use super::pipeline::PipelineLayout;
 use super::pipeline_cache::PipelineCache;
 use super::render_pass::RenderPass;
 use super::shader::{ShaderModule, pick_spirv};
 use crate::attachments::PassAttachment;
 use crate::error::{Result, vk_err};
-
-/// The descriptor set layout (bindings 0, 1, 2: position, normal, IDs) and pipeline layout.
-pub struct PickLayout {
-    pub(crate) raw: vk::PipelineLayout,
-    pub(crate) set_layout: vk::DescriptorSetLayout,
-    device: Arc<Device>,
-}
-
-impl PickLayout {
-    pub fn new(device: &Arc<Device>) -> Result<PickLayout> {
-        let bindings = [0, 1, 2].map(|binding| {
-            vk::DescriptorSetLayoutBinding::default()
-                .binding(binding)
-                .descriptor_type(vk::DescriptorType::INPUT_ATTACHMENT)
-                .descriptor_count(1)
-                .stage_flags(vk::ShaderStageFlags::FRAGMENT)
-        });
-        let set_info = vk::DescriptorSetLayoutCreateInfo::default().bindings(&bindings);
-        // SAFETY: the device is alive; `set_info` points at live locals.
-        let set_layout = unsafe { device.raw.create_descriptor_set_layout(&set_info, None) }
-            .map_err(vk_err("vkCreateDescriptorSetLayout"))?;
-        let mut layout = PickLayout { raw: vk::PipelineLayout::null(), set_layout, device: device.clone() };
-        let set_layouts = [set_layout];
-        let info = vk::PipelineLayoutCreateInfo::default().set_layouts(&set_layouts);
-        // SAFETY: as above.
-        layout.raw = unsafe { device.raw.create_pipeline_layout(&info, None) }
-            .map_err(vk_err("vkCreatePipelineLayout"))?;
-        device.set_name(set_layout, "pick descriptor set layout");
-        device.set_name(layout.raw, "pick pipeline layout");
-        Ok(layout)
-    }
-}
-
-impl Drop for PickLayout {
-    fn drop(&mut self) {
-        // SAFETY: pick pipelines and sets using it are dropped first.
-        unsafe {
-            self.device.raw.destroy_pipeline_layout(self.raw, None);
-            self.device.raw.destroy_descriptor_set_layout(self.set_layout, None);
-        }
-    }
-}
 
 /// The pick's graphics pipeline for subpass 1 of one render pass.
 pub struct PickPipeline {
@@ -68,7 +27,7 @@ pub struct PickPipeline {
 impl PickPipeline {
     pub fn new(
         device: &Arc<Device>,
-        layout: &PickLayout,
+        layout: &PipelineLayout,
         pass: &RenderPass,
         cache: &PipelineCache,
     ) -> Result<PickPipeline> {

@@ -29,24 +29,46 @@ impl PipelineLayout {
     /// `Object` push constants.
     pub fn new(device: &Arc<Device>) -> Result<PipelineLayout> {
         let stages = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
-        let binding = |binding, ty| {
-            vk::DescriptorSetLayoutBinding::default()
-                .binding(binding)
-                .descriptor_type(ty)
-                .descriptor_count(1)
-                .stage_flags(stages)
-        };
         let bindings = [
-            binding(BINDING_FRAME, vk::DescriptorType::UNIFORM_BUFFER),
-            binding(BINDING_LIGHTS, vk::DescriptorType::STORAGE_BUFFER),
-            binding(BINDING_MATERIALS, vk::DescriptorType::STORAGE_BUFFER),
-            binding(BINDING_LIGHT_PRODUCTS, vk::DescriptorType::STORAGE_BUFFER),
+            (BINDING_FRAME, vk::DescriptorType::UNIFORM_BUFFER),
+            (BINDING_LIGHTS, vk::DescriptorType::STORAGE_BUFFER),
+            (BINDING_MATERIALS, vk::DescriptorType::STORAGE_BUFFER),
+            (BINDING_LIGHT_PRODUCTS, vk::DescriptorType::STORAGE_BUFFER),
         ];
+        let push_bytes = size_of::<ObjectPush>() as u32;
+        Self::with(device, &bindings, stages, push_bytes, "scene")
+    }
+
+    /// The sample pick's (`super::pick`): set 0 binds the position, normal and ID samples as
+    /// input attachments 0, 1, 2; no push constants.
+    pub fn pick(device: &Arc<Device>) -> Result<PipelineLayout> {
+        let bindings = [0, 1, 2].map(|b| (b, vk::DescriptorType::INPUT_ATTACHMENT));
+        Self::with(device, &bindings, vk::ShaderStageFlags::FRAGMENT, 0, "pick")
+    }
+
+    /// One descriptor set of one descriptor per `(binding, type)`, seen by `stages`, and
+    /// `push_bytes` of push constants (none if 0).
+    fn with(
+        device: &Arc<Device>,
+        bindings: &[(u32, vk::DescriptorType)],
+        stages: vk::ShaderStageFlags,
+        push_bytes: u32,
+        name: &str,
+    ) -> Result<PipelineLayout> {
+        let bindings: Vec<_> = bindings
+            .iter()
+            .map(|&(binding, ty)| {
+                vk::DescriptorSetLayoutBinding::default()
+                    .binding(binding)
+                    .descriptor_type(ty)
+                    .descriptor_count(1)
+                    .stage_flags(stages)
+            })
+            .collect();
         let set_info = vk::DescriptorSetLayoutCreateInfo::default().bindings(&bindings);
         // SAFETY: the device is alive; `set_info` points at live locals.
         let set_layout = unsafe { device.raw.create_descriptor_set_layout(&set_info, None) }
             .map_err(vk_err("vkCreateDescriptorSetLayout"))?;
-        let push_bytes = size_of::<ObjectPush>() as u32;
         let mut layout = PipelineLayout {
             raw: vk::PipelineLayout::null(),
             set_layout,
@@ -55,13 +77,15 @@ impl PipelineLayout {
         };
         let push = [vk::PushConstantRange { stage_flags: stages, offset: 0, size: push_bytes }];
         let set_layouts = [set_layout];
-        let info =
-            vk::PipelineLayoutCreateInfo::default().set_layouts(&set_layouts).push_constant_ranges(&push);
+        let mut info = vk::PipelineLayoutCreateInfo::default().set_layouts(&set_layouts);
+        if push_bytes > 0 {
+            info = info.push_constant_ranges(&push);
+        }
         // SAFETY: as above.
         layout.raw = unsafe { device.raw.create_pipeline_layout(&info, None) }
             .map_err(vk_err("vkCreatePipelineLayout"))?;
-        device.set_name(set_layout, "scene descriptor set layout");
-        device.set_name(layout.raw, "pipeline layout");
+        device.set_name(set_layout, &format!("{name} descriptor set layout"));
+        device.set_name(layout.raw, &format!("{name} pipeline layout"));
         Ok(layout)
     }
 }

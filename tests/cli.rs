@@ -667,3 +667,22 @@ fn the_same_frame_gives_the_same_exr_bytes_every_time() {
         );
     }
 }
+
+#[test]
+fn a_term_png_is_encoded_like_the_colour() {
+    let dir = common::scratch("cli-term-png");
+    for out in ["d.png", "d.npy"] {
+        let o = vkshade(&["render", "-o", out, "--passes", "diffuse", "--size", "96x54"], &dir);
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    let png = image::open(dir.join("d.png")).unwrap().to_rgb8();
+    let (_, shape, data) = npy(&dir.join("d.npy"));
+    assert_eq!(shape, [54, 96, 3]);
+    let linear: Vec<f32> = data.chunks_exact(4).map(|b| f32::from_le_bytes(b.try_into().unwrap())).collect();
+    // The demo scene is sRGB: each byte is the exact sRGB curve of the clamped linear value.
+    for (byte, &v) in png.as_raw().iter().zip(&linear) {
+        let want = (vkshade::attachments::srgb_encode(v.clamp(0.0, 1.0)) * 255.0).round() as i32;
+        assert!((*byte as i32 - want).abs() <= 1, "{byte} for {v} (want {want})");
+    }
+    assert!(linear.iter().any(|&v| v > 0.05 && v < 0.5), "a lit, unclamped range to test on");
+}

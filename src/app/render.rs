@@ -406,7 +406,8 @@ fn render_cpu(job: &Job, start: Instant) -> Result<()> {
     let scene = job.scene_for(&frame, &mut Default::default()).map_err(InputError::new)?;
     let rendered = vkshade::reference::render(&scene, &job.render_options());
     let path = job.path_for(&frame).expect("render always has an output path");
-    job::run::write_files(&job.files_for(&frame), rendered.color.view(), &|p| rendered.pass(p).cloned())?;
+    let files = job.files_for(&frame);
+    job::run::write_files(&files, rendered.color.view(), &|p| rendered.pass(p).cloned(), scene.image.color)?;
     eprintln!(
         "wrote {path}: {}x{}, {:?}, {} sample(s), {} triangles, the CPU reference, {:.2} s",
         scene.image.width,

@@ -336,11 +336,12 @@ impl Render<'_> {
 }
 
 /// Writes a frame's `files` (each atomically, its directory made if needed) from its colour
-/// and its other passes (`pass`).
+/// and its other passes (`pass`); `encoding` is the colour's, for 8-bit term files.
 pub fn write_files(
     files: &[FrameFile],
     color: PixelView,
     pass: &dyn Fn(Pass) -> Option<PassImage>,
+    encoding: ColorEncoding,
 ) -> Result<()> {
     for file in files {
         let path = Path::new(&file.path);
@@ -355,7 +356,7 @@ pub fn write_files(
                 PixelView::new(preview.width(), preview.height(), PixelFormat::Rgba8, preview.as_raw());
             crate::output::encode(view, path)?
         } else {
-            crate::output::encode_passes(file.kind, file.passes, color, pass, path)?
+            crate::output::encode_passes(file.kind, file.passes, color, pass, encoding, path)?
         };
         crate::output::write_atomic(path, &bytes)?;
     }
@@ -372,7 +373,7 @@ fn encode_loop(work: &Mutex<Receiver<Work>>, done: &Sender<Done>, collectors: &C
                 let started = Instant::now();
                 let frame = line.frame;
                 let pixels = rendered.color();
-                let written = write_files(&files, pixels, &|p| rendered.pass(p));
+                let written = write_files(&files, pixels, &|p| rendered.pass(p), encoding);
                 if written.is_ok() {
                     collectors.add(frame, pixels, encoding);
                 }

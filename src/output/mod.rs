@@ -16,9 +16,11 @@ use image::codecs::openexr::OpenExrEncoder;
 use image::codecs::png::{CompressionType, FilterType, PngEncoder};
 use image::{ExtendedColorType, ImageEncoder};
 
+use crate::attachments::srgb_encode;
 use crate::error::{Error, InputError, Result};
 use crate::frame::{PixelFormat, PixelView, Pixels};
-use crate::passes::{Pass, PassImage, Passes};
+use crate::passes::{Pass, PassData, PassImage, Passes};
+use crate::scene::ColorEncoding;
 
 /// The kinds of file vkshade writes, by extension.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -81,12 +83,15 @@ impl OutputKind {
 
 /// Encodes the file of `kind` holding `passes` of a frame whose colour is `color` and whose
 /// other passes `pass` gives; `path` names it in errors. Colour goes to PNG as rendered (8-bit)
-/// and to EXR and `.npy` as linear float RGBA (render it as [`PixelFormat::Rgba32Float`]).
+/// and to EXR and `.npy` as linear float RGBA (render it as [`PixelFormat::Rgba32Float`]); a
+/// term goes to an 8-bit PNG encoded as the colour is (`encoding`: sRGB or linear), so that
+/// it looks like the picture it is part of.
 pub fn encode_passes(
     kind: OutputKind,
     passes: Passes,
     color: PixelView,
     pass: &dyn Fn(Pass) -> Option<PassImage>,
+    encoding: ColorEncoding,
     path: &Path,
 ) -> Result<Vec<u8>> {
     let image = |p: Pass| -> Result<PassImage> {
@@ -124,7 +129,13 @@ pub fn encode_passes(
         OutputKind::Npy => Ok(npy::encode_npy(&image(single()?)?)),
         OutputKind::Png => match single()? {
             Pass::Color => encode(color, path),
-            p if p.is_term() => png16::encode_png8_rgb(&image(p)?).map_err(relabel),
+            p if p.is_term() => {
+                let mut term = image(p)?;
+                if let (ColorEncoding::Srgb, PassData::F32(values)) = (encoding, &mut term.data) {
+                    values.iter_mut().for_each(|v| *v = srgb_encode(v.clamp(0.0, 1.0)));
+                }
+                png16::encode_png8_rgb(&term).map_err(relabel)
+            }
             p => png16::encode_png16(&image(p)?).map_err(relabel),
         },
     }

@@ -686,3 +686,17 @@ fn a_term_png_is_encoded_like_the_colour() {
     }
     assert!(linear.iter().any(|&v| v > 0.05 && v < 0.5), "a lit, unclamped range to test on");
 }
+
+#[test]
+fn check_compares_the_passes_too() {
+    let dir = common::scratch("cli-check-passes");
+    let o = vkshade(&["check", "--size", "96x54", "--passes", "all", "--out", "chk", "--validate"], &dir);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{out}{}", stderr(&o));
+    for pass in ["depth:", "object_id:", "mask:", "specular:"] {
+        assert!(out.contains(pass), "{pass} is compared: {out}");
+    }
+    let o = vkshade(&["check", "--passes", "normals"], &dir);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("unknown pass `normals`"), "{}", stderr(&o));
+}

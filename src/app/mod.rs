@@ -13,6 +13,7 @@ mod render;
 use vkshade::error::{Error, InputError, Result};
 use vkshade::frame::RenderOptions;
 use vkshade::output;
+use vkshade::passes::Passes;
 use vkshade::renderer::{Renderer, RendererDesc};
 use vkshade::scene::DEMO_TOML;
 use vkshade::shading::Interpolation;
@@ -97,8 +98,16 @@ pub struct CheckArgs {
     /// Image size, WIDTHxHEIGHT (overrides the scene's).
     #[arg(long, value_parser = parse_size)]
     pub size: Option<(u32, u32)>,
+    /// Render passes to compare too (as `render --passes`: depth,normal,object_id,...|all).
+    #[arg(long, value_name = "PASS,...", value_parser = parse_passes)]
+    pub passes: Option<Passes>,
     #[command(flatten)]
     pub device: DeviceArgs,
+}
+
+/// `--passes`: a comma-separated list of pass names, or `all`.
+pub fn parse_passes(s: &str) -> std::result::Result<Passes, String> {
+    Passes::parse_list(s)
 }
 
 /// Flags that choose and configure the Vulkan device.
@@ -268,7 +277,8 @@ fn check(args: &CheckArgs) -> Result<()> {
     for mode in modes {
         scene.shading.interpolation = mode;
         renderer.check_image(&scene.image, vkshade::frame::PixelFormat::Rgba8)?;
-        let result = conformance::check(&mut renderer, &scene, &RenderOptions::default(), tier)?;
+        let options = RenderOptions { passes: args.passes.unwrap_or_default(), ..RenderOptions::default() };
+        let result = conformance::check(&mut renderer, &scene, &options, tier)?;
         let name = format!("{stem}-{}", format!("{mode:?}").to_lowercase());
         result.write_images(&args.out, &name)?;
         let verdict = if result.passed() {

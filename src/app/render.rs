@@ -30,7 +30,7 @@ pub struct RenderArgs {
     /// material_id, mask, emissive, ambient, diffuse, specular. Several go to one .exr, or to
     /// one file each with {pass} in the output path. Default: the scene's [output] passes, else
     /// color.
-    #[arg(long, value_name = "PASS,...", value_parser = parse_passes)]
+    #[arg(long, value_name = "PASS,...", value_parser = super::parse_passes)]
     pub passes: Option<Passes>,
     /// Also write a false-colour PNG of each ID pass (a stable palette), to look at.
     #[arg(long)]
@@ -156,10 +156,6 @@ fn numbers<const N: usize>(s: &str, what: &str) -> std::result::Result<[f32; N],
         .collect::<std::result::Result<_, _>>()
         .map_err(|_| format!("`{s}` is not {what}"))?;
     <[f32; N]>::try_from(values).map_err(|_| format!("`{s}` is not {what}"))
-}
-
-fn parse_passes(s: &str) -> std::result::Result<Passes, String> {
-    Passes::parse_list(s)
 }
 
 fn parse_vec3(s: &str) -> std::result::Result<[f32; 3], String> {

@@ -11,12 +11,13 @@ use std::sync::Arc;
 use ash::vk;
 
 use super::device::Device;
-use super::pipeline::PipelineLayout;
+use super::pipeline::{GraphicsState, PipelineLayout, create_graphics};
 use super::pipeline_cache::PipelineCache;
 use super::render_pass::RenderPass;
 use super::shader::{ShaderModule, pick_spirv};
 use crate::attachments::PassAttachment;
 use crate::error::{Result, vk_err};
+use crate::shading::Cull;
 
 /// The pick's graphics pipeline for subpass 1 of one render pass.
 pub struct PickPipeline {
@@ -40,37 +41,18 @@ impl PickPipeline {
         };
         let stages =
             [stage(vk::ShaderStageFlags::VERTEX, vert.raw), stage(vk::ShaderStageFlags::FRAGMENT, frag.raw)];
-        let vertex_input = vk::PipelineVertexInputStateCreateInfo::default();
-        let input_assembly = vk::PipelineInputAssemblyStateCreateInfo::default()
-            .topology(vk::PrimitiveTopology::TRIANGLE_LIST);
-        let viewport = vk::PipelineViewportStateCreateInfo::default().viewport_count(1).scissor_count(1);
-        let rasterization = vk::PipelineRasterizationStateCreateInfo::default()
-            .polygon_mode(vk::PolygonMode::FILL)
-            .cull_mode(vk::CullModeFlags::NONE)
-            .line_width(1.0);
-        let multisample = vk::PipelineMultisampleStateCreateInfo::default()
-            .rasterization_samples(vk::SampleCountFlags::TYPE_1);
-        let blend_attachments = PassAttachment::GEOMETRY.map(|_| {
-            vk::PipelineColorBlendAttachmentState::default().color_write_mask(vk::ColorComponentFlags::RGBA)
-        });
-        let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);
-        let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
-        let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
-        let info = vk::GraphicsPipelineCreateInfo::default()
-            .stages(&stages)
-            .vertex_input_state(&vertex_input)
-            .input_assembly_state(&input_assembly)
-            .viewport_state(&viewport)
-            .rasterization_state(&rasterization)
-            .multisample_state(&multisample)
-            .color_blend_state(&blend)
-            .dynamic_state(&dynamic)
-            .layout(layout.raw)
-            .render_pass(pass.raw)
-            .subpass(1);
-        // SAFETY: every referenced object is alive; the layout matches the shader's interface.
-        let raw = unsafe { device.raw.create_graphics_pipelines(cache.raw, &[info], None) }
-            .map_err(|(_, result)| crate::Error::Vulkan { call: "vkCreateGraphicsPipelines", result })?[0];
+        let state = GraphicsState {
+            stages: &stages,
+            vertex_input: &vk::PipelineVertexInputStateCreateInfo::default(),
+            cull: Cull::None,
+            samples: 1,
+            depth_test: false,
+            color_slots: PassAttachment::GEOMETRY.len() as u32,
+            layout,
+            pass,
+            subpass: 1,
+        };
+        let raw = create_graphics(device, cache, &state)?;
         device.set_name(raw, "pick pipeline");
         Ok(PickPipeline { raw, device: device.clone() })
     }

@@ -147,39 +147,19 @@ impl Pipeline {
         let vertex_input = vk::PipelineVertexInputStateCreateInfo::default()
             .vertex_binding_descriptions(&bindings)
             .vertex_attribute_descriptions(&attributes);
-        let input_assembly = vk::PipelineInputAssemblyStateCreateInfo::default()
-            .topology(vk::PrimitiveTopology::TRIANGLE_LIST);
-        let viewport = vk::PipelineViewportStateCreateInfo::default().viewport_count(1).scissor_count(1);
-        let rasterization = rasterization_state(desc.cull);
-        let multisample = vk::PipelineMultisampleStateCreateInfo::default()
-            .rasterization_samples(map_samples(desc.pass.samples));
-        let depth_stencil = depth_stencil_state();
-        // One per colour slot of the drawing subpass (slots without an attachment included).
-        let blend_attachments: Vec<_> = (0..desc.pass.groups.color_slots())
-            .map(|_| {
-                vk::PipelineColorBlendAttachmentState::default()
-                    .color_write_mask(vk::ColorComponentFlags::RGBA)
-            })
-            .collect();
-        let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);
-        let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
-        let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
-        let info = vk::GraphicsPipelineCreateInfo::default()
-            .stages(&stages)
-            .vertex_input_state(&vertex_input)
-            .input_assembly_state(&input_assembly)
-            .viewport_state(&viewport)
-            .rasterization_state(&rasterization)
-            .multisample_state(&multisample)
-            .depth_stencil_state(&depth_stencil)
-            .color_blend_state(&blend)
-            .dynamic_state(&dynamic)
-            .layout(layout.raw)
-            .render_pass(pass.raw)
-            .subpass(0);
-        // SAFETY: every referenced object is alive; the layouts match the shaders' interface.
-        let raw = unsafe { device.raw.create_graphics_pipelines(cache.raw, &[info], None) }
-            .map_err(|(_, result)| crate::Error::Vulkan { call: "vkCreateGraphicsPipelines", result })?[0];
+        let state = GraphicsState {
+            stages: &stages,
+            vertex_input: &vertex_input,
+            cull: desc.cull,
+            samples: desc.pass.samples,
+            depth_test: true,
+            // One per colour slot of the drawing subpass (slots without an attachment included).
+            color_slots: desc.pass.groups.color_slots(),
+            layout,
+            pass,
+            subpass: 0,
+        };
+        let raw = create_graphics(device, cache, &state)?;
         device.set_name(raw, &format!("{name} pipeline"));
         Ok(Pipeline { raw, desc: *desc, device: device.clone() })
     }
@@ -190,6 +170,64 @@ impl Drop for Pipeline {
         // SAFETY: the owner waits for the GPU before dropping pipelines.
         unsafe { self.device.raw.destroy_pipeline(self.raw, None) };
     }
+}
+
+/// What differs between vkshade's graphics pipelines. The rest they share: triangle lists,
+/// one viewport and scissor set when recording, every colour slot written RGBA, no blending.
+pub(crate) struct GraphicsState<'a> {
+    pub stages: &'a [vk::PipelineShaderStageCreateInfo<'a>],
+    pub vertex_input: &'a vk::PipelineVertexInputStateCreateInfo<'a>,
+    pub cull: Cull,
+    pub samples: u32,
+    /// Depth test LESS with writes ([`depth_stencil_state`]); else the subpass has no depth.
+    pub depth_test: bool,
+    pub color_slots: u32,
+    pub layout: &'a PipelineLayout,
+    pub pass: &'a RenderPass,
+    pub subpass: u32,
+}
+
+/// Compiles the graphics pipeline of `state` through `cache`.
+pub(crate) fn create_graphics(
+    device: &Arc<Device>,
+    cache: &PipelineCache,
+    state: &GraphicsState,
+) -> Result<vk::Pipeline> {
+    let input_assembly =
+        vk::PipelineInputAssemblyStateCreateInfo::default().topology(vk::PrimitiveTopology::TRIANGLE_LIST);
+    let viewport = vk::PipelineViewportStateCreateInfo::default().viewport_count(1).scissor_count(1);
+    let rasterization = rasterization_state(state.cull);
+    let multisample =
+        vk::PipelineMultisampleStateCreateInfo::default().rasterization_samples(map_samples(state.samples));
+    let depth_stencil = depth_stencil_state();
+    let blend_attachments: Vec<_> = (0..state.color_slots)
+        .map(|_| {
+            vk::PipelineColorBlendAttachmentState::default().color_write_mask(vk::ColorComponentFlags::RGBA)
+        })
+        .collect();
+    let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);
+    let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
+    let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
+    let mut info = vk::GraphicsPipelineCreateInfo::default()
+        .stages(state.stages)
+        .vertex_input_state(state.vertex_input)
+        .input_assembly_state(&input_assembly)
+        .viewport_state(&viewport)
+        .rasterization_state(&rasterization)
+        .multisample_state(&multisample)
+        .color_blend_state(&blend)
+        .dynamic_state(&dynamic)
+        .layout(state.layout.raw)
+        .render_pass(state.pass.raw)
+        .subpass(state.subpass);
+    if state.depth_test {
+        info = info.depth_stencil_state(&depth_stencil);
+    }
+    // SAFETY: every referenced object is alive; the caller's layout matches the shaders'
+    // interface and the subpass has `color_slots` colour attachments.
+    let raw = unsafe { device.raw.create_graphics_pipelines(cache.raw, &[info], None) }
+        .map_err(|(_, result)| crate::Error::Vulkan { call: "vkCreateGraphicsPipelines", result })?[0];
+    Ok(raw)
 }
 
 /// Binding 0, per vertex: `SmoothVertex` (position, normal) or `FacetedVertex` (position,

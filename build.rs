@@ -1,9 +1,12 @@
 //! Compiles every `glsl/*.vert` and `glsl/*.frag` to SPIR-V in `$OUT_DIR/<file>.spv`.
 //!
-//! The compiler is shaderc's: by default its command-line driver `glslc` (override the path
-//! with `GLSLC`), or, with the `shaderc` feature, the `shaderc` crate linked in. Either way a
-//! shader error fails the build with the compiler's own message. The constants of
-//! `src/shader_defines.rs` are passed as `-D` macros so that Rust stays their only source.
+//! The compiler is shaderc's: by default the `shaderc` crate linked in (the `shaderc` feature,
+//! on by default; `build-support/shaderc-link` makes Debian's libshaderc linkable), else its
+//! command-line driver `glslc` (override the path with `GLSLC`): without the feature, when the
+//! crate cannot start a compiler, or with `VKSHADE_SHADER_COMPILER=glslc`. Either way a shader
+//! error fails the build with the compiler's own `file:line: error` message, and the compiler
+//! used is recorded for `vkshade --version`. The constants of `src/shader_defines.rs` are
+//! passed as `-D` macros so that Rust stays their only source.
 
 use std::path::{Path, PathBuf};
 
@@ -18,6 +21,9 @@ fn main() {
     println!("cargo:rerun-if-changed=glsl");
     println!("cargo:rerun-if-changed=src/shader_defines.rs");
     println!("cargo:rerun-if-env-changed=GLSLC");
+    println!("cargo:rerun-if-env-changed=VKSHADE_SHADER_COMPILER");
+    let compiler = Compiler::pick();
+    println!("cargo:rustc-env=VKSHADE_SHADER_COMPILER={}", compiler.describe());
 
     let mut sources: Vec<PathBuf> = std::fs::read_dir(glsl_dir)
         .unwrap_or_else(|e| fail(&format!("cannot read glsl/: {e}")))
@@ -29,12 +35,12 @@ fn main() {
         let name = source.file_name().unwrap().to_string_lossy();
         let stem = source.file_stem().unwrap().to_string_lossy();
         let ext = source.extension().unwrap().to_string_lossy();
-        compile(source, &out_dir.join(format!("{name}.spv")), &[]);
+        compiler.compile(source, &out_dir.join(format!("{name}.spv")), &[]);
         // A mode's shaders again with the pass outputs compiled in: `-g` the geometry passes,
         // `-t` the term passes, `-gt` both (src/vulkan/shader.rs picks the variant).
         if MODES.contains(&stem.as_ref()) {
             for (suffix, defines) in PASS_VARIANTS {
-                compile(source, &out_dir.join(format!("{stem}{suffix}.{ext}.spv")), defines);
+                compiler.compile(source, &out_dir.join(format!("{stem}{suffix}.{ext}.spv")), defines);
             }
         }
     }
@@ -52,11 +58,51 @@ fn fail(message: &str) -> ! {
     std::process::exit(1);
 }
 
-#[cfg(not(feature = "shaderc"))]
-fn compile(source: &Path, output: &Path, extra: &[&str]) {
+/// The GLSL compiler this build uses.
+enum Compiler {
+    /// The `shaderc` crate, linked into this build script.
+    #[cfg(feature = "shaderc")]
+    Crate(shaderc::Compiler),
+    /// shaderc's `glslc` program.
+    Glslc(String),
+}
+
+impl Compiler {
+    /// The crate where it is built in and starts, else `glslc`.
+    fn pick() -> Compiler {
+        let glslc = Compiler::Glslc(std::env::var("GLSLC").unwrap_or_else(|_| "glslc".to_string()));
+        if std::env::var("VKSHADE_SHADER_COMPILER").is_ok_and(|v| v == "glslc") {
+            return glslc;
+        }
+        #[cfg(feature = "shaderc")]
+        match shaderc::Compiler::new() {
+            Ok(compiler) => return Compiler::Crate(compiler),
+            Err(e) => println!("cargo:warning=the shaderc crate cannot start a compiler ({e}); using glslc"),
+        }
+        glslc
+    }
+
+    /// In words, for `vkshade --version`.
+    fn describe(&self) -> String {
+        match self {
+            #[cfg(feature = "shaderc")]
+            Compiler::Crate(_) => format!("the shaderc crate ({})", shaderc_link::LINKED),
+            Compiler::Glslc(path) => format!("glslc ({path})"),
+        }
+    }
+
+    fn compile(&self, source: &Path, output: &Path, extra: &[&str]) {
+        match self {
+            #[cfg(feature = "shaderc")]
+            Compiler::Crate(compiler) => compile_with_crate(compiler, source, output, extra),
+            Compiler::Glslc(path) => compile_with_glslc(path, source, output, extra),
+        }
+    }
+}
+
+fn compile_with_glslc(glslc: &str, source: &Path, output: &Path, extra: &[&str]) {
     use std::process::Command;
-    let glslc = std::env::var("GLSLC").unwrap_or_else(|_| "glslc".to_string());
-    let mut cmd = Command::new(&glslc);
+    let mut cmd = Command::new(glslc);
     cmd.arg("--target-env=vulkan1.0").arg("-O").arg("-Werror").arg("-Iglsl");
     for (name, value) in defines::SHADER_DEFINES {
         cmd.arg(format!("-D{name}={value}"));
@@ -68,7 +114,7 @@ fn compile(source: &Path, output: &Path, extra: &[&str]) {
     let result = cmd.output().unwrap_or_else(|e| {
         fail(&format!(
             "cannot run `{glslc}` ({e}): install shaderc's compiler with `apt-get install glslc`, \
-             set GLSLC to its path, or build with `--features shaderc`"
+             set GLSLC to its path, or build with the `shaderc` feature (the default) and its libraries"
         ))
     });
     if !result.status.success() {
@@ -81,14 +127,15 @@ fn compile(source: &Path, output: &Path, extra: &[&str]) {
 }
 
 #[cfg(feature = "shaderc")]
-fn compile(source: &Path, output: &Path, extra: &[&str]) {
+fn compile_with_crate(compiler: &shaderc::Compiler, source: &Path, output: &Path, extra: &[&str]) {
+    // The link flags of an under-linked libshaderc come with this crate (see its docs).
+    use shaderc_link as _;
     let text =
         std::fs::read_to_string(source).unwrap_or_else(|e| fail(&format!("{}: {e}", source.display())));
     let kind = match source.extension().and_then(|e| e.to_str()) {
         Some("vert") => shaderc::ShaderKind::Vertex,
         _ => shaderc::ShaderKind::Fragment,
     };
-    let compiler = shaderc::Compiler::new().unwrap_or_else(|e| fail(&format!("shaderc: {e}")));
     let mut options = shaderc::CompileOptions::new().unwrap_or_else(|e| fail(&format!("shaderc: {e}")));
     options.set_target_env(shaderc::TargetEnv::Vulkan, shaderc::EnvVersion::Vulkan1_0 as u32);
     options.set_optimization_level(shaderc::OptimizationLevel::Performance);

@@ -84,6 +84,18 @@ fn lists_devices_and_prints_the_demo_scene() {
 }
 
 #[test]
+fn the_version_names_the_shader_compiler() {
+    let dir = common::scratch("cli-version");
+    let o = vkshade(&["--version"], &dir);
+    assert!(o.status.success());
+    let out = String::from_utf8_lossy(&o.stdout);
+    let line = out.lines().find(|l| l.starts_with("shaders compiled by ")).unwrap_or_else(|| panic!("{out}"));
+    // The default build links the shaderc crate; `--no-default-features` uses glslc.
+    let expected = if cfg!(feature = "shaderc") { "the shaderc crate (" } else { "glslc (" };
+    assert!(line.contains(expected), "{line}");
+}
+
+#[test]
 fn the_bench_runs_small_with_its_batch_section() {
     // What CI can afford: one run of each stage, a tiny frame, three views in the batch.
     let dir = common::scratch("cli-bench");

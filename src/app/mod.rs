@@ -20,10 +20,14 @@ use vkshade::shading::Interpolation;
 use vkshade::vulkan::adapter::{self, AdapterInfo};
 use vkshade::vulkan::instance::{Instance, InstanceDesc};
 
+/// `vkshade --version`: the version and the GLSL compiler the shaders were built with.
+const LONG_VERSION: &str =
+    concat!(env!("CARGO_PKG_VERSION"), "\nshaders compiled by ", env!("VKSHADE_SHADER_COMPILER"));
+
 /// Renders the classic local shading model (emissive, ambient, Lambert, Phong/Blinn-Phong)
 /// on Vulkan, offscreen, to PNG or EXR.
 #[derive(Debug, Parser)]
-#[command(name = "vkshade", version, about)]
+#[command(name = "vkshade", version, long_version = LONG_VERSION, about)]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,

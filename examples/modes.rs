@@ -9,7 +9,18 @@ use vkshade::renderer::{Renderer, RendererDesc};
 use vkshade::scene::Scene;
 use vkshade::shading::Interpolation;
 
-fn main() -> vkshade::Result<()> {
+fn main() -> std::process::ExitCode {
+    // Errors as vkshade prints them: one line, not the Debug dump of `main() -> Result`.
+    match run() {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}
+
+fn run() -> vkshade::Result<()> {
     let mut scene = match std::env::args().nth(1) {
         Some(path) if path.ends_with(".toml") => Scene::load(path.as_ref())?,
         Some(mesh) => Scene::from_mesh(&mesh, 400, 400)?,

@@ -9,7 +9,18 @@ use vkshade::explain::{self, BUILD_UP, ROWS};
 use vkshade::renderer::{Renderer, RendererDesc};
 use vkshade::scene::Scene;
 
-fn main() -> vkshade::Result<()> {
+fn main() -> std::process::ExitCode {
+    // Errors as vkshade prints them: one line, not the Debug dump of `main() -> Result`.
+    match run() {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}
+
+fn run() -> vkshade::Result<()> {
     let mesh = std::env::args().nth(1).unwrap_or_else(|| "tests/data/meshes/spot.obj".into());
     let mut scene = Scene::from_mesh(&mesh, 320, 320)?;
     for m in &mut scene.materials {

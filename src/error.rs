@@ -24,6 +24,13 @@ pub enum Error {
         #[source]
         source: std::io::Error,
     },
+    /// The directory an output goes in could not be made.
+    #[error("cannot create the output directory `{}`: {}", dir.display(), why_no_directory(source))]
+    OutputDirectory {
+        dir: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
     /// An image could not be encoded.
     #[error("{}: cannot encode image: {message}", path.display())]
     Encode { path: PathBuf, message: String },
@@ -52,7 +59,11 @@ pub enum Error {
     #[error("{0}")]
     Unsupported(String),
     /// The device ran out of memory.
-    #[error("out of device memory allocating {what} ({} MiB) on {device}", bytes / (1 << 20))]
+    #[error(
+        "out of device memory allocating {what} ({} MiB) on {device}: a smaller --size or \
+         --samples 1 needs less; --cpu renders with the CPU reference, in host memory",
+        bytes / (1 << 20)
+    )]
     OutOfDeviceMemory { what: String, bytes: u64, device: String },
     /// A Vulkan call failed.
     #[error("{call} failed: {result}")]
@@ -63,6 +74,16 @@ impl Error {
     /// An [`Error::Io`] for `path`.
     pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
         Error::Io { path: path.into(), source }
+    }
+}
+
+/// Why a directory could not be made, in words: "File exists" means a file is in the way.
+fn why_no_directory(e: &std::io::Error) -> String {
+    match e.kind() {
+        std::io::ErrorKind::AlreadyExists | std::io::ErrorKind::NotADirectory => {
+            "a file of that name (or above it) is in the way".into()
+        }
+        _ => e.to_string(),
     }
 }
 
@@ -109,6 +130,18 @@ impl InputError {
     pub fn key(mut self, key: impl Into<String>) -> Self {
         self.key = Some(key.into());
         self
+    }
+
+    /// `FILE: cannot read: no such file` and the like: the one wording of an input file that
+    /// cannot be read, whatever kind of input it is.
+    pub fn cannot_read(file: impl Into<PathBuf>, e: &std::io::Error) -> Self {
+        let why = match e.kind() {
+            std::io::ErrorKind::NotFound => "no such file".to_string(),
+            std::io::ErrorKind::PermissionDenied => "permission denied".to_string(),
+            std::io::ErrorKind::IsADirectory => "it is a directory".to_string(),
+            _ => e.to_string(),
+        };
+        InputError::new(format!("cannot read: {why}")).in_file(file)
     }
 }
 

@@ -19,8 +19,9 @@ pub enum PixelFormat {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct RenderOptions {
     pub format: PixelFormat,
-    /// Also return the D32 depth buffer, window z in 0..1 (single-sample renders only; the
-    /// `depth` pass is the metric one).
+    /// Also return the D32 depth buffer, window z in 0..1. Single-sample renders only: with
+    /// more samples the render is an error, not a frame without depth (the `depth` pass,
+    /// metric and taken from one sample, works at any sample count).
     pub read_depth: bool,
     /// The passes to render besides colour ([`Pass::Color`] in it or not, colour is rendered).
     pub passes: Passes,

@@ -81,6 +81,13 @@ fn lists_devices_and_prints_the_demo_scene() {
     let o = vkshade(&["demo-scene"], &dir);
     let text = String::from_utf8_lossy(&o.stdout);
     assert!(vkshade::scene::parse::parse(&text, None).is_ok());
+    // The annotated scene of the README, comments and all, is what `demo-scene` prints.
+    let readme = include_str!("../README.md");
+    let marker = "(`vkshade demo-scene`):\n\n```toml\n";
+    let start = readme.find(marker).expect("the README shows the demo") + marker.len();
+    let block = &readme[start..start + readme[start..].find("```\n").unwrap()];
+    assert!(text.ends_with(block), "README's demo block differs from `vkshade demo-scene`");
+    assert!(block.contains("# default 800"), "the printed scene carries its defaults");
 }
 
 #[test]
@@ -160,13 +167,48 @@ const OBJECT: &str = "[[objects]]\nmesh = \"sphere\"\n";
 #[test]
 fn missing_scene_file() {
     let dir = common::scratch("bad-missing");
-    fails(&dir, &["nope.toml"], &["nope.toml", "No such file"]);
+    // The same words as a missing mesh (below).
+    fails(&dir, &["nope.toml"], &["nope.toml: cannot read: no such file"]);
+}
+
+#[test]
+fn an_output_directory_that_cannot_be_made_is_named_before_rendering() {
+    let dir = common::scratch("bad-out-dir");
+    std::fs::write(dir.join("file"), "in the way").unwrap();
+    let needle = "cannot create the output directory `file`: a file of that name (or above it) is in the way";
+    for args in
+        [&["render", "sphere", "-o", "file/x.png"][..], &["render", "sphere", "--cpu", "-o", "file/x.png"]]
+    {
+        let o = vkshade(args, &dir);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success() && err.contains(needle), "{err}");
+        assert_eq!(err.lines().filter(|l| l.starts_with("error")).count(), 1, "one line: {err}");
+    }
+}
+
+#[test]
+fn compare_refuses_float_images() {
+    let dir = common::scratch("bad-compare-exr");
+    assert!(vkshade(&["render", "sphere", "--size", "16x16", "-o", "a.exr"], &dir).status.success());
+    let o = vkshade(&["compare", "a.exr", "a.exr"], &dir);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && err.contains("a.exr: compare judges 8-bit images (PNG)"), "{err}");
+}
+
+#[test]
+fn a_missing_material_with_none_defined_says_so() {
+    let dir = with_scene("bad-no-materials", "[[objects]]\nmesh = \"sphere\"\nmaterial = \"gold\"\n");
+    fails(
+        &dir,
+        &["scene.toml"],
+        &["objects[0].material: no material `gold`: the scene defines no [materials]"],
+    );
 }
 
 #[test]
 fn missing_mesh_file() {
     let dir = common::scratch("bad-missing-mesh");
-    fails(&dir, &["nope.obj"], &["nope.obj", "no such file"]);
+    fails(&dir, &["nope.obj"], &["nope.obj: cannot read: no such file"]);
     std::fs::write(dir.join("scene.toml"), "[[objects]]\nmesh = \"gone.obj\"\n").unwrap();
     fails(&dir, &["scene.toml"], &["scene.toml:2:8", "objects[0].mesh", "gone.obj"]);
 }
@@ -306,7 +348,7 @@ fn size_above_the_devices_memory() {
     fails(
         &dir,
         &["sphere", "--size", "16384x16384", "--samples", "4"],
-        &["out of device memory", "16384x16384", "MiB"],
+        &["out of device memory", "16384x16384", "MiB", "--samples 1"],
     );
 }
 

@@ -37,6 +37,8 @@ fn a_prepared_scene_draws_many_times_in_every_format() {
                 assert_eq!(r.draw(&gpu, &scene, &png).unwrap(), first);
                 assert!(r.draw(&gpu, &scene, &exr).unwrap().color.as_rgba8().is_none());
             }
+            let e = r.draw(&gpu, &scene, &depth).expect_err("no depth buffer with 4 samples");
+            assert!(e.to_string().contains("`depth` pass"), "{e}");
             scene.image.samples = 1;
             let d = r.draw(&gpu, &scene, &depth).unwrap().depth.expect("depth read back");
             assert!(d.iter().any(|&z| z < 1.0) && d.contains(&1.0), "sphere over cleared depth");

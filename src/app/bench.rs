@@ -26,11 +26,20 @@ use vkshade::shading::Interpolation;
 use vkshade::vulkan::pipeline_cache::CacheLocation;
 use vkshade::vulkan::shader::Program;
 
+/// The bench's mesh: the bunny the README's numbers are measured on, where the repository
+/// this binary was built from still has it, else a built-in mesh, so that the bench runs
+/// anywhere.
+fn default_mesh() -> String {
+    let bunny = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/meshes/stanford-bunny.obj");
+    if bunny.is_file() { bunny.display().to_string() } else { "sphere".to_string() }
+}
+
 /// Arguments of `vkshade bench`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct BenchArgs {
-    /// Mesh to render (.obj or a built-in name).
-    #[arg(default_value = "tests/data/meshes/stanford-bunny.obj")]
+    /// Mesh to render (.obj or a built-in name); default: the Stanford bunny of the repository
+    /// vkshade was built from, or the built-in sphere where that is gone.
+    #[arg(default_value_t = default_mesh())]
     pub mesh: String,
     /// Image size, WIDTHxHEIGHT.
     #[arg(long, value_parser = super::parse_size, default_value = "1920x1080")]

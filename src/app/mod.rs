@@ -64,9 +64,10 @@ pub fn mode_arg() -> impl clap::builder::TypedValueParser<Value = Interpolation>
 
 #[derive(Debug, clap::Args)]
 pub struct CompareArgs {
-    /// The expected image (PNG).
+    /// The expected image (8-bit PNG; EXR and 16-bit PNGs are refused: the gates are in 8-bit
+    /// LSBs).
     pub expected: PathBuf,
-    /// The image to judge (PNG), same size.
+    /// The image to judge (8-bit PNG), same size.
     pub actual: PathBuf,
     /// Write a heat map of the differences here (PNG).
     #[arg(long)]
@@ -212,6 +213,17 @@ fn compare(args: &CompareArgs) -> Result<()> {
     let load = |path: &Path| -> Result<image::RgbaImage> {
         let img = image::open(path)
             .map_err(|e| InputError::new(format!("cannot read image: {e}")).in_file(path))?;
+        // The gates count 8-bit LSBs of the encoded colour; a float EXR (linear, unclamped) or
+        // a 16-bit pass PNG would be squeezed into 8 bits without its encoding.
+        use image::ColorType::{L8, La8, Rgb8, Rgba8};
+        if !matches!(img.color(), L8 | La8 | Rgb8 | Rgba8) {
+            let why = format!(
+                "compare judges 8-bit images (PNG); this one is {:?}: compare float EXR or 16-bit \
+                 passes with `vkshade check --passes` or numpy instead",
+                img.color()
+            );
+            return Err(InputError::new(why).in_file(path).into());
+        }
         Ok(img.to_rgba8())
     };
     let (expected, actual) = (load(&args.expected)?, load(&args.actual)?);

@@ -238,6 +238,13 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         print_cameras(&job);
     }
     if args.cpu {
+        for (flag, given) in
+            [("--device", args.device.device.is_some()), ("--validate", args.device.validate)]
+        {
+            if given {
+                eprintln!("note: {flag} does not apply to --cpu: the CPU reference renders without Vulkan");
+            }
+        }
         return render_cpu(&job, start);
     }
     let mut renderer = Renderer::new(&args.device.renderer_desc())?;
@@ -248,7 +255,8 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     let options = run_options(args)?;
     let mut progress = Progress::new(args.run.quiet || !batch);
     let summary = job::run(&mut renderer, &job, &options, &mut |event| {
-        if let Event::Failed { frame, error } = &event {
+        // One frame's failure is the run's error, printed once by main.
+        if let (Event::Failed { frame, error }, true) = (&event, batch) {
             eprintln!("error: frame {frame}: {error}");
         }
         if let Event::Note(note) = &event {
@@ -261,6 +269,10 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     let device = renderer.adapter().name.clone();
     let failed = !summary.failed.is_empty();
     let cancelled = summary.cancelled;
+    if let (false, Some((_, why))) = (batch, summary.failed.first()) {
+        // One image: its error is the command's, without "frame 0".
+        return Err(Error::Unsupported(why.clone()));
+    }
     let summary = summary.into_result();
     if cancelled && !failed {
         eprintln!("vkshade: cancelled; the frames in flight were finished (--resume goes on)");
@@ -398,6 +410,7 @@ fn render_cpu(job: &Job, start: Instant) -> Result<()> {
             .into());
     }
     job.check()?;
+    job::run::make_output_dirs(job, &[0])?;
     let frame = job.frame(0);
     let scene = job.scene_for(&frame, &mut Default::default()).map_err(InputError::new)?;
     let rendered = vkshade::reference::render(&scene, &job.render_options());

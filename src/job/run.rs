@@ -150,6 +150,7 @@ pub fn run(
     let done_set: HashSet<usize> = done.iter().map(|l| l.frame).collect();
     let kept: Vec<ManifestLine> = done.iter().filter(|l| options.shard.owns(l.frame)).cloned().collect();
     let todo: Vec<usize> = all.iter().copied().filter(|k| !done_set.contains(k)).collect();
+    make_output_dirs(job, &todo)?;
     for path in [&manifest_path, &job.outputs.transforms, &job.outputs.sheet, &job.outputs.animation]
         .into_iter()
         .flatten()
@@ -501,9 +502,21 @@ impl Listing {
 /// Makes the directory `path` goes in, as a job writes into folders of its own.
 fn make_parent(path: &Path) -> Result<()> {
     match path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        Some(dir) => std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e)),
+        Some(dir) => std::fs::create_dir_all(dir)
+            .map_err(|source| Error::OutputDirectory { dir: dir.to_path_buf(), source }),
         None => Ok(()),
     }
+}
+
+/// Makes every directory the files of `frames` go in, before anything is rendered, so that an
+/// output path that cannot be written fails at once, naming the directory.
+pub fn make_output_dirs(job: &Job, frames: &[usize]) -> Result<()> {
+    let dirs: std::collections::BTreeSet<PathBuf> = frames
+        .iter()
+        .flat_map(|&k| job.files_for(&job.frame(k)))
+        .filter_map(|f| Path::new(&f.path).parent().map(Path::to_path_buf))
+        .collect();
+    dirs.iter().try_for_each(|dir| make_parent(&dir.join("x")))
 }
 
 /// The sheet and the animation, if the job asks for them and this run can make them.

@@ -23,7 +23,7 @@ use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
 
 use crate::attachments::{ColorFormat, DEPTH_CLEAR, PassGroups};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::frame::{Frame, PixelFormat, RenderOptions};
 use crate::gpu_types::{FacetedVertex, SmoothVertex};
 use crate::passes::{Pass, Viewpoint};
@@ -182,6 +182,13 @@ impl Renderer {
             "the scene's meshes (and the faceted vertices, for the faceted pipeline) must be those prepared"
         );
         let image = &scene.image;
+        if options.read_depth && image.samples > 1 {
+            return Err(Error::Unsupported(format!(
+                "read_depth reads the D32 depth buffer, which is not resolved with {} samples: \
+                 render with samples = 1, or ask for the `depth` pass (RenderOptions::passes)",
+                image.samples
+            )));
+        }
         let format = ColorFormat::new(options.format, image.color);
         capabilities::check_image(&self.device.info, image, format)?;
         let view = ViewData::new(scene, &gpu.geometry.keys, format);

@@ -152,7 +152,8 @@ impl Scene {
 
     /// Loads a TOML scene file at `size` instead of its `[image]` size, if given.
     pub fn load_sized(path: &Path, size: Option<(u32, u32)>) -> Result<Scene> {
-        let text = std::fs::read_to_string(path).map_err(|e| crate::Error::io(path, e))?;
+        let text =
+            std::fs::read_to_string(path).map_err(|e| crate::error::InputError::cannot_read(path, &e))?;
         parse::parse_with(&text, Some(path), &parse::ParseOptions { base: path.parent(), size, camera: None })
     }
 

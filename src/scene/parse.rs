@@ -352,7 +352,11 @@ impl Resolver<'_> {
             Some(name) => {
                 let &index = named.get(name).ok_or_else(|| {
                     let known: Vec<&str> = named.keys().map(String::as_str).collect();
-                    let msg = format!("no material `{name}` in [materials] (defined: {})", known.join(", "));
+                    let msg = if known.is_empty() {
+                        format!("no material `{name}`: the scene defines no [materials]")
+                    } else {
+                        format!("no material `{name}` in [materials] (defined: {})", known.join(", "))
+                    };
                     self.fail(&path.key("material"), msg)
                 })?;
                 vec![index; mesh.groups.len()]

@@ -79,8 +79,12 @@ impl Buffer {
         let (memory, offset) = (unsafe { allocation.memory() }, allocation.offset());
         buffer.allocation = Some(allocation);
         // SAFETY: the allocation satisfies `requirements` and is not bound elsewhere.
-        unsafe { device.raw.bind_buffer_memory(raw, memory, offset) }
-            .map_err(vk_err("vkBindBufferMemory"))?;
+        unsafe { device.raw.bind_buffer_memory(raw, memory, offset) }.map_err(oom_or(
+            device,
+            desc.name,
+            requirements.size,
+            "vkBindBufferMemory",
+        ))?;
         device.set_name(raw, desc.name);
         Ok(buffer)
     }
@@ -196,7 +200,12 @@ impl Image {
         let (memory, offset) = (unsafe { allocation.memory() }, allocation.offset());
         image.allocation = Some(allocation);
         // SAFETY: the allocation satisfies `requirements` and is not bound elsewhere.
-        unsafe { device.raw.bind_image_memory(raw, memory, offset) }.map_err(vk_err("vkBindImageMemory"))?;
+        unsafe { device.raw.bind_image_memory(raw, memory, offset) }.map_err(oom_or(
+            device,
+            desc.name,
+            requirements.size,
+            "vkBindImageMemory",
+        ))?;
         if desc.host_read {
             let subresource = vk::ImageSubresource { aspect_mask: desc.aspect, mip_level: 0, array_layer: 0 };
             // SAFETY: a linear image's one level and layer.

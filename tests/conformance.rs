@@ -275,6 +275,7 @@ fn raw_mesh(name: &str, positions: Vec<Vec3>, indices: Vec<u32>) -> Arc<Mesh> {
     Arc::new(Mesh {
         name: name.to_string(),
         normals: vec![Vec3::Z; n],
+        colors: None,
         positions,
         indices,
         groups: vec![MaterialGroup { first: 0, count, material: None }],

@@ -29,7 +29,7 @@ use vkshade::vulkan::shader::Program;
 /// Arguments of `vkshade bench`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct BenchArgs {
-    /// Mesh to render (.obj or a built-in name).
+    /// Mesh to render (.obj, .ply, .stl or a built-in name).
     #[arg(default_value = "tests/data/meshes/stanford-bunny.obj")]
     pub mesh: String,
     /// Image size, WIDTHxHEIGHT.

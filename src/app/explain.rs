@@ -14,7 +14,7 @@ use super::{DeviceArgs, fail_on_validation, parse_size};
 
 #[derive(Debug, clap::Args)]
 pub struct ExplainArgs {
-    /// Scene file (.toml) or mesh (.obj, or sphere / plane / cube); none: the demo scene.
+    /// Scene file (.toml) or mesh (.obj, .ply, .stl, or sphere / plane / cube); none: the demo scene.
     pub input: Option<String>,
     /// The sheet to write (.png).
     #[arg(short, long, default_value = "explain.png")]

@@ -31,7 +31,7 @@ pub struct Cli {
 
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Render a scene (.toml), a mesh (.obj or a built-in: sphere, plane, cube), or, with no
+    /// Render a scene (.toml), a mesh (.obj, .ply, .stl or a built-in: sphere, plane, cube), or, with no
     /// input, the built-in demo scene.
     Render(Box<render::RenderArgs>),
     /// List the Vulkan devices (`*` marks the one picked by default).
@@ -87,7 +87,7 @@ pub enum GateArg {
 
 #[derive(Debug, clap::Args)]
 pub struct CheckArgs {
-    /// Scene file (.toml) or mesh (.obj, or sphere / plane / cube); none: the demo scene.
+    /// Scene file (.toml) or mesh (.obj, .ply, .stl, or sphere / plane / cube); none: the demo scene.
     pub input: Option<String>,
     /// Interpolation modes to check (repeatable; default: the scene's).
     #[arg(long, value_parser = mode_arg())]

@@ -18,7 +18,7 @@ use super::{DeviceArgs, fail_on_validation, mode_arg, parse_size};
 
 #[derive(Debug, clap::Args)]
 pub struct RenderArgs {
-    /// Scene file (.toml) or mesh (.obj, or sphere / plane / cube); none: the demo scene.
+    /// Scene file (.toml) or mesh (.obj, .ply, .stl, or sphere / plane / cube); none: the demo scene.
     pub input: Option<String>,
     /// Output file, .png (8-bit), .exr (linear, unclamped float; several passes as layers) or
     /// .npy (one pass); for many frames a template: {view:03}, {frame}, {mesh}, {name}, {pass}

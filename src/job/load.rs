@@ -24,7 +24,8 @@ pub const DEFAULT_ANIMATION_FPS: f32 = 12.0;
 /// Where a job comes from: an input and what the command line says over it.
 #[derive(Debug, Clone, Default)]
 pub struct JobSource {
-    /// A scene file (`.toml`), a mesh (`.obj`) or a built-in mesh name; `None`: the demo.
+    /// A scene file (`.toml`), a mesh (`.obj`, `.ply`, `.stl`) or a built-in mesh name; `None`: the
+    /// demo.
     pub input: Option<String>,
     /// Image size over the scene's.
     pub size: Option<(u32, u32)>,
@@ -274,7 +275,7 @@ fn read_input(input: Option<&str>, size: Option<(u32, u32)>) -> Result<Input> {
             let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
             Ok(Input { text, own_size: true, file: Some(path.to_path_buf()), base, name })
         }
-        _ if ext.as_deref() == Some("obj") || crate::mesh::builtin::builtin(input).is_some() => {
+        _ if crate::mesh::is_mesh_file(path) || crate::mesh::builtin::builtin(input).is_some() => {
             if !path.exists() && ext.is_some() {
                 return Err(InputError::new("cannot read: no such file").in_file(path).into());
             }
@@ -283,7 +284,7 @@ fn read_input(input: Option<&str>, size: Option<(u32, u32)>) -> Result<Input> {
             Ok(Input { text, own_size: false, file: None, base: PathBuf::new(), name })
         }
         _ => Err(InputError::new(format!(
-            "{input}: not a scene (.toml), a mesh (.obj) or a built-in mesh (sphere, plane, cube)"
+            "{input}: not a scene (.toml), a mesh (.obj, .ply, .stl) or a built-in mesh (sphere, plane, cube)"
         ))
         .into()),
     }

@@ -32,6 +32,7 @@ pub fn builtin(name: &str) -> Option<Mesh> {
         groups: vec![MaterialGroup { first: 0, count: vertices.indices.len() as u32, material: None }],
         positions: vertices.positions,
         normals: vertices.normals,
+        colors: None,
         indices: vertices.indices,
         materials: Vec::new(),
         normal_source: NormalSource::Computed { crease_angle_degrees },

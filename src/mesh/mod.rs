@@ -1,15 +1,26 @@
 //! Triangle meshes: positions, unit vertex normals, counter-clockwise triangles, and ranges
 //! of triangles that share a material.
 //!
-//! Loaded from Wavefront OBJ + MTL ([`obj`]) or built in ([`builtin`]); normals come from the
-//! file where it has them, otherwise they are computed ([`normals`]).
+//! Loaded from Wavefront OBJ + MTL ([`obj`]), PLY ([`ply`]) or STL ([`stl`]) by [`load`], or
+//! built in ([`builtin`]); normals come from the file where it has them, otherwise they are
+//! computed ([`normals`]), optionally after merging equal positions ([`weld`]).
 
+mod assemble;
 pub mod builtin;
+#[cfg(test)]
+mod fuzz;
 mod mtl;
 pub mod normals;
 pub mod obj;
+pub mod ply;
+pub mod stl;
+pub mod weld;
+
+use std::path::Path;
 
 use glam::Vec3;
+
+use crate::error::InputError;
 
 use crate::material::Material;
 
@@ -22,6 +33,12 @@ pub struct Mesh {
     pub positions: Vec<Vec3>,
     /// Unit vertex normals, one per position.
     pub normals: Vec<Vec3>,
+    /// The file's vertex colours, one per position, where it has them (OBJ `v x y z r g b`,
+    /// PLY `red green blue`): RGB as written, in 0..=1 (PLY bytes divided by 255, alpha
+    /// dropped), not decoded from sRGB — the same numbers as an MTL `Kd` or a scene's
+    /// `diffuse`, which vkshade uses as linear coefficients. What they replace is the
+    /// material's [`crate::material::VertexColor`]: by default per-vertex `k_d` and `k_a`.
+    pub colors: Option<Vec<Vec3>>,
     /// Three indices per triangle.
     pub indices: Vec<u32>,
     /// Consecutive ranges of `indices`, each drawn with one material. They cover `indices`.
@@ -50,6 +67,16 @@ pub enum NormalSource {
     File,
     /// Computed: area-weighted face normals, split at edges sharper than the crease angle.
     Computed { crease_angle_degrees: f32 },
+    /// Computed as [`NormalSource::Computed`], after merging equal positions ([`weld`]): an STL,
+    /// or a mesh loaded with [`LoadOptions::weld`].
+    Welded { crease_angle_degrees: f32 },
+}
+
+impl NormalSource {
+    /// The options that load a mesh with these normals again at another crease angle.
+    pub fn reload_options(self, crease_angle_degrees: f32) -> LoadOptions {
+        LoadOptions { crease_angle_degrees, weld: matches!(self, NormalSource::Welded { .. }) }
+    }
 }
 
 impl Mesh {
@@ -74,6 +101,11 @@ impl Mesh {
         if self.normals.len() != self.positions.len() {
             return Err(format!("{} normals for {} positions", self.normals.len(), self.positions.len()));
         }
+        if let Some(colors) = &self.colors {
+            if colors.len() != self.positions.len() {
+                return Err(format!("{} colours for {} positions", colors.len(), self.positions.len()));
+            }
+        }
         if let Some(i) = self.positions.iter().position(|p| !p.is_finite()) {
             return Err(format!("vertex {} has a non-finite position {}", i + 1, self.positions[i]));
         }
@@ -95,6 +127,60 @@ impl Mesh {
         }
         Ok(())
     }
+}
+
+/// How a mesh file is turned into a [`Mesh`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LoadOptions {
+    /// For computed normals: faces meeting at more than this share no normal.
+    pub crease_angle_degrees: f32,
+    /// Merge equal positions before computing normals ([`weld`]), so that a surface the file
+    /// stores as separate patches (the teapot's seams) is smooth across them. STL is always
+    /// welded. No effect where the file's normals are used.
+    pub weld: bool,
+}
+
+impl LoadOptions {
+    /// Normals computed at `crease_angle_degrees`, positions kept as the file has them.
+    pub fn crease(crease_angle_degrees: f32) -> Self {
+        LoadOptions { crease_angle_degrees, weld: false }
+    }
+}
+
+/// A loaded mesh file, and what was wrong with it that did not stop it loading.
+#[derive(Debug, Clone)]
+pub struct Loaded {
+    pub mesh: Mesh,
+    /// One line each: `file:line: message`.
+    pub warnings: Vec<String>,
+}
+
+/// The mesh file formats [`load`] reads, by extension (any case): `obj`, `ply`, `stl`.
+pub const FILE_EXTENSIONS: [&str; 3] = ["obj", "ply", "stl"];
+
+/// Whether `path` names a mesh file [`load`] reads (by its extension).
+pub fn is_mesh_file(path: &Path) -> bool {
+    format_of(path).is_some()
+}
+
+fn format_of(path: &Path) -> Option<&'static str> {
+    let ext = path.extension()?.to_str()?.to_ascii_lowercase();
+    FILE_EXTENSIONS.into_iter().find(|&e| e == ext)
+}
+
+/// Loads the mesh file at `path`, its format chosen by the extension: `.ply`, `.stl`, and
+/// anything else as OBJ.
+pub fn load(path: &Path, options: &LoadOptions) -> Result<Loaded, InputError> {
+    match format_of(path) {
+        Some("ply") => ply::load_ply(path, options),
+        Some("stl") => stl::load_stl(path, options),
+        _ => obj::load(path, options),
+    }
+}
+
+/// The whole file, or an error naming it.
+pub(crate) fn read_file(path: &Path) -> Result<Vec<u8>, InputError> {
+    std::fs::read(path).map_err(|e| InputError::new(format!("cannot read: {e}")).in_file(path))
 }
 
 /// Bounding sphere of a point set: the box centre and the distance to the farthest point.

@@ -17,6 +17,10 @@
 //!    include the same faces sum them in the same order (`==` also takes −0 for +0, which a
 //!    bitwise comparison would split).
 //!
+//! Smoothing groups (OBJ `s`), where given, come before step 2: a corner sums only faces of
+//! its own face's group, and a face in no group (`s off`, `s 0`) only itself, so it is faceted
+//! ([`smooth_normals_in_groups`]).
+//!
 //! A crease angle of 180° or more is fully smooth (one vertex per position); 0° splits wherever
 //! face normals differ by more than rounding (`COS_ROUNDING`); NaN behaves like 0°. The cost is
 //! linear in the corners plus, below 180°, the square of each position's valence.
@@ -48,17 +52,41 @@ pub fn face_normal(p0: Vec3, p1: Vec3, p2: Vec3) -> Vec3 {
 /// (see the module documentation). `triangles` index `positions`; out-of-range indices panic.
 /// Positions no triangle uses are dropped.
 pub fn smooth_normals(positions: &[Vec3], triangles: &[[u32; 3]], crease_angle_degrees: f32) -> Vertices {
+    let by_position = CornersByPosition::new(positions.len(), triangles);
+    let corner_normals = corner_normals(positions, triangles, &by_position, crease_angle_degrees, None);
+    weld(positions, &by_position, &corner_normals, |_, _| true)
+}
+
+/// The smoothing group of a face that is in none (`s off` or `s 0`): it is faceted.
+pub const NO_SMOOTHING_GROUP: u32 = 0;
+
+/// [`smooth_normals`] where faces share normals only within their smoothing group
+/// (`groups[t]` for triangle `t`; [`NO_SMOOTHING_GROUP`]: none, faceted), and corners at one
+/// position share a vertex only where `same_source(a, b)` holds for their corner numbers too.
+pub(crate) fn smooth_normals_in_groups(
+    positions: &[Vec3],
+    triangles: &[[u32; 3]],
+    crease_angle_degrees: f32,
+    groups: Option<&[u32]>,
+    same_source: impl Fn(usize, usize) -> bool,
+) -> Vertices {
+    let by_position = CornersByPosition::new(positions.len(), triangles);
+    let corner_normals = corner_normals(positions, triangles, &by_position, crease_angle_degrees, groups);
+    weld(positions, &by_position, &corner_normals, same_source)
+}
+
+/// The normal of every corner (3 per triangle), steps 2 and 3 of the algorithm.
+fn corner_normals(
+    positions: &[Vec3],
+    triangles: &[[u32; 3]],
+    by_position: &CornersByPosition,
+    crease_degrees: f32,
+    groups: Option<&[u32]>,
+) -> Vec<Vec3> {
     let area_normals: Vec<Vec3> = triangles
         .iter()
         .map(|t| face_normal(positions[t[0] as usize], positions[t[1] as usize], positions[t[2] as usize]))
         .collect();
-    let by_position = CornersByPosition::new(positions.len(), triangles);
-    let corner_normals = corner_normals(&by_position, &area_normals, crease_angle_degrees);
-    weld(positions, &by_position, &corner_normals, |_, _| true)
-}
-
-/// The normal of every corner (3 per triangle), steps 2 and 3 of the algorithm.
-fn corner_normals(by_position: &CornersByPosition, area_normals: &[Vec3], crease_degrees: f32) -> Vec<Vec3> {
     let unit_normals: Vec<Vec3> = area_normals.iter().map(|n| n.normalize_or_zero()).collect();
     let smooth_all = crease_degrees >= 180.0;
     let cos_crease = crease_degrees.to_radians().cos() - COS_ROUNDING;
@@ -71,8 +99,21 @@ fn corner_normals(by_position: &CornersByPosition, area_normals: &[Vec3], crease
         around.clear();
         around.extend(corners.iter().map(|&c| c as usize / 3).map(|f| (f, unit_normals[f], area_normals[f])));
         let sum_all = around.iter().map(|&(_, _, area)| area).sum::<Vec3>();
-        for (&c, &(f, u_f, _)) in corners.iter().zip(&around) {
-            let sum = if smooth_all || u_f == Vec3::ZERO {
+        for (&c, &(f, u_f, area_f)) in corners.iter().zip(&around) {
+            let sum = if let Some(groups) = groups {
+                let group = groups[f];
+                let shares = |g: usize, u_g: Vec3| {
+                    g == f
+                        || group != NO_SMOOTHING_GROUP
+                            && groups[g] == group
+                            && (smooth_all || u_f == Vec3::ZERO || u_f.dot(u_g) >= cos_crease)
+                };
+                if group == NO_SMOOTHING_GROUP {
+                    area_f
+                } else {
+                    around.iter().filter(|&&(g, u_g, _)| shares(g, u_g)).map(|&(_, _, area)| area).sum()
+                }
+            } else if smooth_all || u_f == Vec3::ZERO {
                 sum_all
             } else {
                 around

@@ -47,9 +47,19 @@ pub struct LoadedObj {
     pub warnings: Vec<String>,
 }
 
+/// Loads the OBJ at `path` with its `mtllib` materials ([`super::load`] for any format).
+pub fn load(path: &Path, options: &super::LoadOptions) -> Result<super::Loaded, InputError> {
+    let loaded = load_with(path, options)?;
+    Ok(super::Loaded { mesh: loaded.mesh, warnings: loaded.warnings })
+}
+
 /// Loads the OBJ at `path` with its `mtllib` materials; where the file has no normals for every
 /// corner, normals are computed with `crease_angle_degrees` ([`normals::smooth_normals`]).
 pub fn load_obj(path: &Path, crease_angle_degrees: f32) -> Result<LoadedObj, InputError> {
+    load_with(path, &super::LoadOptions::crease(crease_angle_degrees))
+}
+
+fn load_with(path: &Path, options: &super::LoadOptions) -> Result<LoadedObj, InputError> {
     let in_file = |e: InputError| e.in_file(path);
     let bytes = std::fs::read(path).map_err(|e| in_file(InputError::new(format!("cannot read: {e}"))))?;
     let text = String::from_utf8_lossy(&bytes);
@@ -77,11 +87,12 @@ pub fn load_obj(path: &Path, crease_angle_degrees: f32) -> Result<LoadedObj, Inp
         return Err(in_file(e));
     }
     let (vertices, normal_source) =
-        vertex_normals(path, &scan, &positions, &file_normals, crease_angle_degrees, &mut warnings);
+        vertex_normals(path, &scan, &positions, &file_normals, options, &mut warnings);
     let mesh = Mesh {
         name: path.display().to_string(),
         positions: vertices.positions,
         normals: vertices.normals,
+        colors: None,
         indices: vertices.indices,
         groups: material_groups(&models),
         materials: tobj_materials.iter().map(Material::from_mtl).collect(),
@@ -355,7 +366,7 @@ fn vertex_normals(
     scan: &Scan,
     positions: &[Vec3],
     file_normals: &[Vec3],
-    crease_angle_degrees: f32,
+    options: &super::LoadOptions,
     warnings: &mut Vec<String>,
 ) -> (Vertices, NormalSource) {
     let corner_normals = scan.triangle_normals.as_flattened();
@@ -370,8 +381,15 @@ fn vertex_normals(
         );
         warnings.push(warning(path, None, message));
     }
-    let vertices = normals::smooth_normals(positions, &scan.triangles, crease_angle_degrees);
-    (vertices, NormalSource::Computed { crease_angle_degrees })
+    let file = super::assemble::FileMesh {
+        positions,
+        normals: None,
+        colors: None,
+        triangles: &scan.triangles,
+        smoothing: None,
+    };
+    let (vertices, _, source) = super::assemble::vertices(path, file, options, warnings);
+    (vertices, source)
 }
 
 /// One vertex per distinct (position, normal) index pair of the file, with unit normals. A

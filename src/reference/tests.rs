@@ -29,6 +29,7 @@ fn squares(rects: &[(f32, f32, f32, f32, f32)]) -> Mesh {
     Mesh {
         name: "squares".into(),
         normals: vec![Vec3::Z; positions.len()],
+        colors: None,
         groups: vec![MaterialGroup { first: 0, count: indices.len() as u32, material: None }],
         positions,
         indices,

@@ -16,7 +16,7 @@ use super::check;
 use super::schema::{RawCull, RawSpecular, RawViewer, Rgb, Rgba};
 use super::{LightRig, Scene};
 use crate::light::{Attenuation, LightKind, SpotCone};
-use crate::mesh::{Mesh, builtin, obj};
+use crate::mesh::{self, Mesh, builtin};
 use crate::shading::{Cull, Interpolation, SpecularModel, Terms, Viewer};
 
 /// A settable value of a scene.
@@ -81,10 +81,11 @@ enum ObjectKey {
     CreaseAngle,
 }
 
-/// Meshes reloaded for new crease angles, by (file, angle), so each is loaded once per run.
+/// Meshes reloaded for new crease angles, by (file, angle, welded), so each is loaded once per
+/// run.
 #[derive(Debug, Default)]
 pub struct MeshCache {
-    meshes: HashMap<(String, u32), Arc<Mesh>>,
+    meshes: HashMap<(String, u32, bool), Arc<Mesh>>,
 }
 
 const SHADING: &[(&str, ShadingKey)] = &[
@@ -368,11 +369,12 @@ impl MeshCache {
         if builtin::builtin(&mesh.name).is_some() {
             return Err(format!("`{}` is a built-in mesh, whose normals are fixed", mesh.name));
         }
-        let key = (mesh.name.clone(), crease.to_bits());
+        let options = mesh.normal_source.reload_options(crease);
+        let key = (mesh.name.clone(), crease.to_bits(), options.weld);
         if let Some(m) = self.meshes.get(&key) {
             return Ok(m.clone());
         }
-        let loaded = obj::load_obj(Path::new(&mesh.name), crease).map_err(|e| e.to_string())?;
+        let loaded = mesh::load(Path::new(&mesh.name), &options).map_err(|e| e.to_string())?;
         let loaded = Arc::new(loaded.mesh);
         self.meshes.insert(key, loaded.clone());
         Ok(loaded)

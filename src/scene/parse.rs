@@ -16,7 +16,7 @@ use crate::camera::{Camera, CameraSpec};
 use crate::error::{Error, InputError, Result};
 use crate::light::{Attenuation, Light, LightKind, SpotCone};
 use crate::material::{Material, Preset};
-use crate::mesh::{Mesh, builtin, obj};
+use crate::mesh::{self, LoadOptions, Mesh, builtin};
 use crate::shading::{Cull, Shading, SpecularModel, Terms, Viewer};
 
 /// Image size when a scene gives none.
@@ -85,8 +85,8 @@ struct Resolver<'a> {
     text: &'a str,
     file: Option<&'a Path>,
     base: PathBuf,
-    /// Loaded meshes by (resolved path or built-in name, crease angle bits).
-    meshes: HashMap<(String, u32), Arc<Mesh>>,
+    /// Loaded meshes by (resolved path or built-in name, crease angle bits, weld).
+    meshes: HashMap<(String, u32, bool), Arc<Mesh>>,
     warnings: Vec<String>,
 }
 
@@ -347,7 +347,8 @@ impl Resolver<'_> {
             Some(Rgb(s)) => check::scale(s).map_err(|m| self.fail(&path.key("scale"), m))?,
             None => Vec3::ONE,
         };
-        let mesh = self.mesh(&path.key("mesh"), &raw.mesh, crease)?;
+        let options = LoadOptions { crease_angle_degrees: crease, weld: raw.weld.unwrap_or(false) };
+        let mesh = self.mesh(&path.key("mesh"), &raw.mesh, &options)?;
         let group_materials = match &raw.material {
             Some(name) => {
                 let &index = named.get(name).ok_or_else(|| {
@@ -366,12 +367,12 @@ impl Resolver<'_> {
         })
     }
 
-    fn mesh(&mut self, path: &KeyPath, name: &str, crease: f32) -> R<Arc<Mesh>> {
+    fn mesh(&mut self, path: &KeyPath, name: &str, options: &LoadOptions) -> R<Arc<Mesh>> {
         let (key, loaded) = if let Some(mesh) = builtin::builtin(name) {
-            ((name.to_string(), 0), Some(mesh))
+            ((name.to_string(), 0, false), Some(mesh))
         } else {
             let file = self.base.join(name);
-            ((file.display().to_string(), crease.to_bits()), None)
+            ((file.display().to_string(), options.crease_angle_degrees.to_bits(), options.weld), None)
         };
         if let Some(mesh) = self.meshes.get(&key) {
             return Ok(mesh.clone());
@@ -386,7 +387,7 @@ impl Resolver<'_> {
                         format!("cannot read `{}`: no such file (built-in meshes: {known})", file.display());
                     return Err(self.fail(path, msg));
                 }
-                let loaded = obj::load_obj(&file, crease)?;
+                let loaded = mesh::load(&file, options)?;
                 self.warnings.extend(loaded.warnings);
                 loaded.mesh
             }

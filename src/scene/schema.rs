@@ -129,6 +129,7 @@ pub struct RawObject {
     pub rotate: Option<[f32; 3]>,
     pub scale: Option<Rgb>,
     pub crease_angle: Option<f32>,
+    pub weld: Option<bool>,
 }
 
 /// Three numbers, or one number meaning all three (a grey, a uniform scale).

@@ -18,6 +18,40 @@ pub struct Material {
     pub specular: Vec3,
     /// `n_s >= 0`, the specular exponent; 0 makes `S_j = 1`.
     pub shininess: f32,
+    /// What a mesh's vertex colours ([`crate::mesh::Mesh::colors`]) replace where this
+    /// material draws it; a mesh without colours is drawn with the coefficients above.
+    pub vertex_color: VertexColor,
+}
+
+/// What the vertex colours `c` of a mesh that has them do (the scene key `vertex_color`).
+/// The default follows OpenGL's `glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE)`.
+///
+/// Not yet drawn: until the renderers read them, a mesh with colours renders as if it had none.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum VertexColor {
+    /// `k_d = c` and `k_a = c` per vertex; `k_e`, `k_s`, `n_s` stay the material's.
+    #[default]
+    Diffuse,
+    /// `k_e = c` per vertex, for unlit renders of the colours (with the shading terms set to
+    /// `["emissive"]`, or a material whose other coefficients are 0); the rest stay.
+    Emissive,
+    /// The colours are not used.
+    Ignore,
+}
+
+impl VertexColor {
+    /// The names of the scene key's values, in the enum's order.
+    pub const NAMES: [&str; 3] = ["diffuse", "emissive", "ignore"];
+
+    /// Parses a scene key's value.
+    pub fn from_name(name: &str) -> Option<VertexColor> {
+        match name {
+            "diffuse" => Some(VertexColor::Diffuse),
+            "emissive" => Some(VertexColor::Emissive),
+            "ignore" => Some(VertexColor::Ignore),
+            _ => None,
+        }
+    }
 }
 
 /// The lecture's material table. Each is a function of a base colour `c`; every preset keeps
@@ -63,6 +97,7 @@ impl Preset {
             diffuse,
             specular,
             shininess,
+            vertex_color: VertexColor::default(),
         }
     }
 }
@@ -88,6 +123,7 @@ impl Material {
             diffuse,
             specular: rgb(mtl.specular, default.specular),
             shininess: mtl.shininess.unwrap_or(default.shininess),
+            vertex_color: VertexColor::default(),
         };
         match mtl.illumination_model {
             Some(0) => {

@@ -442,6 +442,7 @@ mod tests {
             diffuse: Vec3::new(0.5, 0.6, 0.7),
             specular: Vec3::splat(0.3),
             shininess: 10.0,
+            vertex_color: crate::material::VertexColor::Diffuse,
         }
     }
 

@@ -74,6 +74,13 @@ pub fn background(c: [f32; 4]) -> Result<Vec4, String> {
     Ok(v)
 }
 
+/// What a material does with vertex colours.
+pub fn vertex_color(name: &str) -> Result<crate::material::VertexColor, String> {
+    use crate::material::VertexColor;
+    VertexColor::from_name(name)
+        .ok_or_else(|| format!("unknown vertex_color `{name}` (known: {})", VertexColor::NAMES.join(", ")))
+}
+
 /// Samples per pixel: 1 or 4.
 pub fn samples(n: u32) -> Result<u32, String> {
     if n != 1 && n != 4 {

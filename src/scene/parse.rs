@@ -329,6 +329,9 @@ impl Resolver<'_> {
         if let Some(n) = raw.shininess {
             m.shininess = check::exponent(n).map_err(|e| self.fail(&path.key("shininess"), e))?;
         }
+        if let Some(v) = &raw.vertex_color {
+            m.vertex_color = check::vertex_color(v).map_err(|e| self.fail(&path.key("vertex_color"), e))?;
+        }
         Ok(m)
     }
 
@@ -477,5 +480,21 @@ mod tests {
         let e = parse_over(SCENE, &CameraSpec { azimuth: Some(10.0), ..Default::default() }).unwrap_err();
         let Error::Input(e) = e else { panic!("{e}") };
         assert_eq!((e.key.as_deref(), e.line), (Some("camera.elevation"), Some(9)), "{e}");
+    }
+
+    #[test]
+    fn vertex_color_is_parsed_and_checked() {
+        use crate::material::VertexColor;
+        let base = SCENE.replace("elevation = 95\n", "");
+        let text = |v: &str| format!("{base}material = \"m\"\n[materials.m]\nvertex_color = \"{v}\"\n");
+        let scene = parse_with(&text("emissive"), None, &ParseOptions::default()).unwrap();
+        assert_eq!(scene.materials[0].vertex_color, VertexColor::Emissive);
+        let scene = parse_with(&base, None, &ParseOptions::default()).unwrap();
+        assert!(scene.materials.iter().all(|m| m.vertex_color == VertexColor::Diffuse), "the default");
+        let Error::Input(e) = parse(&text("bright"), Some(Path::new("s.toml"))).unwrap_err() else {
+            panic!("not an input error")
+        };
+        assert_eq!((e.key.as_deref(), e.line), (Some("materials.m.vertex_color"), Some(14)), "{e}");
+        assert!(e.message.contains("known: diffuse, emissive, ignore"), "{e}");
     }
 }

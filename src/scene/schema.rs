@@ -118,6 +118,8 @@ pub struct RawMaterial {
     pub diffuse: Option<Rgb>,
     pub specular: Option<Rgb>,
     pub shininess: Option<f32>,
+    /// `"diffuse"`, `"emissive"` or `"ignore"`: [`crate::material::VertexColor`].
+    pub vertex_color: Option<String>,
 }
 
 #[derive(Debug, Deserialize)]

@@ -37,8 +37,8 @@ fn default_mesh() -> String {
 /// Arguments of `vkshade bench`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct BenchArgs {
-    /// Mesh to render (.obj or a built-in name); default: the Stanford bunny of the repository
-    /// vkshade was built from, or the built-in sphere where that is gone.
+    /// Mesh to render (.obj, .ply, .stl or a built-in name); default: the Stanford bunny of
+    /// the repository vkshade was built from, or the built-in sphere where that is gone.
     #[arg(default_value_t = default_mesh())]
     pub mesh: String,
     /// Image size, WIDTHxHEIGHT.

@@ -16,7 +16,7 @@ use crate::camera::{Camera, CameraSpec};
 use crate::error::{Error, InputError, Result};
 use crate::light::{Attenuation, Light, LightKind, SpotCone};
 use crate::material::{Material, Preset};
-use crate::mesh::{Mesh, builtin, obj};
+use crate::mesh::{self, LoadOptions, Mesh, builtin};
 use crate::shading::{Cull, Shading, SpecularModel, Terms, Viewer};
 
 /// Image size when a scene gives none.
@@ -85,8 +85,8 @@ struct Resolver<'a> {
     text: &'a str,
     file: Option<&'a Path>,
     base: PathBuf,
-    /// Loaded meshes by (resolved path or built-in name, crease angle bits).
-    meshes: HashMap<(String, u32), Arc<Mesh>>,
+    /// Loaded meshes by (resolved path or built-in name, crease angle bits, weld).
+    meshes: HashMap<(String, u32, bool), Arc<Mesh>>,
     warnings: Vec<String>,
 }
 
@@ -329,6 +329,9 @@ impl Resolver<'_> {
         if let Some(n) = raw.shininess {
             m.shininess = check::exponent(n).map_err(|e| self.fail(&path.key("shininess"), e))?;
         }
+        if let Some(v) = &raw.vertex_color {
+            m.vertex_color = check::vertex_color(v).map_err(|e| self.fail(&path.key("vertex_color"), e))?;
+        }
         Ok(m)
     }
 
@@ -347,7 +350,8 @@ impl Resolver<'_> {
             Some(Rgb(s)) => check::scale(s).map_err(|m| self.fail(&path.key("scale"), m))?,
             None => Vec3::ONE,
         };
-        let mesh = self.mesh(&path.key("mesh"), &raw.mesh, crease)?;
+        let options = LoadOptions { crease_angle_degrees: crease, weld: raw.weld.unwrap_or(false) };
+        let mesh = self.mesh(&path.key("mesh"), &raw.mesh, &options)?;
         let group_materials = match &raw.material {
             Some(name) => {
                 let &index = named.get(name).ok_or_else(|| {
@@ -370,12 +374,12 @@ impl Resolver<'_> {
         })
     }
 
-    fn mesh(&mut self, path: &KeyPath, name: &str, crease: f32) -> R<Arc<Mesh>> {
+    fn mesh(&mut self, path: &KeyPath, name: &str, options: &LoadOptions) -> R<Arc<Mesh>> {
         let (key, loaded) = if let Some(mesh) = builtin::builtin(name) {
-            ((name.to_string(), 0), Some(mesh))
+            ((name.to_string(), 0, false), Some(mesh))
         } else {
             let file = self.base.join(name);
-            ((file.display().to_string(), crease.to_bits()), None)
+            ((file.display().to_string(), options.crease_angle_degrees.to_bits(), options.weld), None)
         };
         if let Some(mesh) = self.meshes.get(&key) {
             return Ok(mesh.clone());
@@ -390,7 +394,7 @@ impl Resolver<'_> {
                         format!("cannot read `{}`: no such file (built-in meshes: {known})", file.display());
                     return Err(self.fail(path, msg));
                 }
-                let loaded = obj::load_obj(&file, crease)?;
+                let loaded = mesh::load(&file, options)?;
                 self.warnings.extend(loaded.warnings);
                 loaded.mesh
             }
@@ -480,5 +484,21 @@ mod tests {
         let e = parse_over(SCENE, &CameraSpec { azimuth: Some(10.0), ..Default::default() }).unwrap_err();
         let Error::Input(e) = e else { panic!("{e}") };
         assert_eq!((e.key.as_deref(), e.line), (Some("camera.elevation"), Some(9)), "{e}");
+    }
+
+    #[test]
+    fn vertex_color_is_parsed_and_checked() {
+        use crate::material::VertexColor;
+        let base = SCENE.replace("elevation = 95\n", "");
+        let text = |v: &str| format!("{base}material = \"m\"\n[materials.m]\nvertex_color = \"{v}\"\n");
+        let scene = parse_with(&text("emissive"), None, &ParseOptions::default()).unwrap();
+        assert_eq!(scene.materials[0].vertex_color, VertexColor::Emissive);
+        let scene = parse_with(&base, None, &ParseOptions::default()).unwrap();
+        assert!(scene.materials.iter().all(|m| m.vertex_color == VertexColor::Diffuse), "the default");
+        let Error::Input(e) = parse(&text("bright"), Some(Path::new("s.toml"))).unwrap_err() else {
+            panic!("not an input error")
+        };
+        assert_eq!((e.key.as_deref(), e.line), (Some("materials.m.vertex_color"), Some(14)), "{e}");
+        assert!(e.message.contains("known: diffuse, emissive, ignore"), "{e}");
     }
 }

@@ -118,6 +118,8 @@ pub struct RawMaterial {
     pub diffuse: Option<Rgb>,
     pub specular: Option<Rgb>,
     pub shininess: Option<f32>,
+    /// `"diffuse"`, `"emissive"` or `"ignore"`: [`crate::material::VertexColor`].
+    pub vertex_color: Option<String>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -129,6 +131,7 @@ pub struct RawObject {
     pub rotate: Option<[f32; 3]>,
     pub scale: Option<Rgb>,
     pub crease_angle: Option<f32>,
+    pub weld: Option<bool>,
 }
 
 /// Three numbers, or one number meaning all three (a grey, a uniform scale).

@@ -12,6 +12,7 @@ use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
+use crate::output::TempFile;
 
 /// Plays forever, as viewers expect of a turntable.
 const LOOP_FOREVER: u32 = 0;
@@ -20,10 +21,9 @@ const LOOP_FOREVER: u32 = 0;
 pub struct ApngWriter {
     /// `None` once finished; dropped before the temporary file is removed.
     writer: Option<png::Writer<BufWriter<File>>>,
-    /// The same open file, to sync once the encoder has flushed its last chunk.
-    file: File,
+    /// The temporary file the encoder writes a clone of, persisted by `finish`.
+    temp: Option<TempFile>,
     path: PathBuf,
-    temp: PathBuf,
     frame_bytes: usize,
     frame_count: u32,
     pushed: u32,
@@ -41,17 +41,16 @@ impl ApngWriter {
         }
         let frame_bytes = usize::try_from(u64::from(width) * u64::from(height) * 4)
             .map_err(|_| encode(format!("{width}×{height} frames are too large")))?;
-        let (file, temp) = crate::output::create_temp(path)?;
+        let mut temp = TempFile::create(path)?;
+        let sink = temp.file().try_clone().map_err(|e| Error::io(path, e))?;
         let mut this = ApngWriter {
             writer: None,
-            file,
+            temp: Some(temp),
             path: path.to_path_buf(),
-            temp,
             frame_bytes,
             frame_count,
             pushed: 0,
         };
-        let sink = this.file.try_clone().map_err(|e| Error::io(path, e))?;
         let mut encoder = png::Encoder::new(BufWriter::new(sink), width, height);
         encoder.set_color(png::ColorType::Rgba);
         encoder.set_depth(png::BitDepth::Eight);
@@ -89,11 +88,7 @@ impl ApngWriter {
         }
         let writer = self.writer.take().expect("present until finish or drop");
         writer.finish().map_err(|e| self.error(e.to_string()))?;
-        self.file.sync_all().map_err(|e| Error::io(&self.path, e))?;
-        std::fs::rename(&self.temp, &self.path).map_err(|e| Error::io(&self.path, e))?;
-        // Renamed: nothing left for drop to remove.
-        self.temp = PathBuf::new();
-        Ok(())
+        self.temp.take().expect("present until finish").persist()
     }
 
     fn error(&self, message: String) -> Error {
@@ -103,10 +98,10 @@ impl ApngWriter {
 
 impl Drop for ApngWriter {
     fn drop(&mut self) {
+        // The encoder's clone of the file first, then the temporary file (removed if not
+        // persisted).
         drop(self.writer.take());
-        if !self.temp.as_os_str().is_empty() {
-            let _ = std::fs::remove_file(&self.temp);
-        }
+        drop(self.temp.take());
     }
 }
 

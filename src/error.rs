@@ -139,6 +139,10 @@ impl InputError {
             std::io::ErrorKind::NotFound => "no such file".to_string(),
             std::io::ErrorKind::PermissionDenied => "permission denied".to_string(),
             std::io::ErrorKind::IsADirectory => "it is a directory".to_string(),
+            // `crate::input::read`'s own refusals, already in words.
+            std::io::ErrorKind::InvalidInput | std::io::ErrorKind::InvalidData => {
+                e.get_ref().map_or_else(|| e.to_string(), |inner| inner.to_string())
+            }
             _ => e.to_string(),
         };
         InputError::new(format!("cannot read: {why}")).in_file(file)

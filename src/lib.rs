@@ -66,6 +66,7 @@ pub mod explain;
 pub(crate) mod fmath;
 pub mod frame;
 pub(crate) mod gpu_types;
+pub mod input;
 pub mod job;
 pub mod light;
 pub mod material;

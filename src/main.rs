@@ -18,6 +18,7 @@ fn main() {
             std::process::exit(2);
         }
     };
+    app::signals::install();
     if let Err(e) = app::run(cli) {
         eprintln!("error: {e}");
         std::process::exit(1);

@@ -187,6 +187,62 @@ fn an_output_directory_that_cannot_be_made_is_named_before_rendering() {
 }
 
 #[test]
+fn an_interrupted_write_leaves_neither_a_temporary_file_nor_a_broken_output() {
+    let dir = common::scratch("interrupted-write");
+    std::fs::write(dir.join("big.exr"), b"the previous output").unwrap();
+    let mut child =
+        common::vkshade_command(&["render", "sphere", "--cpu", "--size", "3000x3000", "-o", "big.exr"], &dir)
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .unwrap();
+    // SIGINT as soon as the temporary file of the write exists (the render before it takes a
+    // second or two; the EXR write itself most of a second).
+    let temp = || {
+        std::fs::read_dir(&dir)
+            .unwrap()
+            .flatten()
+            .any(|e| e.file_name().to_string_lossy().starts_with(".vkshade-"))
+    };
+    let start = std::time::Instant::now();
+    while !temp() && child.try_wait().unwrap().is_none() && start.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_micros(200));
+    }
+    let sent = std::process::Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    assert!(sent.success());
+    let status = child.wait().unwrap();
+    let names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(names, ["big.exr"], "nothing left behind");
+    let bytes = std::fs::read(dir.join("big.exr")).unwrap();
+    // Either the write was cut short (exit 130, the old file intact) or it had just finished.
+    if status.code() == Some(130) {
+        assert_eq!(bytes, b"the previous output");
+    } else {
+        assert!(status.success() && bytes.starts_with(&[0x76, 0x2f, 0x31, 0x01]), "{status}: a whole EXR");
+    }
+}
+
+#[test]
+fn a_tampered_pipeline_cache_is_not_trusted_and_is_rewritten() {
+    let dir = common::scratch("cache-tampered");
+    let render =
+        || assert!(vkshade(&["render", "sphere", "--size", "16x16", "-o", "a.png"], &dir).status.success());
+    render();
+    let cache_file =
+        || std::fs::read_dir(dir.join("cache")).unwrap().flatten().next().expect("a cache file").path();
+    let good = std::fs::read(cache_file()).unwrap();
+    assert!(good.starts_with(b"vkshpc01"), "vkshade's own header");
+    let mut padded = good.clone();
+    padded.extend_from_slice(&[0xa5; 1 << 20]);
+    std::fs::write(cache_file(), &padded).unwrap();
+    render();
+    assert_eq!(std::fs::read(cache_file()).unwrap(), good, "rewritten, garbage gone");
+}
+
+#[test]
 fn compare_refuses_float_images() {
     let dir = common::scratch("bad-compare-exr");
     assert!(vkshade(&["render", "sphere", "--size", "16x16", "-o", "a.exr"], &dir).status.success());
@@ -395,7 +451,7 @@ fn unknown_output_type() {
 #[test]
 fn unknown_input_type() {
     let dir = common::scratch("bad-input");
-    fails(&dir, &["model.stl"], &["model.stl", "not a scene"]);
+    fails(&dir, &["model.fbx"], &["model.fbx", "not a scene"]);
 }
 
 #[test]

@@ -9,6 +9,7 @@ mod bench;
 mod explain;
 mod progress;
 mod render;
+pub mod signals;
 
 use vkshade::error::{Error, InputError, Result};
 use vkshade::frame::RenderOptions;

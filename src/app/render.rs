@@ -2,8 +2,6 @@
 //! the demo, with the scene's `[views]`, `[[sweep]]` and `[output]` or the flags below.
 
 use std::path::PathBuf;
-use std::sync::Arc;
-use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
 use vkshade::camera::{CameraSpec, Intrinsics, ProjectionKind, Up, UpAxis, View};
@@ -366,12 +364,8 @@ fn run_options(args: &RenderArgs) -> Result<RunOptions> {
             None => Shard::ALL,
         },
     };
-    let cancel = Arc::new(AtomicBool::new(false));
-    for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
-        // A second signal while the first is being honoured ends the process at once.
-        let _ = signal_hook::flag::register_conditional_shutdown(signal, 130, cancel.clone());
-        let _ = signal_hook::flag::register(signal, cancel.clone());
-    }
+    // The first SIGINT or SIGTERM stops the job between frames; a second ends it at once.
+    let cancel = super::signals::cancel();
     let mut options = RunOptions {
         shard,
         resume: args.run.resume,

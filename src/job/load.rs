@@ -271,7 +271,8 @@ fn read_input(input: Option<&str>, size: Option<(u32, u32)>) -> Result<Input> {
     let name = path.file_stem().map_or(input.to_string(), |s| s.to_string_lossy().into_owned());
     match ext.as_deref() {
         Some("toml") => {
-            let text = std::fs::read_to_string(path).map_err(|e| InputError::cannot_read(path, &e))?;
+            let text = crate::input::read_text(path, crate::input::Limit::Scene)
+                .map_err(|e| InputError::cannot_read(path, &e))?;
             let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
             Ok(Input { text, own_size: true, file: Some(path.to_path_buf()), base, name })
         }

@@ -150,7 +150,10 @@ pub fn run(
     let done_set: HashSet<usize> = done.iter().map(|l| l.frame).collect();
     let kept: Vec<ManifestLine> = done.iter().filter(|l| options.shard.owns(l.frame)).cloned().collect();
     let todo: Vec<usize> = all.iter().copied().filter(|k| !done_set.contains(k)).collect();
-    make_output_dirs(job, &todo)?;
+    if job.frame_count() == 1 {
+        // One image: a folder that cannot be made is the run's error, before it renders.
+        make_output_dirs(job, &todo)?;
+    }
     for path in [&manifest_path, &job.outputs.transforms, &job.outputs.sheet, &job.outputs.animation]
         .into_iter()
         .flatten()
@@ -509,7 +512,9 @@ fn make_parent(path: &Path) -> Result<()> {
 }
 
 /// Makes every directory the files of `frames` go in, before anything is rendered, so that an
-/// output path that cannot be written fails at once, naming the directory.
+/// output path that cannot be written fails at once, naming the directory. (A job of several
+/// frames makes each frame's as it writes it, so that with `keep_going` one bad folder fails
+/// one frame.)
 pub fn make_output_dirs(job: &Job, frames: &[usize]) -> Result<()> {
     let dirs: std::collections::BTreeSet<PathBuf> = frames
         .iter()

@@ -31,7 +31,7 @@ use std::path::{Component, Path};
 use serde::Serialize;
 use serde_json::{Map, Value};
 
-use crate::error::{Error, InputError, Result};
+use crate::error::{InputError, Result};
 
 /// From transforms.json's corner-based principal point to OpenCV's centre-based one.
 pub const HALF_PIXEL: f64 = 0.5;
@@ -80,7 +80,8 @@ pub struct Transforms {
 /// it. Where the file gives no size, `size` is the image size of angle-only intrinsics (NeRF's
 /// synthetic scenes give only `camera_angle_x`; their images are 800×800).
 pub fn read(path: &Path, size: Option<(u32, u32)>) -> Result<Transforms> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let text = crate::input::read_text(path, crate::input::Limit::Scene)
+        .map_err(|e| InputError::cannot_read(path, &e))?;
     Ok(parse(&text, path, size)?)
 }
 

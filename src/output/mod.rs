@@ -7,10 +7,10 @@ pub mod npy;
 pub mod palette;
 pub mod png16;
 pub mod synthetic;
+pub mod temp;
 
 use std::io::Write;
-use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU32, Ordering};
+use std::path::Path;
 
 use image::codecs::openexr::OpenExrEncoder;
 use image::codecs::png::{CompressionType, FilterType, PngEncoder};
@@ -21,6 +21,7 @@ use crate::error::{Error, InputError, Result};
 use crate::frame::{PixelFormat, PixelView, Pixels};
 use crate::passes::{Pass, PassData, PassImage, Passes};
 use crate::scene::ColorEncoding;
+pub use temp::TempFile;
 
 /// The kinds of file vkshade writes, by extension.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -174,47 +175,13 @@ pub fn encode(pixels: PixelView, path: &Path) -> Result<Vec<u8>> {
     Ok(bytes)
 }
 
-/// Writes `bytes` to `path` through a temporary file in the same directory and a rename.
+/// Writes `bytes` to `path` through a temporary file in the same directory and a rename
+/// ([`temp`]: short temporary names, removed on failure and on signals; the mode of an existing
+/// file kept; symbolic links written through).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let (mut file, temp) = create_temp(path)?;
-    let result = (|| {
-        file.write_all(bytes)?;
-        file.sync_all()?;
-        std::fs::rename(&temp, path)
-    })();
-    result.map_err(|e| {
-        let _ = std::fs::remove_file(&temp);
-        Error::io(path, e)
-    })
-}
-
-/// Creates a new temporary file beside `path` for writing it atomically: `.NAME.PID.RANDOM.tmp`.
-/// The random part keeps writers apart that share a process id — shards in Kubernetes pods
-/// are all pid 1, and tasks on different Slurm nodes may share one — and a name that exists
-/// already is never opened, let alone removed: another one is drawn.
-pub fn create_temp(path: &Path) -> Result<(std::fs::File, PathBuf)> {
-    use std::hash::{BuildHasher, Hasher};
-    static COUNTER: AtomicU32 = AtomicU32::new(0);
-    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let name = path.file_name().ok_or_else(|| Error::io(path, std::io::Error::other("not a file name")))?;
-    let mut last = None;
-    for _ in 0..16 {
-        // std's RandomState is seeded from the operating system's randomness.
-        let mut hasher = std::collections::hash_map::RandomState::new().build_hasher();
-        hasher.write_u32(COUNTER.fetch_add(1, Ordering::Relaxed));
-        let temp = dir.join(format!(
-            ".{}.{}.{:016x}.tmp",
-            name.to_string_lossy(),
-            std::process::id(),
-            hasher.finish()
-        ));
-        match std::fs::OpenOptions::new().write(true).create_new(true).open(&temp) {
-            Ok(file) => return Ok((file, temp)),
-            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => last = Some(e),
-            Err(e) => return Err(Error::io(path, e)),
-        }
-    }
-    Err(Error::io(path, last.expect("every try found its name taken")))
+    let mut temp = TempFile::create(path)?;
+    temp.file().write_all(bytes).map_err(|e| Error::io(path, e))?;
+    temp.persist()
 }
 
 #[cfg(test)]
@@ -241,13 +208,14 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("vkshade-temp-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let path = dir.join("t.json");
-        let (_a, first) = create_temp(&path).unwrap();
-        let (_b, second) = create_temp(&path).unwrap();
-        assert_ne!(first, second);
+        let a = TempFile::create(&path).unwrap();
+        let b = TempFile::create(&path).unwrap();
+        assert_ne!(a.path(), b.path());
         // Another writer's temporary file, as a shard in another pid namespace would leave it.
-        std::fs::write(dir.join(".t.json.other.tmp"), b"theirs").unwrap();
+        let theirs = dir.join(format!("{}{}-000000000000.tmp", temp::PREFIX, std::process::id()));
+        std::fs::write(&theirs, b"theirs").unwrap();
         write_atomic(&path, b"ours").unwrap();
-        assert_eq!(std::fs::read(dir.join(".t.json.other.tmp")).unwrap(), b"theirs", "left alone");
+        assert_eq!(std::fs::read(&theirs).unwrap(), b"theirs", "left alone");
         assert_eq!(std::fs::read(&path).unwrap(), b"ours");
         std::fs::remove_dir_all(&dir).unwrap();
     }

@@ -1,5 +1,12 @@
 //! A `VkPipelineCache` persisted on disk, one file per device (by pipeline-cache UUID), so
 //! that a second run skips shader compilation where the driver supports it.
+//!
+//! The file is vkshade's own header, then the driver's data. The header holds a magic number,
+//! a key of vkshade's version and the driver's (name, info, version), the data's length and
+//! its FNV-1a checksum: a file that does not match in every field (another version, a
+//! truncated or padded file, garbage) is never handed to the driver, and the next save
+//! replaces it. The file is read with `crate::input`'s size cap and only if it is a regular
+//! file.
 
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -42,6 +49,8 @@ pub struct PipelineCache {
     pub(crate) raw: vk::PipelineCache,
     file: Option<PathBuf>,
     saved_len: usize,
+    /// [`cache_key`] of this device and build.
+    key: u64,
     device: Arc<Device>,
 }
 
@@ -53,9 +62,11 @@ impl PipelineCache {
         let file = location
             .dir()
             .map(|d| d.join(format!("pipelines-{:04x}-{:04x}-{uuid}.bin", info.vendor_id, info.device_id)));
+        let key = cache_key(device);
         let initial = file
             .as_ref()
-            .and_then(|f| std::fs::read(f).ok())
+            .and_then(|f| crate::input::read(f, crate::input::Limit::Cache).ok())
+            .and_then(|bytes| unwrap_file(&bytes, key).map(<[u8]>::to_vec))
             .filter(|data| header_matches(data, device))
             .unwrap_or_default();
         let create = vk::PipelineCacheCreateInfo::default().initial_data(&initial);
@@ -63,7 +74,7 @@ impl PipelineCache {
         let raw = unsafe { device.raw.create_pipeline_cache(&create, None) }
             .map_err(vk_err("vkCreatePipelineCache"))?;
         device.set_name(raw, "pipeline cache");
-        Ok(PipelineCache { raw, file, saved_len: initial.len(), device: device.clone() })
+        Ok(PipelineCache { raw, file, saved_len: initial.len(), key, device: device.clone() })
     }
 
     /// Bytes of cache data loaded from disk (0 for a cold cache).
@@ -84,10 +95,58 @@ impl PipelineCache {
         if let Some(dir) = file.parent() {
             std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
         }
-        crate::output::write_atomic(file, &data).map_err(|e| e.to_string())?;
+        crate::output::write_atomic(file, &wrap_file(&data, self.key)).map_err(|e| e.to_string())?;
         self.saved_len = data.len();
         Ok(())
     }
+}
+
+/// The first bytes of every cache file.
+const MAGIC: [u8; 8] = *b"vkshpc01";
+/// Magic, key, length, checksum: four 8-byte fields.
+const HEADER_BYTES: usize = 32;
+
+/// What a cache file must have been written by: this vkshade (version and shader compiler)
+/// and this driver (name, info string, version), hashed.
+fn cache_key(device: &Device) -> u64 {
+    let info = &device.info;
+    let text = format!(
+        "{}\n{}\n{}\n{}\n{}",
+        env!("CARGO_PKG_VERSION"),
+        env!("VKSHADE_SHADER_COMPILER"),
+        info.name,
+        info.driver_info,
+        info.driver_version
+    );
+    fnv1a(text.as_bytes())
+}
+
+/// 64-bit FNV-1a: a checksum with no dependency, fixed forever (unlike std's hashers).
+fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3))
+}
+
+/// The file's bytes for the driver's `data`.
+fn wrap_file(data: &[u8], key: u64) -> Vec<u8> {
+    let mut out = Vec::with_capacity(HEADER_BYTES + data.len());
+    out.extend_from_slice(&MAGIC);
+    out.extend_from_slice(&key.to_le_bytes());
+    out.extend_from_slice(&(data.len() as u64).to_le_bytes());
+    out.extend_from_slice(&fnv1a(data).to_le_bytes());
+    out.extend_from_slice(data);
+    out
+}
+
+/// The driver's data in a cache file, if every header field matches.
+fn unwrap_file(bytes: &[u8], key: u64) -> Option<&[u8]> {
+    let field =
+        |i: usize| bytes.get(8 * i..8 * i + 8).map(|b| u64::from_le_bytes(b.try_into().expect("8 bytes")));
+    let data = bytes.get(HEADER_BYTES..)?;
+    let matches = bytes.starts_with(&MAGIC)
+        && field(1) == Some(key)
+        && field(2) == Some(data.len() as u64)
+        && field(3) == Some(fnv1a(data));
+    matches.then_some(data)
 }
 
 /// Whether `data` starts with a version-one header for this device (vendor, device, UUID).
@@ -104,5 +163,27 @@ impl Drop for PipelineCache {
     fn drop(&mut self) {
         // SAFETY: pipeline creation through it has finished.
         unsafe { self.device.raw.destroy_pipeline_cache(self.raw, None) };
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn only_an_intact_file_of_this_build_and_driver_is_trusted() {
+        let data = b"driver data".to_vec();
+        let file = wrap_file(&data, 7);
+        assert_eq!(unwrap_file(&file, 7), Some(&data[..]));
+        assert_eq!(unwrap_file(&file, 8), None, "another vkshade or driver");
+        let mut padded = file.clone();
+        padded.extend_from_slice(&[0; 1024]);
+        assert_eq!(unwrap_file(&padded, 7), None, "trailing bytes");
+        assert_eq!(unwrap_file(&file[..file.len() - 1], 7), None, "truncated");
+        let mut flipped = file.clone();
+        *flipped.last_mut().unwrap() ^= 1;
+        assert_eq!(unwrap_file(&flipped, 7), None, "corrupted");
+        assert_eq!(unwrap_file(&data, 7), None, "a bare driver blob (an older vkshade's file)");
+        assert_eq!(unwrap_file(&[], 7), None);
     }
 }

@@ -243,6 +243,18 @@ fn a_tampered_pipeline_cache_is_not_trusted_and_is_rewritten() {
 }
 
 #[test]
+fn a_job_of_too_many_frames_is_refused_before_anything_is_made() {
+    let dir = common::scratch("bad-too-many-frames");
+    fails(&dir, &["sphere", "--orbit", "4294967295"], &["orbit.count must be in 1..=1000000"]);
+    let shininess: Vec<String> = (1..=501).map(|v| v.to_string()).collect();
+    let sweep = format!("materials.default.shininess={}", shininess.join(","));
+    let modes = "shading.interpolation=faceted,gouraud";
+    let args = ["sphere", "--orbit", "1000", "--sweep", modes, "--sweep", &sweep];
+    // `fails` checks that nothing was written.
+    fails(&dir, &args, &["a job of 1000 × 2 × 501 frames is more than the 1000000 one job renders"]);
+}
+
+#[test]
 fn compare_refuses_float_images() {
     let dir = common::scratch("bad-compare-exr");
     assert!(vkshade(&["render", "sphere", "--size", "16x16", "-o", "a.exr"], &dir).status.success());

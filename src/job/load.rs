@@ -233,6 +233,19 @@ pub fn load(source: &JobSource) -> Result<Job> {
         animation: from_flags(&source.animation).or_else(|| from_file(&out.animation)),
         animation_delay_ms: (1000.0 / fps).round().clamp(1.0, 65535.0) as u16,
     };
+    // Views × each sweep's values, without overflow.
+    let frames = sweeps.iter().try_fold(views.len(), |n, s| n.checked_mul(s.values.len()));
+    if frames.is_none_or(|n| n > MAX_FRAMES) {
+        let counts: Vec<String> = std::iter::once(views.len())
+            .chain(sweeps.iter().map(|s| s.values.len()))
+            .map(|n| n.to_string())
+            .collect();
+        return Err(InputError::new(format!(
+            "a job of {} frames is more than the {MAX_FRAMES} one job renders: split it into several jobs",
+            counts.join(" × ")
+        ))
+        .into());
+    }
     // Checked (swept values, templates, collisions) by `run`, before anything renders.
     Ok(Job { scene, views, sweeps, outputs, mesh_name: input.name })
 }
@@ -330,8 +343,8 @@ fn views(
         Ok::<View, String>(View { name, camera, size })
     };
     if let Some(orbit) = spec.orbit {
-        if orbit.count == 0 {
-            return Err("orbit.count must be at least 1".into());
+        if orbit.count == 0 || orbit.count > MAX_FRAMES {
+            return Err(format!("orbit.count must be in 1..={MAX_FRAMES} (got {})", orbit.count));
         }
         let start = orbit.start.unwrap_or(0.0);
         return (0..orbit.count)
@@ -396,10 +409,14 @@ fn views(
         .collect()
 }
 
+/// The most frames one job may have (views × swept values): far above any dataset or sweep
+/// (NeRF scenes have hundreds of views), and below what listing every frame's files costs.
+pub const MAX_FRAMES: usize = 1_000_000;
+
 /// The values of `range`: `count` evenly spaced from `from` to `to`, both included.
 fn range(r: &RawRange) -> std::result::Result<Vec<toml::Value>, String> {
-    if r.count == 0 {
-        return Err("count must be at least 1".into());
+    if r.count == 0 || r.count > MAX_FRAMES {
+        return Err(format!("count must be in 1..={MAX_FRAMES} (got {})", r.count));
     }
     if !(r.from.is_finite() && r.to.is_finite()) {
         return Err("from and to must be finite".into());

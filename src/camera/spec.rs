@@ -178,8 +178,9 @@ impl CameraSpec {
         let pose = self.pose(placement, (center, radius), &projection, width, height)?;
         // Near and far default to the scene's bounding sphere as seen from the eye.
         let distance = pose.eye().distance(center);
-        let near =
-            self.near.unwrap_or(((distance - 1.5 * radius).max(1e-3 * distance.max(radius))).max(1e-4));
+        // Relative to the scene only, so that a scene of any size in
+        // `crate::scene::parse::EXTENTS` has one (an absolute floor clipped tiny scenes away).
+        let near = self.near.unwrap_or((distance - 1.5 * radius).max(1e-3 * distance.max(radius)));
         let far = self.far.unwrap_or((distance + 1.5 * radius).max(near * 2.0));
         let camera = Camera { projection, pose, near, far };
         for (key, v) in

@@ -42,6 +42,18 @@ pub struct Vertices {
     pub indices: Vec<u32>,
 }
 
+/// `v` at unit length: glam's `try_normalize` where |v|² is a normal f32 (so the result is
+/// bit for bit what it always was), else `v` scaled by its largest component first, so that
+/// the area normals of meshes of extent 1e10 and more (|v|² past f32's range) and of tiny
+/// meshes (|v|² below its normal numbers) normalise too. `None` for zero and non-finite `v`.
+fn try_unit(v: Vec3) -> Option<Vec3> {
+    if v.length_squared().is_normal() {
+        return v.try_normalize();
+    }
+    let largest = v.abs().max_element();
+    (largest > 0.0 && largest.is_finite()).then(|| v / largest).and_then(Vec3::try_normalize)
+}
+
 /// The unnormalised face normal `(p1 − p0) × (p2 − p0)`: front is counter-clockwise, and its
 /// length is twice the triangle's area.
 pub fn face_normal(p0: Vec3, p1: Vec3, p2: Vec3) -> Vec3 {
@@ -87,7 +99,7 @@ fn corner_normals(
         .iter()
         .map(|t| face_normal(positions[t[0] as usize], positions[t[1] as usize], positions[t[2] as usize]))
         .collect();
-    let unit_normals: Vec<Vec3> = area_normals.iter().map(|n| n.normalize_or_zero()).collect();
+    let unit_normals: Vec<Vec3> = area_normals.iter().map(|&n| try_unit(n).unwrap_or(Vec3::ZERO)).collect();
     let smooth_all = crease_degrees >= 180.0;
     let cos_crease = crease_degrees.to_radians().cos() - COS_ROUNDING;
     let mut normals = vec![Vec3::Z; area_normals.len() * 3];
@@ -123,7 +135,7 @@ fn corner_normals(
                     .sum()
             };
             normals[c as usize] =
-                sum.try_normalize().unwrap_or(if u_f == Vec3::ZERO { Vec3::Z } else { u_f });
+                try_unit(sum).unwrap_or(if u_f == Vec3::ZERO { Vec3::Z } else { u_f });
         }
     }
     normals

@@ -29,6 +29,12 @@ pub const DEFAULT_CREASE_ANGLE: f32 = 60.0;
 /// Background when a scene gives none: dark grey, opaque (linear values).
 pub const DEFAULT_BACKGROUND: Vec4 = Vec4::new(0.02, 0.02, 0.025, 1.0);
 
+/// The sizes of scene the f32 pipeline holds, in scene units: the diameter at least the first,
+/// every point within the second of the origin. Above 1e18, squared distances (lengths,
+/// normalisation, attenuation) leave f32's range (3.4e38); below 1e-9 they fall under its
+/// normal numbers, which llvmpipe flushes to zero.
+pub const EXTENTS: (f32, f32) = (1e-9, 1e18);
+
 /// Parses a scene; `file` names it in errors and meshes resolve relative to its directory.
 pub fn parse(text: &str, file: Option<&Path>) -> Result<Scene> {
     parse_with_base(text, file, file.and_then(Path::parent))
@@ -145,6 +151,7 @@ impl Resolver<'_> {
             objects,
             warnings: Vec::new(),
         };
+        self.check_extent(&scene)?;
         let camera = self.camera(raw.camera.unwrap_or_default(), camera, &scene)?;
         if let Some(lights) = &raw.lights {
             scene.lights = lights
@@ -206,6 +213,37 @@ impl Resolver<'_> {
             }
         }
         Ok(s)
+    }
+
+    /// That the scene's size is one the f32 pipeline holds ([`EXTENTS`]), naming the object
+    /// that is not.
+    fn check_extent(&self, scene: &Scene) -> R<()> {
+        let (min, max) = EXTENTS;
+        for (i, o) in scene.objects.iter().enumerate() {
+            let m = o.transform.matrix();
+            let (center, radius) = crate::mesh::bounding_sphere(o.mesh.positions.iter().map(|&p| m.transform_point3(p)));
+            let reach = center.length() + radius;
+            if !(reach <= max) {
+                let reach = if reach.is_finite() { format!("{reach:.1e}") } else { "more than 1e38".into() };
+                let message = format!(
+                    "`{}` reaches {reach} units from the origin (as placed); vkshade's float pipeline \
+                     holds scenes within {max:.0e}: scale it down or move it (objects[{i}].scale, .translate)",
+                    o.mesh.name
+                );
+                return Err(self.fail(&KeyPath::root("objects").index(i).key("mesh"), message));
+            }
+        }
+        let (_, radius) = scene.bounding_sphere();
+        if !(2.0 * radius >= min) {
+            let i = 0;
+            let message = format!(
+                "the scene is {:.1e} units across; the smallest vkshade frames is {min:.0e}: scale it up \
+                 (objects[{i}].scale)",
+                2.0 * radius
+            );
+            return Err(self.fail(&KeyPath::root("objects").index(i).key("mesh"), message));
+        }
+        Ok(())
     }
 
     /// The camera of `[camera]` with `overrides` laid over it, resolved against the scene.

@@ -18,6 +18,8 @@ pub(crate) struct FileMesh<'a> {
     pub positions: &'a [Vec3],
     /// One per position, where the file gives them all.
     pub normals: Option<&'a [Vec3]>,
+    /// What the file calls them, for messages (`vn`).
+    pub normal_name: &'static str,
     /// One per position, where the file gives them.
     pub colors: Option<&'a [Vec3]>,
     /// Three position indices each, counter-clockwise; checked to be in range.
@@ -95,8 +97,10 @@ fn file_vertices(path: &Path, file: FileMesh, file_normals: &[Vec3], warnings: &
         }
     }
     if bad > 0 {
-        let message =
-            format!("face corners with a zero or non-finite normal: {bad}; they use the face normal");
+        let name = file.normal_name;
+        let message = format!(
+            "face corners with a zero or non-finite normal ({name}): {bad}; they use the face normal"
+        );
         warnings.push(warning(path, None, message));
     }
     let by_position = CornersByPosition::new(file.positions.len(), file.triangles);

@@ -12,6 +12,7 @@ mod fuzz;
 mod mtl;
 pub mod normals;
 pub mod obj;
+mod obj_fast;
 pub mod ply;
 pub mod stl;
 pub mod weld;

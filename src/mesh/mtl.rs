@@ -1,10 +1,11 @@
-//! Wavefront MTL: the material libraries an OBJ's `mtllib` lines name, normalised so that
-//! tobj 4.0 can parse them (it panics on `Kd 0.5`, a one-value colour the spec allows) and
-//! checked so that a bad statement is an error naming the MTL file and line.
+//! Wavefront MTL: the material libraries an OBJ's `mtllib` lines name, parsed here (into
+//! tobj's `Material`, which [`crate::material::Material::from_mtl`] maps) and checked so that
+//! a bad statement is an error naming the MTL file and line. Not by tobj: tobj 4.0 panics on
+//! `Kd 0.5`, a one-value colour the spec allows, and this way no panic is possible.
 
 use std::path::Path;
 
-use super::obj::{catch_quietly, warning};
+use super::assemble::warning;
 use crate::error::InputError;
 
 /// What a `mtllib` line loaded: materials, tobj's name → index map, and unreadable files.
@@ -33,37 +34,43 @@ pub(super) fn load_library(obj: &Path, line: Option<usize>, mtllib: &str) -> Res
                 continue;
             }
         };
-        let text = normalize_mtl(&String::from_utf8_lossy(&bytes)).map_err(|e| e.in_file(&mtl_path))?;
-        let cannot_parse = |why: String| InputError::new(format!("cannot parse: {why}")).in_file(&mtl_path);
-        let (materials, names) = catch_quietly(|| tobj::load_mtl_buf(&mut text.as_bytes()))
-            .map_err(|panic| cannot_parse(format!("tobj panicked: {panic}")))?
-            .map_err(|e| cannot_parse(e.to_string()))?;
+        let materials = parse_mtl(&String::from_utf8_lossy(&bytes)).map_err(|e| e.in_file(&mtl_path))?;
         let offset = library.materials.len();
-        library.names.extend(names.into_iter().map(|(name, i)| (name, i + offset)));
+        library.names.extend(materials.iter().enumerate().map(|(i, m)| (m.name.clone(), i + offset)));
         library.materials.extend(materials);
     }
     Ok(library)
 }
 
-/// MTL text that tobj 4.0 parses without panicking, each statement on its original line:
-/// colours (`Ka`, `Kd`, `Ks`, `Ke`) with one value are written out as three, `d -halo f`
-/// as `d f`, and statements tobj would reject (or panic on) are errors with their line.
-fn normalize_mtl(text: &str) -> Result<String, InputError> {
-    let mut out = String::with_capacity(text.len() + 64);
+/// The materials of MTL text, as tobj 4.0 would read them where it reads them at all: colours
+/// (`Ka`, `Kd`, `Ks`, `Ke`) of one value are a grey, `d -halo f` is `d f`, statements before
+/// the first `newmtl` and unknown ones are ignored, and a statement tobj would reject (or
+/// panic on) is an error with its line.
+pub(super) fn parse_mtl(text: &str) -> Result<Vec<tobj::Material>, InputError> {
+    let mut materials: Vec<tobj::Material> = Vec::new();
+    let mut orphan = tobj::Material::default();
     for (i, line) in text.lines().enumerate() {
         let fail = |message: String| InputError::new(message).at(i + 1, None);
         let mut words = line.split_whitespace();
         let keyword = words.next().unwrap_or("");
         // Up to a `#` token: tobj would try to parse a trailing comment as numbers.
         let values: Vec<&str> = words.take_while(|w| !w.starts_with('#')).collect();
+        let m = materials.last_mut().unwrap_or(&mut orphan);
+        let number = |v: &str| v.parse::<f32>().expect("checked");
         match keyword {
             // Not `Tf`: tobj keeps it as unparsed text, and vkshade does not use it.
             "Ka" | "Kd" | "Ks" | "Ke" => {
                 check_numbers(&values, keyword, line).map_err(fail)?;
-                match values[..] {
-                    [v] => out.push_str(&format!("{keyword} {v} {v} {v}")),
-                    [_, _, _, ..] => out.push_str(line),
+                let rgb = match values[..] {
+                    [v] => [number(v); 3],
+                    [r, g, b, ..] => [number(r), number(g), number(b)],
                     _ => return Err(fail(format!("{keyword} needs 1 or 3 numbers (r g b)"))),
+                };
+                match keyword {
+                    "Ka" => m.ambient = Some(rgb),
+                    "Kd" => m.diffuse = Some(rgb),
+                    "Ks" => m.specular = Some(rgb),
+                    _ => m.emissive = Some(rgb),
                 }
             }
             "Ns" | "Ni" | "d" | "illum" => {
@@ -73,9 +80,14 @@ fn normalize_mtl(text: &str) -> Result<String, InputError> {
                     &values[..]
                 };
                 check_numbers(values, keyword, line).map_err(fail)?;
-                match values.first() {
-                    Some(v) => out.push_str(&format!("{keyword} {v}")),
-                    None => return Err(fail(format!("{keyword} needs a number"))),
+                let Some(&v) = values.first() else {
+                    return Err(fail(format!("{keyword} needs a number")));
+                };
+                match keyword {
+                    "Ns" => m.shininess = Some(number(v)),
+                    "Ni" => m.optical_density = Some(number(v)),
+                    "d" => m.dissolve = Some(number(v)),
+                    _ => m.illumination_model = Some(v.parse().expect("checked")),
                 }
             }
             "newmtl" | "map_Ka" | "map_Kd" | "map_Ks" | "map_Ns" | "map_ns" | "map_NS" | "map_d"
@@ -84,11 +96,15 @@ fn normalize_mtl(text: &str) -> Result<String, InputError> {
             {
                 return Err(fail(format!("{keyword} needs a name")));
             }
-            _ => out.push_str(line),
+            "newmtl" => {
+                let name = line.trim_start()["newmtl".len()..].trim();
+                materials.push(tobj::Material { name: name.to_string(), ..Default::default() });
+            }
+            // Texture maps and the rest: vkshade uses none of them.
+            _ => {}
         }
-        out.push('\n');
     }
-    Ok(out)
+    Ok(materials)
 }
 
 /// Checks that the values of an MTL statement are numbers tobj accepts.

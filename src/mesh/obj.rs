@@ -2,30 +2,37 @@
 //!
 //! Design decisions:
 //!
-//! - **Nothing the file keeps apart is merged.** A vertex is a (position index, normal index)
-//!   pair of the file. With computed normals a vertex is a position index split only at creases
-//!   ([`super::normals`]).
-//! - **Texture coordinates are ignored**: their `vt` lines are blanked before tobj sees them,
-//!   so their form (tobj rejects the spec's 1- and 3-component ones) and range do not matter.
+//! - **tobj parses the file once** on the happy path ([`super::obj_fast`]): one model, one
+//!   vertex per position/normal pair, polygons fanned here from tobj's face sizes. The scan in
+//!   this file runs only where tobj's output cannot settle the file — an error tobj reports (it
+//!   names the line tobj does not), a face of fewer than 3 corners, normals on some corners but
+//!   not others (the warning counts them), inconsistent colours, a non-finite position — and
+//!   then loads the file the way it always did: tobj's per-model values read back through the
+//!   scan's own file indices.
+//! - **Nothing the file keeps apart is merged**, unless asked (`weld`). A vertex is a (position
+//!   index, normal index) pair of the file. With computed normals a vertex is a position index
+//!   split only at creases and smoothing-group borders ([`super::normals`]).
+//! - **Smoothing groups** (`s N`, `s off`, `s 0`), as Blender's and 3ds Max's importers read
+//!   them: faces share computed normals only within one group, faces in none (`off`, `0`, or
+//!   before the first `s` of a file that has `s` lines) are faceted, and the crease angle still
+//!   splits within a group (`crease_angle = 180` leaves the groups alone to decide). A file
+//!   without `s` lines is one group. File normals (`vn`) are used as they are.
+//! - **Vertex colours** (`v x y z r g b`) are kept as written ([`super::Mesh::colors`]); every
+//!   `v` line has one, or none does.
+//! - **Texture coordinates are ignored**: their `vt` lines never reach tobj, so their form
+//!   (tobj rejects the spec's 1- and 3-component ones) and range do not matter.
 //! - **One mesh per file.** Every `o`/`g` goes into it and triangles keep the file's order. A
-//!   [`MaterialGroup`] is a run of consecutive faces with one material: tobj's models, with
-//!   neighbours of the same material merged, so a material used in two separate runs gets two
-//!   groups.
-//! - **tobj parses, a scan here indexes.** tobj numbers positions afresh in every model (every
-//!   `o`, `g` or `usemtl`), which would cut computed normals at group boundaries, and it invents
-//!   a `vn` for corners that have none. So a scan of the face lines here records each corner's
-//!   own file indices, fanned the way tobj fans polygons, and tobj's values are read back
-//!   through them. The scan also gives face errors their line; when tobj rejects a file, a
-//!   second scan (`find_bad_line`) looks for the line it means.
-//! - **Stricter than tobj** where tobj would guess: a face has at least 3 corners and refers
-//!   only to vertices and normals defined above it. Polylines (`l`) are dropped with a warning
-//!   (tobj would fan one of 3 points into a triangle).
-//! - **tobj must not take vkshade down.** tobj 4.0 panics on `Kd 0.5` (one value meaning grey,
-//!   which the MTL spec allows), so MTL text is normalised before tobj sees it
-//!   (`mesh/mtl.rs`), and every tobj call runs under `catch_unwind` (`catch_quietly`).
+//!   [`MaterialGroup`] is a run of consecutive faces with one material, so a material used in
+//!   two separate runs gets two groups.
+//! - **Stricter than tobj** where tobj would guess: a face has at least 3 corners, a `vn` index
+//!   needs a `vn`. Polylines (`l`) are dropped with a warning (tobj would fan one of 3 points
+//!   into a triangle). tobj's own rule for indices stands: a face may name a vertex defined
+//!   further down.
+//! - **tobj never parses MTL** (4.0 panics on `Kd 0.5`, one value meaning grey, which the MTL
+//!   spec allows): `mesh/mtl.rs` does. The process's panic hook is never touched.
 
 use std::borrow::Cow;
-use std::cell::{Cell, RefCell};
+use std::cell::RefCell;
 use std::collections::HashSet;
 use std::panic::{self, AssertUnwindSafe};
 use std::path::Path;
@@ -34,7 +41,7 @@ use std::str::SplitWhitespace;
 use glam::Vec3;
 
 use super::mtl::load_library;
-use super::normals::{self, CornersByPosition, Vertices};
+use super::normals::{self, CornersByPosition, NO_SMOOTHING_GROUP, Vertices};
 use super::{MaterialGroup, Mesh, NormalSource};
 use crate::error::InputError;
 use crate::material::Material;
@@ -63,7 +70,13 @@ fn load_with(path: &Path, options: &super::LoadOptions) -> Result<LoadedObj, Inp
     let in_file = |e: InputError| e.in_file(path);
     let bytes = std::fs::read(path).map_err(|e| in_file(InputError::new(format!("cannot read: {e}"))))?;
     let text = String::from_utf8_lossy(&bytes);
+    if let Some(loaded) = super::obj_fast::load(path, &text, options)? {
+        return Ok(LoadedObj { mesh: loaded.mesh, warnings: loaded.warnings });
+    }
     let scan = Scan::new(&text).map_err(in_file)?;
+    if let Some(e) = colour_problem(&text) {
+        return Err(in_file(e));
+    }
     let mut warnings = Vec::new();
     if scan.polylines > 0 {
         warnings.push(warning(path, None, format!("`l` (polyline) lines ignored: {}", scan.polylines)));
@@ -78,7 +91,7 @@ fn load_with(path: &Path, options: &super::LoadOptions) -> Result<LoadedObj, Inp
         return Err(in_file(InputError::new("no triangles")));
     }
     warn_unknown_materials(path, &scan, &tobj_materials, &mut warnings);
-    let (positions, file_normals) = gather(&scan, &models).map_err(in_file)?;
+    let (positions, file_normals, colors) = gather(&scan, &models).map_err(in_file)?;
     if let Some(i) = positions.iter().position(|p| !p.is_finite()) {
         let mut e = InputError::new(format!("vertex {} has a non-finite position {}", i + 1, positions[i]));
         if let Some(line) = nth_line_with(&text, "v", i) {
@@ -86,13 +99,13 @@ fn load_with(path: &Path, options: &super::LoadOptions) -> Result<LoadedObj, Inp
         }
         return Err(in_file(e));
     }
-    let (vertices, normal_source) =
-        vertex_normals(path, &scan, &positions, &file_normals, options, &mut warnings);
+    let (vertices, colors, normal_source) =
+        vertex_normals(path, &scan, &positions, &file_normals, colors.as_deref(), options, &mut warnings);
     let mesh = Mesh {
         name: path.display().to_string(),
         positions: vertices.positions,
         normals: vertices.normals,
-        colors: None,
+        colors,
         indices: vertices.indices,
         groups: material_groups(&models),
         materials: tobj_materials.iter().map(Material::from_mtl).collect(),
@@ -117,6 +130,9 @@ struct Scan<'a> {
     triangles: Vec<[u32; 3]>,
     /// Normal index of each corner, or [`NO_NORMAL`].
     triangle_normals: Vec<[u32; 3]>,
+    /// Smoothing group of each triangle, where the file has `s` lines.
+    smoothing: Option<Vec<u32>>,
+    group: u32,
     /// `(name, line)` of each `usemtl` and `mtllib`, extracted as tobj extracts them.
     usemtl: Vec<(&'a str, usize)>,
     mtllib: Vec<(&'a str, usize)>,
@@ -131,6 +147,8 @@ impl<'a> Scan<'a> {
             normal_count: 0,
             triangles: Vec::new(),
             triangle_normals: Vec::new(),
+            smoothing: None,
+            group: NO_SMOOTHING_GROUP,
             usemtl: Vec::new(),
             mtllib: Vec::new(),
             polylines: 0,
@@ -145,6 +163,18 @@ impl<'a> Scan<'a> {
                     .face(line, words)
                     .map_err(|(column, message)| InputError::new(message).at(i + 1, column))?,
                 Some("l") => scan.polylines += 1,
+                Some("s") => {
+                    scan.group = match words.next() {
+                        Some("off") => NO_SMOOTHING_GROUP,
+                        Some(g) => g.parse().map_err(|_| {
+                            let message = format!("cannot parse smoothing group `{g}` (a number, or off)");
+                            InputError::new(message).at(i + 1, Some(column(line, g)))
+                        })?,
+                        None => return Err(InputError::new("s needs a group number or off").at(i + 1, None)),
+                    };
+                    let faces_so_far = scan.triangles.len();
+                    scan.smoothing.get_or_insert_with(|| vec![NO_SMOOTHING_GROUP; faces_so_far]);
+                }
                 Some("vt") => scan.texcoords += 1,
                 Some("usemtl") => match tobj_argument(line) {
                     "" => return Err(InputError::new("usemtl needs a material name").at(i + 1, None)),
@@ -166,6 +196,9 @@ impl<'a> Scan<'a> {
             if corners >= 2 {
                 self.triangles.push([first.0, previous.0, corner.0]);
                 self.triangle_normals.push([first.1, previous.1, corner.1]);
+                if let Some(smoothing) = &mut self.smoothing {
+                    smoothing.push(self.group);
+                }
             }
             if corners == 0 {
                 first = corner;
@@ -273,8 +306,10 @@ fn parse_with_tobj(
             }
         }
     };
-    let result = catch_quietly(|| tobj::load_obj_buf(&mut text.as_bytes(), &options, loader))
-        .map_err(|panic| InputError::new(format!("cannot parse (tobj panicked: {panic})")).in_file(path))?;
+    // See `obj_fast`: only a debug build's overflow checks can make tobj panic here.
+    let result =
+        panic::catch_unwind(AssertUnwindSafe(|| tobj::load_obj_buf(&mut text.as_bytes(), &options, loader)))
+            .map_err(|_| InputError::new("cannot parse (tobj panicked)").in_file(path))?;
     warnings.extend(library_warnings.into_inner());
     if let Some(e) = library_error.into_inner() {
         return Err(e);
@@ -334,7 +369,7 @@ fn numbers_problem(line: &str, words: &mut SplitWhitespace, n: usize, what: &str
 
 /// The file's positions and normals by file index, read from tobj's per-model copies through
 /// the scan's corners (unused ones stay zero). Fails if tobj saw other corners than the scan.
-fn gather(scan: &Scan, models: &[tobj::Model]) -> Result<(Vec<Vec3>, Vec<Vec3>), InputError> {
+fn gather(scan: &Scan, models: &[tobj::Model]) -> Result<Gathered, InputError> {
     let corner_positions = scan.triangles.as_flattened();
     let corner_normals = scan.triangle_normals.as_flattened();
     let tobj_corners: usize = models.iter().map(|m| m.mesh.indices.len()).sum();
@@ -346,18 +381,61 @@ fn gather(scan: &Scan, models: &[tobj::Model]) -> Result<(Vec<Vec3>, Vec<Vec3>),
     let at = |flat: &[f32], i: u32| Vec3::from_slice(&flat[3 * i as usize..]);
     let mut positions = vec![Vec3::ZERO; scan.position_count];
     let mut normals = vec![Vec3::ZERO; scan.normal_count];
+    let has_colors = models.iter().any(|m| !m.mesh.vertex_color.is_empty());
+    let mut colors = has_colors.then(|| vec![Vec3::ZERO; scan.position_count]);
     let mut c = 0;
     for mesh in models.iter().map(|m| &m.mesh) {
         let has_normals = mesh.normal_indices.len() == mesh.indices.len();
         for (k, &local) in mesh.indices.iter().enumerate() {
             positions[corner_positions[c] as usize] = at(&mesh.positions, local);
+            if let Some(colors) = &mut colors {
+                colors[corner_positions[c] as usize] = at(&mesh.vertex_color, local);
+            }
             if has_normals && corner_normals[c] != NO_NORMAL {
                 normals[corner_normals[c] as usize] = at(&mesh.normals, mesh.normal_indices[k]);
             }
             c += 1;
         }
     }
-    Ok((positions, normals))
+    Ok((positions, normals, colors))
+}
+
+/// Positions and normals by file index, and colours by position index where the file has them.
+type Gathered = (Vec<Vec3>, Vec<Vec3>, Option<Vec<Vec3>>);
+
+/// The first `v` line whose colour is bad: not three numbers >= 0, or given where the first
+/// `v` line has none (or missing where it has one).
+fn colour_problem(text: &str) -> Option<InputError> {
+    let mut first_has_colour = None;
+    for (i, line) in text.lines().enumerate() {
+        let mut words = line.split_whitespace();
+        if words.next() != Some("v") {
+            continue;
+        }
+        let values: Vec<&str> = words.collect();
+        let has_colour = values.len() == 6;
+        if has_colour {
+            for v in &values[3..] {
+                if !v.parse::<f32>().is_ok_and(|c| c.is_finite() && c >= 0.0) {
+                    let message = format!("cannot parse `{v}` as a colour component (a number >= 0)");
+                    return Some(InputError::new(message).at(i + 1, Some(column(line, v))));
+                }
+            }
+        }
+        match first_has_colour {
+            None => first_has_colour = Some(has_colour),
+            Some(first) if first != has_colour => {
+                let message = if first {
+                    "this vertex has no colour, but the first one has (v x y z r g b)"
+                } else {
+                    "this vertex has a colour, but the first one has none"
+                };
+                return Some(InputError::new(message).at(i + 1, None));
+            }
+            Some(_) => {}
+        }
+    }
+    None
 }
 
 /// The mesh's vertices: the file's normals where every corner has one, otherwise computed.
@@ -366,13 +444,22 @@ fn vertex_normals(
     scan: &Scan,
     positions: &[Vec3],
     file_normals: &[Vec3],
+    colors: Option<&[Vec3]>,
     options: &super::LoadOptions,
     warnings: &mut Vec<String>,
-) -> (Vertices, NormalSource) {
+) -> (Vertices, Option<Vec<Vec3>>, NormalSource) {
     let corner_normals = scan.triangle_normals.as_flattened();
     let with_normal = corner_normals.iter().filter(|&&n| n != NO_NORMAL).count();
     if with_normal == corner_normals.len() {
-        return (file_vertices(path, scan, positions, file_normals, warnings), NormalSource::File);
+        let vertices = file_vertices(path, scan, positions, file_normals, warnings);
+        let colors = colors.map(|colors| {
+            let mut out = vec![Vec3::ZERO; vertices.positions.len()];
+            for (&v, &p) in vertices.indices.iter().zip(scan.triangles.as_flattened()) {
+                out[v as usize] = colors[p as usize];
+            }
+            out
+        });
+        return (vertices, colors, NormalSource::File);
     }
     if with_normal > 0 {
         let message = format!(
@@ -384,12 +471,12 @@ fn vertex_normals(
     let file = super::assemble::FileMesh {
         positions,
         normals: None,
-        colors: None,
+        normal_name: "vn",
+        colors,
         triangles: &scan.triangles,
-        smoothing: None,
+        smoothing: scan.smoothing.as_deref(),
     };
-    let (vertices, _, source) = super::assemble::vertices(path, file, options, warnings);
-    (vertices, source)
+    super::assemble::vertices(path, file, options, warnings)
 }
 
 /// One vertex per distinct (position, normal) index pair of the file, with unit normals. A
@@ -462,34 +549,6 @@ pub(super) fn warning(file: &Path, line: Option<usize>, message: String) -> Stri
         Some(line) => e.at(line, None).to_string(),
         None => e.to_string(),
     }
-}
-
-thread_local! {
-    /// Set while this thread runs [`catch_quietly`]: its panics are caught, not news.
-    static MUTED: Cell<bool> = const { Cell::new(false) };
-}
-
-/// Runs `f`, turning a panic into `Err(its message)` without printing it. The first call wraps
-/// the process's panic hook once: the wrapper stays silent for panics on a thread inside this
-/// function and hands every other panic to the hook it replaced, so nothing else changes (a
-/// hook set later simply replaces the wrapper, and then caught panics print again).
-pub(super) fn catch_quietly<R>(f: impl FnOnce() -> R) -> Result<R, String> {
-    static WRAP_HOOK: std::sync::Once = std::sync::Once::new();
-    WRAP_HOOK.call_once(|| {
-        let previous = panic::take_hook();
-        panic::set_hook(Box::new(move |info| {
-            if !MUTED.get() {
-                previous(info);
-            }
-        }));
-    });
-    let was_muted = MUTED.replace(true);
-    let result = panic::catch_unwind(AssertUnwindSafe(f));
-    MUTED.set(was_muted);
-    result.map_err(|payload| {
-        let message = payload.downcast_ref::<&str>().map(|s| s.to_string());
-        message.or_else(|| payload.downcast_ref::<String>().cloned()).unwrap_or_else(|| "no message".into())
-    })
 }
 
 #[cfg(test)]
@@ -687,17 +746,68 @@ mod tests {
     }
 
     #[test]
-    fn a_panic_becomes_its_message() {
-        assert_eq!(catch_quietly(|| 7), Ok(7));
-        assert_eq!(catch_quietly(|| -> () { panic!("tobj broke") }), Err("tobj broke".to_string()));
-        assert_eq!(catch_quietly(|| -> () { panic!("{}", 42) }), Err("42".to_string()));
+    fn tobj_still_panics_on_one_value_kd() {
+        // If this fails, tobj no longer panics, and its MTL parser could replace `mtl.rs`'s.
+        // The panic message this prints is expected.
+        let result = panic::catch_unwind(|| tobj::load_mtl_buf(&mut "newmtl a\nKd 0.5\n".as_bytes()));
+        assert!(result.is_err());
+    }
+
+    /// Two triangles folded 90° along the edge 1–3.
+    const FOLD: &str = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 1 1 1\n";
+
+    fn vertex_count(test: &str, faces: &str) -> usize {
+        load_fixture(test, &[("a.obj", &format!("{FOLD}{faces}"))]).unwrap().mesh.positions.len()
     }
 
     #[test]
-    fn tobj_panics_on_one_value_kd_and_the_panic_is_caught() {
-        // If this fails, tobj no longer panics and `normalize_mtl`'s rewrite could go.
-        let result = catch_quietly(|| tobj::load_mtl_buf(&mut "newmtl a\nKd 0.5\n".as_bytes()));
-        assert!(result.is_err());
+    fn smoothing_groups_split_computed_normals() {
+        // The fixture's crease is 180°: without groups the fold is smooth.
+        assert_eq!(vertex_count("s-none", "f 1 2 3\nf 1 3 4\n"), 4);
+        assert_eq!(vertex_count("s-same", "s 1\nf 1 2 3\nf 1 3 4\n"), 4);
+        assert_eq!(vertex_count("s-two", "s 1\nf 1 2 3\ns 2\nf 1 3 4\n"), 6);
+        assert_eq!(vertex_count("s-off", "s off\nf 1 2 3\nf 1 3 4\n"), 6);
+        assert_eq!(vertex_count("s-0", "s 0\nf 1 2 3\ns 1\nf 1 3 4\n"), 6);
+        // Faces before the first `s` are in none, as in the spec.
+        assert_eq!(vertex_count("s-late", "f 1 2 3\ns 1\nf 1 3 4\n"), 6);
+        let e = load_err("s-bad", &[("a.obj", &format!("{FOLD}s x\nf 1 2 3\n"))]);
+        assert_eq!((e.line, e.message.contains("smoothing group `x`")), (Some(5), true), "{e}");
+    }
+
+    #[test]
+    fn weld_merges_equal_positions_before_computing_normals() {
+        let obj = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3\nf 4 5 6\n";
+        let dir = std::env::temp_dir().join(format!("vkshade-obj-{}-weld", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(dir.join("a.obj"), obj).unwrap();
+        let load = |weld| {
+            super::super::load(
+                &dir.join("a.obj"),
+                &super::super::LoadOptions { crease_angle_degrees: 60.0, weld },
+            )
+        };
+        let (apart, welded) = (load(false).unwrap().mesh, load(true).unwrap().mesh);
+        let _ = std::fs::remove_dir_all(&dir);
+        assert_eq!((apart.positions.len(), welded.positions.len()), (6, 4));
+        assert_eq!(welded.normal_source, NormalSource::Welded { crease_angle_degrees: 60.0 });
+    }
+
+    #[test]
+    fn vertex_colours_are_read_and_follow_split_vertices() {
+        let obj = "v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 1 1 0 0 0 1\nv 1 1 1 0.5 0.5 0.5\nf 1 2 3\nf 1 3 4\n";
+        let loaded = load_fixture("colours", &[("a.obj", obj)]).unwrap();
+        let mesh = loaded.mesh;
+        let colors = mesh.colors.as_ref().expect("colours");
+        let of = |p: Vec3| colors[mesh.positions.iter().position(|&q| q == p).unwrap()];
+        assert_eq!((of(Vec3::ZERO), of(Vec3::ONE)), (Vec3::X, Vec3::splat(0.5)));
+        let obj = "v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 1 1 0\nf 1 2 3\n";
+        let e = load_err("colours-mixed", &[("a.obj", obj)]);
+        assert_eq!((e.line, e.message.contains("no colour")), (Some(3), true), "{e}");
+        let obj = "v 0 0 0 1 0 0\nv 1 0 0 0 -1 0\nv 1 1 0 1 1 1\nf 1 2 3\n";
+        let e = load_err("colours-negative", &[("a.obj", obj)]);
+        assert_eq!((e.line, e.message.contains("colour component")), (Some(2), true), "{e}");
+        let plain = load_fixture("no-colours", &[("a.obj", &format!("{QUAD}f 1 2 3\n"))]).unwrap();
+        assert!(plain.mesh.colors.is_none());
     }
 
     #[test]

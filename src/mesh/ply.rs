@@ -26,6 +26,7 @@ pub fn load_ply(path: &Path, options: &LoadOptions) -> Result<Loaded, InputError
     let file = FileMesh {
         positions: &parsed.positions,
         normals: parsed.normals.as_deref(),
+        normal_name: "nx ny nz",
         colors: parsed.colors.as_deref(),
         triangles: &parsed.triangles,
         smoothing: None,

@@ -34,8 +34,14 @@ pub fn load_stl(path: &Path, options: &LoadOptions) -> Result<Loaded, InputError
     let corners = parse(&bytes).map_err(|e| e.in_file(path))?;
     let triangles: Vec<[u32; 3]> =
         (0..corners.len() as u32 / 3).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect();
-    let file =
-        FileMesh { positions: &corners, normals: None, colors: None, triangles: &triangles, smoothing: None };
+    let file = FileMesh {
+        positions: &corners,
+        normals: None,
+        normal_name: "",
+        colors: None,
+        triangles: &triangles,
+        smoothing: None,
+    };
     let options = LoadOptions { weld: true, ..*options };
     let mut warnings = Vec::new();
     let vertices = assemble::vertices(path, file, &options, &mut warnings);

@@ -2,7 +2,7 @@
 //! (so ratios between stages are meaningful on a noisy machine). Medians over `--runs`.
 //!
 //! Stages: setup (instance + device), pipeline creation with a cold and a warm pipeline
-//! cache, mesh load (OBJ parse + normals), upload, steady-state frame (render + readback) next
+//! cache, mesh load (OBJ, PLY or STL parse + normals), upload, steady-state frame (render + readback) next
 //! to an unlit pipeline drawing the same mesh and to the same frame with every pass (and the
 //! time to make the pass images from its readback), the CPU reference rendering the
 //! same frame, PNG encode, and the whole `vkshade render` command as a child process; then a
@@ -75,7 +75,14 @@ pub fn run_with(args: &BenchArgs, exe: &Path) -> Result<()> {
         renderer.adapter().name
     );
     println!("setup (instance + device)        {}", ms(setup));
-    println!("mesh load (OBJ + normals)        {}", ms(load));
+    // Throughput over the file's bytes (a built-in mesh has none).
+    let bytes = std::fs::metadata(&args.mesh).map_or(0, |m| m.len());
+    let throughput = if bytes > 0 {
+        format!("  ({:.1} MB, {:.0} MB/s)", bytes as f64 / 1e6, bytes as f64 / 1e6 / load.as_secs_f64())
+    } else {
+        String::new()
+    };
+    println!("mesh load (parse + normals)      {}{throughput}", ms(load));
 
     let options = RenderOptions::default();
     let modes: Vec<Interpolation> =

@@ -81,6 +81,8 @@ pub(super) fn load(path: &Path, text: &str, options: &LoadOptions) -> Result<Opt
         return Ok(None);
     }
     let (triangles, face_of_triangle) = fan(&mesh.indices, &arities);
+    // tobj's copy is read out: free it before the normals are computed (peak memory).
+    drop(models);
     let smoothing = notes.has_smoothing.then(|| {
         let per_face = runs(&notes.smoothing, notes.faces, NO_SMOOTHING_GROUP);
         face_of_triangle.iter().map(|&f| per_face[f as usize]).collect::<Vec<u32>>()
@@ -391,5 +393,64 @@ mod tests {
     fn runs_cover_every_face() {
         assert_eq!(runs(&[(1, 5), (3, 0)], 5, 9), [9, 5, 5, 0, 0]);
         assert_eq!(runs(&[], 2, 9), [9, 9]);
+    }
+}
+
+/// Where an OBJ load's time goes: `VKSHADE_PROFILE_OBJ=FILE cargo test --release --lib
+/// obj_fast::profile -- --ignored --nocapture`.
+#[cfg(test)]
+mod profile {
+    use super::*;
+    use std::time::Instant;
+
+    #[test]
+    #[ignore = "a measurement, not a test"]
+    fn profile() {
+        let Ok(file) = std::env::var("VKSHADE_PROFILE_OBJ") else { return };
+        let bytes = std::fs::read(&file).unwrap();
+        let mb = bytes.len() as f64 / 1e6;
+        let t = Instant::now();
+        let text = std::str::from_utf8(&bytes).unwrap();
+        let utf8 = t.elapsed();
+        let t = Instant::now();
+        let mut filter = Filter::new(text);
+        let mut sink = Vec::with_capacity(bytes.len());
+        std::io::copy(&mut filter, &mut sink).unwrap();
+        let filtered = t.elapsed();
+        #[allow(clippy::needless_update)]
+        let options = tobj::LoadOptions {
+            single_index: true,
+            ignore_points: true,
+            ignore_lines: true,
+            ..Default::default()
+        };
+        let t = Instant::now();
+        let _ = tobj::load_obj_buf(&mut Filter::new(text), &options, |_| {
+            Err(tobj::LoadError::MaterialParseError)
+        });
+        let tobj_single = t.elapsed();
+        let t = Instant::now();
+        let mut lines = 0usize;
+        for line in std::io::BufRead::lines(&mut Filter::new(text)) {
+            lines += line.unwrap().len();
+        }
+        let lines_only = t.elapsed();
+        let t = Instant::now();
+        let loaded = load(Path::new(&file), text, &LoadOptions::crease(60.0)).unwrap().unwrap();
+        let whole = t.elapsed();
+        let ms = |d: std::time::Duration| d.as_secs_f64() * 1e3;
+        println!("{file}: {mb:.1} MB, {} triangles, {lines} bytes in lines", loaded.mesh.triangle_count());
+        println!("  utf-8 check {:.0} ms, filter alone {:.0} ms", ms(utf8), ms(filtered));
+        println!("  tobj's read_line loop alone (String per line) {:.0} ms", ms(lines_only));
+        println!(
+            "  tobj load_obj_buf through the filter {:.0} ms ({:.0} MB/s)",
+            ms(tobj_single),
+            mb / tobj_single.as_secs_f64()
+        );
+        println!(
+            "  whole fast path (tobj + fan + normals + mesh) {:.0} ms ({:.0} MB/s)",
+            ms(whole),
+            mb / whole.as_secs_f64()
+        );
     }
 }

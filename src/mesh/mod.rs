@@ -181,7 +181,7 @@ pub fn load(path: &Path, options: &LoadOptions) -> Result<Loaded, InputError> {
 
 /// The whole file, or an error naming it.
 pub(crate) fn read_file(path: &Path) -> Result<Vec<u8>, InputError> {
-    std::fs::read(path).map_err(|e| InputError::new(format!("cannot read: {e}")).in_file(path))
+    crate::input::read(path, crate::input::Limit::Mesh).map_err(|e| InputError::cannot_read(path, &e))
 }
 
 /// Bounding sphere of a point set: the box centre and the distance to the farthest point.

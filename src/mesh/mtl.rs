@@ -26,10 +26,11 @@ pub(super) fn load_library(obj: &Path, line: Option<usize>, mtllib: &str) -> Res
     let mut library = Library::default();
     for file in files {
         let mtl_path = dir.join(file);
-        let bytes = match std::fs::read(&mtl_path) {
+        let bytes = match crate::input::read(&mtl_path, crate::input::Limit::Material) {
             Ok(bytes) => bytes,
             Err(e) => {
-                let message = format!("mtllib {file}: cannot read: {e}");
+                let why = InputError::cannot_read("", &e).message;
+                let message = format!("mtllib {file}: {why}");
                 library.warnings.push(warning(obj, line, message));
                 continue;
             }

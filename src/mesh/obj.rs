@@ -68,8 +68,9 @@ pub fn load_obj(path: &Path, crease_angle_degrees: f32) -> Result<LoadedObj, Inp
 
 fn load_with(path: &Path, options: &super::LoadOptions) -> Result<LoadedObj, InputError> {
     let in_file = |e: InputError| e.in_file(path);
-    let bytes = std::fs::read(path).map_err(|e| in_file(InputError::new(format!("cannot read: {e}"))))?;
-    let text = String::from_utf8_lossy(&bytes);
+    let bytes = super::read_file(path)?;
+    // A leading byte-order mark is not part of the first line.
+    let text = String::from_utf8_lossy(bytes.strip_prefix("\u{feff}".as_bytes()).unwrap_or(&bytes));
     if let Some(loaded) = super::obj_fast::load(path, &text, options)? {
         return Ok(LoadedObj { mesh: loaded.mesh, warnings: loaded.warnings });
     }

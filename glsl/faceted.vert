@@ -1,7 +1,8 @@
 #version 450
 // Faceted: each triangle is lit once, at its centroid, with its geometric normal, in the
 // vertex stage; the colour is `flat`, so the provoking (first) vertex gives the whole
-// triangle one colour. Every vertex of a triangle carries the same centroid and face normal.
+// triangle one colour. Every vertex of a triangle carries the same centroid, face normal and
+// vertex colour (the mean of the triangle's three: the colour at the centroid, where it is lit).
 // The passes (when compiled in): the face normal and the terms flat too, but the position is
 // the surface point's, interpolated.
 // Twin: src/reference/stages.rs (faceted_vertex).
@@ -11,6 +12,7 @@
 layout(location = 0) in vec3 in_position;     // object space
 layout(location = 1) in vec3 in_centroid;     // object space, the triangle's centroid
 layout(location = 2) in vec3 in_face_normal;  // object space, cross(p1 - p0, p2 - p0)
+layout(location = 3) in vec3 in_color;        // binding 1: the mean of the triangle's vertex colours
 
 layout(location = 0) flat out vec4 out_front;
 layout(location = 1) flat out vec4 out_back;
@@ -29,9 +31,9 @@ void main() {
     vec3 v = view_vector(p_world);
     Terms front;
     Terms back;
-    out_front = vec4(saturate(shade_terms(object.material, p_world, n_world, v, front)), 1.0);
+    out_front = vec4(saturate(shade_terms(object.material, object.vertex_color, in_color, p_world, n_world, v, front)), 1.0);
     if (has_flag(FLAG_TWO_SIDED)) {
-        out_back = vec4(saturate(shade_terms(object.material, p_world, -n_world, v, back)), 1.0);
+        out_back = vec4(saturate(shade_terms(object.material, object.vertex_color, in_color, p_world, -n_world, v, back)), 1.0);
     } else {
         out_back = out_front;
         back = front;

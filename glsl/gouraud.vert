@@ -1,6 +1,7 @@
 #version 450
 // Gouraud: lit per vertex with the vertex normal; the (clamped) colours are interpolated
-// perspective-correctly. Two-sided lighting computes both colours here. The passes (when
+// perspective-correctly, with the vertex colour (if any) in the vertex's coefficients. Two-sided
+// lighting computes both colours here. The passes (when
 // compiled in): world position and normal interpolated, each term per vertex, interpolated.
 // Twin: src/reference/stages.rs (gouraud_vertex).
 #include "interface.glsl"
@@ -8,6 +9,7 @@
 
 layout(location = 0) in vec3 in_position;  // object space
 layout(location = 1) in vec3 in_normal;    // object space
+layout(location = 2) in vec3 in_color;     // binding 1: the vertex colour
 
 layout(location = 0) out vec4 out_front;
 layout(location = 1) out vec4 out_back;
@@ -26,9 +28,9 @@ void main() {
     vec3 v = view_vector(p_world.xyz);
     Terms front;
     Terms back;
-    out_front = vec4(saturate(shade_terms(object.material, p_world.xyz, n_world, v, front)), 1.0);
+    out_front = vec4(saturate(shade_terms(object.material, object.vertex_color, in_color, p_world.xyz, n_world, v, front)), 1.0);
     if (has_flag(FLAG_TWO_SIDED)) {
-        out_back = vec4(saturate(shade_terms(object.material, p_world.xyz, -n_world, v, back)), 1.0);
+        out_back = vec4(saturate(shade_terms(object.material, object.vertex_color, in_color, p_world.xyz, -n_world, v, back)), 1.0);
     } else {
         out_back = out_front;
         back = front;

@@ -64,8 +64,10 @@ layout(set = 0, binding = BINDING_LIGHT_PRODUCTS, std430) readonly buffer LightP
 layout(push_constant, std430) uniform Object {
     mat4 model;          // object -> world
     mat3 normal_matrix;  // inverse transpose of model's upper 3x3
-    uint material;       // index into materials[] (and row of light_products[])
+    uint material;       // row of materials[] and light_products[] shaded with
     uint object_id;      // 1-based index of the scene's object, for the object_id pass
+    uint material_id;    // 1-based index of the scene's material, for the material_id pass
+    uint vertex_color;   // VERTEX_COLOR_*: what the vertex colour replaces
 } object;
 
 // Fixed when a pipeline is created. lavapipe executes both sides of every branch, so a

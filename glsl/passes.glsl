@@ -11,7 +11,7 @@ layout(location = 3) out uvec4 out_ids;      // object_id, material_id (1-based)
 void write_geometry(vec3 p_world, vec3 n) {
     out_position = vec4(p_world, 0.0);
     out_normal = vec4(n, 0.0);
-    out_ids = uvec4(object.object_id, object.material + 1u, 1u, 0u);
+    out_ids = uvec4(object.object_id, object.material_id, 1u, 0u);
 }
 #endif
 

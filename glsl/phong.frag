@@ -1,5 +1,6 @@
 #version 450
-// Phong: the interpolated normal is renormalised and the model evaluated per fragment; the
+// Phong: the interpolated normal is renormalised and the model evaluated per fragment, with the
+// interpolated vertex colour (perspective-correct, as the normal); the
 // passes (when compiled in) from the same position, normal and evaluation.
 // Twin: src/reference/stages.rs (phong_fragment).
 #include "interface.glsl"
@@ -8,6 +9,7 @@
 
 layout(location = 0) in vec3 in_p_world;
 layout(location = 1) in vec3 in_n_world;
+layout(location = 2) in vec3 in_color;
 layout(location = 0) out vec4 out_color;
 
 void main() {
@@ -17,7 +19,7 @@ void main() {
     }
     vec3 v = view_vector(in_p_world);
     Terms terms;
-    out_color = vec4(saturate(shade_terms(object.material, in_p_world, n, v, terms)), 1.0);
+    out_color = vec4(saturate(shade_terms(object.material, object.vertex_color, in_color, in_p_world, n, v, terms)), 1.0);
 #ifdef PASS_GEOMETRY
     write_geometry(in_p_world, n);
 #endif

@@ -5,6 +5,10 @@
 // Twin: src/shading.rs. Same functions, same term names, same order of operations (the CPU
 // reference is held to this file bit for bit on lavapipe, so an edit here is an edit there).
 // All vectors are in world space; n, v are unit vectors.
+//
+// A vertex colour c replaces coefficients per point (vertex_color, VERTEX_COLOR_*): k_d and k_a
+// (the material's row then holds the products with k_d = k_a = 1, the intensities themselves,
+// and c multiplies them here), or k_e. Compiled in only with FLAG_VERTEX_COLORS.
 
 // x^e for x >= 0, with 0^0 = 1 (GLSL leaves pow(0, 0) undefined).
 float power(float x, float e) {
@@ -91,6 +95,16 @@ LightParts light_parts(Light light, uint kind, bool ambient, LightProduct k, flo
     return LightParts(f, light_ambient, diffuse, specular);
 }
 
+// The products of light j's row with the vertex colour in: k_d·I_d,j = c·I_d,j and
+// k_a·I_a,j = c·I_a,j where the colour replaces them (the row holds I_d,j and I_a,j).
+LightProduct with_vertex_color(LightProduct k, uint vertex_color, vec3 c) {
+    if (has_flag(FLAG_VERTEX_COLORS) && vertex_color == VERTEX_COLOR_DIFFUSE) {
+        k.ambient = c * k.ambient;
+        k.diffuse = c * k.diffuse;
+    }
+    return k;
+}
+
 // Each term's sum over the lights, for the term passes: k_e; k_a·I_La + Σ f·k_a·I_a,j;
 // Σ f·diffuse_j; Σ f·specular_j.
 struct Terms {
@@ -109,34 +123,46 @@ void add_light(inout vec3 color, inout Terms terms, LightParts j) {
 }
 
 // The unclamped intensity I of material `material` at point p with unit normal n and unit view
-// vector v, and each term's part of it in `terms` (unused outside the term passes, where the
-// compiler drops it).
-vec3 shade_terms(uint material, vec3 p, vec3 n, vec3 v, out Terms terms) {
+// vector v, with the vertex colour c used as `vertex_color` says, and each term's part of it
+// in `terms` (unused outside the term passes, where the compiler drops it).
+vec3 shade_terms(uint material, uint vertex_color, vec3 c, vec3 p, vec3 n, vec3 v, out Terms terms) {
     Material m = materials[material];
     uint products = material * LIGHT_COUNT;
     vec3 color = m.scene_color; // k_e + k_a·I_La
     terms = Terms(m.emissive, m.scene_ambient, vec3(0.0), vec3(0.0));
+    if (has_flag(FLAG_VERTEX_COLORS)) {
+        if (vertex_color == VERTEX_COLOR_DIFFUSE) {
+            // k_a = c: the row's scene_ambient is 1·I_La.
+            terms.ambient = c * m.scene_ambient;
+            color = m.emissive + terms.ambient;
+        } else if (vertex_color == VERTEX_COLOR_EMISSIVE) {
+            // k_e = c.
+            terms.emissive = has_flag(TERM_EMISSIVE) ? c : vec3(0.0);
+            color = terms.emissive + m.scene_ambient;
+        }
+    }
     // The first SPECIALISED_LIGHTS (src/shader_defines.rs) unrolled, each reading its light at a
     // constant offset with its kind known; any further ones in a plain loop. Either way summed in order, j = 0, 1, 2, ...
     [[unroll]] for (uint j = 0u; j < uint(SPECIALISED_LIGHTS); ++j) {
         if (j < LIGHT_COUNT) {
             uint kind = (LIGHT_KINDS >> (2u * j)) & 3u;
             bool ambient = ((LIGHT_AMBIENT >> j) & 1u) != 0u;
-            LightProduct k = light_products[products + j];
+            LightProduct k = with_vertex_color(light_products[products + j], vertex_color, c);
             add_light(color, terms, light_parts(lights[j], kind, ambient, k, m.shininess, p, n, v));
         }
     }
     for (uint j = uint(SPECIALISED_LIGHTS); j < LIGHT_COUNT; ++j) {
-        LightParts parts = light_parts(lights[j], lights[j].kind, true, light_products[products + j], m.shininess, p, n, v);
+        LightProduct k = with_vertex_color(light_products[products + j], vertex_color, c);
+        LightParts parts = light_parts(lights[j], lights[j].kind, true, k, m.shininess, p, n, v);
         add_light(color, terms, parts);
     }
     return color;
 }
 
 // The unclamped intensity I (see shade_terms).
-vec3 shade(uint material, vec3 p, vec3 n, vec3 v) {
+vec3 shade(uint material, uint vertex_color, vec3 c, vec3 p, vec3 n, vec3 v) {
     Terms unused;
-    return shade_terms(material, p, n, v, unused);
+    return shade_terms(material, vertex_color, c, p, n, v, unused);
 }
 
 // The final clamp to [0, 1], skipped for unclamped float output.

@@ -9,7 +9,7 @@ use glam::{Mat3, Mat4, Vec3};
 use crate::light::{Light, LightKind};
 use crate::material::Material;
 use crate::shader_defines::{FLAG_CLAMP, LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT, SPECIALISED_LIGHTS};
-use crate::shading::{LightProduct, MaterialProducts};
+use crate::shading::{LightProduct, MaterialProducts, VertexColorUse};
 
 /// The `Frame` uniform block.
 #[repr(C)]
@@ -88,9 +88,16 @@ pub struct ObjectPush {
     pub model: [[f32; 4]; 4],
     /// Columns of the 3×3 normal matrix, each padded to 16 bytes (std430 `mat3`).
     pub normal_matrix: [[f32; 4]; 3],
+    /// The row of `materials[]` and `light_products[]` the draw is shaded with: the scene's
+    /// material, or its row with `k_d = k_a = 1` for a draw whose vertex colours replace them
+    /// ([`crate::draw::material_row`]).
     pub material: u32,
     /// 1-based index of the scene's object (the `object_id` pass).
     pub object_id: u32,
+    /// 1-based index of the scene's material (the `material_id` pass).
+    pub material_id: u32,
+    /// What the vertex colour replaces: `VERTEX_COLOR_*` ([`crate::shading::VertexColorUse`]).
+    pub vertex_color: u32,
 }
 
 /// A vertex of the Gouraud, Phong and constant pipelines.
@@ -100,6 +107,10 @@ pub struct SmoothVertex {
     pub position: [f32; 3],
     pub normal: [f32; 3],
 }
+
+/// A vertex colour, in its own vertex binding (1): the mesh's, per vertex; for the faceted
+/// pipeline the mean of the triangle's three, per faceted vertex.
+pub type VertexColor = [f32; 3];
 
 /// A vertex of the faceted pipeline: its triangle's centroid and face normal ride along.
 #[repr(C)]
@@ -116,7 +127,8 @@ const _: () = {
     assert!(size_of::<GpuLight>() == 48);
     assert!(size_of::<GpuMaterial>() == 64);
     assert!(size_of::<GpuLightProduct>() == 48);
-    assert!(size_of::<ObjectPush>() == 120);
+    // The most every Vulkan device takes (`maxPushConstantsSize` is at least 128).
+    assert!(size_of::<ObjectPush>() == 128);
     assert!(size_of::<SmoothVertex>() == 24);
     assert!(size_of::<FacetedVertex>() == 36);
 };
@@ -210,16 +222,31 @@ impl From<&LightProduct> for GpuLightProduct {
 
 impl ObjectPush {
     /// Push constants for a draw of object `object_id` (1-based) with `model`, `normal_matrix`
-    /// and material index `material`.
-    pub fn new(model: Mat4, normal_matrix: Mat3, material: usize, object_id: usize) -> Self {
+    /// and the scene's material `material`, shaded with row `row` of the materials, its vertex
+    /// colours used as `vertex_color` says.
+    pub fn new(
+        model: Mat4,
+        normal_matrix: Mat3,
+        material: usize,
+        row: usize,
+        object_id: usize,
+        vertex_color: VertexColorUse,
+    ) -> Self {
         let c = normal_matrix.to_cols_array_2d();
         let pad = |v: [f32; 3]| [v[0], v[1], v[2], 0.0];
         ObjectPush {
             model: model.to_cols_array_2d(),
             normal_matrix: [pad(c[0]), pad(c[1]), pad(c[2])],
-            material: material as u32,
+            material: row as u32,
             object_id: object_id as u32,
+            material_id: material as u32 + 1,
+            vertex_color: vertex_color.code(),
         }
+    }
+
+    /// What the draw's vertex colour replaces.
+    pub fn vertex_color(&self) -> VertexColorUse {
+        VertexColorUse::from_code(self.vertex_color)
     }
 
     /// The model matrix.

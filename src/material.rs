@@ -25,8 +25,8 @@ pub struct Material {
 
 /// What the vertex colours `c` of a mesh that has them do (the scene key `vertex_color`).
 /// The default follows OpenGL's `glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE)`.
-///
-/// Not yet drawn: until the renderers read them, a mesh with colours renders as if it had none.
+/// Faceted lights a triangle once, at its centroid, with the mean of its three vertex colours
+/// (the colour there), not the provoking vertex's as OpenGL's flat shading would.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum VertexColor {
     /// `k_d = c` and `k_a = c` per vertex; `k_e`, `k_s`, `n_s` stay the material's.

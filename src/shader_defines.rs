@@ -20,6 +20,16 @@ pub const FLAG_VIEWER_INFINITE: u32 = 1 << 5;
 pub const FLAG_TWO_SIDED: u32 = 1 << 6;
 /// `Frame::flags` bit: clamp each channel to [0, 1] (off only for float output).
 pub const FLAG_CLAMP: u32 = 1 << 7;
+/// `Frame::flags` bit: some draw of the scene uses its mesh's vertex colours (compiles the
+/// colour code in; `ObjectPush::vertex_color` then says what each draw's colour replaces).
+pub const FLAG_VERTEX_COLORS: u32 = 1 << 8;
+
+/// `ObjectPush::vertex_color`: the draw's mesh has no colours, or its material ignores them.
+pub const VERTEX_COLOR_NONE: u32 = 0;
+/// `ObjectPush::vertex_color`: the colour `c` replaces `k_d` and `k_a`.
+pub const VERTEX_COLOR_DIFFUSE: u32 = 1;
+/// `ObjectPush::vertex_color`: the colour `c` replaces `k_e`.
+pub const VERTEX_COLOR_EMISSIVE: u32 = 2;
 
 /// `Light::kind` for a directional light.
 pub const LIGHT_DIRECTIONAL: u32 = 0;
@@ -52,6 +62,10 @@ pub const SHADER_DEFINES: &[(&str, u32)] = &[
     ("FLAG_VIEWER_INFINITE", FLAG_VIEWER_INFINITE),
     ("FLAG_TWO_SIDED", FLAG_TWO_SIDED),
     ("FLAG_CLAMP", FLAG_CLAMP),
+    ("FLAG_VERTEX_COLORS", FLAG_VERTEX_COLORS),
+    ("VERTEX_COLOR_NONE", VERTEX_COLOR_NONE),
+    ("VERTEX_COLOR_DIFFUSE", VERTEX_COLOR_DIFFUSE),
+    ("VERTEX_COLOR_EMISSIVE", VERTEX_COLOR_EMISSIVE),
     ("LIGHT_DIRECTIONAL", LIGHT_DIRECTIONAL),
     ("LIGHT_POINT", LIGHT_POINT),
     ("LIGHT_SPOT", LIGHT_SPOT),

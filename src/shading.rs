@@ -12,6 +12,11 @@
 //! light `k_a·I_a,j`, `k_d·I_d,j`, `k_s·I_s,j`) are formed once per material, here, by
 //! [`Environment::products`], as OpenGL's `gl_FrontLightModelProduct` and
 //! `gl_FrontLightProduct` are; the GPU reads the same numbers from its buffers.
+//!
+//! A vertex colour `c` replaces coefficients per point ([`VertexColorUse`]): `k_d` and `k_a`
+//! (its material's row then holds the products with `k_d = k_a = 1`, the intensities
+//! themselves, and the colour multiplies them here: `c·I_d,j` is the `k_d·I_d,j` of a material
+//! with `k_d = c`, to the bit), or `k_e`.
 
 use glam::Vec3;
 
@@ -19,7 +24,7 @@ use crate::light::{Attenuation, Light, LightKind};
 use crate::material::Material;
 use crate::shader_defines::{
     FLAG_SPECULAR_PHONG, FLAG_TWO_SIDED, FLAG_VIEWER_INFINITE, TERM_AMBIENT, TERM_DIFFUSE, TERM_EMISSIVE,
-    TERM_SPECULAR,
+    TERM_SPECULAR, VERTEX_COLOR_DIFFUSE, VERTEX_COLOR_EMISSIVE, VERTEX_COLOR_NONE,
 };
 
 /// How the model is evaluated: which terms, which specular, which viewer.
@@ -174,6 +179,41 @@ impl Shading {
     }
 }
 
+/// What a draw's vertex colour `c` replaces (GLSL: `vertex_color`, a `VERTEX_COLOR_*`): a
+/// material's [`crate::material::VertexColor`] where its mesh has colours, else nothing.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum VertexColorUse {
+    /// No colour: the material's coefficients.
+    #[default]
+    None,
+    /// `k_d = k_a = c`; the material row is the one with `k_d = k_a = 1`.
+    Diffuse,
+    /// `k_e = c`.
+    Emissive,
+}
+
+impl VertexColorUse {
+    /// The `VERTEX_COLOR_*` code the shaders read.
+    pub fn code(self) -> u32 {
+        match self {
+            VertexColorUse::None => VERTEX_COLOR_NONE,
+            VertexColorUse::Diffuse => VERTEX_COLOR_DIFFUSE,
+            VertexColorUse::Emissive => VERTEX_COLOR_EMISSIVE,
+        }
+    }
+
+    /// The use of a `VERTEX_COLOR_*` code. Panics on another number (only [`Self::code`]
+    /// makes them).
+    pub fn from_code(code: u32) -> VertexColorUse {
+        match code {
+            VERTEX_COLOR_NONE => VertexColorUse::None,
+            VERTEX_COLOR_DIFFUSE => VertexColorUse::Diffuse,
+            VERTEX_COLOR_EMISSIVE => VertexColorUse::Emissive,
+            _ => panic!("{code} is no VERTEX_COLOR_* code"),
+        }
+    }
+}
+
 /// A material with the light intensities multiplied in: what the equation reads of a surface.
 /// The twin of GLSL's `Material` and its row of `light_products[]`.
 #[derive(Debug, Clone, PartialEq)]
@@ -292,19 +332,62 @@ impl Environment<'_> {
         }
     }
 
+    /// The row of `m` a draw whose vertex colours replace `k_d` and `k_a` is shaded with: the
+    /// products with `k_d = k_a = 1`, i.e. `I_La`, `I_a,j`, `I_d,j` themselves, which
+    /// [`with_vertex_color`] and [`Self::shade_terms`] multiply by the colour.
+    pub fn vertex_diffuse_products(&self, m: &Material) -> MaterialProducts {
+        self.products(&Material { ambient: Vec3::ONE, diffuse: Vec3::ONE, ..m.clone() })
+    }
+
     /// The unclamped intensity `I` of material `m` at point `p` with unit normal `n` and unit
-    /// view vector `v`.
-    pub fn shade(&self, m: &MaterialProducts, p: Vec3, n: Vec3, v: Vec3) -> Vec3 {
-        self.shade_terms(m, p, n, v).0
+    /// view vector `v`, with the vertex colour `c` used as `vertex_color` says.
+    pub fn shade(
+        &self,
+        m: &MaterialProducts,
+        vertex_color: VertexColorUse,
+        c: Vec3,
+        p: Vec3,
+        n: Vec3,
+        v: Vec3,
+    ) -> Vec3 {
+        self.shade_terms(m, vertex_color, c, p, n, v).0
     }
 
     /// [`Self::shade`], and each term's part of it (the term passes).
-    pub fn shade_terms(&self, m: &MaterialProducts, p: Vec3, n: Vec3, v: Vec3) -> (Vec3, TermSums) {
+    pub fn shade_terms(
+        &self,
+        m: &MaterialProducts,
+        vertex_color: VertexColorUse,
+        c: Vec3,
+        p: Vec3,
+        n: Vec3,
+        v: Vec3,
+    ) -> (Vec3, TermSums) {
         let mut color = m.scene_color; // k_e + k_a·I_La
         let mut terms = TermSums { emissive: m.emissive, ambient: m.scene_ambient, ..TermSums::default() };
+        match vertex_color {
+            VertexColorUse::None => {}
+            VertexColorUse::Diffuse => {
+                // k_a = c: the row's scene_ambient is 1·I_La.
+                terms.ambient = c * m.scene_ambient;
+                color = m.emissive + terms.ambient;
+            }
+            VertexColorUse::Emissive => {
+                // k_e = c. The GLSL adds the constant 0.0 when the term is off, which NIR
+                // drops (keeping a −0 that the addition would make +0).
+                if self.has_flag(TERM_EMISSIVE) {
+                    terms.emissive = c;
+                    color = c + m.scene_ambient;
+                } else {
+                    terms.emissive = Vec3::ZERO;
+                    color = m.scene_ambient;
+                }
+            }
+        }
         // Summed in order; the GLSL unrolls the first lights, which changes nothing here.
         for (i, (light, k)) in self.lights.iter().zip(&m.lights).enumerate() {
-            let j = self.light_parts(light, k, m.shininess, p, n, v);
+            let k = with_vertex_color(k, vertex_color, c);
+            let j = self.light_parts(light, &k, m.shininess, p, n, v);
             // add_light
             color += j.term();
             terms.ambient += j.f * j.ambient;
@@ -373,6 +456,15 @@ impl Environment<'_> {
     pub fn two_sided(&self) -> bool {
         self.has_flag(FLAG_TWO_SIDED)
     }
+}
+
+/// The products of light `k`'s row with the vertex colour in: `k_d·I_d,j = c·I_d,j` and
+/// `k_a·I_a,j = c·I_a,j` where the colour replaces them (the row holds `I_d,j` and `I_a,j`).
+pub fn with_vertex_color(k: &LightProduct, vertex_color: VertexColorUse, c: Vec3) -> LightProduct {
+    if vertex_color != VertexColorUse::Diffuse {
+        return *k;
+    }
+    LightProduct { ambient: c * k.ambient, diffuse: c * k.diffuse, specular: k.specular }
 }
 
 /// `f_att`: `1/(a + b·d + c·d²)` for point and spot lights, 1 for directional lights.
@@ -457,7 +549,7 @@ mod tests {
     }
 
     fn shade(e: &Environment, m: &Material, p: Vec3, n: Vec3, v: Vec3) -> Vec3 {
-        e.shade(&e.products(m), p, n, v)
+        e.shade(&e.products(m), VertexColorUse::None, Vec3::ONE, p, n, v)
     }
 
     const ALL: u32 = TERM_EMISSIVE | TERM_AMBIENT | TERM_DIFFUSE | TERM_SPECULAR;
@@ -524,6 +616,62 @@ mod tests {
         assert!((spot(&light, inside) - inside.z * inside.z).abs() < 1e-6);
         let outside = Vec3::new(1.0, 0.0, 1.0).normalize(); // 45 degrees
         assert_eq!(spot(&light, outside), 0.0);
+    }
+
+    /// Two lights with every intensity, so that each product shows.
+    fn coloured_lights() -> [Light; 2] {
+        let mut a = Light::new(
+            LightKind::Directional { direction: Vec3::new(-0.3, -0.4, -1.0).normalize() },
+            Vec3::new(0.9, 0.7, 0.5),
+        );
+        a.ambient = Vec3::new(0.1, 0.2, 0.3);
+        let mut b =
+            Light::new(LightKind::Point { position: Vec3::new(1.0, 2.0, 3.0) }, Vec3::new(0.3, 0.6, 0.9));
+        b.ambient = Vec3::new(0.05, 0.0, 0.15);
+        [a, b]
+    }
+
+    #[test]
+    fn a_diffuse_vertex_colour_is_k_d_and_k_a_to_the_bit() {
+        let lights = coloured_lights();
+        let c = Vec3::new(0.3, 0.55, 0.9);
+        let n = Vec3::new(0.2, 0.3, 0.9).normalize();
+        let p = Vec3::new(0.1, -0.2, 0.3);
+        for flags in [ALL, TERM_AMBIENT | TERM_DIFFUSE, TERM_SPECULAR | FLAG_SPECULAR_PHONG] {
+            let e = env(&lights, flags);
+            let m = material();
+            let as_material = Material { diffuse: c, ambient: c, ..m.clone() };
+            let v = e.view_vector(p);
+            let expected = e.shade_terms(&e.products(&as_material), VertexColorUse::None, Vec3::ONE, p, n, v);
+            let row = e.vertex_diffuse_products(&m);
+            assert_eq!(e.shade_terms(&row, VertexColorUse::Diffuse, c, p, n, v), expected, "{flags:#b}");
+        }
+    }
+
+    #[test]
+    fn an_emissive_vertex_colour_is_k_e_to_the_bit() {
+        let lights = coloured_lights();
+        let c = Vec3::new(0.3, 0.55, 0.9);
+        let (p, n) = (Vec3::ZERO, Vec3::Z);
+        for flags in [ALL, TERM_EMISSIVE, TERM_DIFFUSE] {
+            let e = env(&lights, flags);
+            let m = material();
+            let as_material = Material { emissive: c, ..m.clone() };
+            let expected =
+                e.shade_terms(&e.products(&as_material), VertexColorUse::None, Vec3::ONE, p, n, Vec3::Z);
+            let actual = e.shade_terms(&e.products(&m), VertexColorUse::Emissive, c, p, n, Vec3::Z);
+            assert_eq!(actual, expected, "{flags:#b}");
+        }
+        // Unlit: the colour itself.
+        let e = env(&lights, TERM_EMISSIVE);
+        assert_eq!(e.shade(&e.products(&material()), VertexColorUse::Emissive, c, p, n, Vec3::Z), c);
+    }
+
+    #[test]
+    fn vertex_colour_codes_round_trip() {
+        for u in [VertexColorUse::None, VertexColorUse::Diffuse, VertexColorUse::Emissive] {
+            assert_eq!(VertexColorUse::from_code(u.code()), u);
+        }
     }
 
     #[test]

@@ -7,10 +7,12 @@
 //! reference reads the same numbers.
 
 use crate::attachments::ColorFormat;
-use crate::draw::{Draw, Geometries, draws};
+use crate::draw::{Draw, Geometries, draws, has_vertex_diffuse_rows, vertex_color_uses};
 use crate::gpu_types::{FrameUniforms, GpuLight, GpuLightProduct, GpuMaterial, ShaderConstants};
+use crate::material::Material;
 use crate::scene::Scene;
-use crate::shading::{Environment, MaterialProducts};
+use crate::shader_defines::FLAG_VERTEX_COLORS;
+use crate::shading::{Environment, MaterialProducts, VertexColorUse};
 
 /// The per-view values of one frame, as the shaders read them.
 #[derive(Debug, Clone)]
@@ -74,23 +76,43 @@ pub fn gpu_lights(scene: &Scene) -> Vec<GpuLight> {
     scene.lights.iter().map(GpuLight::from).collect()
 }
 
-/// Every material of `scene` with the scene's intensities multiplied in, in material order.
+/// The material rows of `scene`, in the order [`crate::draw::material_row`] indexes them: each
+/// material, then (if some draw's vertex colours replace `k_d` and `k_a`) each material again
+/// with `k_d = k_a = 1`.
+fn material_rows(scene: &Scene) -> impl Iterator<Item = (&Material, VertexColorUse)> {
+    let diffuse_rows = if has_vertex_diffuse_rows(scene) { scene.materials.as_slice() } else { &[] };
+    let rows = scene.materials.iter().map(|m| (m, VertexColorUse::None));
+    rows.chain(diffuse_rows.iter().map(|m| (m, VertexColorUse::Diffuse)))
+}
+
+/// Every material row of `scene` with the scene's intensities multiplied in.
 pub fn material_products(scene: &Scene) -> Vec<MaterialProducts> {
     let env = environment(scene);
-    scene.materials.iter().map(|m| env.products(m)).collect()
+    material_rows(scene)
+        .map(|(m, use_)| match use_ {
+            VertexColorUse::Diffuse => env.vertex_diffuse_products(m),
+            VertexColorUse::None | VertexColorUse::Emissive => env.products(m),
+        })
+        .collect()
 }
 
 /// `materials[]` and `light_products[]` of `scene`, as the shaders read them.
 pub fn gpu_materials(scene: &Scene) -> (Vec<GpuMaterial>, Vec<GpuLightProduct>) {
     let products = material_products(scene);
-    let materials = scene.materials.iter().zip(&products).map(|(m, p)| GpuMaterial::new(m, p)).collect();
+    let materials = material_rows(scene).zip(&products).map(|((m, _), p)| GpuMaterial::new(m, p)).collect();
     let light_products = products.iter().flat_map(|p| p.lights.iter().map(GpuLightProduct::from)).collect();
     (materials, light_products)
 }
 
 /// The specialisation constants of `scene`'s pipelines; `clamp` as for [`ShaderConstants::new`].
 pub fn shader_constants(scene: &Scene, clamp: bool) -> ShaderConstants {
-    ShaderConstants::new(scene.shading.flags(), &scene.lights, clamp)
+    let colors = if uses_vertex_colors(scene) { FLAG_VERTEX_COLORS } else { 0 };
+    ShaderConstants::new(scene.shading.flags() | colors, &scene.lights, clamp)
+}
+
+/// Whether some draw of `scene` uses its mesh's vertex colours (`FLAG_VERTEX_COLORS`).
+pub fn uses_vertex_colors(scene: &Scene) -> bool {
+    vertex_color_uses(scene).any(|u| u != VertexColorUse::None)
 }
 
 /// The shading environment of `scene`: the CPU twin of the frame block and `lights[]`.

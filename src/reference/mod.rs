@@ -125,7 +125,7 @@ fn render_pipeline(scene: &Scene, options: &RenderOptions, with_band: bool) -> R
     let list = DrawList::new(scene, interpolation);
     let materials = view::material_products(scene);
     let groups = PassGroups::for_passes(options.passes);
-    let layout = Layout::new(interpolation, groups);
+    let layout = Layout::new(interpolation, groups, view::uses_vertex_colors(scene));
     let uniforms = Uniforms {
         view_proj: glam::Mat4::from_cols_array_2d(&view::frame_uniforms(scene).view_proj),
         env: view::environment(scene),
@@ -233,17 +233,22 @@ fn vertex_stage(
     let geometry = &list.geometries[d.geometry];
     let range = d.first as usize..(d.first + d.count) as usize;
     if list.interpolation == Interpolation::Faceted {
-        // Lit once per triangle: its three vertices carry the same centroid and normal, so
-        // the vertex stage gives each of them the same colours.
+        // Lit once per triangle: its three vertices carry the same centroid, normal and
+        // colour, so the vertex stage gives each of them the same colours.
+        let first = d.first as usize;
+        let color = |i: usize| glam::Vec3::from_array(geometry.faceted_color(first + i));
         let vertices = geometry.faceted[range]
             .par_chunks_exact(3)
-            .flat_map_iter(|t| {
-                let shared =
-                    t.iter().all(|v| v.centroid == t[0].centroid && v.face_normal == t[0].face_normal);
+            .enumerate()
+            .flat_map_iter(|(k, t)| {
+                let c = [0, 1, 2].map(|i| color(3 * k + i));
+                let shared = (0..3).all(|i| {
+                    t[i].centroid == t[0].centroid && t[i].face_normal == t[0].face_normal && c[i] == c[0]
+                });
                 let _f = crate::fmath::DenormalsFlushed::new();
-                let flat = shared.then(|| stages::faceted_flat(u, &d.push, &t[0]));
-                t.iter().map(move |v| {
-                    let mut varyings = flat.unwrap_or_else(|| stages::faceted_flat(u, &d.push, v));
+                let flat = shared.then(|| stages::faceted_flat(u, &d.push, &t[0], c[0]));
+                t.iter().zip(c).map(move |(v, c)| {
+                    let mut varyings = flat.unwrap_or_else(|| stages::faceted_flat(u, &d.push, v, c));
                     let clip = stages::faceted_position(u, &d.push, v, &mut varyings);
                     ShadedVertex::new(VertexOut { clip, varyings }, viewport)
                 })
@@ -260,9 +265,11 @@ fn vertex_stage(
     };
     let vertices = geometry.vertices[lo..=hi]
         .par_iter()
-        .map(|v| {
+        .enumerate()
+        .map(|(i, v)| {
             let _f = crate::fmath::DenormalsFlushed::new();
-            ShadedVertex::new(stage(u, &d.push, v), viewport)
+            let color = glam::Vec3::from_array(geometry.color(lo + i));
+            ShadedVertex::new(stage(u, &d.push, v, color), viewport)
         })
         .collect();
     (vertices, indices.iter().map(|&i| i as usize - lo).collect())

@@ -10,8 +10,8 @@
 //! * `pow` is llvmpipe's polynomial (`fmath::pow`, called by `shading::power`).
 //!
 //! Varyings travel as plain `[f32; VARYINGS]` arrays, the `flat` ones first ([`Layout`]):
-//! two `vec4` colours (faceted, Gouraud) or two `vec3` (Phong: `p_world`, `n_world`), then
-//! what the pass variants add (`glsl/passes.glsl`): world position and normal, and the four
+//! two `vec4` colours (faceted, Gouraud) or two `vec3` (Phong: `p_world`, `n_world`, and the
+//! vertex colour where the scene uses colours), then what the pass variants add (`glsl/passes.glsl`): world position and normal, and the four
 //! terms front and back.
 
 use glam::{Mat3, Mat4, Vec3, Vec4};
@@ -37,16 +37,24 @@ pub struct Layout {
     pub normal: Option<usize>,
     /// Front terms then back terms (8 `vec3`), when lit per vertex (faceted, Gouraud).
     pub terms: Option<usize>,
+    /// The vertex colour (`vec3`), when lit per fragment (Phong) with `FLAG_VERTEX_COLORS`.
+    pub color: Option<usize>,
 }
 
 impl Layout {
-    /// The layout of `mode`'s shaders with the outputs of `groups`.
-    pub fn new(mode: Interpolation, groups: PassGroups) -> Layout {
+    /// The layout of `mode`'s shaders with the outputs of `groups`, and the vertex colour if
+    /// the scene uses `colors`.
+    pub fn new(mode: Interpolation, groups: PassGroups, colors: bool) -> Layout {
         let (g, t) = (groups.geometry, groups.terms);
         match mode {
-            Interpolation::Phong => {
-                Layout { flat: 0, total: 6, position: Some(0), normal: Some(3), terms: None }
-            }
+            Interpolation::Phong => Layout {
+                flat: 0,
+                total: if colors { 9 } else { 6 },
+                position: Some(0),
+                normal: Some(3),
+                terms: None,
+                color: colors.then_some(6),
+            },
             Interpolation::Gouraud => {
                 let terms = 8 + if g { 6 } else { 0 };
                 Layout {
@@ -55,6 +63,7 @@ impl Layout {
                     position: g.then_some(8),
                     normal: g.then_some(11),
                     terms: t.then_some(terms),
+                    color: None,
                 }
             }
             Interpolation::Faceted => {
@@ -66,6 +75,7 @@ impl Layout {
                     position: g.then_some(flat),
                     normal: g.then_some(8),
                     terms: t.then_some(terms),
+                    color: None,
                 }
             }
         }
@@ -133,14 +143,21 @@ impl Uniforms<'_> {
         if self.clamp { saturate(color) } else { color }
     }
 
-    /// The front colour and (two-sided: flipped-normal) back colour at `p_world`, `n_world`,
-    /// with their terms.
-    fn front_and_back(&self, m: &MaterialProducts, p_world: Vec3, n_world: Vec3) -> [(Vec3, TermSums); 2] {
+    /// The front colour and (two-sided: flipped-normal) back colour of the draw `push` at
+    /// `p_world`, `n_world` with vertex colour `c`, with their terms.
+    fn front_and_back(
+        &self,
+        push: &ObjectPush,
+        c: Vec3,
+        p_world: Vec3,
+        n_world: Vec3,
+    ) -> [(Vec3, TermSums); 2] {
+        let (m, vertex_color) = (&self.materials[push.material as usize], push.vertex_color());
         let v = self.env.view_vector(p_world);
-        let (color, terms) = self.env.shade_terms(m, p_world, n_world, v);
+        let (color, terms) = self.env.shade_terms(m, vertex_color, c, p_world, n_world, v);
         let front = (self.saturate(color), terms);
         let back = if self.env.two_sided() {
-            let (color, terms) = self.env.shade_terms(m, p_world, -n_world, v);
+            let (color, terms) = self.env.shade_terms(m, vertex_color, c, p_world, -n_world, v);
             (self.saturate(color), terms)
         } else {
             front
@@ -172,24 +189,24 @@ fn get3(v: &Varyings, at: usize) -> Vec3 {
 
 /// How many varyings a pipeline's fragment stage reads.
 pub fn varying_count(interpolation: Interpolation) -> usize {
-    Layout::new(interpolation, PassGroups::NONE).total
+    Layout::new(interpolation, PassGroups::NONE, false).total
 }
 
-/// `faceted.vert`: the triangle lit once at its centroid with its face normal; `flat` out.
-pub fn faceted_vertex(u: &Uniforms, push: &ObjectPush, vertex: &FacetedVertex) -> VertexOut {
-    let mut varyings = faceted_flat(u, push, vertex);
+/// `faceted.vert`: the triangle lit once at its centroid with its face normal and the mean
+/// vertex colour `color` (binding 1); `flat` out.
+pub fn faceted_vertex(u: &Uniforms, push: &ObjectPush, vertex: &FacetedVertex, color: Vec3) -> VertexOut {
+    let mut varyings = faceted_flat(u, push, vertex, color);
     let clip = faceted_position(u, push, vertex, &mut varyings);
     VertexOut { clip, varyings }
 }
 
-/// The outputs of `faceted.vert` that depend only on the centroid and face normal, which
-/// the three vertices of a triangle share: the same for each of them, bit for bit.
-pub fn faceted_flat(u: &Uniforms, push: &ObjectPush, vertex: &FacetedVertex) -> Varyings {
+/// The outputs of `faceted.vert` that depend only on the centroid, face normal and colour,
+/// which the three vertices of a triangle share: the same for each of them, bit for bit.
+pub fn faceted_flat(u: &Uniforms, push: &ObjectPush, vertex: &FacetedVertex, color: Vec3) -> Varyings {
     let p_world = transform_point(&push.model(), Vec3::from_array(vertex.centroid)).truncate();
     let n_world = normalize(transform3(&push.normal_matrix(), Vec3::from_array(vertex.face_normal)));
-    let m = &u.materials[push.material as usize];
     let mut out = [0.0; VARYINGS];
-    u.lit_varyings(&mut out, u.front_and_back(m, p_world, n_world));
+    u.lit_varyings(&mut out, u.front_and_back(push, color, p_world, n_world));
     if let Some(at) = u.layout.normal {
         put3(&mut out, at, n_world);
     }
@@ -211,13 +228,13 @@ pub fn faceted_position(
     transform(&u.view_proj, position)
 }
 
-/// `gouraud.vert`: lit per vertex; the clamped colours (and the terms) are interpolated.
-pub fn gouraud_vertex(u: &Uniforms, push: &ObjectPush, vertex: &SmoothVertex) -> VertexOut {
+/// `gouraud.vert`: lit per vertex with its colour `color` (binding 1); the clamped colours
+/// (and the terms) are interpolated.
+pub fn gouraud_vertex(u: &Uniforms, push: &ObjectPush, vertex: &SmoothVertex, color: Vec3) -> VertexOut {
     let p_world = transform_point(&push.model(), Vec3::from_array(vertex.position));
     let n_world = normalize(transform3(&push.normal_matrix(), Vec3::from_array(vertex.normal)));
-    let m = &u.materials[push.material as usize];
     let mut varyings = [0.0; VARYINGS];
-    u.lit_varyings(&mut varyings, u.front_and_back(m, p_world.truncate(), n_world));
+    u.lit_varyings(&mut varyings, u.front_and_back(push, color, p_world.truncate(), n_world));
     if let (Some(p), Some(n)) = (u.layout.position, u.layout.normal) {
         put3(&mut varyings, p, p_world.truncate());
         put3(&mut varyings, n, n_world);
@@ -225,13 +242,17 @@ pub fn gouraud_vertex(u: &Uniforms, push: &ObjectPush, vertex: &SmoothVertex) ->
     VertexOut { clip: transform(&u.view_proj, p_world), varyings }
 }
 
-/// `phong.vert`: world position and unit world normal out, to be interpolated.
-pub fn phong_vertex(u: &Uniforms, push: &ObjectPush, vertex: &SmoothVertex) -> VertexOut {
+/// `phong.vert`: world position, unit world normal and the vertex colour `color` (binding 1)
+/// out, to be interpolated.
+pub fn phong_vertex(u: &Uniforms, push: &ObjectPush, vertex: &SmoothVertex, color: Vec3) -> VertexOut {
     let p_world = transform_point(&push.model(), Vec3::from_array(vertex.position));
     let n_world = normalize(transform3(&push.normal_matrix(), Vec3::from_array(vertex.normal)));
     let mut varyings = [0.0; VARYINGS];
     put3(&mut varyings, 0, p_world.truncate());
     put3(&mut varyings, 3, n_world);
+    if let Some(at) = u.layout.color {
+        put3(&mut varyings, at, color);
+    }
     VertexOut { clip: transform(&u.view_proj, p_world), varyings }
 }
 
@@ -259,21 +280,25 @@ pub fn color_fragment(u: &Uniforms, v: &Varyings, front_facing: bool, renormalis
     out
 }
 
-/// `phong.frag`: renormalise, flip for two-sided back faces, evaluate the model (and its terms).
+/// `phong.frag`: renormalise, flip for two-sided back faces, evaluate the model (and its terms)
+/// for the draw `push`, with the interpolated vertex colour.
 pub fn phong_fragment(
     u: &Uniforms,
-    material: &MaterialProducts,
+    push: &ObjectPush,
     varyings: &Varyings,
     front_facing: bool,
 ) -> FragmentOut {
     let p_world = get3(varyings, 0);
     let n_world = get3(varyings, 3);
+    // Without FLAG_VERTEX_COLORS the shader never reads its colour.
+    let c = u.layout.color.map_or(Vec3::ONE, |at| get3(varyings, at));
     let mut n = normalize(n_world);
     if u.env.two_sided() && !front_facing {
         n = -n;
     }
     let v = u.env.view_vector(p_world);
-    let (color, terms) = u.env.shade_terms(material, p_world, n, v);
+    let material = &u.materials[push.material as usize];
+    let (color, terms) = u.env.shade_terms(material, push.vertex_color(), c, p_world, n, v);
     FragmentOut {
         color: u.saturate(color).extend(1.0),
         position: p_world,

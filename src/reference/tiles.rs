@@ -212,7 +212,7 @@ impl Raster<'_> {
                 let push = &self.list.draws[self.triangles[ids[first] as usize].draw as usize].push;
                 texels.position = out.position.extend(0.0).to_array();
                 texels.normal = out.normal.extend(0.0).to_array();
-                texels.ids = [push.object_id, push.material + 1, covered, 0];
+                texels.ids = [push.object_id, push.material_id, covered, 0];
             }
         }
         texels
@@ -285,9 +285,8 @@ impl Raster<'_> {
             Interpolation::Faceted => stages::color_fragment(self.uniforms, &varyings, t.front_facing, false),
             Interpolation::Gouraud => stages::color_fragment(self.uniforms, &varyings, t.front_facing, true),
             Interpolation::Phong => {
-                let material = self.list.draws[t.draw as usize].push.material as usize;
-                let material = &self.uniforms.materials[material];
-                stages::phong_fragment(self.uniforms, material, &varyings, t.front_facing)
+                let push = &self.list.draws[t.draw as usize].push;
+                stages::phong_fragment(self.uniforms, push, &varyings, t.front_facing)
             }
         }
     }

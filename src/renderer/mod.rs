@@ -256,7 +256,9 @@ impl Renderer {
         slot.fit(device, pass, target, pick_layout)?;
         slot.write_view(device, view)?;
         let faceted = desc.program.faceted_vertices();
-        let geometry = &gpu.geometry.buffers;
+        let shaded = matches!(desc.program, Program::Shaded(_));
+        let colors = desc.reads_vertex_colors();
+        let (geometry, white) = (&gpu.geometry.buffers, &gpu.geometry.white);
         let (rt, descriptors) = (slot.target.as_ref().expect("fitted"), &slot.descriptors);
         let (color, depth) = (slot.color.as_ref().expect("fitted"), slot.depth.as_ref());
         let pass_readback = &slot.pass_readback;
@@ -273,6 +275,13 @@ impl Renderer {
                         } else {
                             p.bind_vertices(&g.vertices, size_of::<SmoothVertex>() as u64);
                             p.bind_indices(&g.indices);
+                        }
+                        if colors {
+                            let c = if faceted { &g.faceted_colors } else { &g.colors };
+                            // FLAG_VERTEX_COLORS: some mesh of the scene has colours, so all have.
+                            p.bind_vertex_colors(c.as_ref().expect("prepared with colours"), true);
+                        } else if shaded {
+                            p.bind_vertex_colors(white, false);
                         }
                         bound = Some(draw.geometry);
                     }

@@ -7,7 +7,7 @@ use std::sync::Arc;
 
 use ash::vk;
 
-use crate::draw::Geometries;
+use crate::draw::{Geometries, WHITE};
 use crate::error::Result;
 use crate::scene::Scene;
 use crate::shading::Interpolation;
@@ -27,6 +27,9 @@ pub struct GpuScene {
 pub(crate) struct SceneGeometry {
     pub(crate) buffers: Vec<GpuGeometry>,
     pub(crate) keys: Geometries,
+    /// One white vertex colour, bound with stride 0 by pipelines without
+    /// `FLAG_VERTEX_COLORS` (their shaders declare the colour input but never read it).
+    pub(crate) white: Buffer,
 }
 
 /// One mesh's buffers.
@@ -35,6 +38,10 @@ pub(crate) struct GpuGeometry {
     pub(crate) indices: Buffer,
     /// One vertex per index, for the faceted pipeline; made only when faceted was asked for.
     pub(crate) faceted: Option<Buffer>,
+    /// Vertex colours, one per vertex and one per faceted vertex (`draw::Geometry::colors`,
+    /// `faceted_colors`): made where some mesh of the scene has colours.
+    pub(crate) colors: Option<Buffer>,
+    pub(crate) faceted_colors: Option<Buffer>,
 }
 
 impl GpuScene {
@@ -63,6 +70,7 @@ pub(crate) fn prepare(
     let keys = Geometries::of(scene);
     let faceted = modes.contains(&Interpolation::Faceted);
     let geometries = keys.build(faceted);
+    let colors = keys.have_colors();
     let mut uploads = Vec::new();
     for g in &geometries {
         uploads.push(Upload {
@@ -82,12 +90,38 @@ pub(crate) fn prepare(
                 usage: vk::BufferUsageFlags::VERTEX_BUFFER,
             });
         }
+        if colors {
+            uploads.push(Upload {
+                name: "vertex colours",
+                bytes: bytemuck::cast_slice(&g.colors),
+                usage: vk::BufferUsageFlags::VERTEX_BUFFER,
+            });
+        }
+        if colors && faceted {
+            uploads.push(Upload {
+                name: "faceted vertex colours",
+                bytes: bytemuck::cast_slice(&g.faceted_colors),
+                usage: vk::BufferUsageFlags::VERTEX_BUFFER,
+            });
+        }
     }
+    uploads.push(Upload {
+        name: "white vertex colour",
+        bytes: bytemuck::bytes_of(&WHITE),
+        usage: vk::BufferUsageFlags::VERTEX_BUFFER,
+    });
     let mut buffers = upload(device, commands, &uploads)?.into_iter();
     let mut next = || buffers.next().expect("one buffer per upload");
     let buffers = geometries
         .iter()
-        .map(|_| GpuGeometry { vertices: next(), indices: next(), faceted: faceted.then(&mut next) })
+        .map(|_| GpuGeometry {
+            vertices: next(),
+            indices: next(),
+            faceted: faceted.then(&mut next),
+            colors: colors.then(&mut next),
+            faceted_colors: (colors && faceted).then(&mut next),
+        })
         .collect();
-    Ok(GpuScene { geometry: Arc::new(SceneGeometry { buffers, keys }) })
+    let white = next();
+    Ok(GpuScene { geometry: Arc::new(SceneGeometry { buffers, keys, white }) })
 }

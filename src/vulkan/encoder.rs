@@ -17,6 +17,7 @@ use super::pick::{PickInputs, PickPipeline};
 use super::pipeline::{Pipeline, PipelineLayout};
 use super::render_pass::{RenderPass, Role};
 use super::target::RenderTarget;
+use crate::gpu_types::VertexColor;
 
 /// Clear values of a render pass: the colour (linear RGBA) and the depth.
 #[derive(Debug, Clone, Copy)]
@@ -89,6 +90,7 @@ impl<'a> Encoder<'a> {
             vertices: 0,
             indices: 0,
             push: 0,
+            colors: u64::MAX,
             subpasses_left: pass.desc.picks() as u32,
         };
         let out = draw(&mut encoder);
@@ -213,6 +215,8 @@ pub struct PassEncoder<'a> {
     vertices: u64,
     indices: u64,
     push: u32,
+    /// Vertex colours in the buffer bound at binding 1 (`u64::MAX`: one for every vertex).
+    colors: u64,
     /// Subpasses after the current one.
     subpasses_left: u32,
 }
@@ -241,6 +245,14 @@ impl PassEncoder<'_> {
         // SAFETY: recording inside the pass; the buffer was made with VERTEX_BUFFER usage.
         unsafe { self.device.cmd_bind_vertex_buffers(self.cmd, 0, &[buffer.raw], &[0]) };
         self.vertices = buffer.size / stride;
+    }
+
+    /// Binds `buffer` as vertex binding 1, the vertex colours: one per vertex if `per_vertex`,
+    /// else one for all (a pipeline whose binding 1 has stride 0).
+    pub fn bind_vertex_colors(&mut self, buffer: &Buffer, per_vertex: bool) {
+        // SAFETY: recording inside the pass; the buffer was made with VERTEX_BUFFER usage.
+        unsafe { self.device.cmd_bind_vertex_buffers(self.cmd, 1, &[buffer.raw], &[0]) };
+        self.colors = if per_vertex { buffer.size / size_of::<VertexColor>() as u64 } else { u64::MAX };
     }
 
     /// Binds `buffer` as the `u32` index buffer.
@@ -282,7 +294,8 @@ impl PassEncoder<'_> {
 
     /// Draws `count` vertices of the bound vertex buffer from `first`.
     pub fn draw(&mut self, first: u32, count: u32) {
-        assert!(u64::from(first) + u64::from(count) <= self.vertices, "draw within the vertex buffer");
+        let end = u64::from(first) + u64::from(count);
+        assert!(end <= self.vertices.min(self.colors), "draw within the vertex buffers");
         // SAFETY: recording inside the pass with a pipeline bound; the range is in bounds.
         unsafe { self.device.cmd_draw(self.cmd, count, 1, first, 0) };
     }

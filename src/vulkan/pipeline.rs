@@ -11,8 +11,10 @@ use super::pipeline_cache::PipelineCache;
 use super::render_pass::{RenderPass, RenderPassDesc};
 use super::shader::{Program, ShaderModule};
 use crate::error::{Result, vk_err};
-use crate::gpu_types::{FacetedVertex, ObjectPush, ShaderConstants, SmoothVertex};
-use crate::shader_defines::{BINDING_FRAME, BINDING_LIGHT_PRODUCTS, BINDING_LIGHTS, BINDING_MATERIALS};
+use crate::gpu_types::{FacetedVertex, ObjectPush, ShaderConstants, SmoothVertex, VertexColor};
+use crate::shader_defines::{
+    BINDING_FRAME, BINDING_LIGHT_PRODUCTS, BINDING_LIGHTS, BINDING_MATERIALS, FLAG_VERTEX_COLORS,
+};
 use crate::shading::Cull;
 
 /// The descriptor set layout and pipeline layout every pipeline shares.
@@ -110,6 +112,14 @@ pub struct PipelineDesc {
     pub pass: RenderPassDesc,
 }
 
+impl PipelineDesc {
+    /// Whether its shaders read the vertex colours (`FLAG_VERTEX_COLORS`): vertex binding 1
+    /// then has one colour per vertex, else stride 0 (one colour, declared but unread).
+    pub fn reads_vertex_colors(&self) -> bool {
+        self.constants.flags & FLAG_VERTEX_COLORS != 0
+    }
+}
+
 /// A graphics pipeline.
 pub struct Pipeline {
     pub(crate) raw: vk::Pipeline,
@@ -143,7 +153,7 @@ impl Pipeline {
         };
         let stages =
             [stage(vk::ShaderStageFlags::VERTEX, vert.raw), stage(vk::ShaderStageFlags::FRAGMENT, frag.raw)];
-        let (bindings, attributes) = vertex_layout(desc.program);
+        let (bindings, attributes) = vertex_layout(desc.program, desc.reads_vertex_colors());
         let vertex_input = vk::PipelineVertexInputStateCreateInfo::default()
             .vertex_binding_descriptions(&bindings)
             .vertex_attribute_descriptions(&attributes);
@@ -231,19 +241,22 @@ pub(crate) fn create_graphics(
 }
 
 /// Binding 0, per vertex: `SmoothVertex` (position, normal) or `FacetedVertex` (position,
-/// centroid, face normal), all `vec3`.
+/// centroid, face normal), all `vec3`. Binding 1, for the shaded programs: the vertex colour
+/// (`vec3`, the next location), per vertex if `colors`, else with stride 0 (Vulkan reads
+/// the one colour for every vertex; the shaders compile its use out).
 fn vertex_layout(
     program: Program,
-) -> ([vk::VertexInputBindingDescription; 1], Vec<vk::VertexInputAttributeDescription>) {
+    colors: bool,
+) -> (Vec<vk::VertexInputBindingDescription>, Vec<vk::VertexInputAttributeDescription>) {
     let stride =
         if program.faceted_vertices() { size_of::<FacetedVertex>() } else { size_of::<SmoothVertex>() };
-    let binding = vk::VertexInputBindingDescription {
+    let mut bindings = vec![vk::VertexInputBindingDescription {
         binding: 0,
         stride: stride as u32,
         input_rate: vk::VertexInputRate::VERTEX,
-    };
+    }];
     let count = if program.faceted_vertices() { 3 } else { 2 };
-    let attributes = (0..count)
+    let mut attributes: Vec<_> = (0..count)
         .map(|location| vk::VertexInputAttributeDescription {
             location,
             binding: 0,
@@ -251,7 +264,21 @@ fn vertex_layout(
             offset: location * 12,
         })
         .collect();
-    ([binding], attributes)
+    if let Program::Shaded(_) = program {
+        let stride = if colors { size_of::<VertexColor>() as u32 } else { 0 };
+        bindings.push(vk::VertexInputBindingDescription {
+            binding: 1,
+            stride,
+            input_rate: vk::VertexInputRate::VERTEX,
+        });
+        attributes.push(vk::VertexInputAttributeDescription {
+            location: count,
+            binding: 1,
+            format: vk::Format::R32G32B32_SFLOAT,
+            offset: 0,
+        });
+    }
+    (bindings, attributes)
 }
 
 /// Filled triangles, counter-clockwise front (see `camera.rs` for why), culling as asked.

@@ -499,3 +499,59 @@ fn passes() {
     cells.push(c);
     run("passes", cells);
 }
+
+/// `scene` with object `i`'s mesh given a colour per vertex that varies in every channel.
+fn with_vertex_colors(mut scene: Scene, i: usize) -> Scene {
+    let mut mesh = (*scene.objects[i].mesh).clone();
+    let color = |p: Vec3| (0.5 * p + 0.5).clamp(Vec3::ZERO, Vec3::ONE) * Vec3::new(0.9, 0.7, 1.0);
+    mesh.colors = Some(mesh.positions.iter().map(|&p| color(p)).collect());
+    scene.objects[i].mesh = Arc::new(mesh);
+    scene
+}
+
+/// Vertex colours replacing `k_d`, `k_a` (the default) or `k_e`: on the lit sphere, next to the
+/// floor without colours (drawn by the same pipeline with none); with 4 samples; with the term
+/// and ID passes; unlit; both uses in one scene; a coloured PLY file.
+#[test]
+fn vertex_colors() {
+    use vkshade::material::VertexColor;
+    let lit = || {
+        let s = lit_scene(&light(
+            "point",
+            "position = [1.2, 2.0, 1.8]\nintensity = 1.8\nattenuation = [1, 0.1, 0.05]",
+        ));
+        with_vertex_colors(s, 0)
+    };
+    let shiny =
+        |s: &Scene| s.materials.iter().position(|m| m.name == "shiny").expect("the sphere's material");
+    let using = |mut s: Scene, use_: VertexColor| {
+        let i = shiny(&s);
+        s.materials[i].vertex_color = use_;
+        s
+    };
+    let mut cells = vec![cell("diffuse", lit()), cell("emissive", using(lit(), VertexColor::Emissive))];
+    for (name, use_) in [("diffuse-msaa4", VertexColor::Diffuse), ("emissive-msaa4", VertexColor::Emissive)] {
+        let mut s = using(lit(), use_);
+        s.image.samples = 4;
+        cells.push(cell(name, s));
+    }
+    for (name, use_) in [("diffuse-passes", VertexColor::Diffuse), ("emissive-passes", VertexColor::Emissive)]
+    {
+        let mut c = cell(name, using(lit(), use_));
+        c.options.passes = vkshade::passes::Passes::all();
+        cells.push(c);
+    }
+    let mut s = using(lit(), VertexColor::Emissive);
+    s.shading.terms = vkshade::shading::Terms { emissive: true, ..vkshade::shading::Terms::NONE };
+    cells.push(cell("unlit", s));
+    // The floor coloured too, its colours replacing k_e, the sphere's k_d and k_a.
+    let mut s = with_vertex_colors(lit(), 1);
+    let floor = s.materials.iter().position(|m| m.name == "floor").unwrap();
+    s.materials[floor].vertex_color = VertexColor::Emissive;
+    s.shading.two_sided = true;
+    cells.push(cell("both-uses-two-sided", s));
+    let mut s = mesh_scene(common::data("ply/cube-colors.ply").to_str().unwrap(), 160, 120);
+    s.image.samples = 4;
+    cells.push(cell("ply-cube-msaa4", s));
+    run("vertex-colors", cells);
+}

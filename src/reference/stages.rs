@@ -11,8 +11,8 @@
 //!
 //! Varyings travel as plain `[f32; VARYINGS]` arrays, the `flat` ones first ([`Layout`]):
 //! two `vec4` colours (faceted, Gouraud) or two `vec3` (Phong: `p_world`, `n_world`, and the
-//! vertex colour where the scene uses colours), then what the pass variants add (`glsl/passes.glsl`): world position and normal, and the four
-//! terms front and back.
+//! vertex colour where the scene uses colours), then what the pass variants add
+//! (`glsl/passes.glsl`): world position and normal, and the four terms front and back.
 
 use glam::{Mat3, Mat4, Vec3, Vec4};
 

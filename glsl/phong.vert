@@ -16,6 +16,7 @@ void main() {
     vec4 p_world = object.model * vec4(in_position, 1.0);
     out_p_world = p_world.xyz;
     out_n_world = normalize(object.normal_matrix * in_normal);
-    out_color = in_color;
+    // Without colours the input is dead (not fetched) and the fragment stage never reads it.
+    out_color = has_flag(FLAG_VERTEX_COLORS) ? in_color : vec3(1.0);
     gl_Position = frame.view_proj * p_world;
 }

@@ -395,7 +395,7 @@ fn unknown_output_type() {
 #[test]
 fn unknown_input_type() {
     let dir = common::scratch("bad-input");
-    fails(&dir, &["model.stl"], &["model.stl", "not a scene"]);
+    fails(&dir, &["model.3ds"], &["model.3ds", "not a scene"]);
 }
 
 #[test]

@@ -35,7 +35,10 @@ pub(super) fn load_library(obj: &Path, line: Option<usize>, mtllib: &str) -> Res
                 continue;
             }
         };
-        let materials = parse_mtl(&String::from_utf8_lossy(&bytes)).map_err(|e| e.in_file(&mtl_path))?;
+        let mut warnings = Vec::new();
+        let materials =
+            parse_mtl_checked(&String::from_utf8_lossy(&bytes), &mut warnings).map_err(|e| e.in_file(&mtl_path))?;
+        library.warnings.extend(warnings.into_iter().map(|(line, m)| warning(&mtl_path, Some(line), m)));
         let offset = library.materials.len();
         library.names.extend(materials.iter().enumerate().map(|(i, m)| (m.name.clone(), i + offset)));
         library.materials.extend(materials);
@@ -47,7 +50,12 @@ pub(super) fn load_library(obj: &Path, line: Option<usize>, mtllib: &str) -> Res
 /// (`Ka`, `Kd`, `Ks`, `Ke`) of one value are a grey, `d -halo f` is `d f`, statements before
 /// the first `newmtl` and unknown ones are ignored, and a statement tobj would reject (or
 /// panic on) is an error with its line.
-pub(super) fn parse_mtl(text: &str) -> Result<Vec<tobj::Material>, InputError> {
+///
+/// Each value vkshade cannot shade with — a colour that is not finite and
+/// non-negative, a shininess that is not finite and `>= 0` — left out (so the default grey
+/// plastic's value is used, as for a field the file omits) with a warning `(line, message)`,
+/// as the scene's own checks would refuse it (`--strict` makes warnings errors).
+fn parse_mtl_checked(text: &str, warnings: &mut Vec<(usize, String)>) -> Result<Vec<tobj::Material>, InputError> {
     let mut materials: Vec<tobj::Material> = Vec::new();
     let mut orphan = tobj::Material::default();
     for (i, line) in text.lines().enumerate() {
@@ -67,6 +75,11 @@ pub(super) fn parse_mtl(text: &str) -> Result<Vec<tobj::Material>, InputError> {
                     [r, g, b, ..] => [number(r), number(g), number(b)],
                     _ => return Err(fail(format!("{keyword} needs 1 or 3 numbers (r g b)"))),
                 };
+                if !rgb.iter().all(|c| c.is_finite() && *c >= 0.0) {
+                    let why = "colours must be finite and non-negative; using the default";
+                    warnings.push((i + 1, format!("`{}`: {why}", line.trim())));
+                    continue;
+                }
                 match keyword {
                     "Ka" => m.ambient = Some(rgb),
                     "Kd" => m.diffuse = Some(rgb),
@@ -84,6 +97,11 @@ pub(super) fn parse_mtl(text: &str) -> Result<Vec<tobj::Material>, InputError> {
                 let Some(&v) = values.first() else {
                     return Err(fail(format!("{keyword} needs a number")));
                 };
+                if keyword == "Ns" && !(number(v).is_finite() && number(v) >= 0.0) {
+                    let why = "the shininess must be finite and >= 0; using the default";
+                    warnings.push((i + 1, format!("`{}`: {why}", line.trim())));
+                    continue;
+                }
                 match keyword {
                     "Ns" => m.shininess = Some(number(v)),
                     "Ni" => m.optical_density = Some(number(v)),
@@ -118,5 +136,22 @@ fn check_numbers(values: &[&str], keyword: &str, line: &str) -> Result<(), Strin
     match values.iter().find(|v| !is_number(v)) {
         Some(bad) => Err(format!("cannot parse `{bad}` as a number in `{}`", line.trim())),
         None => Ok(()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn values_vkshade_cannot_shade_with_are_warned_about_and_left_at_the_default() {
+        let mut warnings = Vec::new();
+        let text = "newmtl a\nKd -1\nNs inf\nKs 0.5\nKa nan 0 0\nNs 8\n";
+        let materials = parse_mtl_checked(text, &mut warnings).unwrap();
+        let m = &materials[0];
+        assert_eq!((m.diffuse, m.ambient, m.specular, m.shininess), (None, None, Some([0.5; 3]), Some(8.0)));
+        let lines: Vec<usize> = warnings.iter().map(|(line, _)| *line).collect();
+        assert_eq!(lines, [2, 3, 5]);
+        assert!(warnings[1].1.contains("`Ns inf`: the shininess must be finite and >= 0"), "{warnings:?}");
     }
 }

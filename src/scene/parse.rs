@@ -299,7 +299,7 @@ impl Resolver<'_> {
                 direction: self.direction(&path.key("direction"), required("direction", raw.direction)?)?,
             },
             RawLightKind::Point => LightKind::Point {
-                position: self.point(&path.key("position"), required("position", raw.position)?)?,
+                position: self.light_position(&path.key("position"), required("position", raw.position)?)?,
             },
             RawLightKind::Spot => {
                 let cutoff = raw
@@ -309,7 +309,7 @@ impl Resolver<'_> {
                 let exponent = check::exponent(raw.exponent.unwrap_or(0.0))
                     .map_err(|m| self.fail(&path.key("exponent"), m))?;
                 LightKind::Spot {
-                    position: self.point(&path.key("position"), required("position", raw.position)?)?,
+                    position: self.light_position(&path.key("position"), required("position", raw.position)?)?,
                     direction: self
                         .direction(&path.key("direction"), required("direction", raw.direction)?)?,
                     cone: SpotCone::new(cutoff, exponent),
@@ -448,6 +448,18 @@ impl Resolver<'_> {
 
     fn point(&self, path: &KeyPath, c: [f32; 3]) -> R<Vec3> {
         check::point(c).map_err(|m| self.fail(path, m))
+    }
+
+    /// A light's position: finite, and within [`EXTENTS`] of the origin, so that its distance
+    /// to any point of the scene squares without overflow.
+    fn light_position(&self, path: &KeyPath, c: [f32; 3]) -> R<Vec3> {
+        let p = self.point(path, c)?;
+        let max = EXTENTS.1;
+        if p.abs().max_element() > max / 2.0 {
+            let message = format!("must be within {:.0e} of the origin on each axis (got {c:?})", max / 2.0);
+            return Err(self.fail(path, message));
+        }
+        Ok(p)
     }
 
     fn point_or(&self, path: &KeyPath, c: Option<[f32; 3]>, default: Vec3) -> R<Vec3> {

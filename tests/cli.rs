@@ -255,6 +255,32 @@ fn a_job_of_too_many_frames_is_refused_before_anything_is_made() {
 }
 
 #[test]
+fn an_image_that_would_be_all_background_is_a_warning_and_with_strict_an_error() {
+    let dir = common::scratch("all-background");
+    std::fs::write(dir.join("flat.obj"), "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n").unwrap();
+    let o = vkshade(&["render", "flat.obj", "--size", "16x16", "-o", "a.png"], &dir);
+    assert!(
+        o.status.success()
+            && stderr(&o).contains("warning: the image will be all background: every triangle has zero area"),
+        "{}",
+        stderr(&o)
+    );
+    let behind =
+        ["render", "sphere", "--eye", "0,0,5", "--target", "0,0,10", "--size", "16x16", "-o", "b.png"];
+    let o = vkshade(&behind, &dir);
+    assert!(
+        o.status.success() && stderr(&o).contains("every triangle is outside the view"),
+        "{}",
+        stderr(&o)
+    );
+    let mut strict = behind.to_vec();
+    strict.push("--strict");
+    assert_eq!(vkshade(&strict, &dir).status.code(), Some(1));
+    let o = vkshade(&["render", "sphere", "--size", "16x16", "-o", "c.png"], &dir);
+    assert!(!stderr(&o).contains("warning"), "{}", stderr(&o));
+}
+
+#[test]
 fn compare_refuses_float_images() {
     let dir = common::scratch("bad-compare-exr");
     assert!(vkshade(&["render", "sphere", "--size", "16x16", "-o", "a.exr"], &dir).status.success());

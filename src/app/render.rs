@@ -223,6 +223,13 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     for w in &job.scene.warnings {
         eprintln!("warning: {w}");
     }
+    if !job::load::is_batch(&job) {
+        if let Some(why) = vkshade::scene::in_view::nothing_in_view(&job.scene) {
+            let w = format!("the image will be all background: {}", why.describe());
+            eprintln!("warning: {w}");
+            job.scene.warnings.push(w);
+        }
+    }
     if args.strict && !job.scene.warnings.is_empty() {
         return Err(InputError::new(format!("{} warning(s) with --strict", job.scene.warnings.len())).into());
     }

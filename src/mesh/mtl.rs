@@ -36,8 +36,8 @@ pub(super) fn load_library(obj: &Path, line: Option<usize>, mtllib: &str) -> Res
             }
         };
         let mut warnings = Vec::new();
-        let materials =
-            parse_mtl_checked(&String::from_utf8_lossy(&bytes), &mut warnings).map_err(|e| e.in_file(&mtl_path))?;
+        let materials = parse_mtl_checked(&String::from_utf8_lossy(&bytes), &mut warnings)
+            .map_err(|e| e.in_file(&mtl_path))?;
         library.warnings.extend(warnings.into_iter().map(|(line, m)| warning(&mtl_path, Some(line), m)));
         let offset = library.materials.len();
         library.names.extend(materials.iter().enumerate().map(|(i, m)| (m.name.clone(), i + offset)));
@@ -55,7 +55,10 @@ pub(super) fn load_library(obj: &Path, line: Option<usize>, mtllib: &str) -> Res
 /// non-negative, a shininess that is not finite and `>= 0` — left out (so the default grey
 /// plastic's value is used, as for a field the file omits) with a warning `(line, message)`,
 /// as the scene's own checks would refuse it (`--strict` makes warnings errors).
-fn parse_mtl_checked(text: &str, warnings: &mut Vec<(usize, String)>) -> Result<Vec<tobj::Material>, InputError> {
+fn parse_mtl_checked(
+    text: &str,
+    warnings: &mut Vec<(usize, String)>,
+) -> Result<Vec<tobj::Material>, InputError> {
     let mut materials: Vec<tobj::Material> = Vec::new();
     let mut orphan = tobj::Material::default();
     for (i, line) in text.lines().enumerate() {

@@ -6,6 +6,7 @@
 //! exists, so renderers never see NaNs, zero-length directions or impossible attenuation.
 
 pub mod check;
+pub mod in_view;
 pub mod keys;
 pub mod locate;
 pub mod parse;

@@ -221,9 +221,10 @@ impl Resolver<'_> {
         let (min, max) = EXTENTS;
         for (i, o) in scene.objects.iter().enumerate() {
             let m = o.transform.matrix();
-            let (center, radius) = crate::mesh::bounding_sphere(o.mesh.positions.iter().map(|&p| m.transform_point3(p)));
+            let (center, radius) =
+                crate::mesh::bounding_sphere(o.mesh.positions.iter().map(|&p| m.transform_point3(p)));
             let reach = center.length() + radius;
-            if !(reach <= max) {
+            if reach.is_nan() || reach > max {
                 let reach = if reach.is_finite() { format!("{reach:.1e}") } else { "more than 1e38".into() };
                 let message = format!(
                     "`{}` reaches {reach} units from the origin (as placed); vkshade's float pipeline \
@@ -234,7 +235,7 @@ impl Resolver<'_> {
             }
         }
         let (_, radius) = scene.bounding_sphere();
-        if !(2.0 * radius >= min) {
+        if radius.is_nan() || 2.0 * radius < min {
             let i = 0;
             let message = format!(
                 "the scene is {:.1e} units across; the smallest vkshade frames is {min:.0e}: scale it up \
@@ -309,7 +310,8 @@ impl Resolver<'_> {
                 let exponent = check::exponent(raw.exponent.unwrap_or(0.0))
                     .map_err(|m| self.fail(&path.key("exponent"), m))?;
                 LightKind::Spot {
-                    position: self.light_position(&path.key("position"), required("position", raw.position)?)?,
+                    position: self
+                        .light_position(&path.key("position"), required("position", raw.position)?)?,
                     direction: self
                         .direction(&path.key("direction"), required("direction", raw.direction)?)?,
                     cone: SpotCone::new(cutoff, exponent),

@@ -3,15 +3,19 @@
 //!
 //! Two tiers. **Tolerant** (every device): the gates of [`crate::compare`] per interpolation
 //! mode, coverage mismatches only inside the edge band, depth within [`DEPTH_TOLERANCE`].
-//! **Exact** (lavapipe of Mesa 22.3, which the reference emulates): additionally every colour
+//! **Exact** (a lavapipe the reference has a [`Profile`] of): additionally every colour
 //! byte or float bit and every depth bit identical, band included — this is what catches a
-//! tie-breaking (fill-rule) error, which lives entirely inside the band.
+//! tie-breaking (fill-rule) error, which lives entirely inside the band. [`select`] decides,
+//! from the device's driver properties, which tier a device gets and which profile the
+//! reference renders with.
 
+use std::fmt;
 use std::path::Path;
 
 use crate::compare::{self, DEPTH_TOLERANCE, ExactDiff, Masks, Metrics, PassDiff};
 use crate::error::Result;
 use crate::frame::{Frame, Pixels, RenderOptions};
+use crate::reference::profile::{LavapipeVersion, PROFILES, Profile};
 use crate::reference::{self, Rendered};
 use crate::renderer::Renderer;
 use crate::scene::Scene;
@@ -27,10 +31,57 @@ pub enum Tier {
 }
 
 impl Tier {
-    /// Exact for lavapipe of Mesa 22.3 (the driver the reference follows), else tolerant.
+    /// Exact where the reference has a profile of the device, else tolerant ([`select`]).
     pub fn for_device(adapter: &AdapterInfo) -> Tier {
-        let mesa_22_3 = adapter.driver_info.starts_with("Mesa 22.3.");
-        if adapter.is_lavapipe() && mesa_22_3 { Tier::Exact } else { Tier::Tolerant }
+        select(adapter).tier
+    }
+}
+
+/// How a device is held to the reference: the tier, the profile the reference renders with,
+/// and why.
+#[derive(Debug, Clone)]
+pub struct Selection {
+    pub tier: Tier,
+    pub profile: &'static Profile,
+    /// In words, for the line that says which tier ran.
+    pub reason: String,
+}
+
+impl fmt::Display for Selection {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let tier = match self.tier {
+            Tier::Exact => "exact",
+            Tier::Tolerant => "tolerant",
+        };
+        write!(f, "{tier} tier ({})", self.reason)
+    }
+}
+
+/// The one place a device's driver decides its tier: exact for a lavapipe
+/// (`driverID = MESA_LLVMPIPE`) whose `driverInfo` names a Mesa release and LLVM the reference
+/// has a [`Profile`] of; tolerant for everything else, rendered with the nearest profile.
+pub fn select(adapter: &AdapterInfo) -> Selection {
+    let newest = PROFILES.last().expect("at least one profile");
+    let driver = if adapter.driver_info.is_empty() { "no driverInfo" } else { adapter.driver_info.as_str() };
+    if !adapter.is_lavapipe() {
+        let reason = format!("{} ({driver}) is not lavapipe, which the reference follows", adapter.name);
+        return Selection { tier: Tier::Tolerant, profile: newest, reason };
+    }
+    let Some(version) = LavapipeVersion::parse(&adapter.driver_info) else {
+        let reason = format!("lavapipe with an unknown version ({driver})");
+        return Selection { tier: Tier::Tolerant, profile: newest, reason };
+    };
+    match version.exact_profile() {
+        Some(profile) => Selection {
+            tier: Tier::Exact,
+            profile,
+            reason: format!("lavapipe {driver} has the reference's exact profile {profile}"),
+        },
+        None => Selection {
+            tier: Tier::Tolerant,
+            profile: version.nearest_profile(),
+            reason: format!("lavapipe {driver} has no exact profile"),
+        },
     }
 }
 
@@ -90,12 +141,19 @@ impl std::fmt::Display for Check {
     }
 }
 
-/// Renders `scene` on `renderer` and with the reference, and judges the difference at `tier`.
-/// Depth is compared too for single-sample scenes, and every pass of `options.passes`.
-pub fn check(renderer: &mut Renderer, scene: &Scene, options: &RenderOptions, tier: Tier) -> Result<Check> {
+/// Renders `scene` on `renderer` and with the reference (as `selection.profile`), and judges
+/// the difference at `selection.tier`. Depth is compared too for single-sample scenes, and
+/// every pass of `options.passes`.
+pub fn check(
+    renderer: &mut Renderer,
+    scene: &Scene,
+    options: &RenderOptions,
+    selection: &Selection,
+) -> Result<Check> {
+    let tier = selection.tier;
     let options = RenderOptions { read_depth: scene.image.samples == 1, ..*options };
     let actual = renderer.render(scene, &options)?;
-    let expected = reference::render_with_masks(scene, &options);
+    let expected = reference::render_with_masks_as(scene, &options, selection.profile);
     let masks = Masks::of(&expected);
     let metrics = compare::compare(&expected.frame, &actual, &masks);
     let exact = compare::exact_diff(&expected.frame, &actual);

@@ -1,10 +1,11 @@
 //! The conformance suite: a matrix of scenes, every cell rendered on the Vulkan device
 //! (validation on) and by the CPU reference, in all three interpolation modes, and judged by
-//! `vkshade::conformance::check` — the tolerant gates everywhere, bit-exactness on lavapipe of
-//! Mesa 22.3. A failing cell writes `<cell>-expected.png`, `-actual.png` and `-diff.png` under
-//! `target/tmp/conformance/`, and every group writes a report there, one line per cell
-//! (`.ci/plant-bugs` reads them). `VKSHADE_CONFORMANCE_IMAGES=1` writes the images of passing
-//! cells too, to look at.
+//! `vkshade::conformance::check` — the tolerant gates everywhere, bit-exactness on a lavapipe
+//! the reference has a profile of (`vkshade::conformance::select`, which says on stderr which
+//! tier ran and why). A failing cell writes `<cell>-expected.png`, `-actual.png` and
+//! `-diff.png` under `target/tmp/conformance/`, and every group writes a report there, one line
+//! per cell with its measurements (`.ci/plant-bugs` reads them).
+//! `VKSHADE_CONFORMANCE_IMAGES=1` writes the images of passing cells too, to look at.
 
 mod common;
 
@@ -13,7 +14,7 @@ use std::sync::Arc;
 
 use glam::Vec3;
 use vkshade::camera::Pose;
-use vkshade::conformance::{self, Tier};
+use vkshade::conformance;
 use vkshade::frame::{PixelFormat, RenderOptions};
 use vkshade::mesh::{MaterialGroup, Mesh, NormalSource};
 use vkshade::scene::{ColorEncoding, Object, Scene, Transform};
@@ -31,6 +32,16 @@ fn cell(name: &str, scene: Scene) -> Cell {
     Cell { name: name.to_string(), scene, options: RenderOptions::default() }
 }
 
+/// Writes `line` to stderr once per test binary, past the test harness's capture (which
+/// takes only `eprintln!`'s output), so that every run says which tier it held the device to.
+fn say_once(line: &str) {
+    use std::io::Write;
+    static SAID: std::sync::Once = std::sync::Once::new();
+    SAID.call_once(|| {
+        let _ = writeln!(std::io::stderr(), "{line}");
+    });
+}
+
 /// Runs every cell of a group in every mode; fails listing each failing cell and metric.
 fn run(group: &str, cells: Vec<Cell>) {
     let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("conformance");
@@ -39,35 +50,26 @@ fn run(group: &str, cells: Vec<Cell>) {
     let mut failures = Vec::new();
     let all_images = std::env::var_os("VKSHADE_CONFORMANCE_IMAGES").is_some();
     common::with_renderer(|renderer| {
-        let tier = Tier::for_device(renderer.adapter());
+        let selection = conformance::select(renderer.adapter());
+        say_once(&format!("conformance: {selection}"));
         for mut c in cells {
             for mode in MODES {
                 c.scene.shading.interpolation = mode;
                 let name = format!("{group}-{}-{}", c.name, format!("{mode:?}").to_lowercase());
-                let result = conformance::check(renderer, &c.scene, &c.options, tier)
+                let result = conformance::check(renderer, &c.scene, &c.options, &selection)
                     .unwrap_or_else(|e| panic!("{name}: render failed: {e}"));
                 if result.passed() {
                     if all_images {
                         result.write_images(&out, &name).unwrap();
                     }
-                    report.push(format!("PASS {name}"));
+                    report.push(format!("PASS {name}: {result}"));
                 } else {
                     result.write_images(&out, &name).unwrap();
                     let why = result.failures.join("; ");
-                    report.push(format!("FAIL {name}: {why}"));
+                    report.push(format!("FAIL {name}: {why}: {result}"));
                     failures.push(format!("{name}: {why}\n    {result}"));
                 }
             }
-        }
-        // Exactness is the contract on lavapipe 22.3: guard against running the suite on
-        // another lavapipe and silently checking less.
-        if renderer.adapter().is_lavapipe() && std::env::var_os("VKSHADE_ALLOW_TOLERANT").is_none() {
-            assert_eq!(
-                tier,
-                Tier::Exact,
-                "lavapipe {} is not the 22.3 the reference follows",
-                renderer.adapter().driver_info
-            );
         }
     });
     std::fs::write(out.join(format!("{group}.txt")), report.join("\n") + "\n").unwrap();

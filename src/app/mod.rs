@@ -260,7 +260,7 @@ fn compare(args: &CompareArgs) -> Result<()> {
 }
 
 fn check(args: &CheckArgs) -> Result<()> {
-    use vkshade::conformance::{self, Tier};
+    use vkshade::conformance;
     let mut scene = vkshade::job::load::scene(args.input.as_deref(), args.size)?;
     for w in &scene.warnings {
         eprintln!("warning: {w}");
@@ -271,14 +271,14 @@ fn check(args: &CheckArgs) -> Result<()> {
     let modes: Vec<Interpolation> =
         if args.mode.is_empty() { vec![scene.shading.interpolation] } else { args.mode.clone() };
     let mut renderer = Renderer::new(&args.device.renderer_desc())?;
-    let tier = Tier::for_device(renderer.adapter());
-    println!("checking {stem} on {} against the CPU reference ({tier:?} tier)", renderer.adapter().name);
+    let selection = conformance::select(renderer.adapter());
+    println!("checking {stem} on {} against the CPU reference: {selection}", renderer.adapter().name);
     let mut failed = Vec::new();
     for mode in modes {
         scene.shading.interpolation = mode;
         renderer.check_image(&scene.image, vkshade::frame::PixelFormat::Rgba8)?;
         let options = RenderOptions { passes: args.passes.unwrap_or_default(), ..RenderOptions::default() };
-        let result = conformance::check(&mut renderer, &scene, &options, tier)?;
+        let result = conformance::check(&mut renderer, &scene, &options, &selection)?;
         let name = format!("{stem}-{}", format!("{mode:?}").to_lowercase());
         result.write_images(&args.out, &name)?;
         let verdict = if result.passed() {

@@ -44,6 +44,7 @@
 pub mod clip;
 pub mod interp;
 pub mod output;
+pub mod profile;
 pub mod raster;
 pub mod stages;
 mod tiles;
@@ -61,6 +62,7 @@ use crate::view;
 use crate::attachments::{ColorFormat, PassGroups};
 use crate::passes::{Attachments, Viewpoint};
 use clip::{clip_mask, clip_triangle};
+use profile::Profile;
 use raster::{PostVertex, SetupState, Triangle, Viewport, setup_triangle};
 use stages::{Layout, Uniforms, VertexOut};
 
@@ -107,17 +109,22 @@ pub struct Rendered {
 /// centre is this close to an edge (2 sub-pixel steps of llvmpipe's 1/256 grid).
 pub const EDGE_BAND_PX: f64 = 2.0 / 256.0;
 
-/// Renders `scene` as lavapipe would.
+/// Renders `scene` as lavapipe would (the [default](Profile::default) profile's).
 pub fn render(scene: &Scene, options: &RenderOptions) -> Frame {
-    render_pipeline(scene, options, false).frame
+    render_pipeline(scene, options, &Profile::default(), false).frame
 }
 
 /// Renders `scene` and also returns its coverage mask and edge band.
 pub fn render_with_masks(scene: &Scene, options: &RenderOptions) -> Rendered {
-    render_pipeline(scene, options, true)
+    render_pipeline(scene, options, &Profile::default(), true)
 }
 
-fn render_pipeline(scene: &Scene, options: &RenderOptions, with_band: bool) -> Rendered {
+/// [`render_with_masks`] as the lavapipe of `profile` would render.
+pub fn render_with_masks_as(scene: &Scene, options: &RenderOptions, profile: &Profile) -> Rendered {
+    render_pipeline(scene, options, profile, true)
+}
+
+fn render_pipeline(scene: &Scene, options: &RenderOptions, _profile: &Profile, with_band: bool) -> Rendered {
     let image = &scene.image;
     let target = ColorFormat::new(options.format, image.color);
     let clamp = target.clamps();

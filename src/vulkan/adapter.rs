@@ -19,6 +19,12 @@ pub struct AdapterInfo {
     /// `VkPhysicalDeviceDriverProperties::driverInfo` (e.g. "Mesa 22.3.6 (LLVM 15.0.6)"),
     /// empty on devices older than Vulkan 1.2.
     pub driver_info: String,
+    /// `VkPhysicalDeviceDriverProperties::driverID` (`MESA_LLVMPIPE` for lavapipe), the zero
+    /// value on devices older than Vulkan 1.2.
+    pub driver_id: vk::DriverId,
+    /// `VkPhysicalDeviceDriverProperties::conformanceVersion`: the CTS version the driver
+    /// passed, `[major, minor, subminor, patch]` (zeros where unknown).
+    pub conformance_version: [u8; 4],
     pub vendor_id: u32,
     pub device_id: u32,
     pub pipeline_cache_uuid: [u8; 16],
@@ -50,14 +56,17 @@ impl AdapterInfo {
             )
         };
         let limits = props.limits;
-        let driver_info = if props.api_version >= ash::vk::API_VERSION_1_2 {
+        let (driver_id, driver_info, conformance_version) = if props.api_version >= ash::vk::API_VERSION_1_2 {
             let mut driver = vk::PhysicalDeviceDriverProperties::default();
             let mut props2 = vk::PhysicalDeviceProperties2::default().push_next(&mut driver);
             // SAFETY: the device supports Vulkan 1.2, where the driver properties are core.
             unsafe { instance.raw.get_physical_device_properties2(raw, &mut props2) };
-            driver.driver_info_as_c_str().map_or(String::new(), |s| s.to_string_lossy().into_owned())
+            let info =
+                driver.driver_info_as_c_str().map_or(String::new(), |s| s.to_string_lossy().into_owned());
+            let c = driver.conformance_version;
+            (driver.driver_id, info, [c.major, c.minor, c.subminor, c.patch])
         } else {
-            String::new()
+            (vk::DriverId::default(), String::new(), [0; 4])
         };
         let heaps = &memory.memory_heaps[..memory.memory_heap_count as usize];
         let device_local_bytes = heaps
@@ -75,6 +84,8 @@ impl AdapterInfo {
             api_version: props.api_version,
             driver_version: props.driver_version,
             driver_info,
+            driver_id,
+            conformance_version,
             vendor_id: props.vendor_id,
             device_id: props.device_id,
             pipeline_cache_uuid: props.pipeline_cache_uuid,
@@ -99,9 +110,11 @@ impl AdapterInfo {
         Ok(devices.into_iter().enumerate().map(|(i, d)| AdapterInfo::query(instance, d, i)).collect())
     }
 
-    /// Whether this is Mesa's CPU driver (lavapipe, which reports itself as llvmpipe).
+    /// Whether this is Mesa's CPU driver (lavapipe, which reports itself as llvmpipe): by
+    /// its driver ID where the device has one (Vulkan 1.2), else by its name.
     pub fn is_lavapipe(&self) -> bool {
-        self.name.starts_with("llvmpipe")
+        self.driver_id == vk::DriverId::MESA_LLVMPIPE
+            || (self.driver_id == vk::DriverId::default() && self.name.starts_with("llvmpipe"))
     }
 
     /// Whether `samples` per pixel work for both colour and depth.

@@ -6,7 +6,8 @@
 //!   Every other multiply and add is separately rounded, as in LLVM without fast-math flags.
 //! * [`pow`] is `lp_build_pow` (`gallivm/lp_bld_arit.c`): `x == 0 ? 0 : exp2(log2(x) * y)` with
 //!   gallivm's polynomial `exp2` (degree 5) and `log2` (degree 4). It is not correctly rounded;
-//!   libm's `powf` differs from it by up to ~100 ULP at high exponents.
+//!   libm's `powf` differs from it by up to ~100 ULP at high exponents. How `x == 0` is tested
+//!   changed between Mesa releases ([`ZeroTest`]), which the reference's profile chooses.
 //! * [`rsqrt_approx`] is the x86 `rsqrtps` instruction that `lp_build_fast_rsqrt` emits. Its
 //!   12-bit result is defined by the CPU, not by IEEE, so the reference runs the same instruction.
 //! * [`DenormalsFlushed`]: llvmpipe's rasterizer threads (fragment stage, interpolation,
@@ -198,9 +199,25 @@ pub fn log2(x: f32) -> f32 {
     }
 }
 
-/// GLSL `pow(x, y)` as llvmpipe evaluates it (`lp_build_pow`).
-pub fn pow(x: f32, y: f32) -> f32 {
-    if x == 0.0 { 0.0 } else { exp2(log2(x) * y) }
+/// How `lp_build_pow` tests `x == 0` before it selects 0 there; only a NaN `x` tells the two
+/// apart (vkshade's shaders never pass one: every `pow` takes a `max(·, 0)`, which llvmpipe's
+/// `maxps` turns from NaN into 0).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ZeroTest {
+    /// `lp_build_cmp`, `fcmp ueq`: NaN counts as zero, `pow(NaN, y) = 0` (Mesa 22.3).
+    #[default]
+    Unordered,
+    /// `lp_build_cmp_ordered`, `fcmp oeq`: `pow(NaN, y) = NaN` (Mesa 25.0, seen in its JIT IR).
+    Ordered,
+}
+
+/// GLSL `pow(x, y)` as llvmpipe evaluates it (`lp_build_pow`), its zero test as `zero` says.
+pub fn pow(x: f32, y: f32, zero: ZeroTest) -> f32 {
+    let is_zero = match zero {
+        ZeroTest::Unordered => x == 0.0 || x.is_nan(),
+        ZeroTest::Ordered => x == 0.0,
+    };
+    if is_zero { 0.0 } else { exp2(log2(x) * y) }
 }
 
 /// `rsqrtps`: the CPU's ~12-bit reciprocal square root estimate, as `lp_build_fast_rsqrt`
@@ -268,7 +285,7 @@ mod tests {
                 if expected < 1e-30 {
                     continue;
                 }
-                let err = relative_error(pow(x, y), expected);
+                let err = relative_error(pow(x, y, ZeroTest::Ordered), expected);
                 worst = worst.max(err / y.max(1.0) as f64);
             }
         }
@@ -277,11 +294,20 @@ mod tests {
 
     #[test]
     fn pow_of_zero_is_zero_and_of_one_is_one() {
-        for y in [0.5f32, 1.0, 10.0, 128.0] {
-            assert_eq!(pow(0.0, y), 0.0);
-            assert_eq!(pow(-0.0, y), 0.0);
-            assert_eq!(pow(1.0, y), 1.0);
+        for zero in [ZeroTest::Unordered, ZeroTest::Ordered] {
+            for y in [0.5f32, 1.0, 10.0, 128.0] {
+                assert_eq!(pow(0.0, y, zero), 0.0);
+                assert_eq!(pow(-0.0, y, zero), 0.0);
+                assert_eq!(pow(1.0, y, zero), 1.0);
+                assert_eq!(pow(0.25, y, zero), pow(0.25, y, ZeroTest::Unordered));
+            }
         }
+    }
+
+    #[test]
+    fn the_zero_tests_differ_only_at_nan() {
+        assert_eq!(pow(f32::NAN, 2.0, ZeroTest::Unordered), 0.0);
+        assert!(pow(f32::NAN, 2.0, ZeroTest::Ordered).is_nan());
     }
 
     #[test]

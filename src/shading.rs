@@ -15,6 +15,7 @@
 
 use glam::Vec3;
 
+use crate::fmath::{self, ZeroTest};
 use crate::light::{Attenuation, Light, LightKind};
 use crate::material::Material;
 use crate::shader_defines::{
@@ -254,6 +255,9 @@ pub struct Environment<'a> {
     pub eye: Vec3,
     /// Unit vector towards the viewer, for the infinite viewer.
     pub view_back: Vec3,
+    /// How the driver's `pow` tests for a zero base: not the scene's but the driver's, set by
+    /// the reference from its profile (`reference::profile`).
+    pub pow_zero_test: ZeroTest,
 }
 
 impl Environment<'_> {
@@ -353,7 +357,7 @@ impl Environment<'_> {
                 specular = k.specular * self.specular_factor(n, l, v, n_dot_l, shininess);
             }
         }
-        let f = attenuation(light, d) * spot(light, l);
+        let f = attenuation(light, d) * self.spot(light, l);
         LightParts { f, ambient, diffuse, specular }
     }
 
@@ -362,11 +366,29 @@ impl Environment<'_> {
         if self.has_flag(FLAG_SPECULAR_PHONG) {
             let r = (2.0 * n_dot_l) * n - l;
             let v_dot_r = dot(v, r);
-            return power(v_dot_r.max(0.0), shininess);
+            return self.power(v_dot_r.max(0.0), shininess);
         }
         let h = normalize(l + v);
         let n_dot_h = dot(n, h);
-        power(n_dot_h.max(0.0), shininess)
+        self.power(n_dot_h.max(0.0), shininess)
+    }
+
+    /// `f_spot`: `max(−L·D, 0)^e` inside the cone, 0 outside; 1 for other lights.
+    pub fn spot(&self, light: &Light, l: Vec3) -> f32 {
+        let LightKind::Spot { direction, cone, .. } = light.kind else {
+            return 1.0;
+        };
+        let cos_angle = dot(-l, direction);
+        if cos_angle < cone.cos_cutoff {
+            return 0.0;
+        }
+        self.power(cos_angle.max(0.0), cone.exponent)
+    }
+
+    /// `x^e` for `x >= 0`, with `0^0 = 1` (GLSL leaves `pow(0, 0)` undefined); `pow` is
+    /// llvmpipe's `exp2(log2(x)·e)` polynomials (`fmath::pow`).
+    pub fn power(&self, x: f32, e: f32) -> f32 {
+        if e == 0.0 { 1.0 } else { fmath::pow(x, e, self.pow_zero_test) }
     }
 
     /// Whether back faces get their own, flipped-normal colour.
@@ -385,28 +407,6 @@ pub fn attenuation(light: &Light, d: f32) -> f32 {
     // rule (nir_opt_algebraic) factors out `d` anyway; this form is what lavapipe evaluates
     // (measured: bit-exact; the literal form differs in the last bits).
     1.0 / (k.a + d * (k.b + k.c * d))
-}
-
-/// `f_spot`: `max(−L·D, 0)^e` inside the cone, 0 outside; 1 for other lights.
-pub fn spot(light: &Light, l: Vec3) -> f32 {
-    let LightKind::Spot { direction, cone, .. } = light.kind else {
-        return 1.0;
-    };
-    let cos_angle = dot(-l, direction);
-    if cos_angle < cone.cos_cutoff {
-        return 0.0;
-    }
-    power(cos_angle.max(0.0), cone.exponent)
-}
-
-/// `x^e` for `x >= 0`, with `0^0 = 1` (GLSL leaves `pow(0, 0)` undefined).
-pub fn power(x: f32, e: f32) -> f32 {
-    if e == 0.0 { 1.0 } else { pow(x, e) }
-}
-
-/// GLSL `pow`, as the reference evaluates it: llvmpipe's `exp2(log2(x)·e)` polynomials.
-fn pow(x: f32, e: f32) -> f32 {
-    crate::fmath::pow(x, e)
 }
 
 /// GLSL `dot` in the order drivers evaluate it: `(x·x' + y·y') + z·z'`.
@@ -452,6 +452,7 @@ mod tests {
             flags,
             eye: Vec3::new(0.0, 0.0, 10.0),
             view_back: Vec3::Z,
+            pow_zero_test: ZeroTest::default(),
         }
     }
 
@@ -518,11 +519,12 @@ mod tests {
         let cone = SpotCone::new(30.0, 2.0);
         let kind = LightKind::Spot { position: Vec3::new(0.0, 0.0, 1.0), direction: -Vec3::Z, cone };
         let light = Light::new(kind, Vec3::ONE);
-        assert_eq!(spot(&light, Vec3::Z), 1.0);
+        let e = env(&[], 0);
+        assert_eq!(e.spot(&light, Vec3::Z), 1.0);
         let inside = Vec3::new(0.3, 0.0, 1.0).normalize(); // 16.7 degrees off axis
-        assert!((spot(&light, inside) - inside.z * inside.z).abs() < 1e-6);
+        assert!((e.spot(&light, inside) - inside.z * inside.z).abs() < 1e-6);
         let outside = Vec3::new(1.0, 0.0, 1.0).normalize(); // 45 degrees
-        assert_eq!(spot(&light, outside), 0.0);
+        assert_eq!(e.spot(&light, outside), 0.0);
     }
 
     #[test]

@@ -101,6 +101,8 @@ pub fn environment(scene: &Scene) -> Environment<'_> {
         flags: scene.shading.flags(),
         eye: scene.camera.eye(),
         view_back: scene.camera.backward(),
+        // The driver's, not the scene's: the reference sets its profile's.
+        pow_zero_test: crate::fmath::ZeroTest::default(),
     }
 }
 

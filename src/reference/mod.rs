@@ -1,6 +1,7 @@
 //! The CPU reference renderer: the same pipeline as the Vulkan path, from the same
 //! [`Scene`] to the same [`Frame`], written to be read as a specification of what lavapipe
-//! (Mesa 22.3 llvmpipe) computes, and held to its output bit for bit where that is possible.
+//! (llvmpipe of Mesa 22.3 and 25.0) computes, and held to its output bit for bit where that is
+//! possible. Where the two builds differ, the stage reads its [`Profile`] ([`profile`]).
 //!
 //! The stages, one module each, in pipeline order:
 //!
@@ -56,7 +57,7 @@ use rayon::prelude::*;
 use crate::draw::{Draw, DrawList};
 use crate::frame::{Frame, Pixels, RenderOptions};
 use crate::scene::Scene;
-use crate::shading::Interpolation;
+use crate::shading::{Environment, Interpolation};
 use crate::view;
 
 use crate::attachments::{ColorFormat, PassGroups};
@@ -124,7 +125,7 @@ pub fn render_with_masks_as(scene: &Scene, options: &RenderOptions, profile: &Pr
     render_pipeline(scene, options, profile, true)
 }
 
-fn render_pipeline(scene: &Scene, options: &RenderOptions, _profile: &Profile, with_band: bool) -> Rendered {
+fn render_pipeline(scene: &Scene, options: &RenderOptions, profile: &Profile, with_band: bool) -> Rendered {
     let image = &scene.image;
     let target = ColorFormat::new(options.format, image.color);
     let clamp = target.clamps();
@@ -135,7 +136,7 @@ fn render_pipeline(scene: &Scene, options: &RenderOptions, _profile: &Profile, w
     let layout = Layout::new(interpolation, groups);
     let uniforms = Uniforms {
         view_proj: glam::Mat4::from_cols_array_2d(&view::frame_uniforms(scene).view_proj),
-        env: view::environment(scene),
+        env: Environment { pow_zero_test: profile.pow_zero_test, ..view::environment(scene) },
         materials: &materials,
         clamp,
         layout,

@@ -9,6 +9,8 @@
 
 use std::fmt;
 
+use crate::fmath::ZeroTest;
+
 /// One lavapipe build the reference follows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Profile {
@@ -16,14 +18,27 @@ pub struct Profile {
     pub mesa: (u32, u32),
     /// The LLVM major version its llvmpipe compiles shaders with.
     pub llvm: u32,
+    /// GLSL `pow`'s zero test (`lp_build_pow`: `x == 0 ? 0 : exp2(log2(x)·y)`): unordered in
+    /// 22.3 (`pow(NaN, y) = 0`), ordered since (`NaN`). No vkshade shader can tell them apart
+    /// (see [`ZeroTest`]); the reference follows each build all the same.
+    pub pow_zero_test: ZeroTest,
 }
 
 /// Debian 12's lavapipe: Mesa 22.3.6 with LLVM 15.0.6, the build the reference was first
 /// written against (`shared/research/lavapipe-conformance.md`).
-pub const MESA_22_3: Profile = Profile { mesa: (22, 3), llvm: 15 };
+pub const MESA_22_3: Profile = Profile { mesa: (22, 3), llvm: 15, pow_zero_test: ZeroTest::Unordered };
+
+/// Debian 13's lavapipe: Mesa 25.0.7 with LLVM 19.1.7. Measured against the conformance suite
+/// (all 180 cells bit for bit, with and without FMA) and read from its source and JIT IR
+/// (`GALLIVM_DEBUG=ir`): the same fixed-function arithmetic (viewport, snapping, fill rule,
+/// plane setup and interpolation, clipper, UNORM and sRGB encoders, resolve), the same NIR
+/// lowering of vkshade's shaders (`fmul` + `fadd` for every `ffma`, `dot` as `(x + y) + z`,
+/// `normalize` as three divisions, true `fdiv`) and the same `exp2`/`log2` polynomials; only
+/// `pow`'s zero test changed.
+pub const MESA_25_0: Profile = Profile { mesa: (25, 0), llvm: 19, pow_zero_test: ZeroTest::Ordered };
 
 /// Every profile, oldest first.
-pub const PROFILES: &[Profile] = &[MESA_22_3];
+pub const PROFILES: &[Profile] = &[MESA_22_3, MESA_25_0];
 
 impl Default for Profile {
     /// The profile of [`crate::reference::render`]: Debian 12's.
@@ -99,7 +114,11 @@ mod tests {
         assert_eq!(v("Mesa 22.3.6 (LLVM 15.0.6)").exact_profile(), Some(&MESA_22_3));
         assert_eq!(v("Mesa 22.3.0 (LLVM 15.0.0)").exact_profile(), Some(&MESA_22_3));
         assert_eq!(v("Mesa 22.3.6 (LLVM 14.0.6)").exact_profile(), None, "another LLVM");
+        assert_eq!(v("Mesa 25.0.7-2+deb13u1 (LLVM 19.1.7)").exact_profile(), Some(&MESA_25_0));
+        assert_eq!(v("Mesa 25.0.7 (LLVM 18.1.8)").exact_profile(), None, "another LLVM");
         assert_eq!(v("Mesa 24.2.8 (LLVM 19.1.4)").exact_profile(), None);
+        assert_eq!(v("Mesa 24.2.8 (LLVM 19.1.4)").nearest_profile(), &MESA_22_3);
+        assert_eq!(v("Mesa 25.2.4 (LLVM 20.1.8)").nearest_profile(), &MESA_25_0);
         assert_eq!(v("Mesa 22.2.5 (LLVM 15.0.6)").nearest_profile(), &PROFILES[0]);
         assert_eq!(v("Mesa 30.0.0 (LLVM 30.0.0)").nearest_profile(), PROFILES.last().unwrap());
     }

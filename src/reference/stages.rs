@@ -7,7 +7,7 @@
 //!   `matrix_multiply`, its `ffma`s split by `lower_ffma32`); `c3·1.0` folds to `c3`.
 //! * `dot`, `length` and `normalize` come from [`crate::shading`], which already evaluates
 //!   them as NIR does (`(x·x' + y·y') + z·z'`, `v / sqrt(dot(v, v))`).
-//! * `pow` is llvmpipe's polynomial (`fmath::pow`, called by `shading::power`).
+//! * `pow` is llvmpipe's polynomial (`fmath::pow`, called by `Environment::power`, its zero test the profile's).
 //!
 //! Varyings travel as plain `[f32; VARYINGS]` arrays, the `flat` ones first ([`Layout`]):
 //! two `vec4` colours (faceted, Gouraud) or two `vec3` (Phong: `p_world`, `n_world`), then

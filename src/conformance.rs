@@ -189,3 +189,71 @@ fn to_rgba8(p: &Pixels) -> Pixels {
         Pixels::Rgba32F(img) => Pixels::Rgba8(image::DynamicImage::ImageRgba32F(img.clone()).to_rgba8()),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use ash::vk;
+
+    use super::*;
+    use crate::reference::profile::{MESA_22_3, MESA_25_0};
+
+    fn adapter(name: &str, driver_id: vk::DriverId, driver_info: &str) -> AdapterInfo {
+        AdapterInfo {
+            index: 0,
+            name: name.into(),
+            device_type: vk::PhysicalDeviceType::CPU,
+            api_version: vk::API_VERSION_1_3,
+            driver_version: 0,
+            driver_info: driver_info.into(),
+            driver_id,
+            conformance_version: [1, 3, 1, 1],
+            vendor_id: 0x10005,
+            device_id: 0,
+            pipeline_cache_uuid: [0; 16],
+            max_image_dimension_2d: 16384,
+            max_framebuffer: (16384, 16384),
+            color_sample_counts: vk::SampleCountFlags::TYPE_1,
+            depth_sample_counts: vk::SampleCountFlags::TYPE_1,
+            sub_pixel_precision_bits: 8,
+            device_local_bytes: 0,
+            graphics_queue_family: Some(0),
+            linear_pass_extent: None,
+            raw: vk::PhysicalDevice::null(),
+        }
+    }
+
+    fn lavapipe(driver_info: &str) -> AdapterInfo {
+        adapter("llvmpipe (LLVM 15.0.6, 256 bits)", vk::DriverId::MESA_LLVMPIPE, driver_info)
+    }
+
+    #[test]
+    fn a_lavapipe_with_a_profile_gets_the_exact_tier_and_that_profile() {
+        let s = select(&lavapipe("Mesa 22.3.6 (LLVM 15.0.6)"));
+        assert_eq!((s.tier, s.profile), (Tier::Exact, &MESA_22_3));
+        let s = select(&lavapipe("Mesa 25.0.7-2+deb13u1 (LLVM 19.1.7)"));
+        assert_eq!((s.tier, s.profile), (Tier::Exact, &MESA_25_0));
+        assert!(s.to_string().starts_with("exact tier (lavapipe Mesa 25.0.7"), "{s}");
+    }
+
+    #[test]
+    fn every_other_device_gets_the_tolerant_tier_and_says_why() {
+        let s = select(&lavapipe("Mesa 24.2.8-1ubuntu1 (LLVM 19.1.1)"));
+        assert_eq!((s.tier, s.profile), (Tier::Tolerant, &MESA_22_3));
+        assert_eq!(
+            s.to_string(),
+            "tolerant tier (lavapipe Mesa 24.2.8-1ubuntu1 (LLVM 19.1.1) has no exact profile)"
+        );
+        let s = select(&lavapipe("Mesa 25.0.7 (LLVM 18.1.8)"));
+        assert_eq!(s.tier, Tier::Tolerant, "the profile's release with another LLVM");
+        let s = select(&lavapipe("unexpected"));
+        assert_eq!(s.tier, Tier::Tolerant);
+        let gpu = adapter("NVIDIA GeForce RTX 4090", vk::DriverId::NVIDIA_PROPRIETARY, "550.54.14");
+        let s = select(&gpu);
+        assert_eq!(s.tier, Tier::Tolerant);
+        assert!(s.reason.contains("is not lavapipe"), "{s}");
+        // A Mesa GPU driver with a profile's version is still not lavapipe.
+        let radv =
+            adapter("AMD Radeon RX 6600 (RADV NAVI23)", vk::DriverId::MESA_RADV, "Mesa 25.0.7 (LLVM 19.1.7)");
+        assert_eq!(select(&radv).tier, Tier::Tolerant);
+    }
+}

@@ -15,13 +15,16 @@
 
 use glam::Vec3;
 
-use crate::fmath::{self, ZeroTest};
+use crate::fmath;
 use crate::light::{Attenuation, Light, LightKind};
 use crate::material::Material;
 use crate::shader_defines::{
     FLAG_SPECULAR_PHONG, FLAG_TWO_SIDED, FLAG_VIEWER_INFINITE, TERM_AMBIENT, TERM_DIFFUSE, TERM_EMISSIVE,
     TERM_SPECULAR,
 };
+
+/// How the driver's `pow` tests for a zero base ([`Environment::pow_zero_test`]).
+pub use crate::fmath::ZeroTest;
 
 /// How the model is evaluated: which terms, which specular, which viewer.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

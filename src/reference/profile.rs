@@ -9,7 +9,7 @@
 
 use std::fmt;
 
-use crate::fmath::ZeroTest;
+use crate::shading::ZeroTest;
 
 /// One lavapipe build the reference follows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

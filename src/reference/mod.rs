@@ -1,6 +1,7 @@
 //! The CPU reference renderer: the same pipeline as the Vulkan path, from the same
 //! [`Scene`] to the same [`Frame`], written to be read as a specification of what lavapipe
-//! (Mesa 22.3 llvmpipe) computes, and held to its output bit for bit where that is possible.
+//! (llvmpipe of Mesa 22.3 and 25.0) computes, and held to its output bit for bit where that is
+//! possible. Where the two builds differ, the stage reads its [`Profile`] ([`profile`]).
 //!
 //! The stages, one module each, in pipeline order:
 //!
@@ -44,6 +45,7 @@
 pub mod clip;
 pub mod interp;
 pub mod output;
+pub mod profile;
 pub mod raster;
 pub mod stages;
 mod tiles;
@@ -55,12 +57,13 @@ use rayon::prelude::*;
 use crate::draw::{Draw, DrawList};
 use crate::frame::{Frame, Pixels, RenderOptions};
 use crate::scene::Scene;
-use crate::shading::Interpolation;
+use crate::shading::{Environment, Interpolation};
 use crate::view;
 
 use crate::attachments::{ColorFormat, PassGroups};
 use crate::passes::{Attachments, Viewpoint};
 use clip::{clip_mask, clip_triangle};
+use profile::Profile;
 use raster::{PostVertex, SetupState, Triangle, Viewport, setup_triangle};
 use stages::{Layout, Uniforms, VertexOut};
 
@@ -107,17 +110,22 @@ pub struct Rendered {
 /// centre is this close to an edge (2 sub-pixel steps of llvmpipe's 1/256 grid).
 pub const EDGE_BAND_PX: f64 = 2.0 / 256.0;
 
-/// Renders `scene` as lavapipe would.
+/// Renders `scene` as lavapipe would (the [default](Profile::default) profile's).
 pub fn render(scene: &Scene, options: &RenderOptions) -> Frame {
-    render_pipeline(scene, options, false).frame
+    render_pipeline(scene, options, &Profile::default(), false).frame
 }
 
 /// Renders `scene` and also returns its coverage mask and edge band.
 pub fn render_with_masks(scene: &Scene, options: &RenderOptions) -> Rendered {
-    render_pipeline(scene, options, true)
+    render_pipeline(scene, options, &Profile::default(), true)
 }
 
-fn render_pipeline(scene: &Scene, options: &RenderOptions, with_band: bool) -> Rendered {
+/// [`render_with_masks`] as the lavapipe of `profile` would render.
+pub fn render_with_masks_as(scene: &Scene, options: &RenderOptions, profile: &Profile) -> Rendered {
+    render_pipeline(scene, options, profile, true)
+}
+
+fn render_pipeline(scene: &Scene, options: &RenderOptions, profile: &Profile, with_band: bool) -> Rendered {
     let image = &scene.image;
     let target = ColorFormat::new(options.format, image.color);
     let clamp = target.clamps();
@@ -128,7 +136,7 @@ fn render_pipeline(scene: &Scene, options: &RenderOptions, with_band: bool) -> R
     let layout = Layout::new(interpolation, groups, view::uses_vertex_colors(scene));
     let uniforms = Uniforms {
         view_proj: glam::Mat4::from_cols_array_2d(&view::frame_uniforms(scene).view_proj),
-        env: view::environment(scene),
+        env: Environment { pow_zero_test: profile.pow_zero_test, ..view::environment(scene) },
         materials: &materials,
         clamp,
         layout,

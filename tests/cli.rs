@@ -207,7 +207,8 @@ fn an_interrupted_write_leaves_neither_a_temporary_file_nor_a_broken_output() {
     while !temp() && child.try_wait().unwrap().is_none() && start.elapsed().as_secs() < 60 {
         std::thread::sleep(std::time::Duration::from_micros(200));
     }
-    let sent = std::process::Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    let sent =
+        std::process::Command::new("sh").args(["-c", &format!("kill -INT {}", child.id())]).status().unwrap();
     assert!(sent.success());
     let status = child.wait().unwrap();
     let names: Vec<String> = std::fs::read_dir(&dir)

@@ -15,7 +15,6 @@
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
 /// The most one input may take before it counts as a hang (the loaders are linear or
@@ -214,22 +213,31 @@ fn scratch(test: &str) -> PathBuf {
     dir
 }
 
-/// Runs `f`, aborting the process with `what` if it takes longer than [`HANG`].
+/// Runs `f`, aborting the process with `what` if it takes longer than [`HANG`]. One watchdog
+/// thread for the whole run looks at what is running every 100 ms.
 fn watched<T>(what: &str, f: impl FnOnce() -> T) -> T {
-    static GENERATION: AtomicU64 = AtomicU64::new(0);
-    let id = GENERATION.fetch_add(1, Ordering::SeqCst) + 1;
-    let what = what.to_string();
-    std::thread::spawn(move || {
-        std::thread::sleep(HANG);
-        if GENERATION.load(Ordering::SeqCst) == id {
-            eprintln!(
-                "fuzz: hang (over {HANG:?}): {what}; the input is the newest file in the scratch folder"
-            );
-            std::process::abort();
-        }
+    use std::sync::{Mutex, OnceLock};
+    static RUNNING: Mutex<Option<(String, Instant)>> = Mutex::new(None);
+    static WATCHDOG: OnceLock<()> = OnceLock::new();
+    let running = || RUNNING.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+    WATCHDOG.get_or_init(|| {
+        std::thread::spawn(move || {
+            loop {
+                std::thread::sleep(Duration::from_millis(100));
+                let guard = RUNNING.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+                if let Some((what, since)) = guard.as_ref().filter(|(_, since)| since.elapsed() > HANG) {
+                    eprintln!(
+                        "fuzz: hang (over {:?}): {what}; the input is the newest file in the scratch folder",
+                        since.elapsed()
+                    );
+                    std::process::abort();
+                }
+            }
+        });
     });
+    *running() = Some((what.to_string(), Instant::now()));
     let result = f();
-    GENERATION.fetch_add(1, Ordering::SeqCst);
+    *running() = None;
     result
 }
 

@@ -266,8 +266,9 @@ fn ctrl_c_finishes_the_frames_in_flight_and_leaves_a_consistent_manifest() {
         assert!(std::time::Instant::now() < deadline, "the job did not start");
         std::thread::sleep(std::time::Duration::from_millis(20));
     }
-    // kill(1) sends SIGINT, as a terminal does on Ctrl-C.
-    let sent = std::process::Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    // The shell's kill sends SIGINT, as a terminal does on Ctrl-C (no procps needed).
+    let sent =
+        std::process::Command::new("sh").args(["-c", &format!("kill -INT {}", child.id())]).status().unwrap();
     assert!(sent.success());
     let o = child.wait_with_output().unwrap();
     assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));

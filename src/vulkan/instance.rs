@@ -32,9 +32,32 @@ pub struct Instance {
     log: Option<Arc<ValidationLog>>,
 }
 
+/// The Vulkan loader's switch that keeps driver libraries loaded.
+const KEEP_DRIVERS_LOADED: &str = "VK_LOADER_DISABLE_DYNAMIC_LIBRARY_UNLOADING";
+
+/// Vulkan-Loader 1.4 (Debian 13's 1.4.309) unloads, during `vkEnumeratePhysicalDevices`, the
+/// drivers that report no device, while a thread of another instance may still call into
+/// them: renderers made on several threads at once crashed in `vkSetDebugUtilsObjectNameEXT`
+/// (gdb; 4 runs of 8 of `tests/passes.rs` in a Debian 13 root, none with the switch set). The
+/// loader's own switch turns the unloading off; it is set once, before vkshade first loads
+/// Vulkan, unless the user has set it.
+fn keep_drivers_loaded() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        if std::env::var_os(KEEP_DRIVERS_LOADED).is_none() {
+            // SAFETY: `set_var` races with environment reads on other threads. This runs once,
+            // before vkshade's first loader call; vkshade reads no environment on other threads
+            // here, and a host program reading its environment concurrently with making its
+            // first renderer is the remaining, documented, risk.
+            unsafe { std::env::set_var(KEEP_DRIVERS_LOADED, "1") };
+        }
+    });
+}
+
 impl Instance {
     /// Loads Vulkan and creates an instance.
     pub fn new(desc: &InstanceDesc) -> Result<Arc<Instance>> {
+        keep_drivers_loaded();
         // SAFETY: loading the loader library runs its initialisers; that is what it is for.
         let entry = unsafe {
             match &desc.loader {

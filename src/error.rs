@@ -20,35 +20,56 @@ pub enum Error {
     /// A file could not be read or written.
     #[error("{}: {source}", path.display())]
     Io {
+        /// The file, as the caller named it.
         path: PathBuf,
+        /// What the operating system said.
         #[source]
         source: std::io::Error,
     },
     /// The directory an output goes in could not be made.
     #[error("cannot create the output directory `{}`: {}", dir.display(), why_no_directory(source))]
     OutputDirectory {
+        /// The directory that does not exist and could not be created.
         dir: PathBuf,
+        /// Why: a file in the way, permission, a read-only file system.
         #[source]
         source: std::io::Error,
     },
     /// An image could not be encoded.
     #[error("{}: cannot encode image: {message}", path.display())]
-    Encode { path: PathBuf, message: String },
+    Encode {
+        /// The output file the image was meant for.
+        path: PathBuf,
+        /// The encoder's reason (or vkshade's: a pass the format cannot hold).
+        message: String,
+    },
     /// No Vulkan loader (`libvulkan.so.1`) could be loaded.
     #[error(
         "no Vulkan loader found ({detail}); install one with \
          `apt-get install mesa-vulkan-drivers libvulkan1`"
     )]
-    NoVulkanLoader { detail: String },
+    NoVulkanLoader {
+        /// Why loading failed, as the dynamic loader said it.
+        detail: String,
+    },
     /// The loader works but no device (driver) is installed.
     #[error(
         "no Vulkan device found ({detail}); install a driver with \
          `apt-get install mesa-vulkan-drivers libvulkan1`"
     )]
-    NoVulkanDevice { detail: String },
+    NoVulkanDevice {
+        /// What was missing: no physical device at all, none with a graphics queue, no
+        /// compatible driver.
+        detail: String,
+    },
     /// `--device` matched nothing.
     #[error("no Vulkan device matches `{selector}`; available: {available}")]
-    DeviceNotFound { selector: String, available: String },
+    DeviceNotFound {
+        /// The `--device` value as given (an index or part of a name).
+        selector: String,
+        /// The devices there are, comma-separated, for the user to choose from.
+        available: String,
+    },
     /// Validation was asked for but `VK_LAYER_KHRONOS_validation` is not installed.
     #[error(
         "the validation layer VK_LAYER_KHRONOS_validation is not installed; install it with \
@@ -64,10 +85,23 @@ pub enum Error {
          --samples 1 needs less; --cpu renders with the CPU reference, in host memory",
         bytes / (1 << 20)
     )]
-    OutOfDeviceMemory { what: String, bytes: u64, device: String },
+    OutOfDeviceMemory {
+        /// The allocation that failed, in words (its debug name, or "a 8000x8000 render
+        /// target with 4 samples").
+        what: String,
+        /// Its size in bytes (the message shows MiB).
+        bytes: u64,
+        /// The device's name.
+        device: String,
+    },
     /// A Vulkan call failed.
     #[error("{call} failed: {result}")]
-    Vulkan { call: &'static str, result: vk::Result },
+    Vulkan {
+        /// The Vulkan function that failed (`"vkCreateImage"`).
+        call: &'static str,
+        /// The `VkResult` it returned.
+        result: vk::Result,
+    },
 }
 
 impl Error {

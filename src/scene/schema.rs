@@ -1,6 +1,11 @@
 //! The scene file's schema, as serde sees it: every section and key, nothing checked beyond
 //! types. Unknown keys are errors (`deny_unknown_fields`): a typo must not be ignored.
 //! [`super::parse`] turns this into a checked [`super::Scene`].
+//!
+//! Each field is one TOML key of the same name; `None` means the key is absent and
+//! [`super::parse`] supplies the default stated here (the README's "Scene files" section is
+//! the annotated version). Colours and intensities ([`Rgb`]) are linear, per channel, `>= 0`;
+//! positions and directions are in world space, in scene units; angles are in degrees.
 
 use std::collections::BTreeMap;
 use std::fmt;
@@ -10,127 +15,215 @@ use serde::de::{self, Deserializer, SeqAccess, Visitor};
 
 use crate::camera::CameraSpec;
 
+/// A whole scene file, one field per top-level table.
 #[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawScene {
+    /// `[image]`: size, samples, background, colour encoding.
     pub image: Option<RawImage>,
     /// `[camera]`: its keys are [`crate::camera::CameraSpec`]'s.
     pub camera: Option<CameraSpec>,
+    /// `[shading]`: interpolation, specular model, viewer, faces, terms.
     pub shading: Option<RawShading>,
+    /// `[ambient]`: the global ambient intensity `I_La`.
     pub ambient: Option<RawAmbient>,
+    /// `[[lights]]`, summed in order. Absent: the default rig fixed to the camera
+    /// ([`super::default_lights`]); `lights = []`: no lights at all.
     pub lights: Option<Vec<RawLight>>,
+    /// `[materials.NAME]`, by the name an object's `material` key gives.
     #[serde(default)]
     pub materials: BTreeMap<String, RawMaterial>,
+    /// `[[objects]]`, one mesh each.
     #[serde(default)]
     pub objects: Vec<RawObject>,
     /// `[views]`, `[[sweep]]` and `[output]` belong to a job ([`crate::job::load()`]), which
     /// reads and checks them; a scene ignores them.
     pub views: Option<toml::Value>,
+    /// `[[sweep]]`: read by [`crate::job::load()`], ignored by a scene (see `views`).
     pub sweep: Option<toml::Value>,
+    /// `[output]`: read by [`crate::job::load()`], ignored by a scene (see `views`).
     pub output: Option<toml::Value>,
 }
 
+/// `[image]`: the output image.
 #[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawImage {
+    /// `width`, pixels, at least 1 and within the device's `maxImageDimension2D`; default 800.
     pub width: Option<u32>,
+    /// `height`, pixels, at least 1 and within the device's `maxImageDimension2D`; default 600.
     pub height: Option<u32>,
+    /// `samples`, multisample count per pixel: 1 (default) or 4.
     pub samples: Option<u32>,
+    /// `background`, linear RGBA (alpha 1 if three numbers are given); default
+    /// `[0.02, 0.02, 0.025, 1]`.
     pub background: Option<Rgba>,
+    /// `color`, how the colour output is encoded: `"srgb"` (default) or `"linear"`.
     pub color: Option<RawColorEncoding>,
 }
 
+/// `[image] color`: the colour output's encoding.
 #[derive(Debug, Clone, Copy, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum RawColorEncoding {
+    /// `"srgb"` (the default): shaded values are linear and the sRGB curve encodes them on
+    /// output.
     Srgb,
+    /// `"linear"`: shaded values are written as computed, as OpenGL 1.x did.
     Linear,
 }
 
+/// `[shading]`: how the shading equation is evaluated.
 #[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawShading {
+    /// `interpolation`: `"faceted"`, `"gouraud"` or `"phong"` (default).
     pub interpolation: Option<crate::shading::Interpolation>,
+    /// `specular`: `"blinn-phong"` (default) or `"phong"`.
     pub specular: Option<RawSpecular>,
+    /// `viewer`: `"local"` (default) or `"infinite"`.
     pub viewer: Option<RawViewer>,
+    /// `two_sided`: light back faces with the flipped normal; default `false`.
     pub two_sided: Option<bool>,
+    /// `cull`: `"none"` (default) or `"back"`.
     pub cull: Option<RawCull>,
+    /// `terms`: which of `"emissive"`, `"ambient"`, `"diffuse"`, `"specular"` are summed;
+    /// default all four, an unknown name is an error.
     pub terms: Option<Vec<String>>,
 }
 
+/// `[shading] specular`: the specular term's model.
 #[derive(Debug, Clone, Copy, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum RawSpecular {
+    /// `"blinn-phong"` (the default): `n·h`, with `h` the half vector of `l` and `v`.
     BlinnPhong,
+    /// `"phong"`: `r·v`, with `r` the reflection of `l` about `n`.
     Phong,
 }
 
+/// `[shading] viewer`: where the specular term takes the view direction from.
 #[derive(Debug, Clone, Copy, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum RawViewer {
+    /// `"local"` (the default): `v` points from each surface point to the eye.
     Local,
+    /// `"infinite"`: one `v` for the whole image, the camera's backward axis (OpenGL's
+    /// default, `GL_LIGHT_MODEL_LOCAL_VIEWER` false).
     Infinite,
 }
 
+/// `[shading] cull`: which faces are discarded before shading.
 #[derive(Debug, Clone, Copy, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum RawCull {
+    /// `"none"` (the default): both faces are drawn.
     None,
+    /// `"back"`: clockwise triangles (as seen) are discarded.
     Back,
 }
 
+/// `[ambient]`: the light that reaches every surface from no particular direction.
 #[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawAmbient {
+    /// `intensity`, `I_La`, multiplied by each material's `k_a`; default 0.2 (OpenGL's
+    /// `GL_LIGHT_MODEL_AMBIENT`).
     pub intensity: Option<Rgb>,
 }
 
+/// One `[[lights]]` entry. Which keys apply depends on `kind`; a key the kind has not
+/// (a `position` on a directional light, a `cutoff` off a spot) is an error.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawLight {
+    /// `kind` (required): `"directional"`, `"point"` or `"spot"`.
     pub kind: RawLightKind,
+    /// `direction`, world space, non-zero (normalised on load): the way a directional light's
+    /// rays travel, or a spot's cone axis. Required for those two kinds.
     pub direction: Option<[f32; 3]>,
+    /// `position`, world space: required for point and spot lights.
     pub position: Option<[f32; 3]>,
+    /// `intensity`: the default of both `diffuse` and `specular` (`I_d` and `I_s`); default 1.
     pub intensity: Option<Rgb>,
+    /// `ambient`, `I_a,j`, this light's contribution to the ambient term; default 0.
     pub ambient: Option<Rgb>,
+    /// `diffuse`, `I_d,j`; default `intensity`.
     pub diffuse: Option<Rgb>,
+    /// `specular`, `I_s,j`; default `intensity`.
     pub specular: Option<Rgb>,
+    /// `attenuation`, `[a, b, c]` of `1 / (a + b·d + c·d²)` with `d` the distance in scene
+    /// units; default `[1, 0, 0]`. Must be positive at every `d >= 0` (`a > 0`). A directional
+    /// light ignores it, with a warning.
     pub attenuation: Option<[f32; 3]>,
+    /// `cutoff`, the spot cone's half angle in degrees, `0..=90`; required on a spot, an error
+    /// on other kinds.
     pub cutoff: Option<f32>,
+    /// `exponent`, the spot's falloff `(cos angle)^exponent` inside the cone, `>= 0`; default 0
+    /// (a hard-edged cone). Spot lights only.
     pub exponent: Option<f32>,
 }
 
+/// `[[lights]] kind`.
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum RawLightKind {
+    /// `"directional"`: parallel rays along `direction`, no attenuation (a sun).
     Directional,
+    /// `"point"`: from `position` in every direction, attenuated by distance.
     Point,
+    /// `"spot"`: a point light limited to a cone about `direction` (`cutoff`, `exponent`).
     Spot,
 }
 
+/// One `[materials.NAME]` table: a preset, its coefficients overridden one by one, or the
+/// coefficients alone (starting from the default grey plastic).
 #[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawMaterial {
+    /// `preset`: `"metal"`, `"plastic"` or `"planet"` (the README's table of `k_a`, `k_d`,
+    /// `k_s`, `n_s`); absent: the default 0.8 grey plastic.
     pub preset: Option<String>,
+    /// `color`, the preset's base colour `c`; default 0.8 grey. Only with `preset`: without
+    /// one it is an error (give `diffuse`).
     pub color: Option<Rgb>,
+    /// `emissive`, `k_e`: overrides the preset's (0 in every preset).
     pub emissive: Option<Rgb>,
+    /// `ambient`, `k_a`: overrides the preset's.
     pub ambient: Option<Rgb>,
+    /// `diffuse`, `k_d`: overrides the preset's.
     pub diffuse: Option<Rgb>,
+    /// `specular`, `k_s`: overrides the preset's.
     pub specular: Option<Rgb>,
+    /// `shininess`, the specular exponent `n_s`, a finite number `>= 0`: overrides the preset's.
     pub shininess: Option<f32>,
     /// `"diffuse"`, `"emissive"` or `"ignore"`: [`crate::material::VertexColor`].
     pub vertex_color: Option<String>,
 }
 
+/// One `[[objects]]` entry: a mesh, its material and its placement in the world. The
+/// transform applies scale, then rotation, then translation.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawObject {
+    /// `mesh` (required): an OBJ, PLY or STL path relative to the scene file, or a built-in
+    /// mesh: `"sphere"`, `"plane"`, `"cube"`.
     pub mesh: String,
+    /// `material`: a name from `[materials]`, for every face. Absent: the OBJ's own MTL
+    /// materials, else the default grey plastic.
     pub material: Option<String>,
+    /// `translate`, world-space offset in scene units; default `[0, 0, 0]`.
     pub translate: Option<[f32; 3]>,
+    /// `rotate`, degrees about x, then y, then z; default `[0, 0, 0]`.
     pub rotate: Option<[f32; 3]>,
+    /// `scale`, a number (uniform) or `[x, y, z]`, each non-zero (negative mirrors, with the
+    /// triangles re-wound); default 1.
     pub scale: Option<Rgb>,
+    /// `crease_angle`, degrees in `0..=180`, for normals computed where the mesh has none:
+    /// faces meeting at a larger angle keep a hard edge; default 60.
     pub crease_angle: Option<f32>,
+    /// `weld`: merge bit-equal positions before computing normals (fixes the teapot's seams);
+    /// default `false`, always on for STL.
     pub weld: Option<bool>,
 }
 

@@ -86,7 +86,7 @@ pub enum Error {
         bytes / (1 << 20)
     )]
     OutOfDeviceMemory {
-        /// The allocation that failed, in words (its debug name, or "a 8000x8000 render
+        /// The allocation that failed, in words (its debug name, or "an 8000x8000 render
         /// target with 4 samples").
         what: String,
         /// Its size in bytes (the message shows MiB).

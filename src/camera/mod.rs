@@ -28,9 +28,15 @@ pub use views::{Orbit, UpAxis, View};
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Projection {
     /// Vertical field of view, degrees (0 < fov_y < 180); square pixels, centred.
-    Perspective { fov_y_degrees: f32 },
+    Perspective {
+        /// The full vertical angle, top to bottom of the image, in degrees.
+        fov_y_degrees: f32,
+    },
     /// Visible height in world units at every depth; width follows the aspect ratio.
-    Orthographic { height: f32 },
+    Orthographic {
+        /// The visible height, world units.
+        height: f32,
+    },
     /// A pinhole camera given by its intrinsics in pixels (OpenCV convention).
     Pinhole(Intrinsics),
 }
@@ -41,7 +47,15 @@ pub enum Projection {
 pub enum Pose {
     /// At `eye`, looking at `target`, `up` towards the top of the image (any vector not
     /// parallel to the viewing direction).
-    LookAt { eye: Vec3, target: Vec3, up: Vec3 },
+    LookAt {
+        /// The centre of projection, world space.
+        eye: Vec3,
+        /// A world-space point on the viewing axis, seen at the image centre (`!= eye`).
+        target: Vec3,
+        /// World-space direction towards the top of the image; need not be unit or
+        /// orthogonal to the view, only not parallel to it.
+        up: Vec3,
+    },
     /// OpenCV extrinsics `[R|t]`, rows of world → camera: `x_cam = R·x_world + t` with camera
     /// axes x right, y down, z forward. R is orthonormal with det +1 (see [`Camera::check`]).
     WorldToCamera([[f32; 4]; 3]),
@@ -49,7 +63,12 @@ pub enum Pose {
     /// orientation's columns right, up, back, and the eye. The view matrix is built from them
     /// as look-at builds it from its axes, so a look-at camera written this way (by
     /// [`Camera::camera_to_world_opengl`]) reads back to the same view matrix, bit for bit.
-    CameraToWorld { orientation: Mat3, eye: Vec3 },
+    CameraToWorld {
+        /// Columns: the camera's right, up and back axes, in world space (orthonormal, det +1).
+        orientation: Mat3,
+        /// The centre of projection, world space.
+        eye: Vec3,
+    },
 }
 
 impl Pose {
@@ -68,7 +87,9 @@ impl Pose {
 /// Where the camera is, what it sees, and how it projects it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Camera {
+    /// View space → clip space (Vulkan's: y down, z in 0..1).
     pub projection: Projection,
+    /// World space → view space.
     pub pose: Pose,
     /// Distance to the near plane (> 0).
     pub near: f32,

@@ -41,20 +41,28 @@ pub type KeyError = (&'static str, String);
 #[derive(Debug, Clone, Default, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CameraSpec {
+    /// `projection`: `"perspective"` (default) or `"orthographic"`; a pinhole camera is
+    /// chosen by `intrinsics` instead.
     pub projection: Option<ProjectionKind>,
+    /// `eye`, world space (look-at); default: the auto-framing's, from
+    /// [`views::FRAMING_DIRECTION`] at the framing distance.
     pub eye: Option<[f32; 3]>,
+    /// `target`, world space (look-at); default: the bounding sphere's centre.
     pub target: Option<[f32; 3]>,
+    /// `up`: a world vector (look-at only) or an axis name (`"+z"`); default +y.
     pub up: Option<Up>,
     /// Degrees, perspective only.
     pub fov_y: Option<f32>,
     /// World units, orthographic only.
     pub height: Option<f32>,
+    /// `intrinsics = { fx, fy, cx, cy }`, pixels of the `[image]` size: a pinhole projection.
     pub intrinsics: Option<Intrinsics>,
     /// OpenCV `[R|t]`, rows.
     #[serde(default, deserialize_with = "world_to_camera")]
     pub world_to_camera: Option<[[f32; 4]; 3]>,
     /// Camera → world, OpenGL / Blender axes (x right, y up, looking down −z), 4 rows.
     pub camera_to_world: Option<[[f32; 4]; 4]>,
+    /// `view`: a named view of the bounding sphere (`"front"`, `"iso"`, …).
     pub view: Option<View>,
     /// Degrees.
     pub azimuth: Option<f32>,
@@ -62,7 +70,10 @@ pub struct CameraSpec {
     pub elevation: Option<f32>,
     /// A factor of the framing distance (> 0).
     pub distance: Option<f32>,
+    /// Distance to the near plane along the view axis, world units (> 0); default: fitted to
+    /// the bounding sphere as seen from the eye.
     pub near: Option<f32>,
+    /// Distance to the far plane, world units (> `near`); default: fitted like `near`.
     pub far: Option<f32>,
 }
 
@@ -85,14 +96,18 @@ fn camera_to_world(m: [[f32; 4]; 4]) -> Result<Pose, KeyError> {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum ProjectionKind {
+    /// `"perspective"`: `fov_y` (or `intrinsics`, a pinhole).
     Perspective,
+    /// `"orthographic"`: `height`.
     Orthographic,
 }
 
 /// `up`: a vector (look-at only) or the name of a world axis.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Up {
+    /// `up = [x, y, z]`: any world direction not along the view; look-at cameras only.
     Vector([f32; 3]),
+    /// `up = "+z"`: a world axis, which also fixes the frame named views and orbits use.
     Axis(UpAxis),
 }
 

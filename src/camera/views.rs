@@ -52,23 +52,33 @@ pub const ISO_ELEVATION_DEGREES: f32 = 35.264_39;
 /// The world's up axis.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum UpAxis {
+    /// `"+y"`, the default.
     PlusY,
+    /// `"-y"`.
     MinusY,
+    /// `"+z"`, usual in STL and CAD files.
     PlusZ,
+    /// `"-z"`.
     MinusZ,
+    /// `"+x"`.
     PlusX,
+    /// `"-x"`.
     MinusX,
 }
 
 /// A right-handed frame of world directions: `right × up = front`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Frame {
+    /// Unit world direction that is the image's right in the `front` view.
     pub right: Vec3,
+    /// Unit world direction of the up axis.
     pub up: Vec3,
+    /// Unit world direction towards the viewer of the `front` view (the eye is on this side).
     pub front: Vec3,
 }
 
 impl UpAxis {
+    /// Every axis, in the order error messages list them.
     pub const ALL: [UpAxis; 6] =
         [UpAxis::PlusY, UpAxis::MinusY, UpAxis::PlusZ, UpAxis::MinusZ, UpAxis::PlusX, UpAxis::MinusX];
 
@@ -136,19 +146,28 @@ impl<'de> Deserialize<'de> for UpAxis {
 /// A named view of the bounding sphere (the table in the module's documentation).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum View {
+    /// `"front"`: azimuth 0, elevation 0, from +front.
     Front,
+    /// `"back"`: azimuth 180, from −front.
     Back,
+    /// `"left"`: azimuth −90, from −right.
     Left,
+    /// `"right"`: azimuth 90, from +right.
     Right,
+    /// `"top"`: elevation 90, from +up; the image's up is −front.
     Top,
+    /// `"bottom"`: elevation −90, from −up; the image's up is +front.
     Bottom,
+    /// `"iso"`: from `right + up + front` (azimuth 45, elevation [`ISO_ELEVATION_DEGREES`]).
     Iso,
 }
 
 impl View {
+    /// Every view, in the order error messages list them.
     pub const ALL: [View; 7] =
         [View::Front, View::Back, View::Left, View::Right, View::Top, View::Bottom, View::Iso];
 
+    /// The name a scene's `view` key and `--view` use (`"front"`).
     pub fn name(self) -> &'static str {
         match self {
             View::Front => "front",
@@ -210,6 +229,7 @@ impl<'de> Deserialize<'de> for View {
 /// A point on a sphere around the scene, degrees (see the module's documentation).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Orbit {
+    /// About the up axis from the front, counter-clockwise seen from above (right-handed).
     pub azimuth_degrees: f32,
     /// −90..=90.
     pub elevation_degrees: f32,

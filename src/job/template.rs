@@ -42,8 +42,13 @@ enum Part {
 /// A frame's value for one placeholder.
 #[derive(Debug, Clone, PartialEq)]
 pub enum TemplateValue {
+    /// An integer (the view index, a swept integer key): right-aligned, zero-paddable.
     Int(i64),
+    /// A float, printed in its shortest round-trip form (`0.25`, `1e-7`): right-aligned,
+    /// zero-paddable.
     Float(f64),
+    /// A string (a view name, `"phong"`): left-aligned, never zero-padded, made safe for a
+    /// file name (no `/`, control characters or all-dot values).
     Str(String),
 }
 
@@ -76,14 +81,36 @@ impl From<&str> for TemplateValue {
 /// What is wrong with a template; `at` is a 1-based character position in it.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum TemplateError {
+    /// A `{` with no `}` after it (or another `{` before it).
     #[error("`{{` at character {at} is never closed (write `{{{{` for a literal brace)")]
-    Unclosed { at: usize },
+    Unclosed {
+        /// Where the `{` is.
+        at: usize,
+    },
+    /// A single `}` outside a placeholder.
     #[error("`}}` at character {at} closes nothing (write `}}}}` for a literal brace)")]
-    UnmatchedClose { at: usize },
+    UnmatchedClose {
+        /// Where the `}` is.
+        at: usize,
+    },
+    /// A placeholder that is not `{name}`, `{name:W}` or `{name:0W}`.
     #[error("placeholder `{{{text}}}` at character {at}: {why}")]
-    Malformed { at: usize, text: String, why: &'static str },
+    Malformed {
+        /// Where its `{` is.
+        at: usize,
+        /// What is between the braces.
+        text: String,
+        /// What is wrong with it (a bad name character, a width over [`MAX_WIDTH`]).
+        why: &'static str,
+    },
+    /// A well-formed placeholder whose name the job does not know.
     #[error("unknown placeholder `{{{name}}}`; known: {}", known.join(", "))]
-    Unknown { name: String, known: Vec<String> },
+    Unknown {
+        /// The name as written.
+        name: String,
+        /// The names this job's frames have values for.
+        known: Vec<String>,
+    },
 }
 
 impl From<TemplateError> for InputError {

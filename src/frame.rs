@@ -18,6 +18,7 @@ pub enum PixelFormat {
 /// How to render, beyond what the scene says.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct RenderOptions {
+    /// The colour output's format: RGBA8 for PNG (the default), RGBA32F for EXR.
     pub format: PixelFormat,
     /// Also return the D32 depth buffer, window z in 0..1. Single-sample renders only: with
     /// more samples the render is an error, not a frame without depth (the `depth` pass,
@@ -36,13 +37,16 @@ impl Default for RenderOptions {
 /// Colour pixels, row 0 at the top.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Pixels {
+    /// [`PixelFormat::Rgba8`]: encoded as the scene's `color` says, straight alpha.
     Rgba8(RgbaImage),
+    /// [`PixelFormat::Rgba32Float`]: linear, unclamped, straight alpha.
     Rgba32F(Rgba32FImage),
 }
 
 /// The result of one render.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Frame {
+    /// The shaded image, always rendered, in [`RenderOptions::format`].
     pub color: Pixels,
     /// D32 depth values, row-major, row 0 at the top (when asked for and single-sampled).
     pub depth: Option<Vec<f32>>,
@@ -79,9 +83,13 @@ impl Pixels {
 /// tightly packed rows, row 0 at the top, RGBA8 or RGBA32F in native byte order.
 #[derive(Debug, Clone, Copy)]
 pub struct PixelView<'a> {
+    /// Pixels per row.
     pub width: u32,
+    /// Rows.
     pub height: u32,
+    /// 4 bytes a pixel (RGBA8) or 16 (RGBA32F).
     pub format: PixelFormat,
+    /// Exactly `width × height` pixels, no row padding.
     pub bytes: &'a [u8],
 }
 

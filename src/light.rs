@@ -7,11 +7,24 @@ use glam::Vec3;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum LightKind {
     /// Light from infinitely far away, travelling along the unit vector `direction`.
-    Directional { direction: Vec3 },
+    Directional {
+        /// Unit vector, world space: the way the light travels (from the light to the scene).
+        direction: Vec3,
+    },
     /// Light from `position` in all directions.
-    Point { position: Vec3 },
+    Point {
+        /// World space, scene units.
+        position: Vec3,
+    },
     /// Light from `position` in a cone about the unit axis `direction`.
-    Spot { position: Vec3, direction: Vec3, cone: SpotCone },
+    Spot {
+        /// The cone's apex, world space, scene units.
+        position: Vec3,
+        /// Unit vector, world space: the cone's axis, pointing away from the light.
+        direction: Vec3,
+        /// Its half angle and falloff exponent.
+        cone: SpotCone,
+    },
 }
 
 /// One light.
@@ -33,8 +46,11 @@ pub struct Light {
 /// The coefficients of `f_att = 1/(a + b·d + c·d²)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Attenuation {
+    /// Constant term, `> 0` (1 for no attenuation).
     pub a: f32,
+    /// Linear term, per scene unit of distance `d` from the light.
     pub b: f32,
+    /// Quadratic term, per scene unit squared.
     pub c: f32,
 }
 

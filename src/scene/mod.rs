@@ -29,8 +29,11 @@ pub const DEMO_TOML: &str = include_str!("demo.toml");
 /// Everything a renderer needs to draw one image.
 #[derive(Debug, Clone)]
 pub struct Scene {
+    /// Size, samples, background and colour encoding of the output.
     pub image: ImageSettings,
+    /// The view; [`Scene::set_camera`] changes it (and turns a camera-fixed light rig with it).
     pub camera: Camera,
+    /// Interpolation, specular model, viewer, faces and terms.
     pub shading: Shading,
     /// `I_La`, the global ambient intensity.
     pub ambient: Vec3,
@@ -40,6 +43,7 @@ pub struct Scene {
     pub light_rig: LightRig,
     /// Every material an object uses; [`Object::materials`] indexes this.
     pub materials: Vec<Material>,
+    /// Drawn in order; each places one mesh in the world.
     pub objects: Vec<Object>,
     /// Things that are not errors but that a user should hear about (an unresolved
     /// `usemtl`, a missing MTL file).
@@ -59,12 +63,15 @@ pub enum LightRig {
 /// The output image.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ImageSettings {
+    /// Pixels, at least 1.
     pub width: u32,
+    /// Pixels, at least 1.
     pub height: u32,
     /// 1 or 4 samples per pixel.
     pub samples: u32,
     /// Clear colour, linear RGBA (encoded like every other colour).
     pub background: Vec4,
+    /// How shaded values become 8-bit pixels (EXR output is always linear).
     pub color: ColorEncoding,
 }
 
@@ -100,7 +107,10 @@ pub enum ColorEncoding {
 /// One mesh placed in the world.
 #[derive(Debug, Clone)]
 pub struct Object {
+    /// Object-space geometry, shared between objects that load the same file with the same
+    /// options.
     pub mesh: Arc<Mesh>,
+    /// Object space → world space.
     pub transform: Transform,
     /// One entry per [`Mesh::groups`]: the index into [`Scene::materials`] it is drawn with.
     pub materials: Vec<usize>,
@@ -109,8 +119,11 @@ pub struct Object {
 /// Object → world: scale, then rotate about x, then y, then z (degrees), then translate.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Transform {
+    /// World-space offset, scene units, applied last.
     pub translate: Vec3,
+    /// Degrees about x, then y, then z (right-handed), applied after scale.
     pub rotate_degrees: Vec3,
+    /// Per-axis factor, non-zero; negative mirrors (triangles are then re-wound).
     pub scale: Vec3,
 }
 

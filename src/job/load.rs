@@ -37,9 +37,13 @@ pub struct JobSource {
     pub sweeps: Vec<(String, Vec<toml::Value>)>,
     /// Outputs over the file's `[output]`, each relative to the working directory.
     pub path: Option<String>,
+    /// `--manifest`: one JSON line per frame ([`Outputs::manifest`]).
     pub manifest: Option<PathBuf>,
+    /// `--transforms`: the frames' cameras as a nerfstudio `transforms.json`.
     pub transforms: Option<PathBuf>,
+    /// `--sheet`: a contact sheet of every frame.
     pub sheet: Option<PathBuf>,
+    /// `--animation`: an animated PNG of the frames in order.
     pub animation: Option<PathBuf>,
     /// Passes over the file's `[output] passes` (`--passes`).
     pub passes: Option<Passes>,
@@ -68,6 +72,7 @@ pub struct ViewsSpec {
 #[derive(Debug, Clone, Copy, Default, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct OrbitSpec {
+    /// How many views, spaced `360 / count` degrees apart (required, at least 1).
     pub count: usize,
     /// Degrees above the equator (default 0).
     pub elevation: Option<f32>,

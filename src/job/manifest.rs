@@ -27,6 +27,7 @@ pub struct ManifestLine {
     pub camera: serde_json::Value,
     /// Submit to pixels-ready on the host, and encoding plus writing, in milliseconds.
     pub render_ms: f64,
+    /// Encoding and writing its files, on an encoder thread, milliseconds.
     pub encode_ms: f64,
     /// Every file of the frame is written.
     pub complete: bool,

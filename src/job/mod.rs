@@ -37,6 +37,7 @@ pub struct Job {
     pub views: Vec<View>,
     /// In order; their values multiply.
     pub sweeps: Vec<Sweep>,
+    /// The files every frame writes, and the job-wide ones (manifest, sheet, animation).
     pub outputs: Outputs,
     /// `{mesh}` in templates: the input's file name without extension.
     pub mesh_name: String,
@@ -47,6 +48,7 @@ pub struct Job {
 pub struct View {
     /// For labels and `{name}`: `front`, `orbit 30°`, a transforms.json frame's file name.
     pub name: String,
+    /// The camera, already resolved against the scene.
     pub camera: Camera,
     /// An image size of its own (a transforms.json frame's `w`×`h`), else the scene's.
     pub size: Option<(u32, u32)>,
@@ -55,7 +57,9 @@ pub struct View {
 /// A scene value taken through a list of values.
 #[derive(Debug, Clone)]
 pub struct Sweep {
+    /// The scene value it sets (`materials.gold.shininess`).
     pub key: SceneKey,
+    /// Its values in order, as TOML values; each is checked like the scene file's own.
     pub values: Vec<toml::Value>,
     /// Where it was given, for messages: `scene.toml:14: sweep[0]`, `--sweep`.
     pub origin: String,
@@ -88,7 +92,9 @@ pub struct Outputs {
 /// One file a frame writes.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct FrameFile {
+    /// The output template filled in for this frame.
     pub path: String,
+    /// The format, from the path's extension.
     pub kind: OutputKind,
     /// The passes it holds.
     pub passes: Passes,
@@ -101,6 +107,7 @@ pub struct FrameFile {
 pub struct FrameSpec {
     /// Index in the whole job.
     pub index: usize,
+    /// Index into [`Job::views`].
     pub view: usize,
     /// Per sweep, the index of its value.
     pub values: Vec<usize>,

@@ -66,14 +66,36 @@ impl Default for RunOptions {
 /// What happens during a run, in order, on the thread that called [`run`].
 pub enum Event<'a> {
     /// Before the first frame: the frames this run renders, and those skipped as done.
-    Started { total: usize, skipped: usize },
+    Started {
+        /// The frames this run renders (this shard's, less those already done).
+        total: usize,
+        /// Frames skipped because a resumed run found them finished.
+        skipped: usize,
+    },
     /// A frame's pixels, before they are encoded (in memory, read in place from the GPU's
     /// readback buffer), and the whole frame for its other passes ([`RenderedFrame::pass`]).
-    Rendered { frame: &'a FrameSpec, scene: &'a Scene, pixels: PixelView<'a>, rendered: &'a RenderedFrame },
+    Rendered {
+        /// Which frame: its view and sweep values.
+        frame: &'a FrameSpec,
+        /// The scene as this frame drew it, sweeps and view applied.
+        scene: &'a Scene,
+        /// The colour pixels, borrowed in place; valid only during the event.
+        pixels: PixelView<'a>,
+        /// Everything the render produced, for the other passes.
+        rendered: &'a RenderedFrame,
+    },
     /// A frame is finished: its files are written and its manifest line appended.
-    Written { line: &'a ManifestLine },
+    Written {
+        /// What was written for it, as the manifest records it.
+        line: &'a ManifestLine,
+    },
     /// A frame failed.
-    Failed { frame: usize, error: &'a Error },
+    Failed {
+        /// The frame's index in the whole job ([`FrameSpec::index`]).
+        frame: usize,
+        /// Why.
+        error: &'a Error,
+    },
     /// Something the user should know that is not a failure (a sheet not made, say).
     Note(&'a str),
 }

@@ -48,12 +48,17 @@ pub const RIGID_TOLERANCE: f64 = 1e-4;
 pub struct TransformsView {
     /// As written in the file: relative to the file's directory.
     pub file_path: String,
+    /// Focal length along x, pixels (`fl_x`, or from `camera_angle_x`).
     pub fx: f64,
+    /// Focal length along y, pixels (`fl_y`, default `fl_x`).
     pub fy: f64,
     /// OpenCV convention: `(0, 0)` is the centre of the top-left pixel.
     pub cx: f64,
+    /// Principal point's row, pixels, same convention as `cx`.
     pub cy: f64,
+    /// `w`, pixels.
     pub width: u32,
+    /// `h`, pixels.
     pub height: u32,
     /// Camera to world, OpenGL axes (x right, y up, looking down −z), `[row][column]`.
     pub camera_to_world: [[f64; 4]; 4],
@@ -64,12 +69,14 @@ pub struct TransformsView {
     /// nerfstudio's optional `depth_file_path` (a `.npy` of the depth pass, scene units) and
     /// `mask_path` (a PNG of the mask pass), relative like `file_path`.
     pub depth_file_path: Option<String>,
+    /// nerfstudio's optional `mask_path`, relative like `file_path`.
     pub mask_path: Option<String>,
 }
 
 /// A transforms.json, read.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Transforms {
+    /// One per `frames` entry, in the file's order.
     pub views: Vec<TransformsView>,
     /// One line each, naming the file: what was read but cannot be honoured.
     pub warnings: Vec<String>,

@@ -101,10 +101,14 @@ pub enum PassAttachment {
     Normal = 2,
     /// `RGBA32UI`: object ID, material ID, covered samples.
     Ids = 3,
-    /// `RGBA32F` each: one term of the equation in rgb.
+    /// `RGBA32F` each: one term of the equation in rgb. This one holds
+    /// [`crate::passes::Pass::Emissive`].
     Emissive = 4,
+    /// `RGBA32F`: [`crate::passes::Pass::Ambient`] in rgb.
     Ambient = 5,
+    /// `RGBA32F`: [`crate::passes::Pass::Diffuse`] in rgb.
     Diffuse = 6,
+    /// `RGBA32F`: [`crate::passes::Pass::Specular`] in rgb.
     Specular = 7,
 }
 

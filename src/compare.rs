@@ -43,6 +43,7 @@ impl<'a> Masks<'a> {
 /// The distance between two frames.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Metrics {
+    /// Pixels looked at: every pixel of the frame, whatever its class.
     pub pixels: usize,
     /// Pixels covered in one image and not the other, inside the edge band.
     pub coverage_mismatch_in_band: usize,
@@ -230,7 +231,9 @@ pub fn compare(expected: &Frame, actual: &Frame, masks: &Masks) -> Metrics {
 /// and depth values whose bits differ (when both frames carry depth).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct ExactDiff {
+    /// Pixels whose RGBA differs in any bit.
     pub pixels: usize,
+    /// Depth values whose bits differ; 0 unless both frames carry depth.
     pub depth_values: usize,
 }
 
@@ -273,6 +276,7 @@ pub const DEPTH_TOLERANCE: f32 = 2e-4;
 /// How one pass of two frames differs.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PassDiff {
+    /// Which pass.
     pub pass: Pass,
     /// Values (channels) that are not bit-identical, anywhere.
     pub values: usize,

@@ -60,7 +60,9 @@ pub enum Pass {
 /// How a pass's values are stored.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum PassType {
+    /// 32-bit floats: geometry (position, normal, depth) and the shading terms.
     F32,
+    /// 32-bit unsigned integers: the ID passes.
     U32,
 }
 
@@ -288,16 +290,22 @@ impl FromIterator<Pass> for Passes {
 /// The values of one pass, row-major, row 0 at the top, [`Pass::channels`] per pixel.
 #[derive(Debug, Clone, PartialEq)]
 pub enum PassData {
+    /// The values of a [`PassType::F32`] pass.
     F32(Vec<f32>),
+    /// The values of a [`PassType::U32`] pass.
     U32(Vec<u32>),
 }
 
 /// One pass of a frame.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PassImage {
+    /// Which pass this is.
     pub pass: Pass,
+    /// Pixels per row, the frame's.
     pub width: u32,
+    /// Rows, the frame's.
     pub height: u32,
+    /// `width × height × pass.channels()` values of the pass's [`PassType`].
     pub data: PassData,
 }
 

@@ -36,10 +36,13 @@ const GLYPH: u32 = 8;
 /// The grid of a contact sheet.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct SheetLayout {
+    /// Panels across; frame `i` is in column `i % columns`.
     pub columns: u32,
+    /// Panels down, as many as the frames need.
     pub rows: u32,
     /// The frame's area of a panel; labels go below it.
     pub panel_width: u32,
+    /// The frame's area of a panel, pixels high, labels not included.
     pub panel_height: u32,
     /// Label lines below each panel (0: none).
     pub label_lines: u32,
@@ -123,6 +126,7 @@ impl ContactSheet {
         Ok(ContactSheet { layout, image: RgbaImage::from_pixel(width as u32, height as u32, BACKGROUND) })
     }
 
+    /// The grid it was made with.
     pub fn layout(&self) -> SheetLayout {
         self.layout
     }

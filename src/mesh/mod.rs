@@ -67,10 +67,16 @@ pub enum NormalSource {
     /// The file's `vn` lines.
     File,
     /// Computed: area-weighted face normals, split at edges sharper than the crease angle.
-    Computed { crease_angle_degrees: f32 },
+    Computed {
+        /// The crease angle they were computed with, degrees.
+        crease_angle_degrees: f32,
+    },
     /// Computed as [`NormalSource::Computed`], after merging equal positions ([`weld`]): an STL,
     /// or a mesh loaded with [`LoadOptions::weld`].
-    Welded { crease_angle_degrees: f32 },
+    Welded {
+        /// The crease angle they were computed with, degrees.
+        crease_angle_degrees: f32,
+    },
 }
 
 impl NormalSource {
@@ -151,6 +157,7 @@ impl LoadOptions {
 /// A loaded mesh file, and what was wrong with it that did not stop it loading.
 #[derive(Debug, Clone)]
 pub struct Loaded {
+    /// The mesh, indexed, with a normal per vertex and its material groups.
     pub mesh: Mesh,
     /// One line each: `file:line: message`.
     pub warnings: Vec<String>,

@@ -19,7 +19,7 @@
 //!
 //! Smoothing groups (OBJ `s`), where given, come before step 2: a corner sums only faces of
 //! its own face's group, and a face in no group (`s off`, `s 0`) only itself, so it is faceted
-//! ([`smooth_normals_in_groups`]).
+//! (`smooth_normals_in_groups`).
 //!
 //! A crease angle of 180° or more is fully smooth (one vertex per position); 0° splits wherever
 //! face normals differ by more than rounding (`COS_ROUNDING`); NaN behaves like 0°. The cost is
@@ -35,6 +35,7 @@ const COS_ROUNDING: f32 = 1e-6;
 /// An indexed triangle list with one normal per vertex.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Vertices {
+    /// One per output vertex; a position split at a crease appears once per side.
     pub positions: Vec<Vec3>,
     /// Unit length, one per position.
     pub normals: Vec<Vec3>,

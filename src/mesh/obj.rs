@@ -2,7 +2,7 @@
 //!
 //! Design decisions:
 //!
-//! - **tobj parses the file once** on the happy path ([`super::obj_fast`]): one model, one
+//! - **tobj parses the file once** on the happy path (`obj_fast`): one model, one
 //!   vertex per position/normal pair, polygons fanned here from tobj's face sizes. The scan in
 //!   this file runs only where tobj's output cannot settle the file — an error tobj reports (it
 //!   names the line tobj does not), a face of fewer than 3 corners, normals on some corners but
@@ -49,6 +49,7 @@ use crate::material::Material;
 /// A loaded OBJ, and what was wrong with it that did not stop it loading.
 #[derive(Debug, Clone)]
 pub struct LoadedObj {
+    /// The mesh, indexed, with a normal per vertex and its material groups.
     pub mesh: Mesh,
     /// One line each: `file:line: message`.
     pub warnings: Vec<String>,

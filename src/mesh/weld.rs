@@ -12,6 +12,7 @@ use glam::Vec3;
 /// for every input position the index of its merged one.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Welded {
+    /// Each distinct position once (bit-equal, `-0 == +0`), in order of first appearance.
     pub positions: Vec<Vec3>,
     /// `merged[i]` is the index in [`Welded::positions`] of input position `i`.
     pub merged: Vec<u32>,

@@ -26,9 +26,14 @@ pub struct Pipelines {
 /// What recording a frame needs of [`Pipelines`]: the pipeline, its render pass and layout,
 /// and (4 samples with geometry passes) the pick's pipeline and layout.
 pub struct Bound<'a> {
+    /// The shading pipeline for the frame's program, culling and pass set.
     pub pipeline: &'a Pipeline,
+    /// The render pass `pipeline` was built for.
     pub pass: &'a RenderPass,
+    /// The shading pipeline's layout, to bind its descriptor set with.
     pub layout: &'a PipelineLayout,
+    /// The pick pipeline and its layout, for 4-sample renders with geometry passes; `None`
+    /// otherwise.
     pub pick: Option<(&'a PickPipeline, &'a PipelineLayout)>,
 }
 

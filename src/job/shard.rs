@@ -7,7 +7,9 @@ use std::fmt;
 /// Shard `index` of `count`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Shard {
+    /// 0-based, `< count`: this shard renders frames `k` with `k mod count == index`.
     pub index: usize,
+    /// How many shards the job is split into, at least 1.
     pub count: usize,
 }
 

@@ -15,16 +15,22 @@ use crate::shader_defines::{BINDING_FRAME, BINDING_LIGHT_PRODUCTS, BINDING_LIGHT
 /// A byte range of a buffer.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Region {
+    /// Bytes from the buffer's start; a multiple of [`ViewRegions::ALIGN`] in a view buffer.
     pub offset: u64,
+    /// Bytes.
     pub size: u64,
 }
 
 /// Where each binding's data lies in the view buffer.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct ViewRegions {
+    /// The `Frame` uniform block (`FrameUniforms`), std140: `BINDING_FRAME`.
     pub frame: Region,
+    /// The lights in world space: `BINDING_LIGHTS`.
     pub lights: Region,
+    /// The materials' coefficients: `BINDING_MATERIALS`.
     pub materials: Region,
+    /// Each material's coefficients times each light's intensities: `BINDING_LIGHT_PRODUCTS`.
     pub light_products: Region,
 }
 

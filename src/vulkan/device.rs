@@ -24,6 +24,7 @@ pub struct Device {
     /// `vkQueueSubmit` needs the queue externally synchronised: submitters take this lock.
     queue_lock: Mutex<()>,
     pub(crate) queue_family: u32,
+    /// The physical device this was created on: its name, driver, limits.
     pub info: AdapterInfo,
     pub(crate) instance: Arc<Instance>,
 }

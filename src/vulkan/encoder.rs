@@ -22,7 +22,9 @@ use crate::gpu_types::VertexColor;
 /// Clear values of a render pass: the colour (linear RGBA) and the depth.
 #[derive(Debug, Clone, Copy)]
 pub struct Clear {
+    /// Linear RGBA, premultiplied when transparent ([`crate::scene::ImageSettings::clear_color`]).
     pub color: [f32; 4],
+    /// Window z, 0..1: 1.0 is the far plane.
     pub depth: f32,
 }
 

@@ -24,9 +24,13 @@ pub enum MemoryUse {
 /// A buffer to create.
 #[derive(Debug, Clone, Copy)]
 pub struct BufferDesc<'a> {
+    /// Debug name of the buffer and its allocation; also what an out-of-memory error names.
     pub name: &'a str,
+    /// Bytes the caller uses (the `VkBuffer` is at least 4, as Vulkan wants non-zero).
     pub size: u64,
+    /// What the GPU does with it (vertex, index, uniform, transfer source or destination).
     pub usage: vk::BufferUsageFlags,
+    /// Who reads and writes it, which picks the memory type.
     pub memory: MemoryUse,
 }
 
@@ -52,6 +56,7 @@ impl<'a> BufferDesc<'a> {
 pub struct Buffer {
     allocation: Option<Allocation>,
     pub(crate) raw: vk::Buffer,
+    /// [`BufferDesc::size`]: the bytes [`Buffer::mapped`] exposes, not the allocation's size.
     pub size: u64,
     device: Arc<Device>,
 }
@@ -134,12 +139,19 @@ impl Drop for Buffer {
 /// A 2D image to create, with one view of all of it.
 #[derive(Debug, Clone, Copy)]
 pub struct ImageDesc<'a> {
+    /// Debug name of the image and its memory; also what an out-of-memory error names.
     pub name: &'a str,
+    /// Texels.
     pub width: u32,
+    /// Texels.
     pub height: u32,
+    /// The texel format (an attachment format of [`crate::attachments`]).
     pub format: vk::Format,
+    /// Samples per texel, a `VkSampleCountFlagBits` value: 1 or 4.
     pub samples: u32,
+    /// What the image is used as (attachment, transfer source).
     pub usage: vk::ImageUsageFlags,
+    /// The aspect its view covers: colour or depth.
     pub aspect: vk::ImageAspectFlags,
     /// Linear tiling in host-visible memory, so that the host reads it in place (single-sample
     /// colour images in `GENERAL` layout only); else optimal tiling in device-local memory.
@@ -153,8 +165,11 @@ pub struct Image {
     host_layout: Option<vk::SubresourceLayout>,
     allocation: Option<Allocation>,
     pub(crate) raw: vk::Image,
+    /// As created ([`ImageDesc::format`]).
     pub format: vk::Format,
+    /// Texels, as created.
     pub width: u32,
+    /// Texels, as created.
     pub height: u32,
     device: Arc<Device>,
 }

@@ -26,6 +26,8 @@ pub struct PickPipeline {
 }
 
 impl PickPipeline {
+    /// Builds the pick pipeline for subpass 1 of `pass`, which must have one
+    /// ([`crate::vulkan::render_pass::RenderPassDesc::picks`]), with the pick `layout`.
     pub fn new(
         device: &Arc<Device>,
         layout: &PipelineLayout,

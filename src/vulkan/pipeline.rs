@@ -105,10 +105,13 @@ impl Drop for PipelineLayout {
 /// What varies between pipelines.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct PipelineDesc {
+    /// The shader pair: an interpolation mode's, or the unlit benchmark baseline.
     pub program: Program,
+    /// Which faces the rasterizer discards (counter-clockwise as seen is front).
     pub cull: Cull,
     /// The scene's options and light kinds, compiled in.
     pub constants: ShaderConstants,
+    /// The render pass it is compatible with: formats, samples, attachments.
     pub pass: RenderPassDesc,
 }
 
@@ -123,6 +126,7 @@ impl PipelineDesc {
 /// A graphics pipeline.
 pub struct Pipeline {
     pub(crate) raw: vk::Pipeline,
+    /// What it was built from; [`crate::renderer::pipelines::Pipelines`] keys its cache on it.
     pub desc: PipelineDesc,
     device: Arc<Device>,
 }

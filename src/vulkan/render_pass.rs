@@ -20,6 +20,7 @@ pub const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
 /// What the render pass renders into.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct RenderPassDesc {
+    /// The colour attachment's format: RGBA8 sRGB or UNORM, or RGBA32F.
     pub color_format: ColorFormat,
     /// 1 or 4.
     pub samples: u32,
@@ -39,6 +40,7 @@ pub struct RenderPassDesc {
 pub enum Role {
     /// The colour image drawn into (multisampled with 4 samples).
     Color,
+    /// The D32 depth image ([`DEPTH_FORMAT`]), with as many samples as colour.
     Depth,
     /// The single-sample colour image (4 samples).
     ColorResolve,
@@ -178,6 +180,7 @@ impl RenderPassDesc {
 /// A `VkRenderPass`.
 pub struct RenderPass {
     pub(crate) raw: vk::RenderPass,
+    /// What it was built from.
     pub desc: RenderPassDesc,
     device: Arc<Device>,
 }

@@ -16,8 +16,11 @@ use crate::error::{Result, vk_err};
 /// A target's size and format.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct TargetDesc {
+    /// Pixels.
     pub width: u32,
+    /// Pixels.
     pub height: u32,
+    /// The render pass it is drawn in, which fixes its attachments' formats and samples.
     pub pass: RenderPassDesc,
 }
 
@@ -27,6 +30,7 @@ pub struct RenderTarget {
     framebuffer: vk::Framebuffer,
     /// In the render pass's attachment order.
     images: Vec<(Role, Image)>,
+    /// What it was built from.
     pub desc: TargetDesc,
     device: Arc<Device>,
 }

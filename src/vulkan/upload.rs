@@ -12,8 +12,11 @@ use crate::error::Result;
 
 /// One buffer to create and fill.
 pub struct Upload<'a> {
+    /// Debug name of the buffer; also what an out-of-memory error names.
     pub name: &'a str,
+    /// The contents; the buffer is this long.
     pub bytes: &'a [u8],
+    /// What the GPU reads it as (vertex, index); transfer destination is added.
     pub usage: vk::BufferUsageFlags,
 }
 

@@ -135,8 +135,7 @@ fn corner_normals(
                     .map(|&(_, _, area)| area)
                     .sum()
             };
-            normals[c as usize] =
-                try_unit(sum).unwrap_or(if u_f == Vec3::ZERO { Vec3::Z } else { u_f });
+            normals[c as usize] = try_unit(sum).unwrap_or(if u_f == Vec3::ZERO { Vec3::Z } else { u_f });
         }
     }
     normals

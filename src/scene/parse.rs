@@ -221,7 +221,8 @@ impl Resolver<'_> {
         let (min, max) = EXTENTS;
         for (i, o) in scene.objects.iter().enumerate() {
             let m = o.transform.matrix();
-            let (center, radius) = crate::mesh::bounding_sphere(o.mesh.positions.iter().map(|&p| m.transform_point3(p)));
+            let (center, radius) =
+                crate::mesh::bounding_sphere(o.mesh.positions.iter().map(|&p| m.transform_point3(p)));
             let reach = center.length() + radius;
             if !(reach <= max) {
                 let reach = if reach.is_finite() { format!("{reach:.1e}") } else { "more than 1e38".into() };

@@ -41,7 +41,9 @@ impl Tier {
 /// and why.
 #[derive(Debug, Clone)]
 pub struct Selection {
+    /// How strictly the device is held.
     pub tier: Tier,
+    /// The driver behaviour the reference emulates for this device.
     pub profile: &'static Profile,
     /// In words, for the line that says which tier ran.
     pub reason: String,
@@ -87,14 +89,19 @@ pub fn select(adapter: &AdapterInfo) -> Selection {
 
 /// One scene rendered both ways, and how far apart the results are.
 pub struct Check {
+    /// The CPU reference's rendering.
     pub expected: Rendered,
+    /// The device's rendering.
     pub actual: Frame,
+    /// Coverage and colour metrics of the difference.
     pub metrics: Metrics,
+    /// Bit-level differences (the exact tier's gate).
     pub exact: ExactDiff,
     /// Largest depth difference outside the band (single-sample renders).
     pub max_depth_difference: Option<f32>,
     /// How each pass asked for (besides colour) differs.
     pub passes: Vec<PassDiff>,
+    /// The tier the check was judged by.
     pub tier: Tier,
     /// Every bound that failed, in words; empty when the check passed.
     pub failures: Vec<String>,

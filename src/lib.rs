@@ -54,6 +54,7 @@
 //! - **Outputs are written atomically** ([`output`]).
 
 #![deny(unsafe_op_in_unsafe_fn)]
+#![warn(missing_docs)]
 
 pub mod animation;
 pub mod attachments;

@@ -116,7 +116,9 @@ pub enum Viewer {
 /// Face culling.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Cull {
+    /// Both faces are drawn.
     None,
+    /// Faces seen from behind (clockwise in the image) are not drawn.
     Back,
 }
 

@@ -24,8 +24,11 @@ use crate::fmath::mad;
 /// `a(x, y) = a0 + dadx·x + dady·y`, with `a0` at the origin of llvmpipe's pixel grid.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Plane {
+    /// The value at pixel (0, 0), llvmpipe's plane origin.
     pub a0: f32,
+    /// Change per pixel in x.
     pub dadx: f32,
+    /// Change per pixel in y.
     pub dady: f32,
 }
 

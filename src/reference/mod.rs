@@ -70,7 +70,9 @@ use stages::{Layout, Uniforms, VertexOut};
 /// A per-pixel yes/no image, row 0 at the top.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Mask {
+    /// Image width in pixels.
     pub width: u32,
+    /// Image height in pixels.
     pub height: u32,
     /// Row-major.
     pub bits: Vec<bool>,
@@ -96,6 +98,7 @@ impl Mask {
 /// A reference render with what a comparison needs to know about it.
 #[derive(Debug, Clone)]
 pub struct Rendered {
+    /// The rendered image (and depth, when asked for).
     pub frame: Frame,
     /// Pixels where at least one sample was written by a triangle.
     pub coverage: Mask,

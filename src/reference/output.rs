@@ -20,7 +20,9 @@ use crate::fmath::{mad, rsqrt_approx};
 /// A value in the colour target, one sample.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Texel {
+    /// UNORM8 or sRGB8 bytes.
     U8([u8; 4]),
+    /// RGBA32F values.
     F32([f32; 4]),
 }
 

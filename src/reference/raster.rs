@@ -44,7 +44,9 @@ pub fn sample_positions(samples: u32) -> &'static [[f32; 2]] {
 /// (`get_viewport_xform`: `scale = 0.5·w`, `translate = 0.5·w + x`; depth `f − n`, `n`).
 #[derive(Debug, Clone, Copy)]
 pub struct Viewport {
+    /// Framebuffer width in pixels.
     pub width: u32,
+    /// Framebuffer height in pixels.
     pub height: u32,
     scale: [f32; 3],
     translate: [f32; 3],
@@ -79,9 +81,11 @@ impl Viewport {
 /// A vertex after the viewport transform (or made by the clipper).
 #[derive(Debug, Clone, Copy)]
 pub struct PostVertex {
+    /// Clip-space position.
     pub clip: Vec4,
     /// `(x, y, z, 1/w)` in framebuffer pixels.
     pub window: [f32; 4],
+    /// The vertex stage's outputs.
     pub varyings: Varyings,
 }
 
@@ -99,8 +103,11 @@ pub fn snap(x: f32, pixel_offset: f32) -> i32 {
 /// One edge function `E(X, Y) = c − dcdx·X + dcdy·Y` (snapped units); inside is `E > 0`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Edge {
+    /// `E` at the snapped origin (0, 0).
     pub c: i64,
+    /// `E` decreases by this per snapped unit of x.
     pub dcdx: i64,
+    /// `E` increases by this per snapped unit of y.
     pub dcdy: i64,
 }
 
@@ -128,9 +135,13 @@ impl Edge {
 /// An inclusive rectangle of pixels.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct PixelRect {
+    /// First column (inclusive).
     pub x0: i32,
+    /// First row (inclusive).
     pub y0: i32,
+    /// Last column (inclusive).
     pub x1: i32,
+    /// Last row (inclusive).
     pub y1: i32,
 }
 
@@ -150,8 +161,11 @@ impl PixelRect {
 /// What triangle setup needs to know about the pipeline.
 #[derive(Debug, Clone, Copy)]
 pub struct SetupState {
+    /// The viewport transform.
     pub viewport: Viewport,
+    /// Samples per pixel, 1 or 4.
     pub samples: u32,
+    /// Which faces are culled.
     pub cull: Cull,
     /// How many of the varyings, from the first, are `flat`: the provoking vertex's.
     pub flat: usize,
@@ -186,11 +200,13 @@ impl SetupState {
 pub struct Triangle {
     /// Unsnapped window positions (for the edge band).
     pub window_xy: [[f32; 2]; 3],
+    /// The three edge functions, in llvmpipe's vertex order.
     pub edges: [Edge; 3],
     /// Pixels that may be covered, already inside the framebuffer.
     pub bbox: PixelRect,
     /// `gl_FrontFacing`.
     pub front_facing: bool,
+    /// The plane equations of the varyings and depth.
     pub interpolants: Interpolants,
     /// Index of the draw (push constants, material) it belongs to.
     pub draw: u32,

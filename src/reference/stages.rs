@@ -88,7 +88,9 @@ pub type Varyings = [f32; VARYINGS];
 /// What the vertex stage hands on: `gl_Position` and the outputs.
 #[derive(Debug, Clone, Copy)]
 pub struct VertexOut {
+    /// Clip-space position (`gl_Position`).
     pub clip: Vec4,
+    /// The outputs the fragment stage reads, flat ones first.
     pub varyings: Varyings,
 }
 
@@ -113,6 +115,7 @@ pub struct Uniforms<'a> {
 /// What the fragment stage writes: the colour and, in the pass variants, the pass attachments.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FragmentOut {
+    /// The fragment's colour output, unclamped unless the scene clamps.
     pub color: Vec4,
     /// World position (geometry passes).
     pub position: Vec3,

@@ -12,9 +12,13 @@ use crate::error::{Error, Result};
 pub struct AdapterInfo {
     /// Position in the loader's list; what `--device N` selects.
     pub index: usize,
+    /// `deviceName`.
     pub name: String,
+    /// GPU (discrete, integrated, virtual) or CPU.
     pub device_type: vk::PhysicalDeviceType,
+    /// The Vulkan version the device supports (`VK_MAKE_API_VERSION`).
     pub api_version: u32,
+    /// The driver's own version number (vendor-encoded).
     pub driver_version: u32,
     /// `VkPhysicalDeviceDriverProperties::driverInfo` (e.g. "Mesa 22.3.6 (LLVM 15.0.6)"),
     /// empty on devices older than Vulkan 1.2.
@@ -25,13 +29,21 @@ pub struct AdapterInfo {
     /// `VkPhysicalDeviceDriverProperties::conformanceVersion`: the CTS version the driver
     /// passed, `[major, minor, subminor, patch]` (zeros where unknown).
     pub conformance_version: [u8; 4],
+    /// PCI vendor ID.
     pub vendor_id: u32,
+    /// The vendor's device ID.
     pub device_id: u32,
+    /// `pipelineCacheUUID`: a pipeline cache is valid only with the same one.
     pub pipeline_cache_uuid: [u8; 16],
+    /// `maxImageDimension2D`: the largest image side in pixels.
     pub max_image_dimension_2d: u32,
+    /// `maxFramebufferWidth`, `maxFramebufferHeight`.
     pub max_framebuffer: (u32, u32),
+    /// `framebufferColorSampleCounts`.
     pub color_sample_counts: vk::SampleCountFlags,
+    /// `framebufferDepthSampleCounts`.
     pub depth_sample_counts: vk::SampleCountFlags,
+    /// `subPixelPrecisionBits`: the rasteriser's snapping grid is 1/2^bits pixel.
     pub sub_pixel_precision_bits: u32,
     /// Size of the largest device-local heap, bytes.
     pub device_local_bytes: u64,

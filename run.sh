@@ -6,7 +6,7 @@
 #
 # "What is missing" is: Mesa's Vulkan drivers (lavapipe) and the Vulkan loader, the validation
 # layer (for the tests), shaderc's libraries (the shader compiler build.rs links: libshaderc-dev,
-# glslang-dev, spirv-tools), a C compiler, and a Rust toolchain at least as new as Cargo.toml's
+# glslang-dev, spirv-tools, and g++ to link them), a C compiler, and a Rust toolchain at least as new as Cargo.toml's
 # rust-version (through rustup, into ~/.cargo, if the one found is missing or older). Packages
 # come from apt, as root or through sudo; a user who already has them is never asked for root.
 # Without root, and with shaderc's `glslc` program installed, the shaders are compiled by glslc.
@@ -36,6 +36,8 @@ shaderc_packages() {
     have_file /usr/include/shaderc/shaderc.h || need+=(libshaderc-dev)
     have_file /usr/include/glslang/Public/ShaderLang.h || need+=(glslang-dev)
     have_file '/usr/lib/*-linux-gnu/libSPIRV-Tools.a' || need+=(spirv-tools)
+    # The crate's build (link-cplusplus) and glslang's C++ archives need a C++ compiler.
+    command -v c++ >/dev/null || need+=(g++)
     echo "${need[@]:-}"
 }
 

@@ -109,9 +109,18 @@ impl Drop for TempFile {
 
 /// Removes every temporary file this process has open, for a process that a signal ends.
 pub fn remove_live() {
-    for path in lock_live().drain(..) {
-        let _ = std::fs::remove_file(path);
-    }
+    remove_live_in(Path::new(""));
+}
+
+/// [`remove_live`] for the temporary files under `dir` only (all of them for `""`).
+fn remove_live_in(dir: &Path) {
+    lock_live().retain(|path| {
+        let remove = path.starts_with(dir);
+        if remove {
+            let _ = std::fs::remove_file(path);
+        }
+        !remove
+    });
 }
 
 fn lock_live() -> std::sync::MutexGuard<'static, Vec<PathBuf>> {
@@ -184,7 +193,8 @@ mod tests {
         let kept = TempFile::create(&dir.join("b.png")).unwrap();
         assert_eq!(entries(&dir).len(), 1);
         assert!(entries(&dir)[0].starts_with(PREFIX));
-        remove_live();
+        // As a signal would, but only this test's: other tests' writes run alongside.
+        remove_live_in(&dir);
         assert!(entries(&dir).is_empty(), "removed as a signal would");
         drop(kept);
     }

@@ -87,14 +87,13 @@ fn file_vertices(path: &Path, file: FileMesh, file_normals: &[Vec3], warnings: &
     let mut corner_normals = Vec::with_capacity(file.triangles.len() * 3);
     let mut bad = 0;
     for t in file.triangles {
-        let [p0, p1, p2] = t.map(|p| file.positions[p as usize]);
-        let face = normals::face_normal(p0, p1, p2).try_normalize().unwrap_or(Vec3::Z);
-        for &v in t {
-            corner_normals.push(file_normals[v as usize].try_normalize().unwrap_or_else(|| {
-                bad += 1;
-                face
-            }));
-        }
+        let corners = t.map(|p| file.positions[p as usize]);
+        normals::push_file_normals(
+            &mut corner_normals,
+            corners,
+            t.map(|v| file_normals[v as usize]),
+            &mut bad,
+        );
     }
     if bad > 0 {
         let name = file.normal_name;

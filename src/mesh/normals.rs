@@ -55,6 +55,23 @@ fn try_unit(v: Vec3) -> Option<Vec3> {
     (largest > 0.0 && largest.is_finite()).then(|| v / largest).and_then(Vec3::try_normalize)
 }
 
+/// Appends a triangle's three corner normals from the file's `normals`, each made unit; one
+/// that cannot be (zero, not finite) is replaced by the unit face normal and counted in `bad`.
+pub(crate) fn push_file_normals(
+    out: &mut Vec<Vec3>,
+    [p0, p1, p2]: [Vec3; 3],
+    normals: [Vec3; 3],
+    bad: &mut usize,
+) {
+    let face = try_unit(face_normal(p0, p1, p2)).unwrap_or(Vec3::Z);
+    out.extend(normals.map(|n| {
+        n.try_normalize().unwrap_or_else(|| {
+            *bad += 1;
+            face
+        })
+    }));
+}
+
 /// The unnormalised face normal `(p1 − p0) × (p2 − p0)`: front is counter-clockwise, and its
 /// length is twice the triangle's area.
 pub fn face_normal(p0: Vec3, p1: Vec3, p2: Vec3) -> Vec3 {

@@ -493,14 +493,13 @@ fn file_vertices(
     let mut corner_normals = Vec::with_capacity(scan.triangles.len() * 3);
     let mut bad = 0;
     for (t, n) in scan.triangles.iter().zip(&scan.triangle_normals) {
-        let [p0, p1, p2] = t.map(|p| positions[p as usize]);
-        let face = normals::face_normal(p0, p1, p2).try_normalize().unwrap_or(Vec3::Z);
-        for &vn in n {
-            corner_normals.push(file_normals[vn as usize].try_normalize().unwrap_or_else(|| {
-                bad += 1;
-                face
-            }));
-        }
+        let corners = t.map(|p| positions[p as usize]);
+        normals::push_file_normals(
+            &mut corner_normals,
+            corners,
+            n.map(|vn| file_normals[vn as usize]),
+            &mut bad,
+        );
     }
     if bad > 0 {
         let message =

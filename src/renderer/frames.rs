@@ -16,7 +16,7 @@ use ash::vk;
 
 use super::scene::SceneGeometry;
 use crate::attachments::{ColorFormat, DEPTH_BYTES, PassAttachment};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::frame::{Frame, PixelView};
 use crate::passes::{Attachments, Pass, PassImage, Passes, Viewpoint};
 use crate::view::ViewData;
@@ -99,7 +99,21 @@ impl FrameSlot {
     ) -> Result<()> {
         if self.target.as_ref().map(|t| t.desc) != Some(*desc) {
             self.target = None;
-            self.target = Some(RenderTarget::new(device, pass, desc, Some(pick_layout))?);
+            let target = RenderTarget::new(device, pass, desc, Some(pick_layout)).map_err(|e| match e {
+                // Name the frame, not only the attachment that did not fit.
+                Error::OutOfDeviceMemory { what, bytes, device } => Error::OutOfDeviceMemory {
+                    what: format!(
+                        "the {what} of a {}x{} frame with {} sample(s)",
+                        desc.width,
+                        desc.height,
+                        desc.pass.samples
+                    ),
+                    bytes,
+                    device,
+                },
+                e => e,
+            })?;
+            self.target = Some(target);
         }
         let pixels = u64::from(desc.width) * u64::from(desc.height);
         let color_bytes = pixels * desc.pass.color_format.bytes_per_pixel();

@@ -537,10 +537,18 @@ fn warn_unknown_materials(
     let mut warned = HashSet::new();
     for &(name, line) in &scan.usemtl {
         if !known.contains(name) && warned.insert(name) {
-            let message = format!("usemtl {name}: no such material in the mtllib files; its faces get none");
-            warnings.push(warning(path, Some(line), message));
+            warnings.push(warning(path, Some(line), unknown_material(name)));
         }
     }
+}
+
+/// The warning for `usemtl NAME` naming no material of the mtllib files, saying what its faces
+/// are drawn with instead.
+pub(super) fn unknown_material(name: &str) -> String {
+    format!(
+        "usemtl {name}: no such material in the mtllib files; its faces get the object's `material`, \
+         else the default grey plastic"
+    )
 }
 
 /// A warning, formatted like an [`InputError`].

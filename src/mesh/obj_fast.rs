@@ -158,8 +158,7 @@ fn materials(
     for (face, name, line) in &notes.usemtl {
         let material = by_name.get(name).copied();
         if material.is_none() && warned.insert(name.as_str()) {
-            let message = format!("usemtl {name}: no such material in the mtllib files; its faces get none");
-            warnings.push(assemble::warning(path, Some(*line), message));
+            warnings.push(assemble::warning(path, Some(*line), super::obj::unknown_material(name)));
         }
         per_name.push((*face, material.map_or(u32::MAX, |m| m as u32)));
     }

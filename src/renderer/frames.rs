@@ -104,9 +104,7 @@ impl FrameSlot {
                 Error::OutOfDeviceMemory { what, bytes, device } => Error::OutOfDeviceMemory {
                     what: format!(
                         "the {what} of a {}x{} frame with {} sample(s)",
-                        desc.width,
-                        desc.height,
-                        desc.pass.samples
+                        desc.width, desc.height, desc.pass.samples
                     ),
                     bytes,
                     device,

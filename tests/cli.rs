@@ -282,6 +282,16 @@ fn an_image_that_would_be_all_background_is_a_warning_and_with_strict_an_error()
 }
 
 #[test]
+fn a_cpu_render_larger_than_memory_is_refused_up_front() {
+    let dir = common::scratch("bad-cpu-memory");
+    fails(
+        &dir,
+        &["sphere", "--cpu", "--size", "100000x100000"],
+        &["--cpu: the CPU reference would need about", "MiB are available"],
+    );
+}
+
+#[test]
 fn compare_refuses_float_images() {
     let dir = common::scratch("bad-compare-exr");
     assert!(vkshade(&["render", "sphere", "--size", "16x16", "-o", "a.exr"], &dir).status.success());

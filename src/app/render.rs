@@ -414,6 +414,7 @@ fn render_cpu(job: &Job, start: Instant) -> Result<()> {
     job::run::make_output_dirs(job, &[0])?;
     let frame = job.frame(0);
     let scene = job.scene_for(&frame, &mut Default::default()).map_err(InputError::new)?;
+    check_host_memory(&scene, job.render_options().passes.len())?;
     let rendered = vkshade::reference::render(&scene, &job.render_options());
     let path = job.path_for(&frame).expect("render always has an output path");
     let files = job.files_for(&frame);
@@ -428,6 +429,48 @@ fn render_cpu(job: &Job, start: Instant) -> Result<()> {
         start.elapsed().as_secs_f64()
     );
     Ok(())
+}
+
+/// Refuses a `--cpu` render that would need more memory than the machine has available, as
+/// the device path refuses one above its memory, instead of an allocation abort (or the
+/// kernel's OOM killer) halfway.
+fn check_host_memory(scene: &vkshade::scene::Scene, passes: usize) -> Result<()> {
+    let Some(available) = available_memory() else { return Ok(()) };
+    let needed = cpu_reference_bytes(scene, passes);
+    // Headroom for what the estimate leaves out (meshes, encoders, the process itself).
+    if needed > available / 10 * 8 {
+        return Err(InputError::new(format!(
+            "the CPU reference would need about {} MiB for a {}x{} image with {} sample(s) of {} triangles, \
+             and {} MiB are available: a smaller --size or --samples 1, or render on the GPU (without --cpu)",
+            needed >> 20,
+            scene.image.width,
+            scene.image.height,
+            scene.image.samples,
+            scene.triangle_count(),
+            available >> 20
+        ))
+        .key("--cpu")
+        .into());
+    }
+    Ok(())
+}
+
+/// The CPU reference's memory, roughly: per sample a depth and a triangle index; per pixel the
+/// colour (as floats) and each pass; per triangle its three vertices' clip position and
+/// varyings.
+fn cpu_reference_bytes(scene: &vkshade::scene::Scene, passes: usize) -> u64 {
+    let pixels = u64::from(scene.image.width) * u64::from(scene.image.height);
+    let per_pixel = u64::from(scene.image.samples) * 8 + 16 + 16 * passes as u64;
+    let per_vertex = 16 + 4 * vkshade::reference::stages::VARYINGS as u64;
+    pixels * per_pixel + scene.triangle_count() as u64 * 3 * per_vertex
+}
+
+/// `MemAvailable` of /proc/meminfo, in bytes (Linux; elsewhere no check).
+fn available_memory() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024)
 }
 
 /// Names where an unsupported size came from.

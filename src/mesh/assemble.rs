@@ -84,24 +84,9 @@ fn computed_vertices(file: FileMesh, options: &LoadOptions) -> Vertices {
 /// One vertex per file vertex, with its normal normalised; a zero or non-finite normal takes
 /// the face's normal at each of its corners (a warning says how many).
 fn file_vertices(path: &Path, file: FileMesh, file_normals: &[Vec3], warnings: &mut Vec<String>) -> Vertices {
-    let mut corner_normals = Vec::with_capacity(file.triangles.len() * 3);
-    let mut bad = 0;
-    for t in file.triangles {
-        let corners = t.map(|p| file.positions[p as usize]);
-        normals::push_file_normals(
-            &mut corner_normals,
-            corners,
-            t.map(|v| file_normals[v as usize]),
-            &mut bad,
-        );
-    }
-    if bad > 0 {
-        let name = file.normal_name;
-        let message = format!(
-            "face corners with a zero or non-finite normal ({name}): {bad}; they use the face normal"
-        );
-        warnings.push(warning(path, None, message));
-    }
+    let corners = file.triangles.iter().map(|&t| (t, t));
+    let (corner_normals, bad) = normals::file_corner_normals(file.positions, file_normals, corners);
+    warnings.extend(normals::bad_normals_warning(path, file.normal_name, bad));
     let by_position = CornersByPosition::new(file.positions.len(), file.triangles);
     normals::weld(file.positions, &by_position, &corner_normals, |_, _| true)
 }

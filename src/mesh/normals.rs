@@ -55,21 +55,36 @@ fn try_unit(v: Vec3) -> Option<Vec3> {
     (largest > 0.0 && largest.is_finite()).then(|| v / largest).and_then(Vec3::try_normalize)
 }
 
-/// Appends a triangle's three corner normals from the file's `normals`, each made unit; one
-/// that cannot be (zero, not finite) is replaced by the unit face normal and counted in `bad`.
-pub(crate) fn push_file_normals(
-    out: &mut Vec<Vec3>,
-    [p0, p1, p2]: [Vec3; 3],
-    normals: [Vec3; 3],
-    bad: &mut usize,
-) {
-    let face = try_unit(face_normal(p0, p1, p2)).unwrap_or(Vec3::Z);
-    out.extend(normals.map(|n| {
-        n.try_normalize().unwrap_or_else(|| {
-            *bad += 1;
-            face
-        })
-    }));
+/// The corner normals of triangles whose normals the file gives: for each triangle, its
+/// position indices and its normal indices into `file_normals`. Each normal is made unit; one
+/// that cannot be (zero, not finite) is replaced by the unit face normal and counted, and the
+/// count is returned beside the normals (see [`bad_normals_warning`]).
+pub(crate) fn file_corner_normals(
+    positions: &[Vec3],
+    file_normals: &[Vec3],
+    triangles: impl ExactSizeIterator<Item = ([u32; 3], [u32; 3])>,
+) -> (Vec<Vec3>, usize) {
+    let mut out = Vec::with_capacity(triangles.len() * 3);
+    let mut bad = 0;
+    for (t, n) in triangles {
+        let [p0, p1, p2] = t.map(|p| positions[p as usize]);
+        let face = try_unit(face_normal(p0, p1, p2)).unwrap_or(Vec3::Z);
+        out.extend(n.map(|i| {
+            file_normals[i as usize].try_normalize().unwrap_or_else(|| {
+                bad += 1;
+                face
+            })
+        }));
+    }
+    (out, bad)
+}
+
+/// The warning for `bad` corners whose file normal (`name`: `vn`, PLY's `nx ny nz`) was
+/// unusable, if any.
+pub(crate) fn bad_normals_warning(path: &std::path::Path, name: &str, bad: usize) -> Option<String> {
+    let message =
+        format!("face corners with a zero or non-finite normal ({name}): {bad}; they use the face normal");
+    (bad > 0).then(|| super::assemble::warning(path, None, message))
 }
 
 /// The unnormalised face normal `(p1 − p0) × (p2 − p0)`: front is counter-clockwise, and its

@@ -40,6 +40,7 @@ use std::str::SplitWhitespace;
 
 use glam::Vec3;
 
+use super::assemble::warning;
 use super::mtl::load_library;
 use super::normals::{self, CornersByPosition, NO_SMOOTHING_GROUP, Vertices};
 use super::{MaterialGroup, Mesh, NormalSource};
@@ -490,22 +491,9 @@ fn file_vertices(
     file_normals: &[Vec3],
     warnings: &mut Vec<String>,
 ) -> Vertices {
-    let mut corner_normals = Vec::with_capacity(scan.triangles.len() * 3);
-    let mut bad = 0;
-    for (t, n) in scan.triangles.iter().zip(&scan.triangle_normals) {
-        let corners = t.map(|p| positions[p as usize]);
-        normals::push_file_normals(
-            &mut corner_normals,
-            corners,
-            n.map(|vn| file_normals[vn as usize]),
-            &mut bad,
-        );
-    }
-    if bad > 0 {
-        let message =
-            format!("face corners with a zero or non-finite normal (vn): {bad}; they use the face normal");
-        warnings.push(warning(path, None, message));
-    }
+    let corners = scan.triangles.iter().copied().zip(scan.triangle_normals.iter().copied());
+    let (corner_normals, bad) = normals::file_corner_normals(positions, file_normals, corners);
+    warnings.extend(normals::bad_normals_warning(path, "vn", bad));
     let by_position = CornersByPosition::new(positions.len(), &scan.triangles);
     let vn = scan.triangle_normals.as_flattened();
     normals::weld(positions, &by_position, &corner_normals, |a, b| vn[a] == vn[b])
@@ -549,15 +537,6 @@ pub(super) fn unknown_material(name: &str) -> String {
         "usemtl {name}: no such material in the mtllib files; its faces get the object's `material`, \
          else the default grey plastic"
     )
-}
-
-/// A warning, formatted like an [`InputError`].
-pub(super) fn warning(file: &Path, line: Option<usize>, message: String) -> String {
-    let e = InputError::new(message).in_file(file);
-    match line {
-        Some(line) => e.at(line, None).to_string(),
-        None => e.to_string(),
-    }
 }
 
 #[cfg(test)]

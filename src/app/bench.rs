@@ -11,6 +11,7 @@
 
 mod batch;
 mod files;
+mod soak;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -54,6 +55,21 @@ pub struct BenchArgs {
     /// view); 0 skips it.
     #[arg(long, default_value_t = 50)]
     pub batch_views: usize,
+    /// Instead of timing: the soak (resident set over `--soak-frames` frames in one renderer,
+    /// then `--soak-lifetimes` renderers created, used and dropped, at `--size`); a non-zero
+    /// exit when it grows by more than `--soak-max-growth` KiB after the warm-up.
+    #[arg(long)]
+    pub soak: bool,
+    /// Frames of the soak.
+    #[arg(long, default_value_t = 10_000, requires = "soak")]
+    pub soak_frames: usize,
+    /// Renderer lifetimes of the soak.
+    #[arg(long, default_value_t = 1_000, requires = "soak")]
+    pub soak_lifetimes: usize,
+    /// Allowed growth of the resident set in each soak phase after its warm-up (a tenth of it),
+    /// in KiB.
+    #[arg(long, default_value_t = 2048, requires = "soak")]
+    pub soak_max_growth: u64,
     #[command(flatten)]
     pub device: super::DeviceArgs,
 }
@@ -68,10 +84,18 @@ pub fn run(args: &BenchArgs) -> Result<()> {
 pub fn run_with(args: &BenchArgs, exe: &Path) -> Result<()> {
     let runs = args.runs.max(1);
     let desc = RendererDesc { pipeline_cache: CacheLocation::Off, ..args.device.renderer_desc() };
+    if args.soak {
+        let soak = soak::Soak {
+            frames: args.soak_frames,
+            lifetimes: args.soak_lifetimes,
+            max_growth_kib: args.soak_max_growth,
+        };
+        return soak::run(&soak, &desc, &Scene::from_mesh(&args.mesh, args.size.0, args.size.1)?);
+    }
+
     let scratch = std::env::temp_dir().join(format!("vkshade-bench-{}", std::process::id()));
     std::fs::create_dir_all(&scratch).map_err(|e| Error::io(&scratch, e))?;
     let (w, h) = args.size;
-
     let setup = median(runs, || Renderer::new(&desc).map(drop))?;
     let load = median(runs, || Scene::from_mesh(&args.mesh, w, h).map(drop))?;
     let mut scene = Scene::from_mesh(&args.mesh, w, h)?;

@@ -436,7 +436,7 @@ fn render_cpu(job: &Job, start: Instant) -> Result<()> {
 /// kernel's OOM killer) halfway.
 fn check_host_memory(scene: &vkshade::scene::Scene, passes: usize) -> Result<()> {
     let Some(available) = available_memory() else { return Ok(()) };
-    let needed = cpu_reference_bytes(scene, passes);
+    let needed = vkshade::reference::working_memory(scene, passes);
     // Headroom for what the estimate leaves out (meshes, encoders, the process itself).
     if needed > available / 10 * 8 {
         return Err(InputError::new(format!(
@@ -453,16 +453,6 @@ fn check_host_memory(scene: &vkshade::scene::Scene, passes: usize) -> Result<()>
         .into());
     }
     Ok(())
-}
-
-/// The CPU reference's memory, roughly: per sample a depth and a triangle index; per pixel the
-/// colour (as floats) and each pass; per triangle its three vertices' clip position and
-/// varyings.
-fn cpu_reference_bytes(scene: &vkshade::scene::Scene, passes: usize) -> u64 {
-    let pixels = u64::from(scene.image.width) * u64::from(scene.image.height);
-    let per_pixel = u64::from(scene.image.samples) * 8 + 16 + 16 * passes as u64;
-    let per_vertex = 16 + 4 * vkshade::reference::stages::VARYINGS as u64;
-    pixels * per_pixel + scene.triangle_count() as u64 * 3 * per_vertex
 }
 
 /// `MemAvailable` of /proc/meminfo, in bytes (Linux; elsewhere no check).

@@ -36,8 +36,10 @@
 //! say), and so does the reference (`fmath::DenormalsFlushed`) — visible only in
 //! the unclamped term passes, where a specular term of 1e-39 would otherwise survive.
 //!
-//! Work is split into 64×64-pixel tiles rendered in parallel (rayon); every tile sees the
-//! triangles in submission order, so the result does not depend on the thread count. The
+//! Work is split into 64×64-pixel tiles rendered in parallel (rayon), the triangles fed to them
+//! in batches of 262,144 (`BATCH`, so that memory is bounded by the image, not the scene); every
+//! tile sees the triangles in submission order, so the result does not depend on the thread
+//! count. The
 //! depth test only records which triangle is visible at each sample; the fragment stage then
 //! runs once per visible (pixel, triangle), which gives the same colours as shading every
 //! fragment that passes the test, because the shaders have no side effects.
@@ -129,6 +131,17 @@ pub fn render_with_masks_as(scene: &Scene, options: &RenderOptions, profile: &Pr
 }
 
 fn render_pipeline(scene: &Scene, options: &RenderOptions, profile: &Profile, with_band: bool) -> Rendered {
+    render_in_batches(scene, options, profile, with_band, BATCH)
+}
+
+/// [`render_pipeline`] with the back end fed `batch` triangles at a time (tests use small ones).
+fn render_in_batches(
+    scene: &Scene,
+    options: &RenderOptions,
+    profile: &Profile,
+    with_band: bool,
+    batch: usize,
+) -> Rendered {
     let image = &scene.image;
     let target = ColorFormat::new(options.format, image.color);
     let clamp = target.clamps();
@@ -153,19 +166,20 @@ fn render_pipeline(scene: &Scene, options: &RenderOptions, profile: &Profile, wi
         varyings: layout.total,
         groups,
     };
-    let (triangles, clipped) = geometry(&list, &uniforms, &state);
     let tiles = tiles::Raster {
         state: &state,
         uniforms: &uniforms,
         list: &list,
-        triangles: &triangles,
         target,
         background: image.clear_color(),
         with_band,
         // The passes' coverage, single-sample (as on the device).
         read_depth: (options.read_depth || groups != PassGroups::NONE) && image.samples == 1,
     };
-    let out = tiles.run();
+    let mut visibility = tiles.visibility();
+    let clipped =
+        geometry(&list, &uniforms, &state, batch, &mut |triangles| tiles.add(&mut visibility, triangles));
+    let out = tiles.finish(visibility);
     let attachments = Attachments {
         width: image.width,
         height: image.height,
@@ -197,6 +211,24 @@ fn render_pipeline(scene: &Scene, options: &RenderOptions, profile: &Profile, wi
 }
 
 /// A vertex after the vertex stage, the viewport transform and the clip test.
+/// About how many bytes [`render`] needs besides the scene itself, for a frame with
+/// `passes` pass images: per sample a depth and a triangle number; per pixel the colour and
+/// each pass, as floats; and the triangles held at once (those of one batch, 262,144, and
+/// those some sample still shows, at most one per sample), each with its set-up edges and
+/// plane equations and its vertices' outputs. Bounded by the image size, whatever the
+/// triangle count.
+pub fn working_memory(scene: &Scene, passes: usize) -> u64 {
+    let image = &scene.image;
+    let pixels = u64::from(image.width) * u64::from(image.height);
+    let samples = u64::from(image.samples);
+    let triangles = scene.triangle_count() as u64;
+    let held = triangles.min(BATCH as u64) + triangles.min(pixels * samples);
+    let per_triangle = std::mem::size_of::<Triangle>()
+        + 3 * std::mem::size_of::<f32>() * stages::VARYINGS
+        + 3 * std::mem::size_of::<ShadedVertex>();
+    pixels * (samples * 8 + 16 + 16 * passes as u64) + held * per_triangle as u64
+}
+
 #[derive(Debug, Clone, Copy)]
 struct ShadedVertex {
     post: PostVertex,
@@ -212,42 +244,69 @@ impl ShadedVertex {
     }
 }
 
-/// Vertex stage, primitive assembly, clipping and triangle setup of every draw, in order.
-/// Also says whether any triangle needed clipping.
-fn geometry(list: &DrawList, u: &Uniforms, state: &SetupState) -> (Vec<Triangle>, bool) {
+/// Triangles per batch (262,144): the back end gets the set-up triangles in batches of about this many,
+/// so that the reference holds one batch's vertex outputs and triangles at a time (plus those
+/// still visible from earlier batches, at most one per sample), not the whole scene's.
+const BATCH: usize = 1 << 18;
+
+/// The vertex stage, primitive assembly, clipping and triangle setup of every draw, in
+/// submission order, handed to `consume` in batches of at least `batch` triangles (the last
+/// one smaller) across draws; whether any triangle was clipped.
+fn geometry(
+    list: &DrawList,
+    u: &Uniforms,
+    state: &SetupState,
+    batch: usize,
+    consume: &mut dyn FnMut(&[Triangle]),
+) -> bool {
     let mut triangles = Vec::new();
     let any_clipped = AtomicBool::new(false);
     for (draw_index, d) in list.draws.iter().enumerate() {
-        let (vertices, corners) = vertex_stage(list, d, u, &state.viewport);
-        let assembled = corners.par_chunks_exact(3).flat_map_iter(|t| {
-            let _f = crate::fmath::DenormalsFlushed::new();
-            assemble(state, [&vertices[t[0]], &vertices[t[1]], &vertices[t[2]]], draw_index as u32)
-        });
-        triangles.par_extend(assembled.map(|(t, was_clipped)| {
-            if was_clipped {
-                any_clipped.store(true, Ordering::Relaxed);
+        for first in (0..d.count as usize).step_by(3 * batch) {
+            let corners_here = first..(first + 3 * batch).min(d.count as usize);
+            let (vertices, corners) = vertex_stage(list, d, corners_here, u, &state.viewport);
+            let assembled = corners.par_chunks_exact(3).flat_map_iter(|t| {
+                let _f = crate::fmath::DenormalsFlushed::new();
+                assemble(state, [&vertices[t[0]], &vertices[t[1]], &vertices[t[2]]], draw_index as u32)
+            });
+            triangles.par_extend(assembled.map(|(t, was_clipped)| {
+                if was_clipped {
+                    any_clipped.store(true, Ordering::Relaxed);
+                }
+                t
+            }));
+            if triangles.len() >= batch {
+                consume(&triangles);
+                // Cleared, not dropped: the next batch reuses the memory.
+                triangles.clear();
             }
-            t
-        }));
+        }
     }
-    (triangles, any_clipped.load(Ordering::Relaxed))
+    if !triangles.is_empty() {
+        consume(&triangles);
+    }
+    any_clipped.load(Ordering::Relaxed)
 }
 
-/// The vertex stage of draw `d`, once per vertex it reads, and the triangles' corners as
-/// indices into the result.
+/// The vertex stage of the corners `corners` (a range of triangles, counted from the draw's
+/// first index) of draw `d`, once per vertex they read, and their corners as indices into the
+/// result. A vertex's outputs do not depend on which others are shaded with it, so a draw
+/// shaded in parts gives the same bits as shaded whole.
 fn vertex_stage(
     list: &DrawList,
     d: &Draw,
+    corners: std::ops::Range<usize>,
     u: &Uniforms,
     viewport: &Viewport,
 ) -> (Vec<ShadedVertex>, Vec<usize>) {
     let geometry = &list.geometries[d.geometry];
-    let range = d.first as usize..(d.first + d.count) as usize;
+    let range = d.first as usize + corners.start..d.first as usize + corners.end;
     if list.interpolation == Interpolation::Faceted {
         // Lit once per triangle: its three vertices carry the same centroid, normal and
         // colour, so the vertex stage gives each of them the same colours.
-        let first = d.first as usize;
+        let first = range.start;
         let color = |i: usize| glam::Vec3::from_array(geometry.faceted_color(first + i));
+        let count = range.len();
         let vertices = geometry.faceted[range]
             .par_chunks_exact(3)
             .enumerate()
@@ -265,25 +324,33 @@ fn vertex_stage(
                 })
             })
             .collect();
-        return (vertices, (0..d.count as usize).collect());
+        return (vertices, (0..count).collect());
     }
     let indices = &geometry.indices[range];
-    let lo = *indices.iter().min().expect("draws are not empty") as usize;
-    let hi = *indices.iter().max().expect("draws are not empty") as usize;
     let stage = match list.interpolation {
         Interpolation::Gouraud => stages::gouraud_vertex,
         _ => stages::phong_vertex,
     };
-    let vertices = geometry.vertices[lo..=hi]
-        .par_iter()
-        .enumerate()
-        .map(|(i, v)| {
-            let _f = crate::fmath::DenormalsFlushed::new();
-            let color = glam::Vec3::from_array(geometry.color(lo + i));
-            ShadedVertex::new(stage(u, &d.push, v, color), viewport)
-        })
-        .collect();
-    (vertices, indices.iter().map(|&i| i as usize - lo).collect())
+    let shade = |i: usize| {
+        let _f = crate::fmath::DenormalsFlushed::new();
+        let color = glam::Vec3::from_array(geometry.color(i));
+        ShadedVertex::new(stage(u, &d.push, &geometry.vertices[i], color), viewport)
+    };
+    let lo = *indices.iter().min().expect("draws are not empty") as usize;
+    let hi = *indices.iter().max().expect("draws are not empty") as usize;
+    if hi - lo < 2 * indices.len() {
+        // The corners read a compact range (as meshes' do): shade all of it.
+        let vertices = (lo..=hi).into_par_iter().map(shade).collect();
+        return (vertices, indices.iter().map(|&i| i as usize - lo).collect());
+    }
+    // Scattered: shade the distinct vertices only, so that the work and memory stay those of
+    // the batch.
+    let mut distinct: Vec<u32> = indices.to_vec();
+    distinct.par_sort_unstable();
+    distinct.dedup();
+    let vertices = distinct.par_iter().map(|&i| shade(i as usize)).collect();
+    let slot = |i: &u32| distinct.binary_search(i).expect("every index is among the distinct ones");
+    (vertices, indices.iter().map(slot).collect())
 }
 
 /// The triangles one input triangle becomes, each with whether it is a piece of a clipped

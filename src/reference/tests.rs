@@ -205,3 +205,59 @@ fn every_mode_and_format_renders_something_plausible() {
         }
     }
 }
+
+#[test]
+fn triangles_fed_in_small_batches_give_the_same_images() {
+    // Batches of 7 triangles: the back end drops the triangles no sample shows after every
+    // batch and renumbers the rest, the vertex stage shades draws in parts and, for a draw whose
+    // indices are scattered, only its distinct vertices. Same bits in every mode, with MSAA,
+    // the passes and a clipped view, as the whole scene in one batch.
+    let mut scenes = vec![lit_scene()];
+    let mut clipped = lit_scene();
+    clipped.camera = Camera::look_at(
+        Projection::Perspective { fov_y_degrees: 60.0 },
+        Vec3::new(0.0, 0.0, 1.05),
+        Vec3::ZERO,
+        Vec3::Y,
+        0.1,
+        10.0,
+    );
+    scenes.push(clipped);
+    let mut scattered = lit_scene();
+    let mut mesh = (*scattered.objects[0].mesh).clone();
+    let n = mesh.positions.len() as u32;
+    // The same triangles, their vertices in a scattered order.
+    let order: Vec<u32> = (0..n).map(|i| (i * 7919) % n).collect();
+    let mut inverse = vec![0; n as usize];
+    for (new, &old) in order.iter().enumerate() {
+        inverse[old as usize] = new as u32;
+    }
+    mesh.positions = order.iter().map(|&o| mesh.positions[o as usize]).collect();
+    mesh.normals = order.iter().map(|&o| mesh.normals[o as usize]).collect();
+    mesh.indices = mesh.indices.iter().map(|&i| inverse[i as usize]).collect();
+    scattered.objects[0].mesh = Arc::new(mesh);
+    scenes.push(scattered);
+    let options = RenderOptions {
+        format: PixelFormat::Rgba32Float,
+        read_depth: false,
+        passes: crate::passes::Passes::all(),
+    };
+    for (k, base) in scenes.iter().enumerate() {
+        for interpolation in [Interpolation::Faceted, Interpolation::Gouraud, Interpolation::Phong] {
+            for samples in [1, 4] {
+                let mut s = base.clone();
+                s.shading.interpolation = interpolation;
+                s.image.samples = samples;
+                let whole = render_in_batches(&s, &options, &Profile::default(), true, BATCH);
+                let batched = render_in_batches(&s, &options, &Profile::default(), true, 7);
+                let what = format!("scene {k}, {interpolation:?}, {samples}x");
+                assert_eq!(whole.frame, batched.frame, "{what}");
+                assert_eq!(whole.coverage, batched.coverage, "{what}");
+                assert_eq!(whole.edge_band, batched.edge_band, "{what}");
+                assert_eq!(whole.clipped, batched.clipped, "{what}");
+                assert!(whole.coverage.count() > 1000, "{what}");
+                assert_eq!(whole.clipped, k == 1, "{what}: only the near view clips");
+            }
+        }
+    }
+}

@@ -1,6 +1,11 @@
 //! The per-pixel back end, tile by tile: coverage and depth test (a visibility buffer per
 //! sample), then the fragment stage once per visible (pixel, triangle), output conversion and
 //! the MSAA resolve. Tiles run in parallel; inside a tile, triangles go in submission order.
+//!
+//! Triangles come in batches ([`Raster::add`]); each is depth-tested into the tiles' buffers,
+//! which persist across batches, and then only the triangles still visible at some sample are
+//! kept (renumbered in order), so that what is held is bounded by the samples plus one batch,
+//! whatever the scene's size. The fragment stage runs once all are in ([`Raster::finish`]).
 
 use glam::Vec4;
 use image::{Rgba32FImage, RgbaImage};
@@ -26,7 +31,6 @@ pub(super) struct Raster<'a> {
     pub state: &'a SetupState,
     pub uniforms: &'a Uniforms<'a>,
     pub list: &'a DrawList,
-    pub triangles: &'a [Triangle],
     pub target: ColorFormat,
     pub background: Vec4,
     pub with_band: bool,
@@ -63,6 +67,16 @@ struct TileDepth {
     width: usize,
     depth: Vec<f32>,
     visible: Vec<u32>,
+    /// Pixels near an edge of any triangle so far (empty without the band).
+    band: Vec<bool>,
+}
+
+/// What the depth test has found so far: every tile's buffers, and the triangles visible at
+/// one sample or more (numbered as the tiles' `visible` entries number them).
+pub(super) struct Visibility {
+    tiles_x: i32,
+    tiles: Vec<TileDepth>,
+    triangles: Vec<Triangle>,
 }
 
 /// One tile's results, row-major inside the tile.
@@ -77,24 +91,49 @@ struct TileOut {
 }
 
 impl Raster<'_> {
-    pub fn run(&self) -> Output {
-        let (width, height) = (self.state.viewport.width, self.state.viewport.height);
-        let tiles_x = (width as i32 + TILE - 1) / TILE;
-        let tiles_y = (height as i32 + TILE - 1) / TILE;
-        let bins = self.bin(tiles_x, tiles_y);
-        let tiles: Vec<TileOut> = (0..tiles_x * tiles_y)
-            .into_par_iter()
+    /// Cleared buffers for every tile, no triangles.
+    pub fn visibility(&self) -> Visibility {
+        let (width, height) = (self.state.viewport.width as i32, self.state.viewport.height as i32);
+        let tiles_x = (width + TILE - 1) / TILE;
+        let tiles_y = (height + TILE - 1) / TILE;
+        let samples = self.state.samples as usize;
+        let tiles = (0..tiles_x * tiles_y)
             .map(|i| {
                 let (tx, ty) = (i % tiles_x, i / tiles_x);
                 let rect = PixelRect {
                     x0: tx * TILE,
                     y0: ty * TILE,
-                    x1: ((tx + 1) * TILE).min(width as i32) - 1,
-                    y1: ((ty + 1) * TILE).min(height as i32) - 1,
+                    x1: ((tx + 1) * TILE).min(width) - 1,
+                    y1: ((ty + 1) * TILE).min(height) - 1,
                 };
-                self.tile(rect, &bins[i as usize])
+                let tw = (rect.x1 - rect.x0 + 1) as usize;
+                let n = tw * (rect.y1 - rect.y0 + 1) as usize;
+                TileDepth {
+                    rect,
+                    width: tw,
+                    depth: vec![DEPTH_CLEAR; n * samples],
+                    visible: vec![NONE; n * samples],
+                    band: vec![false; if self.with_band { n } else { 0 }],
+                }
             })
             .collect();
+        Visibility { tiles_x, tiles, triangles: Vec::new() }
+    }
+
+    /// Depth-tests the next batch of triangles (in submission order) into every tile, then
+    /// keeps, of the triangles so far, those some sample shows.
+    pub fn add(&self, v: &mut Visibility, batch: &[Triangle]) {
+        let base = v.triangles.len();
+        let bins = self.bin(batch, base as u32, v.tiles_x, v.tiles.len() as i32 / v.tiles_x);
+        v.tiles.par_iter_mut().zip(bins).for_each(|(tile, bin)| self.test(tile, &bin, batch, base));
+        v.keep_visible(batch);
+    }
+
+    /// The fragment stage of every tile over what the depth test left, and the images.
+    pub fn finish(&self, v: Visibility) -> Output {
+        let (width, height) = (self.state.viewport.width, self.state.viewport.height);
+        let Visibility { tiles, triangles, .. } = v;
+        let tiles: Vec<TileOut> = tiles.into_par_iter().map(|tile| self.shade(tile, &triangles)).collect();
         self.assemble(width, height, &tiles)
     }
 
@@ -112,39 +151,45 @@ impl Raster<'_> {
         }
     }
 
-    /// Triangle indices per tile, in submission order.
-    fn bin(&self, tiles_x: i32, tiles_y: i32) -> Vec<Vec<u32>> {
+    /// The batch's triangles per tile, in submission order, numbered from `base`.
+    fn bin(&self, batch: &[Triangle], base: u32, tiles_x: i32, tiles_y: i32) -> Vec<Vec<u32>> {
         let mut bins = vec![Vec::new(); (tiles_x * tiles_y) as usize];
-        for (i, t) in self.triangles.iter().enumerate() {
+        for (i, t) in (base..).zip(batch) {
             let r = self.reach(t);
             for ty in r.y0 / TILE..=r.y1 / TILE {
                 for tx in r.x0 / TILE..=r.x1 / TILE {
-                    bins[(ty * tiles_x + tx) as usize].push(i as u32);
+                    bins[(ty * tiles_x + tx) as usize].push(i);
                 }
             }
         }
         bins
     }
 
-    fn tile(&self, rect: PixelRect, bin: &[u32]) -> TileOut {
+    /// Coverage and depth test of the binned triangles (numbered from `base`) of the batch over
+    /// one tile, and their edge band.
+    fn test(&self, tile: &mut TileDepth, bin: &[u32], batch: &[Triangle], base: usize) {
         // The rasterizer threads' FTZ and DAZ (see `fmath`).
         let _flushed = DenormalsFlushed::new();
-        let samples = self.state.samples as usize;
-        let tw = (rect.x1 - rect.x0 + 1) as usize;
-        let th = (rect.y1 - rect.y0 + 1) as usize;
-        let mut buffer = TileDepth {
-            rect,
-            width: tw,
-            depth: vec![DEPTH_CLEAR; tw * th * samples],
-            visible: vec![NONE; tw * th * samples],
-        };
+        let rect = tile.rect;
         for &ti in bin {
-            let t = &self.triangles[ti as usize];
+            let t = &batch[ti as usize - base];
             if let Some(r) = t.bbox.intersect(&rect) {
-                self.depth_test(t, ti, &r, &mut buffer);
+                self.depth_test(t, ti, &r, tile);
             }
         }
-        let TileDepth { depth, visible, .. } = buffer;
+        if self.with_band {
+            self.band(tile, bin.iter().map(|&ti| &batch[ti as usize - base]));
+        }
+    }
+
+    /// The fragment stage, output conversion and resolve of one tile.
+    fn shade(&self, tile: TileDepth, triangles: &[Triangle]) -> TileOut {
+        let _flushed = DenormalsFlushed::new();
+        let samples = self.state.samples as usize;
+        let rect = tile.rect;
+        let tw = (rect.x1 - rect.x0 + 1) as usize;
+        let th = (rect.y1 - rect.y0 + 1) as usize;
+        let TileDepth { depth, visible, band, .. } = tile;
         let clear = self.target.clear(self.background);
         let groups = self.state.groups;
         let with_passes = groups.geometry || groups.terms;
@@ -163,7 +208,7 @@ impl Raster<'_> {
                         (NONE, _) => (clear, None),
                         (id, Some((prev, texel, out))) if prev == id => (texel, Some(out)),
                         (id, _) => {
-                            let out = self.fragment(id, px, py);
+                            let out = self.fragment(&triangles[id as usize], px, py);
                             let texel = self.target.store(out.color);
                             last = Some((id, texel, out));
                             (texel, Some(out))
@@ -177,11 +222,10 @@ impl Raster<'_> {
                     self.target.resolve(&sample_texels)
                 });
                 if with_passes {
-                    passes.push(self.pass_texels(ids, &sample_outs));
+                    passes.push(self.pass_texels(ids, &sample_outs, triangles));
                 }
             }
         }
-        let band = if self.with_band { self.band(&rect, bin, tw, th) } else { Vec::new() };
         let depth = if self.read_depth { depth } else { Vec::new() };
         TileOut { rect, texels, depth, coverage, band, passes }
     }
@@ -190,7 +234,7 @@ impl Raster<'_> {
     /// The terms are resolved like a float colour target (zeros where no triangle is); the
     /// geometry comes from the first covered sample in sample order (`glsl/pick.frag`), its
     /// IDs' third channel counting the covered samples.
-    fn pass_texels(&self, ids: &[u32], outs: &[Option<FragmentOut>]) -> PassTexels {
+    fn pass_texels(&self, ids: &[u32], outs: &[Option<FragmentOut>], triangles: &[Triangle]) -> PassTexels {
         let mut texels = PassTexels::default();
         let groups = self.state.groups;
         if groups.terms {
@@ -209,7 +253,7 @@ impl Raster<'_> {
             let covered = ids.iter().filter(|&&id| id != NONE).count() as u32;
             if let Some(first) = ids.iter().position(|&id| id != NONE) {
                 let out = outs[first].expect("a covered sample has its fragment");
-                let push = &self.list.draws[self.triangles[ids[first] as usize].draw as usize].push;
+                let push = &self.list.draws[triangles[ids[first] as usize].draw as usize].push;
                 texels.position = out.position.extend(0.0).to_array();
                 texels.normal = out.normal.extend(0.0).to_array();
                 texels.ids = [push.object_id, push.material_id, covered, 0];
@@ -275,10 +319,9 @@ impl Raster<'_> {
         }
     }
 
-    /// The fragment stage of triangle `id` at pixel `(px, py)`: interpolated at the pixel
+    /// The fragment stage of triangle `t` at pixel `(px, py)`: interpolated at the pixel
     /// centre (1x: the integer grid point; 4x: a0 is at the corner, so +0.5).
-    fn fragment(&self, id: u32, px: i32, py: i32) -> FragmentOut {
-        let t = &self.triangles[id as usize];
+    fn fragment(&self, t: &Triangle, px: i32, py: i32) -> FragmentOut {
         let centre = if self.state.samples == 1 { 0.0 } else { 0.5 };
         let varyings = t.interpolants.varyings(px as f32 + centre, py as f32 + centre);
         match self.list.interpolation {
@@ -293,12 +336,11 @@ impl Raster<'_> {
 
     /// Pixels of the tile with a sample point (1x: the centre) within [`EDGE_BAND_PX`] of a
     /// triangle's edge.
-    fn band(&self, rect: &PixelRect, bin: &[u32], tw: usize, th: usize) -> Vec<bool> {
-        let mut band = vec![false; tw * th];
+    fn band<'t>(&self, tile: &mut TileDepth, triangles: impl Iterator<Item = &'t Triangle>) {
+        let (rect, tw) = (tile.rect, tile.width);
         let positions = sample_positions(self.state.samples);
-        for &ti in bin {
-            let t = &self.triangles[ti as usize];
-            let Some(r) = self.reach(t).intersect(rect) else { continue };
+        for t in triangles {
+            let Some(r) = self.reach(t).intersect(&rect) else { continue };
             let v = t.window_xy.map(|p| [p[0] as f64, p[1] as f64]);
             for py in r.y0..=r.y1 {
                 for px in r.x0..=r.x1 {
@@ -307,12 +349,11 @@ impl Raster<'_> {
                         (0..3).any(|i| segment_distance(c, v[i], v[(i + 1) % 3]) <= EDGE_BAND_PX)
                     });
                     if near {
-                        band[(py - rect.y0) as usize * tw + (px - rect.x0) as usize] = true;
+                        tile.band[(py - rect.y0) as usize * tw + (px - rect.x0) as usize] = true;
                     }
                 }
             }
         }
-        band
     }
 
     fn assemble(&self, width: u32, height: u32, tiles: &[TileOut]) -> Output {
@@ -366,6 +407,40 @@ impl Raster<'_> {
             _ => (RgbaImage::from_raw(width, height, u8s), None),
         };
         Output { color_u8, color_f32, depth, coverage, edge_band, position, normal, ids, terms }
+    }
+}
+
+impl Visibility {
+    /// Keeps, of the triangles held and those of `batch` (numbered after them), the ones some
+    /// sample shows, renumbered in order (so that the tiles' `visible` entries keep naming the
+    /// same triangles).
+    fn keep_visible(&mut self, batch: &[Triangle]) {
+        let held = self.triangles.len();
+        let mut used = vec![false; held + batch.len()];
+        for tile in &self.tiles {
+            for &id in tile.visible.iter().filter(|&&id| id != NONE) {
+                used[id as usize] = true;
+            }
+        }
+        let mut renumbered = vec![NONE; used.len()];
+        let mut next = 0;
+        for (new, &u) in renumbered.iter_mut().zip(&used) {
+            if u {
+                *new = next;
+                next += 1;
+            }
+        }
+        let mut i = 0;
+        self.triangles.retain(|_| {
+            i += 1;
+            used[i - 1]
+        });
+        self.triangles.extend(batch.iter().zip(&used[held..]).filter(|(_, u)| **u).map(|(t, _)| t.clone()));
+        self.tiles.par_iter_mut().for_each(|tile| {
+            for id in tile.visible.iter_mut().filter(|id| **id != NONE) {
+                *id = renumbered[*id as usize];
+            }
+        });
     }
 }
 

@@ -80,6 +80,7 @@ pub mod scene;
 pub(crate) mod shader_defines;
 pub mod shading;
 pub mod sheet;
+pub mod spectral;
 pub(crate) mod view;
 pub mod vulkan;
 

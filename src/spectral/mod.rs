@@ -41,6 +41,7 @@
 
 mod colorimetry;
 pub mod grid;
+mod metamers;
 mod spectrum;
 mod tables;
 #[cfg(test)]
@@ -52,6 +53,7 @@ pub use colorimetry::{
     srgb_encode, xyz_to_lab, xyz_to_linear_srgb,
 };
 pub use grid::{BINS, END_NM, START_NM, STEP_NM, spectrum_to_rgb, spectrum_to_xyz};
+pub use metamers::{Metamers, metamers};
 pub use spectrum::{
     BLACKBODY_KELVIN, Spectrum, colorchecker_names, emission_rgb, illuminant_names, product_rgb, product_xyz,
 };

@@ -206,6 +206,26 @@ fn upsampled_reflectances_are_reflectances() {
 }
 
 #[test]
+fn the_metamers_match_under_d65_and_differ_under_a_and_fl11() {
+    // Under D65 the metameric black adds nothing but f32 rounding: the same 8-bit sRGB, and a
+    // linear difference far below one LSB. Under A and FL11 the grey paint and its metamer are a
+    // ΔE00 of 12.3 and 14.4 apart (as displayed, D65 white); 10 leaves margin.
+    const MATCH_RGB: f32 = 1e-5;
+    const DIFFER_DE2000: f32 = 10.0;
+    let m = metamers();
+    assert!(m.metamer.samples().iter().all(|v| (0.05 - 1e-6..=0.95 + 1e-6).contains(v)));
+    let (p, q) = (product_rgb(&m.paint, &d65()), product_rgb(&m.metamer, &d65()));
+    assert!((p - q).abs().max_element() < MATCH_RGB, "{p} vs {q}");
+    assert_eq!(srgb8(p), srgb8(q));
+    for name in ["A", "FL11"] {
+        let light = Spectrum::illuminant(name).unwrap();
+        let (p, q) = (product_rgb(&m.paint, &light), product_rgb(&m.metamer, &light));
+        let de = delta_e_2000(lab(p), lab(q));
+        assert!(de > DIFFER_DE2000, "{name}: ΔE00 {de}");
+    }
+}
+
+#[test]
 fn bad_input_says_what_is_wrong() {
     use SpectrumError as E;
     assert_eq!(Spectrum::tabulated(&[[500.0, 1.0]]), Err(E::TooFewSamples { count: 1 }));

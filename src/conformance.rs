@@ -222,6 +222,7 @@ mod tests {
             color_sample_counts: vk::SampleCountFlags::TYPE_1,
             depth_sample_counts: vk::SampleCountFlags::TYPE_1,
             sub_pixel_precision_bits: 8,
+            max_storage_buffer_range: 1 << 27,
             device_local_bytes: 0,
             graphics_queue_family: Some(0),
             linear_pass_extent: None,

@@ -45,6 +45,27 @@ impl ViewData {
         }
     }
 
+    /// An error unless every storage binding fits the device's `maxStorageBufferRange`: the
+    /// light products grow as materials × lights (48 bytes each), which is where a scene with
+    /// many of both meets the limit (128 MiB on many GPUs).
+    pub fn check_fits(&self, device: &crate::vulkan::adapter::AdapterInfo) -> crate::error::Result<()> {
+        let limit = u64::from(device.max_storage_buffer_range);
+        let [_, lights, materials, products] = self.binding_bytes().map(|b| b.len() as u64);
+        if lights.max(materials).max(products) <= limit {
+            return Ok(());
+        }
+        let rows = self.materials.len();
+        let per_row = self.light_products.len().checked_div(rows).unwrap_or(0);
+        Err(crate::error::Error::Unsupported(format!(
+            "the scene's {rows} material row(s) × {per_row} light(s) need {} MiB of light products \
+             ({} bytes each), more than {}'s maxStorageBufferRange of {} MiB: use fewer lights or materials",
+            products.max(lights).max(materials) >> 20,
+            size_of::<crate::gpu_types::GpuLightProduct>(),
+            device.name,
+            limit >> 20
+        )))
+    }
+
     /// The bytes of the four bindings — frame, lights, materials, light products. A storage
     /// buffer cannot be empty, so an empty array (no lights, say) is one zeroed, unread element.
     pub fn binding_bytes(&self) -> [&[u8]; 4] {

@@ -458,6 +458,27 @@ fn size_above_the_devices_memory() {
 }
 
 #[test]
+fn light_products_above_the_devices_storage_buffer_range() {
+    // 150 materials × 20,000 lights × 48 bytes = 137 MiB of light products, over lavapipe's
+    // (and many GPUs') 128 MiB maxStorageBufferRange: vkshade's error, not the driver's.
+    let dir = common::scratch("bad-light-products");
+    let mut scene = String::from("[image]\nwidth = 16\nheight = 16\n");
+    for m in 0..150 {
+        scene +=
+            &format!("[[objects]]\nmesh = \"cube\"\nmaterial = \"m{m}\"\n[materials.m{m}]\ndiffuse = 0.5\n");
+    }
+    for i in 0..20_000 {
+        scene += &format!("[[lights]]\nkind = \"point\"\nposition = [{}, 3, 4]\nintensity = 0.001\n", i % 7);
+    }
+    std::fs::write(dir.join("many.toml"), scene).unwrap();
+    fails(
+        &dir,
+        &["many.toml"],
+        &["150 material row(s) × 20000 light(s)", "maxStorageBufferRange", "fewer lights"],
+    );
+}
+
+#[test]
 fn no_vulkan_loader() {
     let dir = common::scratch("bad-loader");
     let env = [("VKSHADE_VULKAN_LOADER", "/nonexistent/libvulkan.so.1")];

@@ -177,6 +177,7 @@ impl FrameSlot {
     pub fn write_view(&mut self, device: &Arc<Device>, view: &ViewData) -> Result<()> {
         let bytes = view.binding_bytes();
         let regions = ViewRegions::packed(bytes.map(|b| b.len() as u64));
+        view.check_fits(&device.info)?;
         let fits = self.view.as_ref().is_some_and(|(b, _)| b.size >= regions.total());
         if !fits {
             self.view = None;

@@ -45,6 +45,9 @@ pub struct AdapterInfo {
     pub depth_sample_counts: vk::SampleCountFlags,
     /// `subPixelPrecisionBits`: the rasteriser's snapping grid is 1/2^bits pixel.
     pub sub_pixel_precision_bits: u32,
+    /// `maxStorageBufferRange`: the most bytes one storage buffer binding (the lights, the
+    /// materials, the light products) can show a shader.
+    pub max_storage_buffer_range: u32,
     /// Size of the largest device-local heap, bytes.
     pub device_local_bytes: u64,
     /// A queue family with graphics support, if any.
@@ -106,6 +109,7 @@ impl AdapterInfo {
             color_sample_counts: limits.framebuffer_color_sample_counts,
             depth_sample_counts: limits.framebuffer_depth_sample_counts,
             sub_pixel_precision_bits: limits.sub_pixel_precision_bits,
+            max_storage_buffer_range: limits.max_storage_buffer_range,
             device_local_bytes,
             graphics_queue_family,
             linear_pass_extent: linear_pass_extent(instance, raw),

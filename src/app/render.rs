@@ -219,7 +219,18 @@ pub struct RunArgs {
 /// Runs `vkshade render`.
 pub fn run(args: &RenderArgs) -> Result<()> {
     let start = Instant::now();
-    let mut job = job::load(&source(args)?)?;
+    // The instance and device are made while the scene and its meshes load (most of a single
+    // image's time goes to these two; neither needs the other). A bad scene is still the
+    // error reported, whatever the device does.
+    let renderer = (!args.cpu).then(|| {
+        vkshade::vulkan::instance::keep_drivers_loaded();
+        let desc = args.device.renderer_desc();
+        std::thread::spawn(move || Renderer::new(&desc))
+    });
+    let loaded = source(args).and_then(|source| job::load(&source));
+    // Joined before anything returns: a process must not exit with a thread inside the driver.
+    let renderer = renderer.map(|r| r.join().expect("making a renderer does not panic"));
+    let mut job = loaded?;
     for w in &job.scene.warnings {
         eprintln!("warning: {w}");
     }
@@ -252,7 +263,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         }
         return render_cpu(&job, start);
     }
-    let mut renderer = Renderer::new(&args.device.renderer_desc())?;
+    let mut renderer = renderer.expect("made unless --cpu")?;
     let batch = job::load::is_batch(&job);
     if !batch {
         renderer.check_image(&job.scene.image, job.pixel_format()).map_err(|e| size_context(e, args))?;

@@ -40,8 +40,10 @@ const KEEP_DRIVERS_LOADED: &str = "VK_LOADER_DISABLE_DYNAMIC_LIBRARY_UNLOADING";
 /// them: renderers made on several threads at once crashed in `vkSetDebugUtilsObjectNameEXT`
 /// (gdb; 4 runs of 8 of `tests/passes.rs` in a Debian 13 root, none with the switch set). The
 /// loader's own switch turns the unloading off; it is set once, before vkshade first loads
-/// Vulkan, unless the user has set it.
-fn keep_drivers_loaded() {
+/// Vulkan, unless the user has set it. [`Instance::new`] calls it; a program that makes its
+/// first renderer on another thread while its main thread reads the environment calls it
+/// first, before it starts that thread (`vkshade render` does).
+pub fn keep_drivers_loaded() {
     static ONCE: std::sync::Once = std::sync::Once::new();
     ONCE.call_once(|| {
         if std::env::var_os(KEEP_DRIVERS_LOADED).is_none() {

@@ -8,7 +8,7 @@ use std::path::Path;
 use glam::Vec3;
 
 use super::normals::{self, CornersByPosition, Vertices};
-use super::weld::weld;
+use super::weld::{bits, weld};
 use super::{LoadOptions, MaterialGroup, Mesh, NormalSource};
 use crate::error::InputError;
 
@@ -68,17 +68,15 @@ fn computed_vertices(file: FileMesh, options: &LoadOptions) -> Vertices {
             file.triangles,
             crease,
             file.smoothing,
-            |_, _| true,
+            |_| (),
         );
     }
     let welded = weld(file.positions);
     let triangles = welded.triangles(file.triangles);
     let corner_sources = file.triangles.as_flattened();
-    // Merged positions keep different colours apart.
-    let same_colour = |a: usize, b: usize| {
-        file.colors.is_none_or(|c| c[corner_sources[a] as usize] == c[corner_sources[b] as usize])
-    };
-    normals::smooth_normals_in_groups(&welded.positions, &triangles, crease, file.smoothing, same_colour)
+    // Merged positions keep different colours apart (colours are finite: checked on load).
+    let colour = |c: usize| file.colors.map(|colors| bits(colors[corner_sources[c] as usize]));
+    normals::smooth_normals_in_groups(&welded.positions, &triangles, crease, file.smoothing, colour)
 }
 
 /// One vertex per file vertex, with its normal normalised; a zero or non-finite normal takes
@@ -88,7 +86,7 @@ fn file_vertices(path: &Path, file: FileMesh, file_normals: &[Vec3], warnings: &
     let (corner_normals, bad) = normals::file_corner_normals(file.positions, file_normals, corners);
     warnings.extend(normals::bad_normals_warning(path, file.normal_name, bad));
     let by_position = CornersByPosition::new(file.positions.len(), file.triangles);
-    normals::weld(file.positions, &by_position, &corner_normals, |_, _| true)
+    normals::weld(file.positions, &by_position, &corner_normals, |_| ())
 }
 
 /// The [`Mesh`] of `vertices`, checked.

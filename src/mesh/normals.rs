@@ -23,7 +23,10 @@
 //!
 //! A crease angle of 180° or more is fully smooth (one vertex per position); 0° splits wherever
 //! face normals differ by more than rounding (`COS_ROUNDING`); NaN behaves like 0°. The cost is
-//! linear in the corners plus, below 180°, the square of each position's valence.
+//! linear in the corners plus, below 180°, the square of each position's valence (step 2).
+
+use std::collections::HashMap;
+use std::hash::Hash;
 
 use glam::Vec3;
 
@@ -31,6 +34,11 @@ use glam::Vec3;
 /// normalised from different lengths, have a dot product below 1 by a few ulp (1e-6 is ~17 ulp
 /// of 1.0, about 0.08°), and a crease of 0° must not split a plane.
 const COS_ROUNDING: f32 = 1e-6;
+
+/// Positions with at most this many corners compare each corner with every vertex made there
+/// (step 4); above it, a hash map of the vertices finds the equal one. The meshes under
+/// `tests/data` have at most 40 corners at a position (the teapot's).
+const MAX_EXACT_VALENCE: usize = 128;
 
 /// An indexed triangle list with one normal per vertex.
 #[derive(Debug, Clone, PartialEq)]
@@ -97,9 +105,7 @@ pub fn face_normal(p0: Vec3, p1: Vec3, p2: Vec3) -> Vec3 {
 /// (see the module documentation). `triangles` index `positions`; out-of-range indices panic.
 /// Positions no triangle uses are dropped.
 pub fn smooth_normals(positions: &[Vec3], triangles: &[[u32; 3]], crease_angle_degrees: f32) -> Vertices {
-    let by_position = CornersByPosition::new(positions.len(), triangles);
-    let corner_normals = corner_normals(positions, triangles, &by_position, crease_angle_degrees, None);
-    weld(positions, &by_position, &corner_normals, |_, _| true)
+    smooth_normals_in_groups(positions, triangles, crease_angle_degrees, None, |_| ())
 }
 
 /// The smoothing group of a face that is in none (`s off` or `s 0`): it is faceted.
@@ -107,17 +113,17 @@ pub const NO_SMOOTHING_GROUP: u32 = 0;
 
 /// [`smooth_normals`] where faces share normals only within their smoothing group
 /// (`groups[t]` for triangle `t`; [`NO_SMOOTHING_GROUP`]: none, faceted), and corners at one
-/// position share a vertex only where `same_source(a, b)` holds for their corner numbers too.
-pub(crate) fn smooth_normals_in_groups(
+/// position share a vertex only where their `source` (of the corner number) is equal too.
+pub(crate) fn smooth_normals_in_groups<K: Eq + Hash>(
     positions: &[Vec3],
     triangles: &[[u32; 3]],
     crease_angle_degrees: f32,
     groups: Option<&[u32]>,
-    same_source: impl Fn(usize, usize) -> bool,
+    source: impl Fn(usize) -> K,
 ) -> Vertices {
     let by_position = CornersByPosition::new(positions.len(), triangles);
     let corner_normals = corner_normals(positions, triangles, &by_position, crease_angle_degrees, groups);
-    weld(positions, &by_position, &corner_normals, same_source)
+    weld_with(positions, &by_position, &corner_normals, source, MAX_EXACT_VALENCE)
 }
 
 /// The normal of every corner (3 per triangle), steps 2 and 3 of the algorithm.
@@ -213,13 +219,28 @@ impl CornersByPosition {
 }
 
 /// Gives every corner an output vertex (step 4). Corners at one position share a vertex when
-/// their normals are equal and `same_source(a, b)` holds for their corner numbers (the OBJ
-/// loader uses it to keep different `vn` indices apart). Vertices come out in position order.
-pub(crate) fn weld(
+/// their normals are equal and so are their `source`s (the OBJ loader's `vn` index keeps
+/// different `vn` apart, a welded mesh's colour different colours). Vertices come out in
+/// position order, and within a position in the order of their first corner.
+pub(crate) fn weld<K: Eq + Hash>(
     positions: &[Vec3],
     by_position: &CornersByPosition,
     corner_normals: &[Vec3],
-    same_source: impl Fn(usize, usize) -> bool,
+    source: impl Fn(usize) -> K,
+) -> Vertices {
+    weld_with(positions, by_position, corner_normals, source, MAX_EXACT_VALENCE)
+}
+
+/// [`weld`], comparing each corner with every vertex made so far at its position where it has
+/// at most `max_linear_valence` corners, else looking its (normal, source) up in a hash map:
+/// the same vertices, since both find the one vertex of equal normal and source if there is
+/// one (−0 and +0 are one key, as `==` takes them to be equal; normals are never NaN).
+fn weld_with<K: Eq + Hash>(
+    positions: &[Vec3],
+    by_position: &CornersByPosition,
+    corner_normals: &[Vec3],
+    source: impl Fn(usize) -> K,
+    max_linear_valence: usize,
 ) -> Vertices {
     let mut out = Vertices {
         positions: Vec::with_capacity(positions.len()),
@@ -230,21 +251,30 @@ pub(crate) fn weld(
     let mut vertex_corner: Vec<usize> = Vec::with_capacity(positions.len());
     for (p, &position) in positions.iter().enumerate().take(by_position.position_count()) {
         let first_here = vertex_corner.len();
-        for &c in by_position.at(p) {
+        let corners = by_position.at(p);
+        // Made afresh for each such position: clearing one map would cost its largest capacity.
+        let mut vertex_of: Option<HashMap<([u32; 3], K), u32>> =
+            (corners.len() > max_linear_valence).then(|| HashMap::with_capacity(corners.len()));
+        for &c in corners {
             let c = c as usize;
-            let found = vertex_corner[first_here..]
-                .iter()
-                .position(|&v| corner_normals[v] == corner_normals[c] && same_source(v, c));
-            let vertex = match found {
-                Some(i) => first_here + i,
-                None => {
-                    vertex_corner.push(c);
-                    out.positions.push(position);
-                    out.normals.push(corner_normals[c]);
-                    vertex_corner.len() - 1
-                }
+            let key = vertex_of.is_some().then(|| (super::weld::bits(corner_normals[c]), source(c)));
+            let found = match (&vertex_of, &key) {
+                (Some(vertex_of), Some(key)) => vertex_of.get(key).copied(),
+                _ => vertex_corner[first_here..]
+                    .iter()
+                    .position(|&v| corner_normals[v] == corner_normals[c] && source(v) == source(c))
+                    .map(|i| (first_here + i) as u32),
             };
-            out.indices[c] = vertex as u32;
+            out.indices[c] = found.unwrap_or_else(|| {
+                vertex_corner.push(c);
+                out.positions.push(position);
+                out.normals.push(corner_normals[c]);
+                let vertex = (vertex_corner.len() - 1) as u32;
+                if let (Some(vertex_of), Some(key)) = (&mut vertex_of, key) {
+                    vertex_of.insert(key, vertex);
+                }
+                vertex
+            });
         }
     }
     out
@@ -357,5 +387,24 @@ mod tests {
         assert_eq!(mesh.triangle_count(), 12946);
         let smooth = super::super::obj::load_obj(path.as_ref(), 180.0).unwrap().mesh;
         assert_eq!(smooth.positions.len(), file_positions);
+    }
+
+    #[test]
+    fn a_hashed_weld_makes_the_same_vertices_as_the_linear_one() {
+        // A fan of 400 triangles about position 0, with corner normals of three kinds (−0 among
+        // them) and sources of five.
+        let positions: Vec<Vec3> = (0..402).map(|i| Vec3::new(i as f32, (i * i) as f32, 0.0)).collect();
+        let triangles: Vec<[u32; 3]> = (1..401).map(|i| [0, i, i + 1]).collect();
+        let by_position = CornersByPosition::new(positions.len(), &triangles);
+        let normals: Vec<Vec3> = (0..3 * triangles.len())
+            .map(|c| [Vec3::Z, Vec3::new(-0.0, 0.0, 1.0), Vec3::X][c % 7 % 3])
+            .collect();
+        let source = |c: usize| c % 5;
+        let linear = weld_with(&positions, &by_position, &normals, source, usize::MAX);
+        let hashed = weld_with(&positions, &by_position, &normals, source, 0);
+        assert_eq!(linear, hashed);
+        let bits =
+            |v: &Vertices| v.normals.iter().map(|n| n.to_array().map(f32::to_bits)).collect::<Vec<_>>();
+        assert_eq!(bits(&linear), bits(&hashed), "the first corner's normal, −0 or +0, is kept");
     }
 }

@@ -25,14 +25,19 @@ impl Welded {
     }
 }
 
+/// The bits of `v`'s components, `-0.0` taken as `0.0`: a hash key under which two vectors
+/// without NaN are one exactly where `==` says they are equal.
+pub(crate) fn bits(v: Vec3) -> [u32; 3] {
+    v.to_array().map(|c| if c == 0.0 { 0 } else { c.to_bits() })
+}
+
 /// Merges bit-equal positions (`-0.0` and `0.0` are one).
 pub fn weld(positions: &[Vec3]) -> Welded {
-    let key = |p: Vec3| p.to_array().map(|c| if c == 0.0 { 0 } else { c.to_bits() });
     let mut first: HashMap<[u32; 3], u32> = HashMap::with_capacity(positions.len());
     let mut out = Welded { positions: Vec::new(), merged: Vec::with_capacity(positions.len()) };
     for &p in positions {
         let next = out.positions.len() as u32;
-        let index = *first.entry(key(p)).or_insert(next);
+        let index = *first.entry(bits(p)).or_insert(next);
         if index == next {
             out.positions.push(p);
         }

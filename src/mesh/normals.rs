@@ -22,22 +22,40 @@
 //! (`smooth_normals_in_groups`).
 //!
 //! A crease angle of 180° or more is fully smooth (one vertex per position); 0° splits wherever
-//! face normals differ by more than rounding (`COS_ROUNDING`); NaN behaves like 0°. The cost is
-//! linear in the corners plus, below 180°, the square of each position's valence (step 2).
+//! face normals differ by more than rounding (`COS_ROUNDING`); NaN behaves like 0°.
+//!
+//! **Cost, and positions of high valence.** Step 2 as written tests every pair of faces around
+//! a position, valence² tests, and step 4 compares each corner with every vertex made at its
+//! position. Both are done so where a position has at most `MAX_EXACT_VALENCE` (128) corners:
+//! at most 128 tests per corner, and every mesh under `tests/data` has at most 40. At a
+//! position of more corners, step 4 finds equal normals through a hash map (the same vertices,
+//! in the same order), and step 2 (`high_valence`) gives each corner, per smoothing group, the
+//! exact path's sum where it can prove which faces pass — all of them for a plane (a
+//! fan-triangulated polygon, a disc) or a gently curved cap, few faces near the corner's
+//! normal, or groups of normals well apart (+Z and −Z) — and otherwise a trilinear
+//! interpolation of exact sums at grid directions around its normal, about a quarter of the
+//! crease's chord apart (close where many normals spread, as at a cone's tip; a blend where a
+//! dense group of normals lies about the crease angle away). The work there is bounded per
+//! corner, so the whole costs O(corners log corners) at any valence (the log: sorts into
+//! triangle order); a 100,000-corner polygon takes milliseconds, where it took 20 s.
 
 use std::collections::HashMap;
 use std::hash::Hash;
 
 use glam::Vec3;
 
+mod high_valence;
+
 /// Slack in the crease test `u_f · u_g ≥ cos crease`: the unit normals of two coplanar faces,
 /// normalised from different lengths, have a dot product below 1 by a few ulp (1e-6 is ~17 ulp
 /// of 1.0, about 0.08°), and a crease of 0° must not split a plane.
 const COS_ROUNDING: f32 = 1e-6;
 
-/// Positions with at most this many corners compare each corner with every vertex made there
-/// (step 4); above it, a hash map of the vertices finds the equal one. The meshes under
-/// `tests/data` have at most 40 corners at a position (the teapot's).
+/// Positions with at most this many corners get the exact crease test between every pair of
+/// their faces; above it, `high_valence`. The meshes under `tests/data` have at most 40 (the
+/// teapot's), the built-in sphere's poles 64 (its normals are not computed, but an exported UV
+/// sphere's are): twice that, so that ordinary meshes keep the exact normals, at a cost of at
+/// most this many crease tests per corner.
 const MAX_EXACT_VALENCE: usize = 128;
 
 /// An indexed triangle list with one normal per vertex.
@@ -122,61 +140,108 @@ pub(crate) fn smooth_normals_in_groups<K: Eq + Hash>(
     source: impl Fn(usize) -> K,
 ) -> Vertices {
     let by_position = CornersByPosition::new(positions.len(), triangles);
-    let corner_normals = corner_normals(positions, triangles, &by_position, crease_angle_degrees, groups);
+    let corner_normals =
+        corner_normals(positions, triangles, &by_position, crease_angle_degrees, groups, MAX_EXACT_VALENCE);
     weld_with(positions, &by_position, &corner_normals, source, MAX_EXACT_VALENCE)
 }
 
-/// The normal of every corner (3 per triangle), steps 2 and 3 of the algorithm.
+/// The crease test as the exact path evaluates it.
+#[derive(Debug, Clone, Copy)]
+struct Crease {
+    /// 180° or more: every face around a position counts.
+    smooth_all: bool,
+    /// `cos crease − COS_ROUNDING`; NaN for a NaN crease, so that no other face counts.
+    cos: f32,
+}
+
+impl Crease {
+    fn new(degrees: f32) -> Self {
+        Crease { smooth_all: degrees >= 180.0, cos: degrees.to_radians().cos() - COS_ROUNDING }
+    }
+}
+
+/// A face around the current position, as both paths read it.
+#[derive(Debug, Clone, Copy)]
+struct AroundFace {
+    face: usize,
+    /// Zero for a degenerate face.
+    unit: Vec3,
+    area: Vec3,
+}
+
+/// The normal of every corner (3 per triangle), steps 2 and 3 of the algorithm: exactly at
+/// positions of at most `max_exact_valence` corners, through [`high_valence`] above.
 fn corner_normals(
     positions: &[Vec3],
     triangles: &[[u32; 3]],
     by_position: &CornersByPosition,
     crease_degrees: f32,
     groups: Option<&[u32]>,
+    max_exact_valence: usize,
 ) -> Vec<Vec3> {
     let area_normals: Vec<Vec3> = triangles
         .iter()
         .map(|t| face_normal(positions[t[0] as usize], positions[t[1] as usize], positions[t[2] as usize]))
         .collect();
     let unit_normals: Vec<Vec3> = area_normals.iter().map(|&n| try_unit(n).unwrap_or(Vec3::ZERO)).collect();
-    let smooth_all = crease_degrees >= 180.0;
-    let cos_crease = crease_degrees.to_radians().cos() - COS_ROUNDING;
+    let crease = Crease::new(crease_degrees);
     let mut normals = vec![Vec3::Z; area_normals.len() * 3];
-    // (face, unit normal, area normal) of each corner at the current position: copied once so
-    // that the valence² loop below reads contiguous memory. Reused, not reallocated.
-    let mut around: Vec<(usize, Vec3, Vec3)> = Vec::new();
+    // The faces of the corners at the current position: copied once so that the valence² loop
+    // reads contiguous memory. Reused, not reallocated.
+    let mut around: Vec<AroundFace> = Vec::new();
     for p in 0..by_position.position_count() {
         let corners = by_position.at(p);
         around.clear();
-        around.extend(corners.iter().map(|&c| c as usize / 3).map(|f| (f, unit_normals[f], area_normals[f])));
-        let sum_all = around.iter().map(|&(_, _, area)| area).sum::<Vec3>();
-        for (&c, &(f, u_f, area_f)) in corners.iter().zip(&around) {
-            let sum = if let Some(groups) = groups {
-                let group = groups[f];
-                let shares = |g: usize, u_g: Vec3| {
-                    g == f
-                        || group != NO_SMOOTHING_GROUP
-                            && groups[g] == group
-                            && (smooth_all || u_f == Vec3::ZERO || u_f.dot(u_g) >= cos_crease)
-                };
-                if group == NO_SMOOTHING_GROUP {
-                    area_f
-                } else {
-                    around.iter().filter(|&&(g, u_g, _)| shares(g, u_g)).map(|&(_, _, area)| area).sum()
-                }
-            } else if smooth_all || u_f == Vec3::ZERO {
-                sum_all
-            } else {
-                around
-                    .iter()
-                    .filter(|&&(g, u_g, _)| g == f || u_f.dot(u_g) >= cos_crease)
-                    .map(|&(_, _, area)| area)
-                    .sum()
-            };
-            normals[c as usize] = try_unit(sum).unwrap_or(if u_f == Vec3::ZERO { Vec3::Z } else { u_f });
+        around.extend(corners.iter().map(|&c| c as usize / 3).map(|face| AroundFace {
+            face,
+            unit: unit_normals[face],
+            area: area_normals[face],
+        }));
+        if corners.len() <= max_exact_valence {
+            exact_at(corners, &around, groups, crease, &mut normals);
+        } else {
+            high_valence::corner_normals_at(corners, &around, groups, crease, &mut normals);
         }
     }
     normals
+}
+
+/// Step 2 at one position, for each corner over every face around it: valence² crease tests.
+fn exact_at(
+    corners: &[u32],
+    around: &[AroundFace],
+    groups: Option<&[u32]>,
+    crease: Crease,
+    normals: &mut [Vec3],
+) {
+    let Crease { smooth_all, cos: cos_crease } = crease;
+    let sum_all = around.iter().map(|g| g.area).sum::<Vec3>();
+    for (&c, &AroundFace { face: f, unit: u_f, area: area_f }) in corners.iter().zip(around) {
+        let sum = if let Some(groups) = groups {
+            let group = groups[f];
+            let shares = |g: usize, u_g: Vec3| {
+                g == f
+                    || group != NO_SMOOTHING_GROUP
+                        && groups[g] == group
+                        && (smooth_all || u_f == Vec3::ZERO || u_f.dot(u_g) >= cos_crease)
+            };
+            if group == NO_SMOOTHING_GROUP {
+                area_f
+            } else {
+                around.iter().filter(|g| shares(g.face, g.unit)).map(|g| g.area).sum()
+            }
+        } else if smooth_all || u_f == Vec3::ZERO {
+            sum_all
+        } else {
+            around.iter().filter(|g| g.face == f || u_f.dot(g.unit) >= cos_crease).map(|g| g.area).sum()
+        };
+        normals[c as usize] = corner_normal(sum, u_f);
+    }
+}
+
+/// Step 3: the corner's normal from its sum, with the fallbacks (`u_f`, else +Z).
+fn corner_normal(sum: Vec3, u_f: Vec3) -> Vec3 {
+    try_unit(sum).unwrap_or(if u_f == Vec3::ZERO { Vec3::Z } else { u_f })
 }
 
 /// The corners (3 per triangle, numbered `3 * triangle + k`) around each position, as a

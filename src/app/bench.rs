@@ -7,10 +7,12 @@
 //! time to make the pass images from its readback), the CPU reference rendering the
 //! same frame, PNG encode, and the whole `vkshade render` command as a child process; then a
 //! batch of orbit views written as PNGs by one job and by one process per view ([`batch`]);
-//! then every pass of a made-up frame written as EXR, `.npy` and PNG ([`files`]).
+//! then every pass of a made-up frame written as EXR, `.npy` and PNG ([`files`]); then the
+//! computed normals of meshes with one position of very high valence ([`normals`]).
 
 mod batch;
 mod files;
+mod normals;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -160,6 +162,10 @@ pub fn run_with(args: &BenchArgs, exe: &Path) -> Result<()> {
     }
     println!("file writes (synthetic passes, encode + atomic write):");
     for (what, time) in files::file_writes(w, h, runs, &scratch)? {
+        println!("  {what:<38}{}", ms(time));
+    }
+    println!("computed normals (crease 60°, one position of very high valence):");
+    for (what, time) in normals::normals_times(runs)? {
         println!("  {what:<38}{}", ms(time));
     }
     let _ = std::fs::remove_dir_all(&scratch);

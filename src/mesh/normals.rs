@@ -22,15 +22,41 @@
 //! (`smooth_normals_in_groups`).
 //!
 //! A crease angle of 180° or more is fully smooth (one vertex per position); 0° splits wherever
-//! face normals differ by more than rounding (`COS_ROUNDING`); NaN behaves like 0°. The cost is
-//! linear in the corners plus, below 180°, the square of each position's valence.
+//! face normals differ by more than rounding (`COS_ROUNDING`); NaN behaves like 0°.
+//!
+//! **Cost, and positions of high valence.** Step 2 as written tests every pair of faces around
+//! a position, valence² tests, and step 4 compares each corner with every vertex made at its
+//! position. Both are done so where a position has at most `MAX_EXACT_VALENCE` (128) corners:
+//! at most 128 tests per corner, and every mesh under `tests/data` has at most 40. At a
+//! position of more corners, step 4 finds equal normals through a hash map (the same vertices,
+//! in the same order), and step 2 (`high_valence`) gives each corner, per smoothing group, the
+//! exact path's sum where it can prove which faces pass — all of them for a plane (a
+//! fan-triangulated polygon, a disc) or a gently curved cap, few faces near the corner's
+//! normal, or groups of normals well apart (+Z and −Z) — and otherwise a trilinear
+//! interpolation of exact sums at grid directions around its normal, about a quarter of the
+//! crease's chord apart (close where many normals spread, as at a cone's tip; a blend where a
+//! dense group of normals lies about the crease angle away). The work there is bounded per
+//! corner, so the whole costs O(corners log corners) at any valence (the log: sorts into
+//! triangle order); a 100,000-corner polygon takes milliseconds, where it took 20 s.
+
+use std::collections::HashMap;
+use std::hash::Hash;
 
 use glam::Vec3;
+
+mod high_valence;
 
 /// Slack in the crease test `u_f · u_g ≥ cos crease`: the unit normals of two coplanar faces,
 /// normalised from different lengths, have a dot product below 1 by a few ulp (1e-6 is ~17 ulp
 /// of 1.0, about 0.08°), and a crease of 0° must not split a plane.
 const COS_ROUNDING: f32 = 1e-6;
+
+/// Positions with at most this many corners get the exact crease test between every pair of
+/// their faces; above it, `high_valence`. The meshes under `tests/data` have at most 40 (the
+/// teapot's), the built-in sphere's poles 64 (its normals are not computed, but an exported UV
+/// sphere's are): twice that, so that ordinary meshes keep the exact normals, at a cost of at
+/// most this many crease tests per corner.
+const MAX_EXACT_VALENCE: usize = 128;
 
 /// An indexed triangle list with one normal per vertex.
 #[derive(Debug, Clone, PartialEq)]
@@ -97,9 +123,7 @@ pub fn face_normal(p0: Vec3, p1: Vec3, p2: Vec3) -> Vec3 {
 /// (see the module documentation). `triangles` index `positions`; out-of-range indices panic.
 /// Positions no triangle uses are dropped.
 pub fn smooth_normals(positions: &[Vec3], triangles: &[[u32; 3]], crease_angle_degrees: f32) -> Vertices {
-    let by_position = CornersByPosition::new(positions.len(), triangles);
-    let corner_normals = corner_normals(positions, triangles, &by_position, crease_angle_degrees, None);
-    weld(positions, &by_position, &corner_normals, |_, _| true)
+    smooth_normals_in_groups(positions, triangles, crease_angle_degrees, None, |_| ())
 }
 
 /// The smoothing group of a face that is in none (`s off` or `s 0`): it is faceted.
@@ -107,70 +131,117 @@ pub const NO_SMOOTHING_GROUP: u32 = 0;
 
 /// [`smooth_normals`] where faces share normals only within their smoothing group
 /// (`groups[t]` for triangle `t`; [`NO_SMOOTHING_GROUP`]: none, faceted), and corners at one
-/// position share a vertex only where `same_source(a, b)` holds for their corner numbers too.
-pub(crate) fn smooth_normals_in_groups(
+/// position share a vertex only where their `source` (of the corner number) is equal too.
+pub(crate) fn smooth_normals_in_groups<K: Eq + Hash>(
     positions: &[Vec3],
     triangles: &[[u32; 3]],
     crease_angle_degrees: f32,
     groups: Option<&[u32]>,
-    same_source: impl Fn(usize, usize) -> bool,
+    source: impl Fn(usize) -> K,
 ) -> Vertices {
     let by_position = CornersByPosition::new(positions.len(), triangles);
-    let corner_normals = corner_normals(positions, triangles, &by_position, crease_angle_degrees, groups);
-    weld(positions, &by_position, &corner_normals, same_source)
+    let corner_normals =
+        corner_normals(positions, triangles, &by_position, crease_angle_degrees, groups, MAX_EXACT_VALENCE);
+    weld_with(positions, &by_position, &corner_normals, source, MAX_EXACT_VALENCE)
 }
 
-/// The normal of every corner (3 per triangle), steps 2 and 3 of the algorithm.
+/// The crease test as the exact path evaluates it.
+#[derive(Debug, Clone, Copy)]
+struct Crease {
+    /// 180° or more: every face around a position counts.
+    smooth_all: bool,
+    /// `cos crease − COS_ROUNDING`; NaN for a NaN crease, so that no other face counts.
+    cos: f32,
+}
+
+impl Crease {
+    fn new(degrees: f32) -> Self {
+        Crease { smooth_all: degrees >= 180.0, cos: degrees.to_radians().cos() - COS_ROUNDING }
+    }
+}
+
+/// A face around the current position, as both paths read it.
+#[derive(Debug, Clone, Copy)]
+struct AroundFace {
+    face: usize,
+    /// Zero for a degenerate face.
+    unit: Vec3,
+    area: Vec3,
+}
+
+/// The normal of every corner (3 per triangle), steps 2 and 3 of the algorithm: exactly at
+/// positions of at most `max_exact_valence` corners, through [`high_valence`] above.
 fn corner_normals(
     positions: &[Vec3],
     triangles: &[[u32; 3]],
     by_position: &CornersByPosition,
     crease_degrees: f32,
     groups: Option<&[u32]>,
+    max_exact_valence: usize,
 ) -> Vec<Vec3> {
     let area_normals: Vec<Vec3> = triangles
         .iter()
         .map(|t| face_normal(positions[t[0] as usize], positions[t[1] as usize], positions[t[2] as usize]))
         .collect();
     let unit_normals: Vec<Vec3> = area_normals.iter().map(|&n| try_unit(n).unwrap_or(Vec3::ZERO)).collect();
-    let smooth_all = crease_degrees >= 180.0;
-    let cos_crease = crease_degrees.to_radians().cos() - COS_ROUNDING;
+    let crease = Crease::new(crease_degrees);
     let mut normals = vec![Vec3::Z; area_normals.len() * 3];
-    // (face, unit normal, area normal) of each corner at the current position: copied once so
-    // that the valence² loop below reads contiguous memory. Reused, not reallocated.
-    let mut around: Vec<(usize, Vec3, Vec3)> = Vec::new();
+    // The faces of the corners at the current position: copied once so that the valence² loop
+    // reads contiguous memory. Reused, not reallocated.
+    let mut around: Vec<AroundFace> = Vec::new();
     for p in 0..by_position.position_count() {
         let corners = by_position.at(p);
         around.clear();
-        around.extend(corners.iter().map(|&c| c as usize / 3).map(|f| (f, unit_normals[f], area_normals[f])));
-        let sum_all = around.iter().map(|&(_, _, area)| area).sum::<Vec3>();
-        for (&c, &(f, u_f, area_f)) in corners.iter().zip(&around) {
-            let sum = if let Some(groups) = groups {
-                let group = groups[f];
-                let shares = |g: usize, u_g: Vec3| {
-                    g == f
-                        || group != NO_SMOOTHING_GROUP
-                            && groups[g] == group
-                            && (smooth_all || u_f == Vec3::ZERO || u_f.dot(u_g) >= cos_crease)
-                };
-                if group == NO_SMOOTHING_GROUP {
-                    area_f
-                } else {
-                    around.iter().filter(|&&(g, u_g, _)| shares(g, u_g)).map(|&(_, _, area)| area).sum()
-                }
-            } else if smooth_all || u_f == Vec3::ZERO {
-                sum_all
-            } else {
-                around
-                    .iter()
-                    .filter(|&&(g, u_g, _)| g == f || u_f.dot(u_g) >= cos_crease)
-                    .map(|&(_, _, area)| area)
-                    .sum()
-            };
-            normals[c as usize] = try_unit(sum).unwrap_or(if u_f == Vec3::ZERO { Vec3::Z } else { u_f });
+        around.extend(corners.iter().map(|&c| c as usize / 3).map(|face| AroundFace {
+            face,
+            unit: unit_normals[face],
+            area: area_normals[face],
+        }));
+        if corners.len() <= max_exact_valence {
+            exact_at(corners, &around, groups, crease, &mut normals);
+        } else {
+            high_valence::corner_normals_at(corners, &around, groups, crease, &mut normals);
         }
     }
     normals
+}
+
+/// Step 2 at one position, for each corner over every face around it: valence² crease tests.
+fn exact_at(
+    corners: &[u32],
+    around: &[AroundFace],
+    groups: Option<&[u32]>,
+    crease: Crease,
+    normals: &mut [Vec3],
+) {
+    let Crease { smooth_all, cos: cos_crease } = crease;
+    let sum_all = around.iter().map(|g| g.area).sum::<Vec3>();
+    for (&c, &AroundFace { face: f, unit: u_f, area: area_f }) in corners.iter().zip(around) {
+        let sum = if let Some(groups) = groups {
+            let group = groups[f];
+            let shares = |g: usize, u_g: Vec3| {
+                g == f
+                    || group != NO_SMOOTHING_GROUP
+                        && groups[g] == group
+                        && (smooth_all || u_f == Vec3::ZERO || u_f.dot(u_g) >= cos_crease)
+            };
+            if group == NO_SMOOTHING_GROUP {
+                area_f
+            } else {
+                around.iter().filter(|g| shares(g.face, g.unit)).map(|g| g.area).sum()
+            }
+        } else if smooth_all || u_f == Vec3::ZERO {
+            sum_all
+        } else {
+            around.iter().filter(|g| g.face == f || u_f.dot(g.unit) >= cos_crease).map(|g| g.area).sum()
+        };
+        normals[c as usize] = corner_normal(sum, u_f);
+    }
+}
+
+/// Step 3: the corner's normal from its sum, with the fallbacks (`u_f`, else +Z).
+fn corner_normal(sum: Vec3, u_f: Vec3) -> Vec3 {
+    try_unit(sum).unwrap_or(if u_f == Vec3::ZERO { Vec3::Z } else { u_f })
 }
 
 /// The corners (3 per triangle, numbered `3 * triangle + k`) around each position, as a
@@ -213,13 +284,28 @@ impl CornersByPosition {
 }
 
 /// Gives every corner an output vertex (step 4). Corners at one position share a vertex when
-/// their normals are equal and `same_source(a, b)` holds for their corner numbers (the OBJ
-/// loader uses it to keep different `vn` indices apart). Vertices come out in position order.
-pub(crate) fn weld(
+/// their normals are equal and so are their `source`s (the OBJ loader's `vn` index keeps
+/// different `vn` apart, a welded mesh's colour different colours). Vertices come out in
+/// position order, and within a position in the order of their first corner.
+pub(crate) fn weld<K: Eq + Hash>(
     positions: &[Vec3],
     by_position: &CornersByPosition,
     corner_normals: &[Vec3],
-    same_source: impl Fn(usize, usize) -> bool,
+    source: impl Fn(usize) -> K,
+) -> Vertices {
+    weld_with(positions, by_position, corner_normals, source, MAX_EXACT_VALENCE)
+}
+
+/// [`weld`], comparing each corner with every vertex made so far at its position where it has
+/// at most `max_linear_valence` corners, else looking its (normal, source) up in a hash map:
+/// the same vertices, since both find the one vertex of equal normal and source if there is
+/// one (−0 and +0 are one key, as `==` takes them to be equal; normals are never NaN).
+fn weld_with<K: Eq + Hash>(
+    positions: &[Vec3],
+    by_position: &CornersByPosition,
+    corner_normals: &[Vec3],
+    source: impl Fn(usize) -> K,
+    max_linear_valence: usize,
 ) -> Vertices {
     let mut out = Vertices {
         positions: Vec::with_capacity(positions.len()),
@@ -230,21 +316,30 @@ pub(crate) fn weld(
     let mut vertex_corner: Vec<usize> = Vec::with_capacity(positions.len());
     for (p, &position) in positions.iter().enumerate().take(by_position.position_count()) {
         let first_here = vertex_corner.len();
-        for &c in by_position.at(p) {
+        let corners = by_position.at(p);
+        // Made afresh for each such position: clearing one map would cost its largest capacity.
+        let mut vertex_of: Option<HashMap<([u32; 3], K), u32>> =
+            (corners.len() > max_linear_valence).then(|| HashMap::with_capacity(corners.len()));
+        for &c in corners {
             let c = c as usize;
-            let found = vertex_corner[first_here..]
-                .iter()
-                .position(|&v| corner_normals[v] == corner_normals[c] && same_source(v, c));
-            let vertex = match found {
-                Some(i) => first_here + i,
-                None => {
-                    vertex_corner.push(c);
-                    out.positions.push(position);
-                    out.normals.push(corner_normals[c]);
-                    vertex_corner.len() - 1
-                }
+            let key = vertex_of.is_some().then(|| (super::weld::bits(corner_normals[c]), source(c)));
+            let found = match (&vertex_of, &key) {
+                (Some(vertex_of), Some(key)) => vertex_of.get(key).copied(),
+                _ => vertex_corner[first_here..]
+                    .iter()
+                    .position(|&v| corner_normals[v] == corner_normals[c] && source(v) == source(c))
+                    .map(|i| (first_here + i) as u32),
             };
-            out.indices[c] = vertex as u32;
+            out.indices[c] = found.unwrap_or_else(|| {
+                vertex_corner.push(c);
+                out.positions.push(position);
+                out.normals.push(corner_normals[c]);
+                let vertex = (vertex_corner.len() - 1) as u32;
+                if let (Some(vertex_of), Some(key)) = (&mut vertex_of, key) {
+                    vertex_of.insert(key, vertex);
+                }
+                vertex
+            });
         }
     }
     out
@@ -357,5 +452,24 @@ mod tests {
         assert_eq!(mesh.triangle_count(), 12946);
         let smooth = super::super::obj::load_obj(path.as_ref(), 180.0).unwrap().mesh;
         assert_eq!(smooth.positions.len(), file_positions);
+    }
+
+    #[test]
+    fn a_hashed_weld_makes_the_same_vertices_as_the_linear_one() {
+        // A fan of 400 triangles about position 0, with corner normals of three kinds (−0 among
+        // them) and sources of five.
+        let positions: Vec<Vec3> = (0..402).map(|i| Vec3::new(i as f32, (i * i) as f32, 0.0)).collect();
+        let triangles: Vec<[u32; 3]> = (1..401).map(|i| [0, i, i + 1]).collect();
+        let by_position = CornersByPosition::new(positions.len(), &triangles);
+        let normals: Vec<Vec3> = (0..3 * triangles.len())
+            .map(|c| [Vec3::Z, Vec3::new(-0.0, 0.0, 1.0), Vec3::X][c % 7 % 3])
+            .collect();
+        let source = |c: usize| c % 5;
+        let linear = weld_with(&positions, &by_position, &normals, source, usize::MAX);
+        let hashed = weld_with(&positions, &by_position, &normals, source, 0);
+        assert_eq!(linear, hashed);
+        let bits =
+            |v: &Vertices| v.normals.iter().map(|n| n.to_array().map(f32::to_bits)).collect::<Vec<_>>();
+        assert_eq!(bits(&linear), bits(&hashed), "the first corner's normal, −0 or +0, is kept");
     }
 }

@@ -16,6 +16,7 @@
 use std::sync::Arc;
 
 use glam::Vec3;
+use rayon::prelude::*;
 
 use crate::gpu_types::{FacetedVertex, ObjectPush, SmoothVertex, VertexColor};
 use crate::material::{Material, VertexColor as MaterialVertexColor};
@@ -26,22 +27,44 @@ use crate::shading::{Interpolation, VertexColorUse};
 /// The colour of a vertex of a mesh without colours, in a scene where some mesh has them.
 pub const WHITE: VertexColor = [1.0; 3];
 
-/// The vertex data of one mesh, as uploaded.
+/// Which vertex data a geometry is made with: what the modes it is drawn in read. The smooth
+/// pipelines (Gouraud, Phong, the unlit baseline) read indexed vertices; faceted reads one
+/// vertex per index of its own ([`FacetedVertex`]), and nothing of the smooth ones.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Streams {
+    /// Indexed [`SmoothVertex`]es and their indices (and colours per vertex).
+    pub smooth: bool,
+    /// One [`FacetedVertex`] per index (and colours per faceted vertex).
+    pub faceted: bool,
+}
+
+impl Streams {
+    /// What drawing in any of `modes` reads (the smooth vertices for none at all).
+    pub fn for_modes(modes: &[Interpolation]) -> Streams {
+        let faceted = modes.contains(&Interpolation::Faceted);
+        let smooth = modes.iter().any(|&m| m != Interpolation::Faceted) || !faceted;
+        Streams { smooth, faceted }
+    }
+}
+
+/// The vertex data of one mesh, in `Vec`s (the CPU reference's input; the Vulkan renderer
+/// writes the same values straight into its buffers with [`GeometrySource`]).
 #[derive(Debug, Clone)]
 pub struct Geometry {
-    /// Indexed vertices for the Gouraud and Phong pipelines.
+    /// Indexed vertices for the Gouraud and Phong pipelines. Empty unless drawing smooth.
     pub vertices: Vec<SmoothVertex>,
     /// Three per triangle. Re-wound (second and third swapped) for mirroring transforms.
+    /// Empty unless drawing smooth.
     pub indices: Vec<u32>,
     /// One vertex per index, for the faceted pipeline: `faceted[i]` is `indices[i]`'s vertex
     /// with its triangle's centroid and face normal. Empty unless drawing faceted.
     pub faceted: Vec<FacetedVertex>,
-    /// One per vertex: the mesh's colours ([`WHITE`] if it has none). Empty unless some mesh
-    /// of the scene has colours ([`Geometries::have_colors`]).
+    /// One per vertex: the mesh's colours ([`WHITE`] if it has none). Empty unless drawing
+    /// smooth and some mesh of the scene has colours ([`Geometries::have_colors`]).
     pub colors: Vec<VertexColor>,
     /// One per faceted vertex: the mean of its triangle's three vertex colours, the colour at
     /// the centroid, where faceted lights the triangle. Empty unless drawing faceted and
-    /// [`Self::colors`] is not empty.
+    /// some mesh of the scene has colours.
     pub faceted_colors: Vec<VertexColor>,
 }
 
@@ -91,10 +114,20 @@ impl Geometries {
         self.keys.iter().any(|(mesh, _)| mesh.colors.is_some())
     }
 
-    /// The vertex data of each, in order; faceted vertices only if `faceted`.
-    pub fn build(&self, faceted: bool) -> Vec<Geometry> {
+    /// The vertex data of each, in order, for `streams`.
+    pub fn build(&self, streams: Streams) -> Vec<Geometry> {
+        self.sources(streams).map(|source| source.build()).collect()
+    }
+
+    /// What the vertex data of each is made from, in order, for `streams`.
+    pub fn sources(&self, streams: Streams) -> impl Iterator<Item = GeometrySource<'_>> {
         let colors = self.have_colors();
-        self.keys.iter().map(|(mesh, mirrored)| Geometry::new(mesh, *mirrored, faceted, colors)).collect()
+        self.keys.iter().map(move |(mesh, mirrored)| GeometrySource {
+            mesh,
+            mirrored: *mirrored,
+            streams,
+            colors,
+        })
     }
 }
 
@@ -169,37 +202,16 @@ pub struct DrawList {
 }
 
 impl DrawList {
-    /// The draw list of `scene` in `interpolation` mode.
+    /// The draw list of `scene` in `interpolation` mode (with only the vertex data that mode
+    /// reads).
     pub fn new(scene: &Scene, interpolation: Interpolation) -> DrawList {
         let keys = Geometries::of(scene);
-        let geometries = keys.build(interpolation == Interpolation::Faceted);
+        let geometries = keys.build(Streams::for_modes(&[interpolation]));
         DrawList { interpolation, geometries, draws: draws(scene, &keys) }
     }
 }
 
 impl Geometry {
-    /// Vertex data of `mesh`; faceted vertices only if `faceted`, colours only if `colors`.
-    pub fn new(mesh: &Mesh, mirrored: bool, faceted: bool, colors: bool) -> Geometry {
-        let vertices = mesh
-            .positions
-            .iter()
-            .zip(&mesh.normals)
-            .map(|(p, n)| SmoothVertex { position: p.to_array(), normal: n.to_array() })
-            .collect();
-        let mut indices = mesh.indices.clone();
-        if mirrored {
-            indices.chunks_exact_mut(3).for_each(|t| t.swap(1, 2));
-        }
-        let faceted_colors = if faceted && colors { faceted_colors(mesh, &indices) } else { Vec::new() };
-        let faceted = if faceted { faceted_vertices(mesh, &indices) } else { Vec::new() };
-        let colors = match (&mesh.colors, colors) {
-            (_, false) => Vec::new(),
-            (Some(c), true) => c.iter().map(|c| c.to_array()).collect(),
-            (None, true) => vec![WHITE; mesh.positions.len()],
-        };
-        Geometry { vertices, indices, faceted, colors, faceted_colors }
-    }
-
     /// The colour of vertex `i` (smooth pipelines), white where there are none.
     pub fn color(&self, i: usize) -> VertexColor {
         self.colors.get(i).copied().unwrap_or(WHITE)
@@ -211,47 +223,150 @@ impl Geometry {
     }
 }
 
-/// One colour per index: the mean of its triangle's vertex colours (white for a mesh without),
-/// summed in the mesh's own vertex order, as the centroid is.
-fn faceted_colors(mesh: &Mesh, indices: &[u32]) -> Vec<VertexColor> {
-    let Some(colors) = &mesh.colors else {
-        return vec![WHITE; indices.len()];
-    };
-    let mut out = Vec::with_capacity(indices.len());
-    for original in mesh.indices.chunks_exact(3) {
-        let [c0, c1, c2] = [0, 1, 2].map(|k| colors[original[k] as usize]);
-        out.extend([((c0 + c1 + c2) / 3.0).to_array(); 3]);
-    }
-    out
+/// One mesh's vertex data before it is made: how long each array is, and functions that
+/// write each into memory the caller provides (a `Vec` for the CPU reference, a mapped or
+/// staging buffer for the Vulkan renderer), so that no intermediate copy exists. Each
+/// element is written once, in order, and nothing is read back from the output.
+#[derive(Debug, Clone, Copy)]
+pub struct GeometrySource<'a> {
+    pub mesh: &'a Mesh,
+    /// Drawn with a mirroring transform: triangles re-wound.
+    pub mirrored: bool,
+    pub streams: Streams,
+    /// Some mesh of the scene has vertex colours: every geometry carries them.
+    pub colors: bool,
 }
 
-/// One vertex per index with the triangle's centroid and geometric normal. The normal is
-/// taken from the mesh's own winding (counter-clockwise = front), before any re-winding, so
-/// that the normal matrix maps it to the outward world normal.
-fn faceted_vertices(mesh: &Mesh, indices: &[u32]) -> Vec<FacetedVertex> {
-    let mut out = Vec::with_capacity(indices.len());
-    for (original, drawn) in mesh.indices.chunks_exact(3).zip(indices.chunks_exact(3)) {
-        let [p0, p1, p2] = [0, 1, 2].map(|k| mesh.positions[original[k] as usize]);
-        let centroid = ((p0 + p1 + p2) / 3.0).to_array();
-        let mut face_normal = (p1 - p0).cross(p2 - p0);
-        if face_normal == Vec3::ZERO || !face_normal.is_finite() {
-            face_normal = Vec3::Z; // zero-area triangle: never rasterised, keep the maths finite
+/// Below this many elements an array is written on the calling thread.
+const PARALLEL_MIN: usize = 1 << 16;
+
+impl GeometrySource<'_> {
+    /// Number of [`SmoothVertex`]es (and of colours per vertex).
+    pub fn vertex_count(&self) -> usize {
+        self.mesh.positions.len()
+    }
+
+    /// Number of indices (and of faceted vertices, and of their colours).
+    pub fn index_count(&self) -> usize {
+        self.mesh.indices.len()
+    }
+
+    /// Everything in `Vec`s.
+    pub fn build(&self) -> Geometry {
+        fn made<T: bytemuck::Zeroable + Clone>(n: usize, on: bool, write: impl FnOnce(&mut [T])) -> Vec<T> {
+            if !on {
+                return Vec::new();
+            }
+            let mut out = vec![T::zeroed(); n];
+            write(&mut out);
+            out
         }
-        for &i in drawn {
-            out.push(FacetedVertex {
-                position: mesh.positions[i as usize].to_array(),
-                centroid,
-                face_normal: face_normal.to_array(),
-            });
+        let (smooth, faceted) = (self.streams.smooth, self.streams.faceted);
+        let (vertices, indices) = (self.vertex_count(), self.index_count());
+        Geometry {
+            vertices: made(vertices, smooth, |o| self.write_vertices(o)),
+            indices: made(indices, smooth, |o| self.write_indices(o)),
+            faceted: made(indices, faceted, |o| self.write_faceted(o)),
+            colors: made(vertices, smooth && self.colors, |o| self.write_colors(o)),
+            faceted_colors: made(indices, faceted && self.colors, |o| self.write_faceted_colors(o)),
         }
     }
-    out
+
+    /// The indexed vertices: position and normal of each.
+    pub fn write_vertices(&self, out: &mut [SmoothVertex]) {
+        let mesh = self.mesh;
+        assert_eq!(out.len(), self.vertex_count());
+        let write = |(out, (p, n)): (&mut SmoothVertex, (&Vec3, &Vec3))| {
+            *out = SmoothVertex { position: p.to_array(), normal: n.to_array() };
+        };
+        let input = mesh.positions.par_iter().zip(&mesh.normals);
+        out.par_iter_mut().with_min_len(PARALLEL_MIN).zip(input).for_each(write);
+    }
+
+    /// Three per triangle, second and third swapped where mirrored.
+    pub fn write_indices(&self, out: &mut [u32]) {
+        assert_eq!(out.len(), self.index_count());
+        let mirrored = self.mirrored;
+        let input = self.mesh.indices.par_chunks_exact(3);
+        out.par_chunks_exact_mut(3).with_min_len(PARALLEL_MIN).zip(input).for_each(|(out, t)| {
+            out.copy_from_slice(&if mirrored { [t[0], t[2], t[1]] } else { [t[0], t[1], t[2]] });
+        });
+    }
+
+    /// One per vertex: the mesh's colours, [`WHITE`] if it has none.
+    pub fn write_colors(&self, out: &mut [VertexColor]) {
+        assert_eq!(out.len(), self.vertex_count());
+        match &self.mesh.colors {
+            Some(colors) => out.iter_mut().zip(colors).for_each(|(out, c)| *out = c.to_array()),
+            None => out.fill(WHITE),
+        }
+    }
+
+    /// One vertex per index with the triangle's centroid and geometric normal. The normal is
+    /// taken from the mesh's own winding (counter-clockwise = front), before any re-winding, so
+    /// that the normal matrix maps it to the outward world normal.
+    pub fn write_faceted(&self, out: &mut [FacetedVertex]) {
+        let mesh = self.mesh;
+        assert_eq!(out.len(), self.index_count());
+        let mirrored = self.mirrored;
+        let input = mesh.indices.par_chunks_exact(3);
+        out.par_chunks_exact_mut(3).with_min_len(PARALLEL_MIN / 3).zip(input).for_each(|(out, original)| {
+            let [p0, p1, p2] = [0, 1, 2].map(|k| mesh.positions[original[k] as usize]);
+            let centroid = ((p0 + p1 + p2) / 3.0).to_array();
+            let mut face_normal = (p1 - p0).cross(p2 - p0);
+            if face_normal == Vec3::ZERO || !face_normal.is_finite() {
+                face_normal = Vec3::Z; // zero-area triangle: never rasterised, keep the maths finite
+            }
+            let drawn = if mirrored { [p0, p2, p1] } else { [p0, p1, p2] };
+            for (out, p) in out.iter_mut().zip(drawn) {
+                *out =
+                    FacetedVertex { position: p.to_array(), centroid, face_normal: face_normal.to_array() };
+            }
+        });
+    }
+
+    /// One colour per index: the mean of its triangle's vertex colours (white for a mesh
+    /// without), summed in the mesh's own vertex order, as the centroid is.
+    pub fn write_faceted_colors(&self, out: &mut [VertexColor]) {
+        assert_eq!(out.len(), self.index_count());
+        let Some(colors) = &self.mesh.colors else {
+            out.fill(WHITE);
+            return;
+        };
+        for (out, original) in out.chunks_exact_mut(3).zip(self.mesh.indices.chunks_exact(3)) {
+            let [c0, c1, c2] = [0, 1, 2].map(|k| colors[original[k] as usize]);
+            out.fill(((c0 + c1 + c2) / 3.0).to_array());
+        }
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::mesh::MaterialGroup;
+
+    #[test]
+    fn each_mode_builds_only_what_it_reads() {
+        let scene = Scene::demo();
+        let faceted = &DrawList::new(&scene, Interpolation::Faceted).geometries[0];
+        assert!(faceted.vertices.is_empty() && faceted.indices.is_empty() && !faceted.faceted.is_empty());
+        let phong = &DrawList::new(&scene, Interpolation::Phong).geometries[0];
+        assert!(!phong.vertices.is_empty() && !phong.indices.is_empty() && phong.faceted.is_empty());
+        assert_eq!(Streams::for_modes(&[]), Streams { smooth: true, faceted: false });
+        let both = Streams::for_modes(&[Interpolation::Faceted, Interpolation::Gouraud]);
+        assert_eq!(both, Streams { smooth: true, faceted: true });
+        // Mirrored: each faceted vertex is the one its re-wound index names, and the face
+        // normal is the mesh's own.
+        let mesh = &scene.objects[0].mesh;
+        let built = GeometrySource { mesh, mirrored: true, streams: both, colors: true }.build();
+        let plain = GeometrySource { mesh, mirrored: false, streams: both, colors: true }.build();
+        for (k, (v, &i)) in built.faceted.iter().zip(&built.indices).enumerate() {
+            assert_eq!(v.position, mesh.positions[i as usize].to_array());
+            assert_eq!(v.face_normal, plain.faceted[k].face_normal);
+        }
+        assert_eq!(built.colors, vec![WHITE; mesh.positions.len()]);
+        assert_eq!(built.faceted_colors.len(), mesh.indices.len());
+    }
 
     #[test]
     fn empty_material_groups_are_not_drawn() {

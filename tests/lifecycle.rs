@@ -8,6 +8,7 @@ use vkshade::frame::{PixelFormat, RenderOptions};
 use vkshade::renderer::{Renderer, RendererDesc};
 use vkshade::vulkan::memory::{Buffer, BufferDesc};
 use vkshade::vulkan::pipeline_cache::CacheLocation;
+use vkshade::vulkan::shader::Program;
 
 fn small_scene() -> vkshade::scene::Scene {
     common::scene("[image]\nwidth = 32\nheight = 24\nsamples = 4\n[[objects]]\nmesh = \"sphere\"\n")
@@ -75,6 +76,48 @@ fn one_upload_draws_many_views_the_same_as_fresh_renders() {
             assert_eq!(&r.draw(&gpu, view, &RenderOptions::default()).unwrap(), expected);
         }
     });
+}
+
+#[test]
+fn each_mode_uploads_what_it_reads_in_place_or_staged_with_the_same_bytes() {
+    // A mirrored object (re-wound indices) beside a plain one, with vertex colours on one mesh
+    // (so every geometry carries colour buffers).
+    use vkshade::shading::Interpolation::{Faceted, Gouraud, Phong};
+    let mut scene = common::scene(
+        "[image]\nwidth = 40\nheight = 30\n[[objects]]\nmesh = \"sphere\"\nscale = [-1, 1, 1]\n\
+         translate = [-0.6, 0, 0]\n[[objects]]\nmesh = \"cube\"\nscale = 0.5\ntranslate = [0.6, 0, 0]\n",
+    );
+    let mut mesh = (*scene.objects[1].mesh).clone();
+    mesh.colors = Some(mesh.positions.iter().map(|p| 0.5 + 0.5 * *p).collect());
+    scene.objects[1].mesh = std::sync::Arc::new(mesh);
+    let in_mode = |mode| {
+        let mut s = scene.clone();
+        s.shading.interpolation = mode;
+        s
+    };
+    let expected: Vec<_> = [Faceted, Gouraud, Phong].map(|m| common::render(&in_mode(m))).into();
+    for staged in [false, true] {
+        let desc = RendererDesc { staged_uploads: staged, ..common::renderer_desc() };
+        common::with_renderer_from(&desc, |r| {
+            let faceted = r.prepare(&in_mode(Faceted)).unwrap();
+            assert!(faceted.has_faceted() && !faceted.has_smooth(), "faceted uploads only its own vertices");
+            assert!(!faceted.can_draw(&in_mode(Phong), Program::Shaded(Phong)));
+            assert_eq!(r.draw(&faceted, &in_mode(Faceted), &RenderOptions::default()).unwrap(), expected[0]);
+            let phong = r.prepare(&in_mode(Phong)).unwrap();
+            assert!(
+                phong.has_smooth() && !phong.has_faceted(),
+                "the smooth modes upload no faceted vertices"
+            );
+            assert!(phong.can_draw(&in_mode(Gouraud), Program::Unlit));
+            let all = r.prepare_for(&scene, &[Faceted, Phong]).unwrap();
+            for (mode, expected) in [Faceted, Gouraud, Phong].into_iter().zip(&expected) {
+                let from_one = if mode == Faceted { &faceted } else { &phong };
+                let s = in_mode(mode);
+                assert_eq!(&r.draw(from_one, &s, &RenderOptions::default()).unwrap(), expected, "{mode:?}");
+                assert_eq!(&r.draw(&all, &s, &RenderOptions::default()).unwrap(), expected, "{mode:?}, both");
+            }
+        });
+    }
 }
 
 #[test]

@@ -36,11 +36,13 @@ use crate::vulkan::debug::ValidationLog;
 use crate::vulkan::device::Device;
 use crate::vulkan::encoder::Clear;
 use crate::vulkan::instance::{Instance, InstanceDesc};
+use crate::vulkan::memory::writes_in_place;
 use crate::vulkan::pipeline::PipelineDesc;
 use crate::vulkan::pipeline_cache::CacheLocation;
 use crate::vulkan::render_pass::{RenderPassDesc, Role};
 use crate::vulkan::shader::Program;
 use crate::vulkan::target::TargetDesc;
+use crate::vulkan::upload::UploadPath;
 
 pub use frames::{RenderedFrame, SubmittedFrame};
 pub use scene::GpuScene;
@@ -62,6 +64,10 @@ pub struct RendererDesc {
     pub pipeline_cache: CacheLocation,
     /// A Vulkan loader library to use instead of the system's.
     pub loader: Option<PathBuf>,
+    /// Fill vertex and index buffers through a staging buffer even where the device lets the
+    /// CPU write them in place ([`crate::vulkan::memory::writes_in_place`]): the path of a
+    /// discrete GPU without resizable BAR, for testing it anywhere.
+    pub staged_uploads: bool,
 }
 
 impl RendererDesc {
@@ -75,6 +81,7 @@ impl RendererDesc {
             echo_validation: false,
             pipeline_cache: CacheLocation::UserCache,
             loader: var("VKSHADE_VULKAN_LOADER").map(PathBuf::from),
+            staged_uploads: false,
         }
     }
 }
@@ -86,6 +93,7 @@ pub struct Renderer {
     uploads: CommandBuffer,
     pipelines: Pipelines,
     device: Arc<Device>,
+    staged_uploads: bool,
 }
 
 impl Renderer {
@@ -104,6 +112,7 @@ impl Renderer {
             uploads: CommandBuffer::new(&device, "upload commands")?,
             pipelines: Pipelines::new(&device, &desc.pipeline_cache)?,
             device,
+            staged_uploads: desc.staged_uploads,
         })
     }
 
@@ -145,10 +154,16 @@ impl Renderer {
         self.prepare_for(scene, &[scene.shading.interpolation])
     }
 
-    /// Uploads the geometry of `scene` for drawing in any of `modes` (faceted needs vertex data
-    /// of its own, made only if asked for).
+    /// Uploads the geometry of `scene` for drawing in any of `modes`: faceted reads vertex
+    /// data of its own and the other modes (and the unlit baseline) another, each made only
+    /// if one of its modes is asked for.
     pub fn prepare_for(&mut self, scene: &Scene, modes: &[Interpolation]) -> Result<GpuScene> {
-        scene::prepare(&self.device, &mut self.uploads, scene, modes)
+        let path = if self.staged_uploads || !writes_in_place(&self.device) {
+            UploadPath::Staged
+        } else {
+            UploadPath::InPlace
+        };
+        scene::prepare(&self.device, &mut self.uploads, scene, modes, path)
     }
 
     /// Renders `scene` (its camera, lights, materials and mode) with the geometry `gpu`
@@ -179,7 +194,7 @@ impl Renderer {
     ) -> Result<SubmittedFrame> {
         assert!(
             gpu.can_draw(scene, program),
-            "the scene's meshes (and the faceted vertices, for the faceted pipeline) must be those prepared"
+            "the scene's meshes, and the vertices its pipeline reads, must be those prepared"
         );
         let image = &scene.image;
         if options.read_depth && image.samples > 1 {
@@ -269,17 +284,22 @@ impl Renderer {
                 for draw in &view.draws {
                     let g = &geometry[draw.geometry];
                     if bound != Some(draw.geometry) {
-                        if faceted {
-                            let vertices = g.faceted.as_ref().expect("prepared faceted");
-                            p.bind_vertices(vertices, size_of::<FacetedVertex>() as u64);
+                        let vertex_colors = if faceted {
+                            let f = g.faceted.as_ref().expect("prepared faceted");
+                            p.bind_vertices(&f.vertices, size_of::<FacetedVertex>() as u64);
+                            &f.colors
                         } else {
-                            p.bind_vertices(&g.vertices, size_of::<SmoothVertex>() as u64);
-                            p.bind_indices(&g.indices);
-                        }
+                            let s = g.smooth.as_ref().expect("prepared smooth");
+                            p.bind_vertices(&s.vertices, size_of::<SmoothVertex>() as u64);
+                            p.bind_indices(&s.indices);
+                            &s.colors
+                        };
                         if colors {
-                            let c = if faceted { &g.faceted_colors } else { &g.colors };
                             // FLAG_VERTEX_COLORS: some mesh of the scene has colours, so all have.
-                            p.bind_vertex_colors(c.as_ref().expect("prepared with colours"), true);
+                            p.bind_vertex_colors(
+                                vertex_colors.as_ref().expect("prepared with colours"),
+                                true,
+                            );
                         } else if shaded {
                             p.bind_vertex_colors(white, false);
                         }

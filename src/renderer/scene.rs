@@ -7,15 +7,16 @@ use std::sync::Arc;
 
 use ash::vk;
 
-use crate::draw::{Geometries, WHITE};
+use crate::draw::{Geometries, Streams, WHITE};
 use crate::error::Result;
+use crate::gpu_types::VertexColor;
 use crate::scene::Scene;
 use crate::shading::Interpolation;
 use crate::vulkan::commands::CommandBuffer;
 use crate::vulkan::device::Device;
 use crate::vulkan::memory::Buffer;
 use crate::vulkan::shader::Program;
-use crate::vulkan::upload::{Upload, upload};
+use crate::vulkan::upload::{Upload, UploadPath, upload};
 
 /// A scene's meshes uploaded to the device, ready to draw from any view.
 pub struct GpuScene {
@@ -32,94 +33,105 @@ pub(crate) struct SceneGeometry {
     pub(crate) white: Buffer,
 }
 
-/// One mesh's buffers.
+/// One mesh's buffers: those of the modes it was prepared for.
 pub(crate) struct GpuGeometry {
+    /// For the smooth pipelines (Gouraud, Phong, unlit): made where one of those modes was
+    /// asked for.
+    pub(crate) smooth: Option<SmoothBuffers>,
+    /// For the faceted pipeline: made where faceted was asked for.
+    pub(crate) faceted: Option<FacetedBuffers>,
+}
+
+/// Indexed vertices (`draw::Geometry::vertices`, `indices`).
+pub(crate) struct SmoothBuffers {
     pub(crate) vertices: Buffer,
     pub(crate) indices: Buffer,
-    /// One vertex per index, for the faceted pipeline; made only when faceted was asked for.
-    pub(crate) faceted: Option<Buffer>,
-    /// Vertex colours, one per vertex and one per faceted vertex (`draw::Geometry::colors`,
-    /// `faceted_colors`): made where some mesh of the scene has colours.
+    /// One colour per vertex (`draw::Geometry::colors`): made where some mesh of the scene
+    /// has colours.
     pub(crate) colors: Option<Buffer>,
-    pub(crate) faceted_colors: Option<Buffer>,
+}
+
+/// One vertex per index (`draw::Geometry::faceted`).
+pub(crate) struct FacetedBuffers {
+    pub(crate) vertices: Buffer,
+    /// One colour per faceted vertex (`draw::Geometry::faceted_colors`): made where some mesh
+    /// of the scene has colours.
+    pub(crate) colors: Option<Buffer>,
 }
 
 impl GpuScene {
     /// Whether this geometry can draw `scene` with `program`: the same meshes (a value that
-    /// changes a mesh, such as its crease angle, needs a new upload), and the faceted vertices
-    /// if the program is faceted.
+    /// changes a mesh, such as its crease angle, needs a new upload), and the vertex data the
+    /// program reads (faceted, or the smooth pipelines').
     pub fn can_draw(&self, scene: &Scene, program: Program) -> bool {
-        let faceted =
-            !program.faceted_vertices() || self.geometry.buffers.iter().all(|g| g.faceted.is_some());
-        faceted && self.geometry.keys.covers(scene)
+        let buffers = &self.geometry.buffers;
+        let streams = if program.faceted_vertices() {
+            buffers.iter().all(|g| g.faceted.is_some())
+        } else {
+            buffers.iter().all(|g| g.smooth.is_some())
+        };
+        streams && self.geometry.keys.covers(scene)
     }
 
     /// Whether it was prepared with the faceted pipeline's vertices.
     pub fn has_faceted(&self) -> bool {
         self.geometry.buffers.iter().all(|g| g.faceted.is_some())
     }
+
+    /// Whether it was prepared with the smooth pipelines' vertices (Gouraud, Phong, unlit).
+    pub fn has_smooth(&self) -> bool {
+        self.geometry.buffers.iter().all(|g| g.smooth.is_some())
+    }
 }
 
-/// Uploads the geometry of `scene`, with the faceted vertices if `modes` includes faceted.
+/// Uploads the geometry of `scene` for drawing in any of `modes`: the smooth pipelines'
+/// vertices if a mode other than faceted is among them, the faceted vertices if faceted is.
+/// Each buffer is written straight from the scene's meshes into its memory or, on `path`
+/// [`UploadPath::Staged`], into the staging buffer.
 pub(crate) fn prepare(
     device: &Arc<Device>,
     commands: &mut CommandBuffer,
     scene: &Scene,
     modes: &[Interpolation],
+    path: UploadPath,
 ) -> Result<GpuScene> {
+    const VERTEX: vk::BufferUsageFlags = vk::BufferUsageFlags::VERTEX_BUFFER;
     let keys = Geometries::of(scene);
-    let faceted = modes.contains(&Interpolation::Faceted);
-    let geometries = keys.build(faceted);
+    let streams = Streams::for_modes(modes);
     let colors = keys.have_colors();
     let mut uploads = Vec::new();
-    for g in &geometries {
-        uploads.push(Upload {
-            name: "vertices",
-            bytes: bytemuck::cast_slice(&g.vertices),
-            usage: vk::BufferUsageFlags::VERTEX_BUFFER,
-        });
-        uploads.push(Upload {
-            name: "indices",
-            bytes: bytemuck::cast_slice(&g.indices),
-            usage: vk::BufferUsageFlags::INDEX_BUFFER,
-        });
-        if faceted {
-            uploads.push(Upload {
-                name: "faceted vertices",
-                bytes: bytemuck::cast_slice(&g.faceted),
-                usage: vk::BufferUsageFlags::VERTEX_BUFFER,
-            });
+    for g in keys.sources(streams) {
+        let (vertices, indices) = (g.vertex_count(), g.index_count());
+        if streams.smooth {
+            uploads.push(Upload::of("vertices", vertices, VERTEX, move |o| g.write_vertices(o)));
+            let usage = vk::BufferUsageFlags::INDEX_BUFFER;
+            uploads.push(Upload::of("indices", indices, usage, move |o| g.write_indices(o)));
+            if colors {
+                uploads.push(Upload::of("vertex colours", vertices, VERTEX, move |o| g.write_colors(o)));
+            }
         }
-        if colors {
-            uploads.push(Upload {
-                name: "vertex colours",
-                bytes: bytemuck::cast_slice(&g.colors),
-                usage: vk::BufferUsageFlags::VERTEX_BUFFER,
-            });
-        }
-        if colors && faceted {
-            uploads.push(Upload {
-                name: "faceted vertex colours",
-                bytes: bytemuck::cast_slice(&g.faceted_colors),
-                usage: vk::BufferUsageFlags::VERTEX_BUFFER,
-            });
+        if streams.faceted {
+            uploads.push(Upload::of("faceted vertices", indices, VERTEX, move |o| g.write_faceted(o)));
+            if colors {
+                let fill = move |o: &mut [VertexColor]| g.write_faceted_colors(o);
+                uploads.push(Upload::of("faceted vertex colours", indices, VERTEX, fill));
+            }
         }
     }
-    uploads.push(Upload {
-        name: "white vertex colour",
-        bytes: bytemuck::bytes_of(&WHITE),
-        usage: vk::BufferUsageFlags::VERTEX_BUFFER,
-    });
-    let mut buffers = upload(device, commands, &uploads)?.into_iter();
+    uploads.push(Upload::of("white vertex colour", 1, VERTEX, |o: &mut [VertexColor]| o.fill(WHITE)));
+    let mut buffers = upload(device, commands, uploads, path)?.into_iter();
     let mut next = || buffers.next().expect("one buffer per upload");
-    let buffers = geometries
-        .iter()
+    let buffers = keys
+        .sources(streams)
         .map(|_| GpuGeometry {
-            vertices: next(),
-            indices: next(),
-            faceted: faceted.then(&mut next),
-            colors: colors.then(&mut next),
-            faceted_colors: (colors && faceted).then(&mut next),
+            smooth: streams.smooth.then(|| SmoothBuffers {
+                vertices: next(),
+                indices: next(),
+                colors: colors.then(&mut next),
+            }),
+            faceted: streams
+                .faceted
+                .then(|| FacetedBuffers { vertices: next(), colors: colors.then(&mut next) }),
         })
         .collect();
     let white = next();

@@ -15,6 +15,9 @@ use crate::error::{Error, Result, vk_err};
 pub enum MemoryUse {
     /// Read by the GPU only; filled through a staging buffer.
     GpuOnly,
+    /// Read by the GPU, written once by the CPU through its mapping: device-local memory
+    /// that is also host-visible ([`writes_in_place`] says whether the device has it).
+    GpuMapped,
     /// Written by the CPU, read by the GPU (staging, uniforms).
     Upload,
     /// Written by the GPU, read back by the CPU.
@@ -44,6 +47,12 @@ impl<'a> BufferDesc<'a> {
     pub fn gpu_only(name: &'a str, size: u64, usage: vk::BufferUsageFlags) -> Self {
         let usage = usage | vk::BufferUsageFlags::TRANSFER_DST;
         BufferDesc { name, size, usage, memory: MemoryUse::GpuOnly }
+    }
+
+    /// A device-local, host-visible buffer of `usage`, written in place through
+    /// [`Buffer::mapped_mut`]; only where [`writes_in_place`].
+    pub fn gpu_mapped(name: &'a str, size: u64, usage: vk::BufferUsageFlags) -> Self {
+        BufferDesc { name, size, usage, memory: MemoryUse::GpuMapped }
     }
 
     /// A host-visible destination of transfers.
@@ -77,7 +86,15 @@ impl Buffer {
         ))?;
         let mut buffer = Buffer { allocation: None, raw, size: desc.size, device: device.clone() };
         // SAFETY: `raw` was just created on this device.
-        let requirements = unsafe { device.raw.get_buffer_memory_requirements(raw) };
+        let mut requirements = unsafe { device.raw.get_buffer_memory_requirements(raw) };
+        if desc.memory == MemoryUse::GpuMapped {
+            // Only the device-local host-visible types; should the buffer accept none of them
+            // (no driver is known to), any host-visible type still takes the writes.
+            let in_place = requirements.memory_type_bits & mapped_device_local_types(device);
+            if in_place != 0 {
+                requirements.memory_type_bits = in_place;
+            }
+        }
         let scheme = AllocationScheme::GpuAllocatorManaged;
         let allocation = allocate(device, desc.name, requirements, location(desc.memory), true, scheme)?;
         // SAFETY: the memory is only bound here and freed in `Drop`, after the buffer.
@@ -99,13 +116,14 @@ impl Buffer {
         self.raw
     }
 
-    /// The mapped bytes of an `Upload` or `Readback` buffer.
+    /// The mapped bytes of an `Upload`, `GpuMapped` or `Readback` buffer.
     pub fn mapped(&self) -> &[u8] {
         let slice = self.allocation.as_ref().and_then(Allocation::mapped_slice);
         &slice.expect("only host-visible buffers are mapped")[..self.size as usize]
     }
 
-    /// The mapped bytes, writable (host-visible buffers only).
+    /// The mapped bytes, writable (host-visible buffers only). A `GpuMapped` buffer's may be
+    /// write-combined: write them in order and never read them.
     pub fn mapped_mut(&mut self) -> &mut [u8] {
         let size = self.size as usize;
         let slice = self.allocation.as_mut().and_then(Allocation::mapped_slice_mut);
@@ -282,10 +300,35 @@ pub fn subresource_range(aspect: vk::ImageAspectFlags) -> vk::ImageSubresourceRa
     }
 }
 
+/// Whether buffers the GPU reads can be device-local and written by the CPU in place
+/// ([`MemoryUse::GpuMapped`]), with no staging copy: where a device-local, host-visible and
+/// coherent memory type lies in the device's largest device-local heap. That is all memory of
+/// lavapipe and of integrated GPUs, and a discrete GPU's with resizable BAR; not the 256 MiB
+/// window of a discrete GPU without it, which is too small to hold meshes.
+pub fn writes_in_place(device: &Device) -> bool {
+    mapped_device_local_types(device) != 0
+}
+
+/// The bit of each memory type [`writes_in_place`] would write into.
+fn mapped_device_local_types(device: &Device) -> u32 {
+    let wanted = vk::MemoryPropertyFlags::DEVICE_LOCAL
+        | vk::MemoryPropertyFlags::HOST_VISIBLE
+        | vk::MemoryPropertyFlags::HOST_COHERENT;
+    // SAFETY: the physical device belongs to the device's instance.
+    let memory = unsafe { device.instance.raw.get_physical_device_memory_properties(device.info.raw) };
+    let types = &memory.memory_types[..memory.memory_type_count as usize];
+    let in_largest_heap = |t: &vk::MemoryType| {
+        let heap = memory.memory_heaps[t.heap_index as usize];
+        heap.flags.contains(vk::MemoryHeapFlags::DEVICE_LOCAL) && heap.size >= device.info.device_local_bytes
+    };
+    let mapped = |t: &vk::MemoryType| t.property_flags.contains(wanted) && in_largest_heap(t);
+    types.iter().enumerate().filter(|(_, t)| mapped(t)).fold(0, |bits, (i, _)| bits | 1 << i)
+}
+
 fn location(memory: MemoryUse) -> MemoryLocation {
     match memory {
         MemoryUse::GpuOnly => MemoryLocation::GpuOnly,
-        MemoryUse::Upload => MemoryLocation::CpuToGpu,
+        MemoryUse::Upload | MemoryUse::GpuMapped => MemoryLocation::CpuToGpu,
         MemoryUse::Readback => MemoryLocation::GpuToCpu,
     }
 }

@@ -1,5 +1,13 @@
-//! Uploads through staging: the data of several buffers goes into one host-visible staging
-//! buffer, and one submission copies each part into its device-local buffer.
+//! Buffers the GPU reads, filled once by the CPU. Their contents are written straight into
+//! where they end up, never built in host memory first:
+//!
+//! - [`UploadPath::InPlace`], where the device has device-local memory the host can map
+//!   ([`super::memory::writes_in_place`]: lavapipe, integrated GPUs, resizable BAR): each
+//!   buffer is made there and written through its mapping; the submission that first reads
+//!   it makes the writes visible (the memory is coherent);
+//! - [`UploadPath::Staged`] elsewhere: every buffer's contents are written into one
+//!   host-visible staging buffer, and one submission copies each part into its device-local
+//!   buffer.
 
 use std::sync::Arc;
 
@@ -10,36 +18,80 @@ use super::device::Device;
 use super::memory::{Buffer, BufferDesc};
 use crate::error::Result;
 
+/// How the contents reach the buffers (see the module's text).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum UploadPath {
+    /// Written through the buffers' own mapping, in device-local host-visible memory.
+    InPlace,
+    /// Written into a staging buffer and copied by the GPU.
+    Staged,
+}
+
 /// One buffer to create and fill.
 pub struct Upload<'a> {
     /// Debug name of the buffer; also what an out-of-memory error names.
     pub name: &'a str,
-    /// The contents; the buffer is this long.
-    pub bytes: &'a [u8],
-    /// What the GPU reads it as (vertex, index); transfer destination is added.
+    /// Its length in bytes.
+    pub size: u64,
+    /// What the GPU reads it as (vertex, index); transfer destination is added where staged.
     pub usage: vk::BufferUsageFlags,
+    /// Writes the contents into the `size` bytes it is given: mapped memory, aligned for
+    /// 4-byte values (vkshade's vertex data is all `f32` and `u32`), maybe write-combined
+    /// (written once, never read back).
+    pub fill: Fill<'a>,
 }
 
-/// Creates a device-local buffer per upload and fills it; returns them in order.
-pub fn upload(device: &Arc<Device>, commands: &mut CommandBuffer, uploads: &[Upload]) -> Result<Vec<Buffer>> {
+/// What writes an [`Upload`]'s bytes.
+pub type Fill<'a> = Box<dyn FnOnce(&mut [u8]) + 'a>;
+
+impl<'a> Upload<'a> {
+    /// A buffer of `count` values of `T`, written by `fill`.
+    pub fn of<T: bytemuck::Pod>(
+        name: &'a str,
+        count: usize,
+        usage: vk::BufferUsageFlags,
+        fill: impl FnOnce(&mut [T]) + 'a,
+    ) -> Self {
+        let size = (count * size_of::<T>()) as u64;
+        Upload { name, size, usage, fill: Box::new(move |bytes| fill(bytemuck::cast_slice_mut(bytes))) }
+    }
+}
+
+/// Creates a device-local buffer per upload and fills it by `path`; returns them in order.
+pub fn upload(
+    device: &Arc<Device>,
+    commands: &mut CommandBuffer,
+    uploads: Vec<Upload>,
+    path: UploadPath,
+) -> Result<Vec<Buffer>> {
+    if path == UploadPath::InPlace {
+        let write = |u: Upload| {
+            let mut buffer = Buffer::new(device, &BufferDesc::gpu_mapped(u.name, u.size, u.usage))?;
+            (u.fill)(buffer.mapped_mut());
+            Ok(buffer)
+        };
+        return uploads.into_iter().map(write).collect();
+    }
     const ALIGN: u64 = 16;
     let mut offsets = Vec::with_capacity(uploads.len());
     let mut total = 0u64;
-    for u in uploads {
+    for u in &uploads {
         offsets.push(total);
-        total += (u.bytes.len() as u64).div_ceil(ALIGN) * ALIGN;
-    }
-    let mut staging = Buffer::new(device, &BufferDesc::staging("staging", total.max(ALIGN)))?;
-    for (u, &offset) in uploads.iter().zip(&offsets) {
-        staging.write_at(offset, u.bytes);
+        total += u.size.div_ceil(ALIGN) * ALIGN;
     }
     let buffers = uploads
         .iter()
-        .map(|u| Buffer::new(device, &BufferDesc::gpu_only(u.name, u.bytes.len() as u64, u.usage)))
+        .map(|u| Buffer::new(device, &BufferDesc::gpu_only(u.name, u.size, u.usage)))
         .collect::<Result<Vec<_>>>()?;
+    let mut staging = Buffer::new(device, &BufferDesc::staging("staging", total.max(ALIGN)))?;
+    let sizes: Vec<u64> = uploads.iter().map(|u| u.size).collect();
+    let mapped = staging.mapped_mut();
+    for (u, &offset) in uploads.into_iter().zip(&offsets) {
+        (u.fill)(&mut mapped[offset as usize..(offset + u.size) as usize]);
+    }
     commands.run(|encoder| {
-        for ((u, &offset), dst) in uploads.iter().zip(&offsets).zip(&buffers) {
-            encoder.copy_buffer(&staging, offset, dst, u.bytes.len() as u64);
+        for ((&size, &offset), dst) in sizes.iter().zip(&offsets).zip(&buffers) {
+            encoder.copy_buffer(&staging, offset, dst, size);
         }
         encoder.transfers_to_shader_reads();
     })?;

@@ -17,23 +17,38 @@ pub fn test_device() -> String {
     std::env::var("VKSHADE_TEST_DEVICE").unwrap_or_else(|_| "llvmpipe".to_string())
 }
 
-/// A renderer with validation on; panics (fails the test) if there is none.
-pub fn renderer() -> Renderer {
-    let desc = RendererDesc {
+/// The settings of [`renderer`].
+pub fn renderer_desc() -> RendererDesc {
+    RendererDesc {
         device: Some(test_device()),
         validation: true,
         echo_validation: true,
         pipeline_cache: CacheLocation::Off,
         loader: None,
-    };
-    Renderer::new(&desc).unwrap_or_else(|e| panic!("no Vulkan renderer for the tests: {e}"))
+        staged_uploads: false,
+    }
+}
+
+/// A renderer with validation on; panics (fails the test) if there is none.
+pub fn renderer() -> Renderer {
+    renderer_from(&renderer_desc())
+}
+
+/// A renderer of `desc`; panics (fails the test) if there is none.
+pub fn renderer_from(desc: &RendererDesc) -> Renderer {
+    Renderer::new(desc).unwrap_or_else(|e| panic!("no Vulkan renderer for the tests: {e}"))
 }
 
 /// Runs `f` with a fresh validated renderer, then drops it and fails on any validation message
 /// (including leaks, which the layer reports at vkDestroyDevice) or if the device outlived
 /// the renderer (a wrapper kept alive, so its handle never reached vkDestroy*).
 pub fn with_renderer<T>(f: impl FnOnce(&mut Renderer) -> T) -> T {
-    let mut r = renderer();
+    with_renderer_from(&renderer_desc(), f)
+}
+
+/// [`with_renderer`] with a renderer of `desc` (validation on).
+pub fn with_renderer_from<T>(desc: &RendererDesc, f: impl FnOnce(&mut Renderer) -> T) -> T {
+    let mut r = renderer_from(desc);
     let log = r.validation_log().expect("validation is on");
     let device = std::sync::Arc::downgrade(r.device());
     let out = f(&mut r);

@@ -22,6 +22,7 @@ use crate::error::InputError;
 pub fn load_ply(path: &Path, options: &LoadOptions) -> Result<Loaded, InputError> {
     let bytes = super::read_file(path)?;
     let parsed = parse(&bytes).map_err(|e| e.in_file(path))?;
+    drop(bytes); // read out: freed before the normals are computed (peak memory)
     let mut warnings = Vec::new();
     let file = FileMesh {
         positions: &parsed.positions,

@@ -32,6 +32,7 @@ const TRIANGLE_BYTES: usize = 50;
 pub fn load_stl(path: &Path, options: &LoadOptions) -> Result<Loaded, InputError> {
     let bytes = super::read_file(path)?;
     let corners = parse(&bytes).map_err(|e| e.in_file(path))?;
+    drop(bytes); // read out: freed before the positions are welded (peak memory)
     let triangles: Vec<[u32; 3]> =
         (0..corners.len() as u32 / 3).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect();
     let file = FileMesh {

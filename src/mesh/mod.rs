@@ -179,10 +179,34 @@ fn format_of(path: &Path) -> Option<&'static str> {
 /// Loads the mesh file at `path`, its format chosen by the extension: `.ply`, `.stl`, and
 /// anything else as OBJ.
 pub fn load(path: &Path, options: &LoadOptions) -> Result<Loaded, InputError> {
-    match format_of(path) {
+    let loaded = match format_of(path) {
         Some("ply") => ply::load_ply(path, options),
         Some("stl") => stl::load_stl(path, options),
         _ => obj::load(path, options),
+    };
+    if loaded.as_ref().is_ok_and(|l| l.mesh.indices.len() >= RETURN_FREED_FROM) {
+        return_freed_memory();
+    }
+    loaded
+}
+
+/// Indices (3 per triangle) from which a load gives the memory its parser freed back to the
+/// system ([`return_freed_memory`]).
+const RETURN_FREED_FROM: usize = 1 << 20;
+
+/// Gives the heap's free pages back to the system. A large parse (tobj's vectors, the
+/// loaders' own) leaves tens to hundreds of MB free but resident in glibc's heap, which the
+/// driver's large allocations (lavapipe's device memory, mapped afresh) cannot reuse: on a
+/// 1 M-triangle OBJ drawn faceted that was about 47 MB of the peak (345 to 298 MB).
+fn return_freed_memory() {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    {
+        unsafe extern "C" {
+            /// glibc's `int malloc_trim(size_t pad)`.
+            fn malloc_trim(pad: usize) -> std::ffi::c_int;
+        }
+        // SAFETY: malloc_trim only releases free memory; any thread may call it at any time.
+        unsafe { malloc_trim(0) };
     }
 }
 

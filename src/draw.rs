@@ -56,8 +56,9 @@ pub struct Geometry {
     /// Three per triangle. Re-wound (second and third swapped) for mirroring transforms.
     /// Empty unless drawing smooth.
     pub indices: Vec<u32>,
-    /// One vertex per index, for the faceted pipeline: `faceted[i]` is `indices[i]`'s vertex
-    /// with its triangle's centroid and face normal. Empty unless drawing faceted.
+    /// One vertex per index, for the faceted pipeline: `faceted[i]` is the vertex of index
+    /// `i` (as [`Self::indices`] has it, re-wound where mirrored) with its triangle's centroid
+    /// and face normal. Empty unless drawing faceted.
     pub faceted: Vec<FacetedVertex>,
     /// One per vertex: the mesh's colours ([`WHITE`] if it has none). Empty unless drawing
     /// smooth and some mesh of the scene has colours ([`Geometries::have_colors`]).

@@ -286,8 +286,13 @@ fn a_cpu_render_larger_than_memory_is_refused_up_front() {
     let dir = common::scratch("bad-cpu-memory");
     fails(
         &dir,
-        &["sphere", "--cpu", "--size", "100000x100000"],
+        &["sphere", "--cpu", "--size", "60000x60000"],
         &["--cpu: the CPU reference would need about", "MiB are available"],
+    );
+    fails(
+        &dir,
+        &["sphere", "--cpu", "--size", "100000x100000"],
+        &["--cpu: a 100000x100000 image", "2^32 samples"],
     );
 }
 

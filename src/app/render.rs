@@ -446,6 +446,16 @@ fn render_cpu(job: &Job, start: Instant) -> Result<()> {
 /// the device path refuses one above its memory, instead of an allocation abort (or the
 /// kernel's OOM killer) halfway.
 fn check_host_memory(scene: &vkshade::scene::Scene, passes: usize) -> Result<()> {
+    let (w, h) = (scene.image.width, scene.image.height);
+    if u64::from(w) * u64::from(h) * u64::from(scene.image.samples) > u64::from(u32::MAX) {
+        // The reference numbers its samples with 32 bits (as a device numbers its texels).
+        return Err(InputError::new(format!(
+            "a {w}x{h} image with {} sample(s) has more than 2^32 samples, the most the CPU reference renders",
+            scene.image.samples
+        ))
+        .key("--cpu")
+        .into());
+    }
     let Some(available) = available_memory() else { return Ok(()) };
     let needed = vkshade::reference::working_memory(scene, passes);
     // Headroom for what the estimate leaves out (meshes, encoders, the process itself).

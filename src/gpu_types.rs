@@ -151,7 +151,7 @@ impl ShaderConstants {
         let (mut light_kinds, mut light_ambient) = (0, 0);
         for (j, light) in lights.iter().take(SPECIALISED_LIGHTS as usize).enumerate() {
             light_kinds |= kind(light) << (2 * j);
-            if light.ambient != Vec3::ZERO {
+            if light.has_ambient() {
                 light_ambient |= 1 << j;
             }
         }

@@ -1,7 +1,11 @@
 //! Lights: directional, point and spot, with OpenGL's per-light ambient, diffuse and specular
 //! intensities and distance attenuation `1/(a + b·d + c·d²)`.
 
+use std::sync::Arc;
+
 use glam::Vec3;
+
+use crate::spectral::{Spectrum, SpectrumError};
 
 /// What kind of light, with the geometry that kind needs. All in world space.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -28,7 +32,7 @@ pub enum LightKind {
 }
 
 /// One light.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Light {
     /// Kind and geometry.
     pub kind: LightKind,
@@ -41,6 +45,44 @@ pub struct Light {
     /// `f_att`'s coefficients. Every light has them, as in OpenGL; directional lights ignore
     /// them (`f_att = 1`).
     pub attenuation: Attenuation,
+    /// The intensities as spectra: `Some` in a spectral scene (every light has them there),
+    /// `None` in an RGB scene. The RGB fields above then hold each intensity's colour on a
+    /// white diffuser (as given, for an RGB value).
+    pub spectra: Option<Arc<LightSpectra>>,
+}
+
+/// A light's intensities as functions of wavelength ([`crate::spectral`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LightSpectra {
+    /// `I_a,j`.
+    pub ambient: Spectrum,
+    /// `I_d,j`.
+    pub diffuse: Spectrum,
+    /// `I_s,j`.
+    pub specular: Spectrum,
+}
+
+/// One of a light's intensities, as the scene keys name them (`intensity` sets the last two).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Intensity {
+    /// `ambient`, `I_a,j`.
+    Ambient,
+    /// `diffuse`, `I_d,j`.
+    Diffuse,
+    /// `specular`, `I_s,j`.
+    Specular,
+}
+
+impl LightSpectra {
+    /// The RGB intensities of `light` upsampled ([`Spectrum::emission_from_rgb`]), so that each
+    /// lights a white diffuser with its RGB.
+    pub fn from_rgb(light: &Light) -> Result<LightSpectra, SpectrumError> {
+        Ok(LightSpectra {
+            ambient: Spectrum::emission_from_rgb(light.ambient)?,
+            diffuse: Spectrum::emission_from_rgb(light.diffuse)?,
+            specular: Spectrum::emission_from_rgb(light.specular)?,
+        })
+    }
 }
 
 /// The coefficients of `f_att = 1/(a + b·d + c·d²)`.
@@ -116,6 +158,41 @@ impl Light {
             diffuse: intensity,
             specular: intensity,
             attenuation: Attenuation::NONE,
+            spectra: None,
+        }
+    }
+
+    /// Sets intensity `which` to `rgb` and, in a spectral light, to `spectrum`.
+    ///
+    /// # Panics
+    /// If `spectrum` is given to an RGB light or missing for a spectral one (the scene's colour
+    /// model decides both).
+    pub fn set(&mut self, which: Intensity, rgb: Vec3, spectrum: Option<Spectrum>) {
+        *match which {
+            Intensity::Ambient => &mut self.ambient,
+            Intensity::Diffuse => &mut self.diffuse,
+            Intensity::Specular => &mut self.specular,
+        } = rgb;
+        match (&mut self.spectra, spectrum) {
+            (Some(spectra), Some(s)) => {
+                let spectra = Arc::make_mut(spectra);
+                *match which {
+                    Intensity::Ambient => &mut spectra.ambient,
+                    Intensity::Diffuse => &mut spectra.diffuse,
+                    Intensity::Specular => &mut spectra.specular,
+                } = s;
+            }
+            (None, None) => {}
+            _ => panic!("a spectrum for a spectral light, and only for one"),
+        }
+    }
+
+    /// Whether the light has an ambient intensity `I_a,j` (the shaders read `k_a·I_a,j` only
+    /// for those): by its spectrum where it has one, whose colour may be 0 where it is not.
+    pub fn has_ambient(&self) -> bool {
+        match &self.spectra {
+            Some(s) => s.ambient.samples().iter().any(|&v| v != 0.0),
+            None => self.ambient != Vec3::ZERO,
         }
     }
 

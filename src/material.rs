@@ -1,9 +1,13 @@
 //! Materials: the coefficients `k_e`, `k_a`, `k_d`, `k_s`, `n_s` of the shading model, the
 //! lecture's presets, and the mapping from Wavefront MTL.
 
+use std::sync::Arc;
+
 use glam::Vec3;
 
-/// The coefficients of one surface, per RGB channel.
+use crate::spectral::{Spectrum, SpectrumError};
+
+/// The coefficients of one surface, per RGB channel, and in a spectral scene per wavelength too.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Material {
     /// Name, for messages (`[materials.NAME]`, an MTL `newmtl`).
@@ -21,6 +25,84 @@ pub struct Material {
     /// What a mesh's vertex colours ([`crate::mesh::Mesh::colors`]) replace where this
     /// material draws it; a mesh without colours is drawn with the coefficients above.
     pub vertex_color: VertexColor,
+    /// The coefficients as spectra: `Some` in a spectral scene (every material has them there),
+    /// `None` in an RGB scene. The RGB fields above then hold each value's colour: the RGB it
+    /// was given as, or a spectrum's colour under D65 (`k_e`: its colour as light), which is
+    /// what the value becomes when the scene is turned to RGB
+    /// ([`crate::scene::Scene::set_color_model`]).
+    pub spectra: Option<Arc<MaterialSpectra>>,
+}
+
+/// A material's coefficients as functions of wavelength ([`crate::spectral`]): `k_e` a light
+/// (emission), the others reflectances.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MaterialSpectra {
+    /// `k_e`, the light the surface emits.
+    pub emissive: Spectrum,
+    /// `k_a`.
+    pub ambient: Spectrum,
+    /// `k_d`.
+    pub diffuse: Spectrum,
+    /// `k_s`.
+    pub specular: Spectrum,
+}
+
+/// One of a material's colour coefficients, as the scene keys name them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Coefficient {
+    /// `emissive`, `k_e`.
+    Emissive,
+    /// `ambient`, `k_a`.
+    Ambient,
+    /// `diffuse`, `k_d`.
+    Diffuse,
+    /// `specular`, `k_s`.
+    Specular,
+}
+
+impl Coefficient {
+    /// All four, in the equation's order.
+    pub const ALL: [Coefficient; 4] =
+        [Coefficient::Emissive, Coefficient::Ambient, Coefficient::Diffuse, Coefficient::Specular];
+
+    /// The scene key.
+    pub fn key(self) -> &'static str {
+        match self {
+            Coefficient::Emissive => "emissive",
+            Coefficient::Ambient => "ambient",
+            Coefficient::Diffuse => "diffuse",
+            Coefficient::Specular => "specular",
+        }
+    }
+
+    /// Whether it is light (`k_e`) rather than a reflectance.
+    pub fn is_emission(self) -> bool {
+        self == Coefficient::Emissive
+    }
+}
+
+impl MaterialSpectra {
+    /// The spectrum of coefficient `c`.
+    pub fn get_mut(&mut self, c: Coefficient) -> &mut Spectrum {
+        match c {
+            Coefficient::Emissive => &mut self.emissive,
+            Coefficient::Ambient => &mut self.ambient,
+            Coefficient::Diffuse => &mut self.diffuse,
+            Coefficient::Specular => &mut self.specular,
+        }
+    }
+
+    /// The RGB coefficients of `m` upsampled: `k_e` with [`Spectrum::emission_from_rgb`], the
+    /// reflectances with [`Spectrum::reflectance_from_rgb`], so that each has its RGB as its
+    /// colour (under D65).
+    pub fn from_rgb(m: &Material) -> Result<MaterialSpectra, SpectrumError> {
+        Ok(MaterialSpectra {
+            emissive: Spectrum::emission_from_rgb(m.emissive)?,
+            ambient: Spectrum::reflectance_from_rgb(m.ambient)?,
+            diffuse: Spectrum::reflectance_from_rgb(m.diffuse)?,
+            specular: Spectrum::reflectance_from_rgb(m.specular)?,
+        })
+    }
 }
 
 /// What the vertex colours `c` of a mesh that has them do (the scene key `vertex_color`).
@@ -98,11 +180,45 @@ impl Preset {
             specular,
             shininess,
             vertex_color: VertexColor::default(),
+            spectra: None,
         }
+    }
+
+    /// The preset's coefficients for a base colour that is a reflectance spectrum: the table's
+    /// factors applied per wavelength (`k_d = 0.6·c(λ)`, ...), the white `k_s` of plastic a
+    /// constant 0.3.
+    pub fn spectra(self, color: &Spectrum) -> MaterialSpectra {
+        let times = |f: f32| color.scaled(f).expect("the presets' factors are finite and >= 0");
+        let constant = |v: f32| Spectrum::constant(v).expect("a constant >= 0");
+        let (diffuse, specular) = match self {
+            Preset::Metal => (times(0.2), times(0.7)),
+            Preset::Plastic => (times(0.6), constant(0.3)),
+            Preset::Planet => (times(0.9), Spectrum::zero()),
+        };
+        MaterialSpectra { emissive: Spectrum::zero(), ambient: times(0.1), diffuse, specular }
     }
 }
 
 impl Material {
+    /// Sets coefficient `c` to `rgb` and, in a spectral material, to `spectrum`.
+    ///
+    /// # Panics
+    /// If `spectrum` is given to an RGB material or missing for a spectral one (the scene's
+    /// colour model decides both; [`crate::scene::color`]).
+    pub fn set(&mut self, c: Coefficient, rgb: Vec3, spectrum: Option<Spectrum>) {
+        *match c {
+            Coefficient::Emissive => &mut self.emissive,
+            Coefficient::Ambient => &mut self.ambient,
+            Coefficient::Diffuse => &mut self.diffuse,
+            Coefficient::Specular => &mut self.specular,
+        } = rgb;
+        match (&mut self.spectra, spectrum) {
+            (Some(spectra), Some(s)) => *Arc::make_mut(spectra).get_mut(c) = s,
+            (None, None) => {}
+            _ => panic!("material `{}`: a spectrum for a spectral material, and only for one", self.name),
+        }
+    }
+
     /// The material of a surface with no material given: grey plastic.
     pub fn default_grey() -> Material {
         Preset::Plastic.material("default", Vec3::splat(0.8))
@@ -124,6 +240,7 @@ impl Material {
             specular: rgb(mtl.specular, default.specular),
             shininess: mtl.shininess.unwrap_or(default.shininess),
             vertex_color: VertexColor::default(),
+            spectra: None,
         };
         match mtl.illumination_model {
             Some(0) => {

@@ -13,20 +13,31 @@
 //! [`Environment::products`], as OpenGL's `gl_FrontLightModelProduct` and
 //! `gl_FrontLightProduct` are; the GPU reads the same numbers from its buffers.
 //!
+//! In a spectral scene ([`ColorModel::Spectral`]) [`Environment::products`] integrates each
+//! product of two spectra into linear sRGB instead ([`crate::spectral::product_rgb`]); nothing
+//! else changes, since the rest of the equation is scalar weights that do not depend on λ. The
+//! equation evaluated literally per wavelength, for the reference to check that by, is
+//! [`Environment::shade_terms_per_wavelength`] (`shading/literal.rs`).
+//!
 //! A vertex colour `c` replaces coefficients per point ([`VertexColorUse`]): `k_d` and `k_a`
 //! (its material's row then holds the products with `k_d = k_a = 1`, the intensities
 //! themselves, and the colour multiplies them here: `c·I_d,j` is the `k_d·I_d,j` of a material
 //! with `k_d = c`, to the bit), or `k_e`.
 
+mod literal;
+
+use std::sync::Arc;
+
 use glam::Vec3;
 
 use crate::fmath;
 use crate::light::{Attenuation, Light, LightKind};
-use crate::material::Material;
+use crate::material::{Material, MaterialSpectra};
 use crate::shader_defines::{
     FLAG_SPECULAR_PHONG, FLAG_TWO_SIDED, FLAG_VIEWER_INFINITE, TERM_AMBIENT, TERM_DIFFUSE, TERM_EMISSIVE,
     TERM_SPECULAR, VERTEX_COLOR_DIFFUSE, VERTEX_COLOR_EMISSIVE, VERTEX_COLOR_NONE,
 };
+use crate::spectral::{self, Spectrum};
 
 /// How the driver's `pow` tests for a zero base ([`Environment::pow_zero_test`]).
 pub use crate::fmath::ZeroTest;
@@ -46,6 +57,43 @@ pub struct Shading {
     pub cull: Cull,
     /// Which terms are summed.
     pub terms: Terms,
+    /// Per RGB channel (default) or per wavelength.
+    pub color_model: ColorModel,
+}
+
+/// What the coefficients and intensities are functions of (`[shading] color_model`).
+///
+/// In both models the GPU and the reference's fast path read linear sRGB products, formed once
+/// per material and light by [`Environment::products`]; only how those are formed differs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ColorModel {
+    /// Three numbers per value, one per channel, multiplied channel by channel (OpenGL's model).
+    #[default]
+    Rgb,
+    /// A spectrum per value ([`crate::spectral`]): each product `k·I` is integrated over
+    /// wavelength into linear sRGB, which is exactly the equation evaluated per wavelength,
+    /// because its weights (`f_att`, `f_spot`, `B`, `N·L`, `S`) do not depend on λ.
+    Spectral,
+}
+
+impl ColorModel {
+    /// Both models, RGB first.
+    pub const ALL: [ColorModel; 2] = [ColorModel::Rgb, ColorModel::Spectral];
+
+    /// The name a scene file uses.
+    pub fn name(self) -> &'static str {
+        match self {
+            ColorModel::Rgb => "rgb",
+            ColorModel::Spectral => "spectral",
+        }
+    }
+}
+
+impl std::fmt::Display for ColorModel {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
 }
 
 /// The three interpolation modes, one graphics pipeline each: the one type for the mode, from
@@ -166,6 +214,7 @@ impl Default for Shading {
             two_sided: false,
             cull: Cull::None,
             terms: Terms::ALL,
+            color_model: ColorModel::Rgb,
         }
     }
 }
@@ -292,6 +341,9 @@ impl TermSums {
 pub struct Environment<'a> {
     /// `I_La`.
     pub ambient: Vec3,
+    /// `I_La` as a spectrum, in a spectral scene: then the products are integrated from the
+    /// materials' and lights' spectra, which must all be there.
+    pub ambient_spectrum: Option<&'a Spectrum>,
     /// The lights, summed in order.
     pub lights: &'a [Light],
     /// `TERM_*` / `FLAG_*` bits, as [`Shading::flags`].
@@ -319,8 +371,12 @@ impl Environment<'_> {
     }
 
     /// `m` with this environment's intensities multiplied in, one f32 product per channel (the
-    /// GPU reads these very numbers).
+    /// GPU reads these very numbers); in a spectral environment, each product integrated from
+    /// the spectra ([`Self::spectral_products`]).
     pub fn products(&self, m: &Material) -> MaterialProducts {
+        if let Some(ambient) = self.ambient_spectrum {
+            return self.spectral_products(m, ambient);
+        }
         let emissive = if self.has_flag(TERM_EMISSIVE) { m.emissive } else { Vec3::ZERO };
         let ambient = if self.has_flag(TERM_AMBIENT) { m.ambient * self.ambient } else { Vec3::ZERO };
         let lights = self
@@ -341,11 +397,50 @@ impl Environment<'_> {
         }
     }
 
+    /// The products of `m`'s spectra with this environment's, each integrated once into linear
+    /// sRGB ([`spectral::product_rgb`]; `k_e` alone by [`spectral::emission_rgb`]): per
+    /// wavelength every term of the equation is such a product times weights that do not
+    /// depend on λ, so the pixel's colour is the same weighted sum of these colours.
+    ///
+    /// # Panics
+    /// If `m` or a light has no spectra (a spectral scene gives every one of them spectra).
+    pub fn spectral_products(&self, m: &Material, ambient: &Spectrum) -> MaterialProducts {
+        let k = m.spectra.as_deref().expect("a spectral scene's materials have spectra");
+        let emissive =
+            if self.has_flag(TERM_EMISSIVE) { spectral::emission_rgb(&k.emissive) } else { Vec3::ZERO };
+        let ambient =
+            if self.has_flag(TERM_AMBIENT) { spectral::product_rgb(&k.ambient, ambient) } else { Vec3::ZERO };
+        let lights = self
+            .lights
+            .iter()
+            .map(|light| {
+                let i = light.spectra.as_deref().expect("a spectral scene's lights have spectra");
+                LightProduct {
+                    ambient: spectral::product_rgb(&k.ambient, &i.ambient),
+                    diffuse: spectral::product_rgb(&k.diffuse, &i.diffuse),
+                    specular: spectral::product_rgb(&k.specular, &i.specular),
+                }
+            })
+            .collect();
+        MaterialProducts {
+            scene_color: emissive + ambient,
+            emissive,
+            scene_ambient: ambient,
+            shininess: m.shininess,
+            lights,
+        }
+    }
+
     /// The row of `m` a draw whose vertex colours replace `k_d` and `k_a` is shaded with: the
     /// products with `k_d = k_a = 1`, i.e. `I_La`, `I_a,j`, `I_d,j` themselves, which
     /// [`with_vertex_color`] and [`Self::shade_terms`] multiply by the colour.
     pub fn vertex_diffuse_products(&self, m: &Material) -> MaterialProducts {
-        self.products(&Material { ambient: Vec3::ONE, diffuse: Vec3::ONE, ..m.clone() })
+        let one = || Spectrum::constant(1.0).expect("1 is a reflectance");
+        let spectra = m
+            .spectra
+            .as_ref()
+            .map(|k| Arc::new(MaterialSpectra { ambient: one(), diffuse: one(), ..(**k).clone() }));
+        self.products(&Material { ambient: Vec3::ONE, diffuse: Vec3::ONE, spectra, ..m.clone() })
     }
 
     /// The unclamped intensity `I` of material `m` at point `p` with unit normal `n` and unit
@@ -422,14 +517,7 @@ impl Environment<'_> {
         n: Vec3,
         v: Vec3,
     ) -> LightParts {
-        let (l, d) = match light.kind {
-            LightKind::Directional { direction } => (-direction, 0.0),
-            LightKind::Point { position } | LightKind::Spot { position, .. } => {
-                let to_light = position - p;
-                let d = length(to_light);
-                (to_light / d, d)
-            }
-        };
+        let (l, d) = to_light(light, p);
         let n_dot_l = dot(n, l);
         // The GLSL skips reading `k.ambient` for a light whose `I_a,j` is zero (LIGHT_AMBIENT);
         // the product is then +0 and adding it changes no bit, so the twin simply adds it.
@@ -482,6 +570,19 @@ impl Environment<'_> {
     /// Whether back faces get their own, flipped-normal colour.
     pub fn two_sided(&self) -> bool {
         self.has_flag(FLAG_TWO_SIDED)
+    }
+}
+
+/// `L`, the unit vector from `p` towards `light`, and the distance `d` to it (0 for a
+/// directional light).
+pub fn to_light(light: &Light, p: Vec3) -> (Vec3, f32) {
+    match light.kind {
+        LightKind::Directional { direction } => (-direction, 0.0),
+        LightKind::Point { position } | LightKind::Spot { position, .. } => {
+            let to_light = position - p;
+            let d = length(to_light);
+            (to_light / d, d)
+        }
     }
 }
 
@@ -540,12 +641,14 @@ mod tests {
             specular: Vec3::splat(0.3),
             shininess: 10.0,
             vertex_color: crate::material::VertexColor::Diffuse,
+            spectra: None,
         }
     }
 
     fn env<'a>(lights: &'a [Light], flags: u32) -> Environment<'a> {
         Environment {
             ambient: Vec3::splat(0.5),
+            ambient_spectrum: None,
             lights,
             flags,
             eye: Vec3::new(0.0, 0.0, 10.0),

@@ -119,6 +119,7 @@ pub fn uses_vertex_colors(scene: &Scene) -> bool {
 pub fn environment(scene: &Scene) -> Environment<'_> {
     Environment {
         ambient: scene.ambient,
+        ambient_spectrum: scene.ambient_spectrum.as_deref(),
         lights: &scene.lights,
         flags: scene.shading.flags(),
         eye: scene.camera.eye(),
@@ -174,7 +175,7 @@ mod tests {
     #[test]
     fn only_lights_with_an_ambient_intensity_have_their_ambient_read() {
         let mut scene = Scene::demo();
-        let mut light = scene.lights[0];
+        let mut light = scene.lights[0].clone();
         light.ambient = Vec3::ZERO;
         scene.lights = vec![light; 20];
         for j in [1, 3, 17] {

@@ -377,7 +377,8 @@ pub fn value_text(value: &toml::Value) -> String {
 }
 
 /// Parses a command-line sweep, `KEY=V1,V2,...`: each value as TOML (`10`, `0.5`, `[1, 0, 0]`,
-/// `"x"`), and a bare word as a string (`phong`). Commas inside brackets belong to the value.
+/// `"x"`, `{ illuminant = "A" }`), and a bare word as a string (`phong`). Commas inside brackets
+/// and braces belong to the value.
 pub fn parse_sweep_arg(text: &str) -> std::result::Result<(String, Vec<toml::Value>), String> {
     let (key, list) = text.split_once('=').ok_or_else(|| format!("`{text}` is not KEY=VALUE,VALUE,..."))?;
     let (mut items, mut current, mut depth) = (Vec::new(), String::new(), 0i32);
@@ -386,8 +387,8 @@ pub fn parse_sweep_arg(text: &str) -> std::result::Result<(String, Vec<toml::Val
             ',' if depth == 0 => items.push(std::mem::take(&mut current)),
             c => {
                 depth += match c {
-                    '[' => 1,
-                    ']' => -1,
+                    '[' | '{' => 1,
+                    ']' | '}' => -1,
                     _ => 0,
                 };
                 current.push(c);

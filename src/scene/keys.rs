@@ -2,8 +2,13 @@
 //! `lights[0].intensity`, `shading.interpolation` — so that a job can sweep any of them. A
 //! [`SceneKey`] is parsed against a scene (an unknown path is an error listing what exists) and
 //! sets a value of the checked [`Scene`] directly, through the same checks as the file parser
-//! ([`super::check`]). Setting a value never touches a mesh, except `objects[i].crease_angle`,
-//! which reloads that mesh with the new angle.
+//! ([`super::check`], [`super::color`]). Setting a value never touches a mesh, except
+//! `objects[i].crease_angle`, which reloads that mesh with the new angle.
+//!
+//! Colour keys take what the scene file takes in the scene's colour model: in a spectral scene
+//! an RGB value is upsampled as the parser upsamples it, and spectrum tables
+//! (`{ illuminant = "A" }`) are accepted; `shading.color_model` turns the whole scene
+//! ([`Scene::set_color_model`]).
 
 use std::collections::HashMap;
 use std::fmt;
@@ -13,11 +18,13 @@ use std::sync::Arc;
 use serde::de::DeserializeOwned;
 
 use super::check;
-use super::schema::{RawCull, RawSpecular, RawViewer, Rgb, Rgba};
+use super::color::{self, Color, Role};
+use super::schema::{RawColor, RawCull, RawSpecular, RawViewer, Rgb, Rgba};
 use super::{LightRig, Scene};
-use crate::light::{Attenuation, LightKind, SpotCone};
+use crate::light::{Attenuation, Intensity, LightKind, SpotCone};
+use crate::material::Coefficient;
 use crate::mesh::{self, Mesh, builtin};
-use crate::shading::{Cull, Interpolation, SpecularModel, Terms, Viewer};
+use crate::shading::{ColorModel, Cull, Interpolation, SpecularModel, Terms, Viewer};
 
 /// A settable value of a scene.
 #[derive(Debug, Clone, PartialEq)]
@@ -48,6 +55,7 @@ enum ShadingKey {
     TwoSided,
     Cull,
     Terms,
+    ColorModel,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -95,6 +103,7 @@ const SHADING: &[(&str, ShadingKey)] = &[
     ("two_sided", ShadingKey::TwoSided),
     ("cull", ShadingKey::Cull),
     ("terms", ShadingKey::Terms),
+    ("color_model", ShadingKey::ColorModel),
 ];
 const MATERIAL: &[(&str, MaterialKey)] = &[
     ("emissive", MaterialKey::Emissive),
@@ -217,22 +226,28 @@ impl SceneKey {
         match &self.target {
             Target::Background => scene.image.background = check::background(decode::<Rgba>(value)?.0)?,
             Target::Samples => scene.image.samples = check::samples(decode(value)?)?,
-            Target::Ambient => scene.ambient = check::rgb(decode::<Rgb>(value)?.0)?,
+            Target::Ambient => {
+                let c = color_value(scene, value, Role::Emission)?;
+                scene.ambient = c.rgb;
+                scene.ambient_spectrum = c.spectrum.map(Arc::new);
+            }
             Target::Shading(key) => set_shading(scene, *key, value)?,
             Target::Material(name, key) => {
-                let v = match key {
-                    MaterialKey::Shininess => None,
-                    _ => Some(check::rgb(decode::<Rgb>(value)?.0)?),
-                };
-                let n = if v.is_none() { Some(check::exponent(decode(value)?)?) } else { None };
-                for m in scene.materials.iter_mut().filter(|m| &m.name == name) {
-                    match key {
-                        MaterialKey::Emissive => m.emissive = v.expect("a colour"),
-                        MaterialKey::Ambient => m.ambient = v.expect("a colour"),
-                        MaterialKey::Diffuse => m.diffuse = v.expect("a colour"),
-                        MaterialKey::Specular => m.specular = v.expect("a colour"),
-                        MaterialKey::Shininess => m.shininess = n.expect("a number"),
+                let coefficient = match key {
+                    MaterialKey::Emissive => Coefficient::Emissive,
+                    MaterialKey::Ambient => Coefficient::Ambient,
+                    MaterialKey::Diffuse => Coefficient::Diffuse,
+                    MaterialKey::Specular => Coefficient::Specular,
+                    MaterialKey::Shininess => {
+                        let n = check::exponent(decode(value)?)?;
+                        scene.materials.iter_mut().filter(|m| &m.name == name).for_each(|m| m.shininess = n);
+                        return Ok(());
                     }
+                };
+                let role = if coefficient.is_emission() { Role::Emission } else { Role::Reflectance };
+                let c = color_value(scene, value, role)?;
+                for m in scene.materials.iter_mut().filter(|m| &m.name == name) {
+                    m.set(coefficient, c.rgb, c.spectrum.clone());
                 }
             }
             Target::Light(i, key) => set_light(scene, *i, *key, value)?,
@@ -249,6 +264,9 @@ impl fmt::Display for SceneKey {
 }
 
 fn set_shading(scene: &mut Scene, key: ShadingKey, value: &toml::Value) -> Result<(), String> {
+    if key == ShadingKey::ColorModel {
+        return scene.set_color_model(decode::<ColorModel>(value)?);
+    }
     let s = &mut scene.shading;
     match key {
         ShadingKey::Interpolation => s.interpolation = decode::<Interpolation>(value)?,
@@ -271,6 +289,7 @@ fn set_shading(scene: &mut Scene, key: ShadingKey, value: &toml::Value) -> Resul
                 RawCull::Back => Cull::Back,
             }
         }
+        ShadingKey::ColorModel => unreachable!("set above"),
         ShadingKey::Terms => {
             let mut terms = Terms::NONE;
             for name in decode::<Vec<String>>(value)? {
@@ -285,6 +304,12 @@ fn set_shading(scene: &mut Scene, key: ShadingKey, value: &toml::Value) -> Resul
 }
 
 fn set_light(scene: &mut Scene, i: usize, key: LightKey, value: &toml::Value) -> Result<(), String> {
+    let intensity = match key {
+        LightKey::Intensity | LightKey::Ambient | LightKey::Diffuse | LightKey::Specular => {
+            Some(color_value(scene, value, Role::Emission)?)
+        }
+        _ => None,
+    };
     let light = &mut scene.lights[i];
     let kind = match light.kind {
         LightKind::Directional { .. } => "directional",
@@ -295,12 +320,22 @@ fn set_light(scene: &mut Scene, i: usize, key: LightKey, value: &toml::Value) ->
         || format!("a {kind} light has no {}", LIGHT.iter().find(|(_, k)| *k == key).expect("known").0);
     match key {
         LightKey::Intensity => {
-            let v = check::rgb(decode::<Rgb>(value)?.0)?;
-            (light.diffuse, light.specular) = (v, v);
+            let c = intensity.expect("a colour");
+            light.set(Intensity::Diffuse, c.rgb, c.spectrum.clone());
+            light.set(Intensity::Specular, c.rgb, c.spectrum);
         }
-        LightKey::Ambient => light.ambient = check::rgb(decode::<Rgb>(value)?.0)?,
-        LightKey::Diffuse => light.diffuse = check::rgb(decode::<Rgb>(value)?.0)?,
-        LightKey::Specular => light.specular = check::rgb(decode::<Rgb>(value)?.0)?,
+        LightKey::Ambient => {
+            let c = intensity.expect("a colour");
+            light.set(Intensity::Ambient, c.rgb, c.spectrum);
+        }
+        LightKey::Diffuse => {
+            let c = intensity.expect("a colour");
+            light.set(Intensity::Diffuse, c.rgb, c.spectrum);
+        }
+        LightKey::Specular => {
+            let c = intensity.expect("a colour");
+            light.set(Intensity::Specular, c.rgb, c.spectrum);
+        }
         LightKey::Attenuation => {
             let [a, b, c] = decode::<[f32; 3]>(value)?;
             let att = Attenuation { a, b, c };
@@ -352,7 +387,11 @@ fn set_object(
                 .position(|m| m.name == name)
                 .ok_or_else(|| format!("the scene has no material `{name}`"))?;
             let object = &mut scene.objects[i];
-            object.materials = vec![index; object.mesh.groups.len()];
+            let before = std::mem::replace(&mut object.materials, vec![index; object.mesh.groups.len()]);
+            if let Err((_, why)) = scene.check_spectral() {
+                scene.objects[i].materials = before;
+                return Err(why);
+            }
         }
         ObjectKey::CreaseAngle => {
             let crease = check::crease_angle(decode(value)?)?;
@@ -379,6 +418,11 @@ impl MeshCache {
         self.meshes.insert(key, loaded.clone());
         Ok(loaded)
     }
+}
+
+/// `value` as a colour of `role` in `scene`'s colour model.
+fn color_value(scene: &Scene, value: &toml::Value, role: Role) -> Result<Color, String> {
+    color::resolve(&decode::<RawColor>(value)?, role, scene.shading.color_model).map_err(|e| e.describe())
 }
 
 /// The field called `name` of a table, or an error listing the known ones.
@@ -520,6 +564,56 @@ mod tests {
         assert!(sharp.positions.len() > before.positions.len(), "a smaller angle splits more vertices");
         key.set(&mut scene, &value("10"), &mut cache).unwrap();
         assert!(Arc::ptr_eq(&sharp, &scene.objects[0].mesh), "loaded once");
+    }
+
+    #[test]
+    fn a_spectral_scene_sweeps_spectra_and_upsampled_rgb() {
+        use crate::spectral::Spectrum;
+        let mut scene = Scene::demo();
+        let e = set(&mut scene, "lights[0].intensity", "{ illuminant = \"A\" }").unwrap_err();
+        assert!(e.contains("needs `[shading] color_model = \"spectral\"`"), "{e}");
+        set(&mut scene, "shading.color_model", "\"spectral\"").unwrap();
+        assert!(scene.materials.iter().all(|m| m.spectra.is_some()) && scene.ambient_spectrum.is_some());
+        set(&mut scene, "lights[0].intensity", "{ illuminant = \"A\", scale = 0.8 }").unwrap();
+        let a = Spectrum::illuminant("A").unwrap().scaled(0.8).unwrap();
+        let spectra = scene.lights[0].spectra.clone().unwrap();
+        assert_eq!((&spectra.diffuse, &spectra.specular), (&a, &a));
+        set(&mut scene, "materials.gold.diffuse", "[0.2, 0.4, 0.6]").unwrap();
+        let gold = scene.materials.iter().find(|m| m.name == "gold").unwrap();
+        assert_eq!(
+            gold.spectra.as_ref().unwrap().diffuse,
+            Spectrum::reflectance_from_rgb(gold.diffuse).unwrap()
+        );
+        set(&mut scene, "ambient.intensity", "{ blackbody = 3000 }").unwrap();
+        assert_eq!(scene.ambient_spectrum.as_deref(), Some(&Spectrum::blackbody(3000.0).unwrap()));
+        let e = set(&mut scene, "materials.gold.diffuse", "{ illuminant = \"A\" }").unwrap_err();
+        assert!(e.starts_with("illuminant: `illuminant` describes a light"), "{e}");
+        let e = set(&mut scene, "lights[1].ambient", "{ spectrum = [[400, 1], [390, 1]] }").unwrap_err();
+        assert!(e.starts_with("spectrum[1]: sample 1: wavelength 390 nm does not increase"), "{e}");
+        // Back to RGB: each value keeps its colour, and loses its spectrum.
+        set(&mut scene, "shading.color_model", "\"rgb\"").unwrap();
+        assert!(scene.lights.iter().all(|l| l.spectra.is_none()) && scene.ambient_spectrum.is_none());
+        assert_eq!(scene.lights[0].diffuse, crate::spectral::emission_rgb(&a));
+    }
+
+    #[test]
+    fn a_spectral_scene_refuses_a_material_that_would_use_vertex_colours() {
+        let mut scene = Scene::demo();
+        let mut mesh = (*scene.objects[0].mesh).clone();
+        mesh.colors = Some(vec![glam::Vec3::ONE; mesh.positions.len()]);
+        scene.objects[0].mesh = Arc::new(mesh);
+        let gold = scene.materials.iter().position(|m| m.name == "gold").unwrap();
+        scene.materials[gold].vertex_color = crate::material::VertexColor::Ignore;
+        set(&mut scene, "shading.color_model", "\"spectral\"").unwrap();
+        let before = scene.objects[0].materials.clone();
+        let e = set(&mut scene, "objects[0].material", "\"floor\"").unwrap_err();
+        assert!(e.contains("has vertex colours"), "{e}");
+        assert_eq!(scene.objects[0].materials, before, "left as it was");
+        set(&mut scene, "shading.color_model", "\"rgb\"").unwrap();
+        set(&mut scene, "objects[0].material", "\"floor\"").unwrap();
+        let e = set(&mut scene, "shading.color_model", "\"spectral\"").unwrap_err();
+        assert!(e.contains("has vertex colours"), "{e}");
+        assert!(scene.shading.color_model == ColorModel::Rgb && scene.materials[gold].spectra.is_none());
     }
 
     #[test]

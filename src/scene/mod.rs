@@ -6,6 +6,7 @@
 //! exists, so renderers never see NaNs, zero-length directions or impossible attenuation.
 
 pub mod check;
+pub mod color;
 pub mod in_view;
 pub mod keys;
 pub mod locate;
@@ -19,10 +20,11 @@ use glam::{Mat3, Mat4, Vec3, Vec4};
 
 use crate::camera::Camera;
 use crate::error::Result;
-use crate::light::{Light, LightKind};
-use crate::material::Material;
+use crate::light::{Light, LightKind, LightSpectra};
+use crate::material::{Material, MaterialSpectra, VertexColor};
 use crate::mesh::Mesh;
-use crate::shading::Shading;
+use crate::shading::{ColorModel, Shading};
+use crate::spectral::Spectrum;
 
 /// The built-in demo scene: the lecture's three materials side by side.
 pub const DEMO_TOML: &str = include_str!("demo.toml");
@@ -34,10 +36,15 @@ pub struct Scene {
     pub image: ImageSettings,
     /// The view; [`Scene::set_camera`] changes it (and turns a camera-fixed light rig with it).
     pub camera: Camera,
-    /// Interpolation, specular model, viewer, faces and terms.
+    /// Interpolation, specular model, viewer, faces, terms and the colour model.
     pub shading: Shading,
-    /// `I_La`, the global ambient intensity.
+    /// `I_La`, the global ambient intensity (in a spectral scene its colour on a white
+    /// diffuser).
     pub ambient: Vec3,
+    /// `I_La` as a spectrum: `Some` exactly when the scene is spectral
+    /// (`shading.color_model`), as are every material's and light's `spectra`
+    /// ([`Scene::set_color_model`] keeps them so).
+    pub ambient_spectrum: Option<Arc<Spectrum>>,
     /// Summed in order, in world space.
     pub lights: Vec<Light>,
     /// Where the lights come from: the scene's own, or the default rig fixed to the camera.
@@ -199,7 +206,79 @@ impl Scene {
         self.camera = camera;
         if self.light_rig == LightRig::Camera {
             self.lights = default_lights(&self.camera);
+            if self.shading.color_model == ColorModel::Spectral {
+                for light in &mut self.lights {
+                    let spectra = LightSpectra::from_rgb(light).expect("the rig's intensities are valid");
+                    light.spectra = Some(Arc::new(spectra));
+                }
+            }
         }
+    }
+
+    /// Turns the scene to colour model `model`. To RGB: each value keeps its colour (the RGB
+    /// fields) and loses its spectrum, so two metamers become the same colour. To spectral:
+    /// each RGB value without a spectrum is upsampled ([`MaterialSpectra::from_rgb`],
+    /// [`LightSpectra::from_rgb`]); fails where a value cannot be (a negative MTL colour) or
+    /// where a mesh's vertex colours would be used ([`Scene::check_spectral`]).
+    pub fn set_color_model(&mut self, model: ColorModel) -> std::result::Result<(), String> {
+        match model {
+            ColorModel::Rgb => {
+                self.shading.color_model = model;
+                self.ambient_spectrum = None;
+                self.materials.iter_mut().for_each(|m| m.spectra = None);
+                self.lights.iter_mut().for_each(|l| l.spectra = None);
+            }
+            ColorModel::Spectral => {
+                // Into a copy (meshes are shared), so that a failure leaves the scene as it was.
+                let mut next = self.clone();
+                next.shading.color_model = model;
+                if next.ambient_spectrum.is_none() {
+                    let s = Spectrum::emission_from_rgb(next.ambient).map_err(|e| format!("I_La: {e}"))?;
+                    next.ambient_spectrum = Some(Arc::new(s));
+                }
+                for m in next.materials.iter_mut().filter(|m| m.spectra.is_none()) {
+                    let spectra =
+                        MaterialSpectra::from_rgb(m).map_err(|e| format!("material `{}`: {e}", m.name))?;
+                    m.spectra = Some(Arc::new(spectra));
+                }
+                for (j, l) in next.lights.iter_mut().enumerate().filter(|(_, l)| l.spectra.is_none()) {
+                    let spectra = LightSpectra::from_rgb(l).map_err(|e| format!("lights[{j}]: {e}"))?;
+                    l.spectra = Some(Arc::new(spectra));
+                }
+                next.check_spectral().map_err(|(_, m)| m)?;
+                *self = next;
+            }
+        }
+        Ok(())
+    }
+
+    /// In a spectral scene, that no draw uses its mesh's vertex colours: an RGB colour per
+    /// vertex is no spectrum, and upsampling it per fragment would be neither cheap nor the
+    /// equation per wavelength. The error names the object (its index) and what to do.
+    pub fn check_spectral(&self) -> std::result::Result<(), (usize, String)> {
+        if self.shading.color_model != ColorModel::Spectral {
+            return Ok(());
+        }
+        for (i, o) in self.objects.iter().enumerate() {
+            if o.mesh.colors.is_none() {
+                continue;
+            }
+            let using = o
+                .materials
+                .iter()
+                .map(|&m| &self.materials[m])
+                .find(|m| m.vertex_color != VertexColor::Ignore);
+            if let Some(m) = using {
+                return Err((
+                    i,
+                    format!(
+                        "`{}` has vertex colours, which `color_model = \"spectral\"` cannot use (an RGB                          colour per vertex is no spectrum): give material `{}` vertex_color = \"ignore\", or                          use color_model = \"rgb\"",
+                        o.mesh.name, m.name
+                    ),
+                ));
+            }
+        }
+        Ok(())
     }
 
     /// Bounding sphere of every object in world space.

@@ -9,15 +9,16 @@ use std::sync::Arc;
 use glam::{Vec3, Vec4};
 
 use super::check;
+use super::color::{self, Color, ColorError, InnerKey, Role};
 use super::locate::{KeyPath, line_column, locate};
 use super::schema::*;
 use super::{ColorEncoding, ImageSettings, LightRig, Object, Scene, Transform};
 use crate::camera::{Camera, CameraSpec};
 use crate::error::{Error, InputError, Result};
-use crate::light::{Attenuation, Light, LightKind, SpotCone};
-use crate::material::{Material, Preset};
+use crate::light::{Attenuation, Light, LightKind, LightSpectra, SpotCone};
+use crate::material::{Coefficient, Material, MaterialSpectra, Preset};
 use crate::mesh::{self, LoadOptions, Mesh, builtin};
-use crate::shading::{Cull, Shading, SpecularModel, Terms, Viewer};
+use crate::shading::{ColorModel, Cull, Shading, SpecularModel, Terms, Viewer};
 
 /// Image size when a scene gives none.
 pub const DEFAULT_SIZE: (u32, u32) = (800, 600);
@@ -71,6 +72,7 @@ pub fn parse_with(text: &str, file: Option<&Path>, options: &ParseOptions) -> Re
         base: options.base.map(Path::to_path_buf).unwrap_or_default(),
         meshes: HashMap::new(),
         warnings: Vec::new(),
+        model: ColorModel::Rgb,
     };
     resolver.scene(raw, options.camera)
 }
@@ -94,6 +96,8 @@ struct Resolver<'a> {
     /// Loaded meshes by (resolved path or built-in name, crease angle bits, weld).
     meshes: HashMap<(String, u32, bool), Arc<Mesh>>,
     warnings: Vec<String>,
+    /// `[shading] color_model`, which every colour value is read in.
+    model: ColorModel,
 }
 
 type R<T> = Result<T>;
@@ -123,9 +127,10 @@ impl Resolver<'_> {
     fn scene(&mut self, raw: RawScene, camera: Option<&CameraSpec>) -> R<Scene> {
         let image = self.image(raw.image.unwrap_or_default())?;
         let shading = self.shading(raw.shading.unwrap_or_default())?;
+        self.model = shading.color_model;
         let ambient = match raw.ambient.and_then(|a| a.intensity) {
-            Some(rgb) => self.rgb(&KeyPath::root("ambient").key("intensity"), rgb)?,
-            None => Vec3::splat(DEFAULT_AMBIENT),
+            Some(c) => self.color(&KeyPath::root("ambient").key("intensity"), &c, Role::Emission)?,
+            None => self.default_color(Vec3::splat(DEFAULT_AMBIENT), Role::Emission),
         };
         let mut materials = Vec::new();
         let mut named = HashMap::new();
@@ -144,7 +149,8 @@ impl Resolver<'_> {
             image,
             camera: Camera::framing(Vec3::ZERO, 1.0, 1.0),
             shading,
-            ambient,
+            ambient: ambient.rgb,
+            ambient_spectrum: ambient.spectrum.map(Arc::new),
             lights: Vec::new(),
             light_rig: if raw.lights.is_some() { LightRig::Scene } else { LightRig::Camera },
             materials,
@@ -152,6 +158,10 @@ impl Resolver<'_> {
             warnings: Vec::new(),
         };
         self.check_extent(&scene)?;
+        if let Err((i, message)) = scene.check_spectral() {
+            let key = if raw.objects[i].material.is_some() { "material" } else { "mesh" };
+            return Err(self.fail(&KeyPath::root("objects").index(i).key(key), message));
+        }
         let camera = self.camera(raw.camera.unwrap_or_default(), camera, &scene)?;
         if let Some(lights) = &raw.lights {
             scene.lights = lights
@@ -202,6 +212,7 @@ impl Resolver<'_> {
         if let Some(RawCull::Back) = raw.cull {
             s.cull = Cull::Back;
         }
+        s.color_model = raw.color_model.unwrap_or_default();
         if let Some(terms) = raw.terms {
             s.terms = Terms::NONE;
             for (i, name) in terms.iter().enumerate() {
@@ -318,20 +329,30 @@ impl Resolver<'_> {
                 }
             }
         };
-        let intensity = match raw.intensity {
-            Some(rgb) => self.rgb(&path.key("intensity"), rgb)?,
-            None => Vec3::ONE,
+        let intensity = match &raw.intensity {
+            Some(c) => self.color(&path.key("intensity"), c, Role::Emission)?,
+            None => self.default_color(Vec3::ONE, Role::Emission),
         };
-        let or = |key: &str, v: Option<Rgb>, default: Vec3| match v {
-            Some(rgb) => self.rgb(&path.key(key), rgb),
-            None => Ok(default),
+        let or = |key: &str, v: &Option<RawColor>, default: &Color| match v {
+            Some(c) => self.color(&path.key(key), c, Role::Emission),
+            None => Ok(default.clone()),
+        };
+        let ambient = or("ambient", &raw.ambient, &self.default_color(Vec3::ZERO, Role::Emission))?;
+        let diffuse = or("diffuse", &raw.diffuse, &intensity)?;
+        let specular = or("specular", &raw.specular, &intensity)?;
+        let spectra = match (ambient.spectrum, diffuse.spectrum, specular.spectrum) {
+            (Some(ambient), Some(diffuse), Some(specular)) => {
+                Some(Arc::new(LightSpectra { ambient, diffuse, specular }))
+            }
+            _ => None,
         };
         Ok(Light {
             kind,
-            ambient: or("ambient", raw.ambient, Vec3::ZERO)?,
-            diffuse: or("diffuse", raw.diffuse, intensity)?,
-            specular: or("specular", raw.specular, intensity)?,
+            ambient: ambient.rgb,
+            diffuse: diffuse.rgb,
+            specular: specular.rgb,
             attenuation,
+            spectra,
         })
     }
 
@@ -343,27 +364,33 @@ impl Resolver<'_> {
                     let msg = format!("unknown preset `{preset}` (known: metal, plastic, planet)");
                     self.fail(&path.key("preset"), msg)
                 })?;
-                let color = match raw.color {
-                    Some(c) => self.rgb(&path.key("color"), c)?,
-                    None => Vec3::splat(0.8),
+                let color = match &raw.color {
+                    Some(c) => self.color(&path.key("color"), c, Role::Reflectance)?,
+                    None => self.default_color(Vec3::splat(0.8), Role::Reflectance),
                 };
-                preset.material(name, color)
+                let mut m = preset.material(name, color.rgb);
+                m.spectra = color.spectrum.map(|c| Arc::new(preset.spectra(&c)));
+                m
             }
             None if raw.color.is_some() => {
                 let msg = "color is the base colour of a preset; set preset or give diffuse";
                 return Err(self.fail(&path.key("color"), msg));
             }
-            None => Material { name: name.to_string(), ..Material::default_grey() },
+            None => self
+                .upsampled(Material { name: name.to_string(), ..Material::default_grey() })
+                .expect("the default grey upsamples"),
         };
         let fields = [
-            ("emissive", raw.emissive, &mut m.emissive),
-            ("ambient", raw.ambient, &mut m.ambient),
-            ("diffuse", raw.diffuse, &mut m.diffuse),
-            ("specular", raw.specular, &mut m.specular),
+            (Coefficient::Emissive, &raw.emissive),
+            (Coefficient::Ambient, &raw.ambient),
+            (Coefficient::Diffuse, &raw.diffuse),
+            (Coefficient::Specular, &raw.specular),
         ];
-        for (key, value, slot) in fields {
-            if let Some(rgb) = value {
-                *slot = self.rgb(&path.key(key), rgb)?;
+        for (c, value) in fields {
+            if let Some(value) = value {
+                let role = if c.is_emission() { Role::Emission } else { Role::Reflectance };
+                let color = self.color(&path.key(c.key()), value, role)?;
+                m.set(c, color.rgb, color.spectrum);
             }
         }
         if let Some(n) = raw.shininess {
@@ -405,7 +432,20 @@ impl Resolver<'_> {
                 })?;
                 vec![index; mesh.groups.len()]
             }
-            None => mesh_materials(&mesh, materials),
+            None => {
+                let first = materials.len();
+                let indices = mesh_materials(&mesh, materials);
+                for m in &mut materials[first..] {
+                    *m = self.upsampled(m.clone()).map_err(|e| {
+                        let why = e.to_string();
+                        self.fail(
+                            &path.key("mesh"),
+                            format!("material `{}` of `{}`: {why}", m.name, mesh.name),
+                        )
+                    })?;
+                }
+                indices
+            }
         };
         Ok(Object {
             mesh,
@@ -444,8 +484,30 @@ impl Resolver<'_> {
         Ok(mesh)
     }
 
-    fn rgb(&self, path: &KeyPath, Rgb(c): Rgb) -> R<Vec3> {
-        check::rgb(c).map_err(|m| self.fail(path, m))
+    /// The colour value `raw` at `path`, a `role` value in the scene's colour model; an error
+    /// names the key inside the value where it is one (`lights[0].intensity.illuminant`).
+    fn color(&self, path: &KeyPath, raw: &RawColor, role: Role) -> R<Color> {
+        color::resolve(raw, role, self.model).map_err(|ColorError { inner, message }| {
+            let at = inner.iter().fold(path.clone(), |p, k| match k {
+                InnerKey::Key(k) => p.key(k),
+                InnerKey::Index(i) => p.index(*i),
+            });
+            self.fail(&at, message)
+        })
+    }
+
+    /// A default colour in the scene's colour model (upsampled in a spectral scene).
+    fn default_color(&self, rgb: Vec3, role: Role) -> Color {
+        color::from_rgb(rgb, role, self.model).expect("defaults are valid colours")
+    }
+
+    /// `m` with its RGB coefficients upsampled, in a spectral scene (an MTL material, the
+    /// default grey); as it is in an RGB one.
+    fn upsampled(&self, mut m: Material) -> std::result::Result<Material, crate::spectral::SpectrumError> {
+        if self.model == ColorModel::Spectral && m.spectra.is_none() {
+            m.spectra = Some(Arc::new(MaterialSpectra::from_rgb(&m)?));
+        }
+        Ok(m)
     }
 
     fn point(&self, path: &KeyPath, c: [f32; 3]) -> R<Vec3> {
@@ -552,5 +614,147 @@ mod tests {
         };
         assert_eq!((e.key.as_deref(), e.line), (Some("materials.m.vertex_color"), Some(14)), "{e}");
         assert!(e.message.contains("known: diffuse, emissive, ignore"), "{e}");
+    }
+
+    const SPECTRAL: &str = r#"[shading]
+color_model = "spectral"
+[ambient]
+intensity = { illuminant = "D65", scale = 0.2 }
+[[lights]]
+kind = "directional"
+direction = [0, 0, -1]
+intensity = { illuminant = "A" }
+ambient = 0.1
+[materials.m]
+preset = "plastic"
+color = { colorchecker = "orange" }
+specular = [0.2, 0.3, 0.4]
+[[objects]]
+mesh = "sphere"
+material = "m"
+[[objects]]
+mesh = "tests/data/obj/two_materials.obj"
+"#;
+
+    #[test]
+    fn a_spectral_scene_gives_every_value_a_spectrum() {
+        use crate::spectral::{Spectrum, product_rgb};
+        let scene = parse_with(SPECTRAL, None, &ParseOptions::default()).unwrap();
+        assert_eq!(scene.shading.color_model, ColorModel::Spectral);
+        let d65 = Spectrum::illuminant("D65").unwrap();
+        assert_eq!(scene.ambient_spectrum.as_deref(), Some(&d65.scaled(0.2).unwrap()));
+        let light = scene.lights[0].spectra.as_deref().unwrap();
+        assert_eq!(light.diffuse, Spectrum::illuminant("A").unwrap());
+        assert_eq!(light.ambient, d65.scaled(0.1).unwrap(), "an RGB light is its RGB times D65");
+        let orange = Spectrum::colorchecker("orange").unwrap();
+        let m = &scene.materials[0];
+        let k = m.spectra.as_deref().unwrap();
+        assert_eq!(k.diffuse, orange.scaled(0.6).unwrap(), "the preset's k_d = 0.6·c, per wavelength");
+        assert!((m.diffuse - 0.6 * product_rgb(&orange, &d65)).abs().max_element() < 1e-6, "its colour");
+        assert!((product_rgb(&k.specular, &d65) - m.specular).abs().max_element() < 1e-6, "upsampled");
+        // The MTL materials and the default grey are upsampled, each to its own RGB.
+        assert!(scene.materials.len() > 2);
+        for m in &scene.materials[1..] {
+            let k = m.spectra.as_deref().unwrap_or_else(|| panic!("{} has spectra", m.name));
+            assert!((product_rgb(&k.diffuse, &d65) - m.diffuse).abs().max_element() < 1e-6, "{}", m.name);
+        }
+        // The default rig of a spectral scene has spectra too, view after view.
+        let rig =
+            SPECTRAL.split("[[lights]]").next().unwrap().to_string() + "[[objects]]\nmesh = \"sphere\"\n";
+        let mut scene = parse_with(&rig, None, &ParseOptions::default()).unwrap();
+        scene.set_camera(scene.camera);
+        assert!(scene.lights.len() == 2 && scene.lights.iter().all(|l| l.spectra.is_some()));
+    }
+
+    #[test]
+    fn an_rgb_scene_is_as_before_and_refuses_spectra() {
+        let rgb = SPECTRAL.replace("color_model = \"spectral\"", "color_model = \"rgb\"");
+        let e = parse(&rgb, Some(Path::new("s.toml"))).unwrap_err().to_string();
+        assert!(
+            e.starts_with(
+                "s.toml:4:13: ambient.intensity: `{ illuminant = \"D65\" }` is a spectrum, which needs \
+             `[shading] color_model = \"spectral\"`"
+            ),
+            "{e}"
+        );
+        let scene =
+            parse_with(&SCENE.replace("elevation = 95\n", ""), None, &ParseOptions::default()).unwrap();
+        assert!(scene.ambient_spectrum.is_none() && scene.materials.iter().all(|m| m.spectra.is_none()));
+    }
+
+    #[test]
+    fn bad_spectra_name_their_file_line_and_key() {
+        let cases = [
+            (
+                "intensity = { illuminant = \"A\" }",
+                "intensity = { illuminant = \"D66\" }",
+                8,
+                "lights[0].intensity.illuminant",
+                "unknown illuminant `D66`; known: D65",
+            ),
+            (
+                "ambient = 0.1",
+                "ambient = { spectrum = [[400, 1], [400, 2]] }",
+                9,
+                "lights[0].ambient.spectrum[1]",
+                "does not increase",
+            ),
+            (
+                "ambient = 0.1",
+                "ambient = { spectrum = [[400, 1]] }",
+                9,
+                "lights[0].ambient.spectrum",
+                "at least 2",
+            ),
+            (
+                "ambient = 0.1",
+                "ambient = { spectrum = [[400, 1], [500, -2]] }",
+                9,
+                "lights[0].ambient.spectrum[1]",
+                "value -2",
+            ),
+            (
+                "color = { colorchecker = \"orange\" }",
+                "color = { colorchecker = \"ornage\" }",
+                12,
+                "materials.m.color.colorchecker",
+                "unknown ColorChecker patch",
+            ),
+            (
+                "color = { colorchecker = \"orange\" }",
+                "color = { illuminant = \"A\" }",
+                12,
+                "materials.m.color.illuminant",
+                "describes a light",
+            ),
+        ];
+        for (old, new, line, key, needle) in cases {
+            let text = SPECTRAL.replace(old, new);
+            let Error::Input(e) = parse(&text, Some(Path::new("s.toml"))).unwrap_err() else {
+                panic!("{new}")
+            };
+            assert_eq!((e.key.as_deref(), e.line), (Some(key), Some(line)), "{new}: {e}");
+            assert!(e.message.contains(needle), "{new}: {e}");
+            assert_eq!(e.to_string().lines().count(), 1, "{e}");
+        }
+    }
+
+    #[test]
+    fn a_spectral_scene_refuses_vertex_colours_it_would_use() {
+        let text = |vertex_color: &str| {
+            format!(
+                "[shading]\ncolor_model = \"spectral\"\n[materials.m]\nvertex_color = \"{vertex_color}\"\n\
+                 [[objects]]\nmesh = \"tests/data/ply/cube-colors.ply\"\nmaterial = \"m\"\n"
+            )
+        };
+        let Error::Input(e) = parse(&text("diffuse"), Some(Path::new("s.toml"))).unwrap_err() else {
+            panic!()
+        };
+        assert_eq!((e.key.as_deref(), e.line), (Some("objects[0].material"), Some(7)), "{e}");
+        assert!(
+            e.message.contains("has vertex colours") && e.message.contains("vertex_color = \"ignore\""),
+            "{e}"
+        );
+        assert!(parse(&text("ignore"), None).is_ok());
     }
 }

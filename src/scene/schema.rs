@@ -4,16 +4,19 @@
 //!
 //! Each field is one TOML key of the same name; `None` means the key is absent and
 //! [`super::parse`] supplies the default stated here (the README's "Scene files" section is
-//! the annotated version). Colours and intensities ([`Rgb`]) are linear, per channel, `>= 0`;
-//! positions and directions are in world space, in scene units; angles are in degrees.
+//! the annotated version). Colours and intensities ([`RawColor`]) are linear, per channel,
+//! `>= 0`, or (with `[shading] color_model = "spectral"`) spectra; positions and directions are
+//! in world space, in scene units; angles are in degrees.
 
 use std::collections::BTreeMap;
 use std::fmt;
 
 use serde::Deserialize;
-use serde::de::{self, Deserializer, SeqAccess, Visitor};
+use serde::de::value::MapAccessDeserializer;
+use serde::de::{self, Deserializer, MapAccess, SeqAccess, Visitor};
 
 use crate::camera::CameraSpec;
+use crate::shading::ColorModel;
 
 /// A whole scene file, one field per top-level table.
 #[derive(Debug, Default, Deserialize)]
@@ -90,6 +93,9 @@ pub struct RawShading {
     /// `terms`: which of `"emissive"`, `"ambient"`, `"diffuse"`, `"specular"` are summed;
     /// default all four, an unknown name is an error.
     pub terms: Option<Vec<String>>,
+    /// `color_model`: `"rgb"` (default) or `"spectral"`: whether colours and intensities are
+    /// RGB or spectra ([`RawColor`]).
+    pub color_model: Option<ColorModel>,
 }
 
 /// `[shading] specular`: the specular term's model.
@@ -129,7 +135,7 @@ pub enum RawCull {
 pub struct RawAmbient {
     /// `intensity`, `I_La`, multiplied by each material's `k_a`; default 0.2 (OpenGL's
     /// `GL_LIGHT_MODEL_AMBIENT`).
-    pub intensity: Option<Rgb>,
+    pub intensity: Option<RawColor>,
 }
 
 /// One `[[lights]]` entry. Which keys apply depends on `kind`; a key the kind has not
@@ -145,13 +151,13 @@ pub struct RawLight {
     /// `position`, world space: required for point and spot lights.
     pub position: Option<[f32; 3]>,
     /// `intensity`: the default of both `diffuse` and `specular` (`I_d` and `I_s`); default 1.
-    pub intensity: Option<Rgb>,
+    pub intensity: Option<RawColor>,
     /// `ambient`, `I_a,j`, this light's contribution to the ambient term; default 0.
-    pub ambient: Option<Rgb>,
+    pub ambient: Option<RawColor>,
     /// `diffuse`, `I_d,j`; default `intensity`.
-    pub diffuse: Option<Rgb>,
+    pub diffuse: Option<RawColor>,
     /// `specular`, `I_s,j`; default `intensity`.
-    pub specular: Option<Rgb>,
+    pub specular: Option<RawColor>,
     /// `attenuation`, `[a, b, c]` of `1 / (a + b·d + c·d²)` with `d` the distance in scene
     /// units; default `[1, 0, 0]`. Must be positive at every `d >= 0` (`a > 0`). A directional
     /// light ignores it, with a warning.
@@ -186,15 +192,15 @@ pub struct RawMaterial {
     pub preset: Option<String>,
     /// `color`, the preset's base colour `c`; default 0.8 grey. Only with `preset`: without
     /// one it is an error (give `diffuse`).
-    pub color: Option<Rgb>,
+    pub color: Option<RawColor>,
     /// `emissive`, `k_e`: overrides the preset's (0 in every preset).
-    pub emissive: Option<Rgb>,
+    pub emissive: Option<RawColor>,
     /// `ambient`, `k_a`: overrides the preset's.
-    pub ambient: Option<Rgb>,
+    pub ambient: Option<RawColor>,
     /// `diffuse`, `k_d`: overrides the preset's.
-    pub diffuse: Option<Rgb>,
+    pub diffuse: Option<RawColor>,
     /// `specular`, `k_s`: overrides the preset's.
-    pub specular: Option<Rgb>,
+    pub specular: Option<RawColor>,
     /// `shininess`, the specular exponent `n_s`, a finite number `>= 0`: overrides the preset's.
     pub shininess: Option<f32>,
     /// `"diffuse"`, `"emissive"` or `"ignore"`: [`crate::material::VertexColor`].
@@ -230,6 +236,79 @@ pub struct RawObject {
 /// Three numbers, or one number meaning all three (a grey, a uniform scale).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Rgb(pub [f32; 3]);
+
+/// A colour or intensity: a number or `[r, g, b]`, or a table describing a spectrum
+/// ([`RawSpectrum`]; spectral scenes only, [`super::color`] checks which).
+#[derive(Debug, Clone, PartialEq)]
+pub enum RawColor {
+    /// `0.8`, `[0.9, 0.5, 0.3]`.
+    Rgb(Rgb),
+    /// `{ illuminant = "D65" }`, `{ spectrum = [[380.0, 0.05], ...], scale = 0.5 }`, ...
+    Spectrum(RawSpectrum),
+}
+
+/// A spectrum's description: one of `spectrum`, `illuminant`, `blackbody`, `colorchecker`,
+/// and optionally `scale` (checked in [`super::color`]).
+#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawSpectrum {
+    /// `spectrum`: `[nm, value]` samples, wavelengths increasing, values `>= 0`, at least two;
+    /// linearly interpolated, flat beyond the ends.
+    pub spectrum: Option<Vec<[f32; 2]>>,
+    /// `illuminant`: a CIE illuminant's name (`"D65"`, `"A"`, `"F11"`, ...), normalised to Y = 1.
+    pub illuminant: Option<String>,
+    /// `blackbody`: Planck's law at this temperature, K, normalised to Y = 1.
+    pub blackbody: Option<f32>,
+    /// `colorchecker`: a ColorChecker Classic patch's reflectance by name (`"dark skin"`).
+    pub colorchecker: Option<String>,
+    /// `scale`: a factor `>= 0` on the spectrum; default 1.
+    pub scale: Option<f32>,
+}
+
+impl<'de> Deserialize<'de> for RawColor {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_any(ColorVisitor)
+    }
+}
+
+/// [`RawColor`]'s forms: what [`Rgb`] takes, or a table.
+struct ColorVisitor;
+
+impl ColorVisitor {
+    const NUMBERS: NumbersVisitor = NumbersVisitor { allowed: &[1, 3] };
+
+    fn rgb(v: Vec<f32>) -> RawColor {
+        RawColor::Rgb(Rgb(if v.len() == 1 { [v[0]; 3] } else { [v[0], v[1], v[2]] }))
+    }
+}
+
+impl<'de> Visitor<'de> for ColorVisitor {
+    type Value = RawColor;
+
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        write!(f, "{}, or a spectrum table such as {{ illuminant = \"D65\" }}", Self::NUMBERS.expected())
+    }
+
+    fn visit_f64<E: de::Error>(self, v: f64) -> Result<Self::Value, E> {
+        Self::NUMBERS.visit_f64(v).map(Self::rgb)
+    }
+
+    fn visit_i64<E: de::Error>(self, v: i64) -> Result<Self::Value, E> {
+        Self::NUMBERS.visit_i64(v).map(Self::rgb)
+    }
+
+    fn visit_u64<E: de::Error>(self, v: u64) -> Result<Self::Value, E> {
+        Self::NUMBERS.visit_u64(v).map(Self::rgb)
+    }
+
+    fn visit_seq<A: SeqAccess<'de>>(self, seq: A) -> Result<Self::Value, A::Error> {
+        Self::NUMBERS.visit_seq(seq).map(Self::rgb)
+    }
+
+    fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<Self::Value, A::Error> {
+        RawSpectrum::deserialize(MapAccessDeserializer::new(map)).map(RawColor::Spectrum)
+    }
+}
 
 /// Four numbers, or three with alpha 1.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -58,6 +58,7 @@ use rayon::prelude::*;
 
 use crate::draw::{Draw, DrawList};
 use crate::frame::{Frame, Pixels, RenderOptions};
+use crate::material::MaterialSpectra;
 use crate::scene::Scene;
 use crate::shading::{Environment, Interpolation};
 use crate::view;
@@ -120,6 +121,19 @@ pub fn render(scene: &Scene, options: &RenderOptions) -> Frame {
     render_pipeline(scene, options, &Profile::default(), false).frame
 }
 
+/// Renders a spectral `scene` with the equation evaluated literally per wavelength wherever
+/// the mode evaluates it (per triangle, per vertex, per pixel: on every one of the 471 bins,
+/// then integrated into linear sRGB, then clamped), instead of from the products that the
+/// GPU and [`render`] read (`shading::Environment::spectral_products`). The two differ by
+/// the order of float roundings only; this one is the check of that. An RGB scene renders as
+/// [`render`] renders it.
+///
+/// # Panics
+/// If a draw of the spectral scene uses vertex colours ([`Scene::check_spectral`]).
+pub fn render_per_wavelength(scene: &Scene, options: &RenderOptions) -> Frame {
+    render_in_batches(scene, options, &Profile::default(), false, BATCH, true).frame
+}
+
 /// Renders `scene` and also returns its coverage mask and edge band.
 pub fn render_with_masks(scene: &Scene, options: &RenderOptions) -> Rendered {
     render_pipeline(scene, options, &Profile::default(), true)
@@ -131,16 +145,18 @@ pub fn render_with_masks_as(scene: &Scene, options: &RenderOptions, profile: &Pr
 }
 
 fn render_pipeline(scene: &Scene, options: &RenderOptions, profile: &Profile, with_band: bool) -> Rendered {
-    render_in_batches(scene, options, profile, with_band, BATCH)
+    render_in_batches(scene, options, profile, with_band, BATCH, false)
 }
 
-/// [`render_pipeline`] with the back end fed `batch` triangles at a time (tests use small ones).
+/// [`render_pipeline`] with the back end fed `batch` triangles at a time (tests use small ones),
+/// shading `per_wavelength` in a spectral scene ([`render_per_wavelength`]).
 fn render_in_batches(
     scene: &Scene,
     options: &RenderOptions,
     profile: &Profile,
     with_band: bool,
     batch: usize,
+    per_wavelength: bool,
 ) -> Rendered {
     let image = &scene.image;
     let target = ColorFormat::new(options.format, image.color);
@@ -150,10 +166,19 @@ fn render_in_batches(
     let materials = view::material_products(scene);
     let groups = PassGroups::for_passes(options.passes);
     let layout = Layout::new(interpolation, groups, view::uses_vertex_colors(scene));
+    let spectra: Option<Vec<&MaterialSpectra>> =
+        (per_wavelength && scene.ambient_spectrum.is_some()).then(|| {
+            scene
+                .materials
+                .iter()
+                .map(|m| m.spectra.as_deref().expect("a spectral scene's materials have spectra"))
+                .collect()
+        });
     let uniforms = Uniforms {
         view_proj: glam::Mat4::from_cols_array_2d(&view::frame_uniforms(scene).view_proj),
         env: Environment { pow_zero_test: profile.pow_zero_test, ..view::environment(scene) },
         materials: &materials,
+        per_wavelength: spectra.as_deref(),
         clamp,
         layout,
         groups,

@@ -18,7 +18,10 @@ use glam::{Mat3, Mat4, Vec3, Vec4};
 
 use crate::attachments::PassGroups;
 use crate::gpu_types::{FacetedVertex, ObjectPush, SmoothVertex};
-use crate::shading::{Environment, Interpolation, MaterialProducts, TermSums, normalize, saturate};
+use crate::material::MaterialSpectra;
+use crate::shading::{
+    Environment, Interpolation, MaterialProducts, TermSums, VertexColorUse, normalize, saturate,
+};
 
 /// Room for the float varyings of every pipeline: two colours, position, normal, and the four
 /// terms front and back.
@@ -104,6 +107,9 @@ pub struct Uniforms<'a> {
     pub env: Environment<'a>,
     /// `materials[]`, each with its row of `light_products[]`.
     pub materials: &'a [MaterialProducts],
+    /// The materials' spectra by row, when the equation is evaluated per wavelength instead of
+    /// from the products (`reference::render_per_wavelength`; no shader does this).
+    pub per_wavelength: Option<&'a [&'a MaterialSpectra]>,
     /// `FLAG_CLAMP`: `saturate` clamps (every target but unclamped float).
     pub clamp: bool,
     /// Where the vertex stage puts what.
@@ -146,6 +152,19 @@ impl Uniforms<'_> {
         if self.clamp { saturate(color) } else { color }
     }
 
+    /// The unclamped colour and terms of the draw `push` at `p`, unit normal `n`, view vector
+    /// `v`, with vertex colour `c`: from the products, as the shaders do, or per wavelength.
+    fn shade_terms(&self, push: &ObjectPush, c: Vec3, p: Vec3, n: Vec3, v: Vec3) -> (Vec3, TermSums) {
+        let (m, vertex_color) = (&self.materials[push.material as usize], push.vertex_color());
+        match self.per_wavelength {
+            None => self.env.shade_terms(m, vertex_color, c, p, n, v),
+            Some(spectra) => {
+                assert_eq!(vertex_color, VertexColorUse::None, "a spectral scene uses no vertex colours");
+                self.env.shade_terms_per_wavelength(spectra[push.material as usize], m.shininess, p, n, v)
+            }
+        }
+    }
+
     /// The front colour and (two-sided: flipped-normal) back colour of the draw `push` at
     /// `p_world`, `n_world` with vertex colour `c`, with their terms.
     fn front_and_back(
@@ -155,12 +174,11 @@ impl Uniforms<'_> {
         p_world: Vec3,
         n_world: Vec3,
     ) -> [(Vec3, TermSums); 2] {
-        let (m, vertex_color) = (&self.materials[push.material as usize], push.vertex_color());
         let v = self.env.view_vector(p_world);
-        let (color, terms) = self.env.shade_terms(m, vertex_color, c, p_world, n_world, v);
+        let (color, terms) = self.shade_terms(push, c, p_world, n_world, v);
         let front = (self.saturate(color), terms);
         let back = if self.env.two_sided() {
-            let (color, terms) = self.env.shade_terms(m, vertex_color, c, p_world, -n_world, v);
+            let (color, terms) = self.shade_terms(push, c, p_world, -n_world, v);
             (self.saturate(color), terms)
         } else {
             front
@@ -300,8 +318,7 @@ pub fn phong_fragment(
         n = -n;
     }
     let v = u.env.view_vector(p_world);
-    let material = &u.materials[push.material as usize];
-    let (color, terms) = u.env.shade_terms(material, push.vertex_color(), c, p_world, n, v);
+    let (color, terms) = u.shade_terms(push, c, p_world, n, v);
     FragmentOut {
         color: u.saturate(color).extend(1.0),
         position: p_world,

@@ -75,6 +75,7 @@ fn scene(width: u32, height: u32, objects: Vec<(Mesh, Vec3)>, interpolation: Int
             ..Shading::default()
         },
         ambient: Vec3::ZERO,
+        ambient_spectrum: None,
         lights: Vec::new(),
         light_rig: LightRig::Scene,
         materials,
@@ -248,8 +249,8 @@ fn triangles_fed_in_small_batches_give_the_same_images() {
                 let mut s = base.clone();
                 s.shading.interpolation = interpolation;
                 s.image.samples = samples;
-                let whole = render_in_batches(&s, &options, &Profile::default(), true, BATCH);
-                let batched = render_in_batches(&s, &options, &Profile::default(), true, 7);
+                let whole = render_in_batches(&s, &options, &Profile::default(), true, BATCH, false);
+                let batched = render_in_batches(&s, &options, &Profile::default(), true, 7, false);
                 let what = format!("scene {k}, {interpolation:?}, {samples}x");
                 assert_eq!(whole.frame, batched.frame, "{what}");
                 assert_eq!(whole.coverage, batched.coverage, "{what}");

@@ -448,6 +448,32 @@ fn cameras() {
     );
 }
 
+/// Spectral scenes: the products are integrated on the CPU and read by the same pipelines, so
+/// the GPU is held to the reference's fast path bit for bit, as in RGB (tests/spectral.rs holds
+/// that path to the equation evaluated per wavelength). Every kind of spectrum and light, some
+/// terms off, 4 samples with sRGB, every pass, and the demo's RGB values upsampled.
+#[test]
+fn spectral() {
+    let lights =
+        || Scene::load(&common::data("scenes/spectral-lights.toml")).unwrap_or_else(|e| panic!("{e}"));
+    let mut cells = vec![cell("lights-and-spectra", lights())];
+    let mut s = lights();
+    s.shading.terms =
+        vkshade::shading::Terms { emissive: true, diffuse: true, ..vkshade::shading::Terms::NONE };
+    cells.push(cell("emissive-diffuse-only", s));
+    let mut s = lights();
+    s.image.samples = 4;
+    s.image.color = ColorEncoding::Srgb;
+    cells.push(cell("msaa4-srgb", s));
+    let mut c = cell("passes", lights());
+    c.options.passes = vkshade::passes::Passes::all();
+    cells.push(c);
+    let mut demo = Scene::demo_sized(Some((160, 90)));
+    demo.set_color_model(vkshade::shading::ColorModel::Spectral).unwrap();
+    cells.push(cell("demo-upsampled", demo));
+    run("spectral", cells);
+}
+
 #[test]
 fn the_demo_scene() {
     run("demo", vec![cell("as-shipped", Scene::demo())]);

@@ -55,7 +55,8 @@ pub use colorimetry::{
 pub use grid::{BINS, END_NM, START_NM, STEP_NM, spectrum_to_rgb, spectrum_to_xyz};
 pub use metamers::{Metamers, metamers};
 pub use spectrum::{
-    BLACKBODY_KELVIN, Spectrum, colorchecker_names, emission_rgb, illuminant_names, product_rgb, product_xyz,
+    BLACKBODY_KELVIN, COLORCHECKER_DE2000, Spectrum, colorchecker_names, colorchecker_srgb8, emission_rgb,
+    illuminant_names, product_rgb, product_xyz,
 };
 
 /// What is wrong with a spectrum's description: each variant names the sample, name or value.

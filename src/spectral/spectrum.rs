@@ -252,6 +252,27 @@ pub fn colorchecker_names() -> &'static [&'static str] {
     &NAMES
 }
 
+/// The published 8-bit sRGB of a ColorChecker patch ([`colorchecker_names`]): BabelColor's
+/// xyY under D50, adapted to D65 (Bradford) and encoded, as `data/colorchecker_babelcolor_average_srgb.csv`
+/// holds it. A patch's reflectance under D65, as integrated here, is within
+/// [`COLORCHECKER_DE2000`] of it.
+pub fn colorchecker_srgb8(name: &str) -> Result<[u8; 3], SpectrumError> {
+    let wanted = name.trim();
+    let index = colorchecker_names()
+        .iter()
+        .zip(tables::CHECKER.iter())
+        .position(|(short, t)| short.eq_ignore_ascii_case(wanted) || t.name.eq_ignore_ascii_case(wanted))
+        .ok_or_else(|| SpectrumError::UnknownPatch { name: name.to_string(), known: colorchecker_names() })?;
+    Ok(tables::CHECKER_COLORIMETRY[index].srgb8)
+}
+
+/// How far (CIEDE2000, as displayed: CIELAB of linear sRGB with the D65 white) a ColorChecker
+/// patch under D65, integrated here and clamped to sRGB, may be from its published sRGB
+/// ([`colorchecker_srgb8`]): the published values come from D50 measurements adapted to D65
+/// with Bradford, whose error against real D65 light, plus the 8-bit rounding, is measured at
+/// most 1.42 ("light skin"; "cyan" 1.41), 0.26..0.58 on the neutrals.
+pub const COLORCHECKER_DE2000: f32 = 1.6;
+
 /// CIE XYZ of the product `reflectance × light` (either order gives the same numbers: the
 /// product is per bin). The light carries the units: a white diffuser (`reflectance` 1) under
 /// a named illuminant has Y = 1.

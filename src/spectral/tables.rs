@@ -7,7 +7,6 @@ use std::sync::LazyLock;
 const CMF_CSV: &str = include_str!("data/cie1931_2deg_cmf.csv");
 const ILLUMINANTS_CSV: &str = include_str!("data/illuminants.csv");
 const CHECKER_CSV: &str = include_str!("data/colorchecker_babelcolor_average.csv");
-#[cfg(test)]
 const CHECKER_COLORIMETRY_CSV: &str = include_str!("data/colorchecker_babelcolor_average_srgb.csv");
 
 /// A CSV table: `#` comment lines, one header line, then rows.
@@ -76,15 +75,15 @@ pub(super) static CHECKER: LazyLock<Vec<Table>> = LazyLock::new(|| {
 });
 
 /// A patch's published colorimetry: xyY under D50, and the 8-bit sRGB derived from it.
-#[cfg(test)]
 pub(super) struct PatchColorimetry {
+    #[cfg_attr(not(test), allow(dead_code))] // the tests check the order by it
     pub name: &'static str,
+    #[cfg_attr(not(test), allow(dead_code))] // the tests check the spectra against it
     pub xyy_d50: [f64; 3],
     pub srgb8: [u8; 3],
 }
 
-/// The ColorChecker's published colorimetry, in chart order (tests only).
-#[cfg(test)]
+/// The ColorChecker's published colorimetry, in chart order.
 pub(super) static CHECKER_COLORIMETRY: LazyLock<Vec<PatchColorimetry>> = LazyLock::new(|| {
     let name = "colorchecker_babelcolor_average_srgb.csv";
     let csv = parse(name, CHECKER_COLORIMETRY_CSV);

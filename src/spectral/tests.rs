@@ -80,12 +80,12 @@ fn a_blackbody_at_2856_k_is_a_and_at_6504_k_is_near_d65() {
 #[test]
 fn colorchecker_under_d65_matches_its_published_colorimetry() {
     // Ours: the measured reflectance under D65, integrated. Theirs: BabelColor's xyY under D50,
-    // adapted to D65 with Bradford and rounded to 8-bit sRGB (data/…_srgb.csv). The difference is
-    // the von Kries-type adaptation's error against real D65 light plus the 8-bit rounding:
-    // measured, at most 1.42 ΔE00 ("light skin"; "cyan" 1.41), 0.26..0.58 on the neutrals.
-    const PATCH_DE2000: f32 = 1.6;
+    // adapted to D65 with Bradford and rounded to 8-bit sRGB (data/…_srgb.csv): the bound's
+    // doc says what it bounds.
+    const PATCH_DE2000: f32 = COLORCHECKER_DE2000;
     let mut worst = (0.0, "");
     for (name, published) in colorchecker_names().iter().zip(CHECKER_COLORIMETRY.iter()) {
+        assert_eq!(colorchecker_srgb8(name), Ok(published.srgb8));
         // Clamped as a render is: "cyan" is outside sRGB (red < 0), its published 8 bits too.
         let ours = product_rgb(&Spectrum::colorchecker(name).unwrap(), &d65()).clamp(Vec3::ZERO, Vec3::ONE);
         let theirs = Vec3::from(published.srgb8.map(|c| srgb_decode(c as f32 / 255.0)));

@@ -635,6 +635,88 @@ fn bad_camera_keys_name_the_key() {
 }
 
 #[test]
+fn bad_spectra_name_file_line_and_key() {
+    let spectral = "[shading]\ncolor_model = \"spectral\"\n";
+    let light = |intensity: &str| {
+        format!("[[lights]]\nkind = \"directional\"\ndirection = [0, 0, -1]\nintensity = {intensity}\n")
+    };
+    let material = |diffuse: &str| {
+        format!("[materials.m]\ndiffuse = {diffuse}\n[[objects]]\nmesh = \"sphere\"\nmaterial = \"m\"\n")
+    };
+    let cases = [
+        // A spectrum where the scene is RGB.
+        (
+            format!("{}{OBJECT}", light("{ illuminant = \"A\", scale = 0.8 }")),
+            vec!["scene.toml:4:13", "lights[0].intensity", "needs `[shading] color_model = \"spectral\"`"],
+        ),
+        // Wavelengths not increasing, a negative value, too few samples.
+        (
+            format!("{spectral}{}", material("{ spectrum = [[400, 0.5], [380, 0.5]] }")),
+            vec!["scene.toml:4:37", "materials.m.diffuse.spectrum[1]", "does not increase"],
+        ),
+        (
+            format!("{spectral}{}", material("{ spectrum = [[400, 0.5], [500, -0.1]] }")),
+            vec![
+                "scene.toml:4:37",
+                "materials.m.diffuse.spectrum[1]",
+                "value -0.1 is not a finite number >= 0",
+            ],
+        ),
+        (
+            format!("{spectral}{}", material("{ spectrum = [[400, 0.5]] }")),
+            vec!["scene.toml:4:24", "materials.m.diffuse.spectrum", "at least 2"],
+        ),
+        // Unknown names, and a kind where it does not belong.
+        (
+            format!("{spectral}{}{OBJECT}", light("{ illuminant = \"D66\" }")),
+            vec!["scene.toml:6:28", "lights[0].intensity.illuminant", "unknown illuminant `D66`; known: D65"],
+        ),
+        (
+            format!("{spectral}{}", material("{ colorchecker = \"teal\" }")),
+            vec![
+                "scene.toml:4:28",
+                "materials.m.diffuse.colorchecker",
+                "unknown ColorChecker patch `teal`; known: dark skin",
+            ],
+        ),
+        (
+            format!("{spectral}{}", material("{ blackbody = 3000 }")),
+            vec!["materials.m.diffuse.blackbody", "describes a light"],
+        ),
+        (
+            format!("{spectral}{}{OBJECT}", light("{ blackbody = 100 }")),
+            vec!["lights[0].intensity.blackbody", "outside 1000..=40000 K"],
+        ),
+        (
+            format!("{spectral}{}{OBJECT}", light("{ illuminat = \"A\" }")),
+            vec!["scene.toml:6", "unknown field `illuminat`"],
+        ),
+        // Vertex colours a spectral scene would have to use.
+        (
+            format!("{spectral}[[objects]]\nmesh = \"{}\"\n", common::data("ply/cube-colors.ply").display()),
+            vec!["objects[0].mesh", "has vertex colours", "vertex_color = \"ignore\""],
+        ),
+    ];
+    for (text, needles) in cases {
+        let dir = with_scene("bad-spectra", &text);
+        fails(&dir, &["scene.toml"], &needles);
+    }
+    // A sweep of a spectrum over an RGB scene, and of a bad one over a spectral scene.
+    let dir = with_scene("bad-spectra-sweep", &format!("{}{OBJECT}", light("1")));
+    fails(
+        &dir,
+        &["scene.toml", "--sweep", "lights[0].intensity={ illuminant = \"A\" },1"],
+        &["needs `[shading] color_model = \"spectral\"`"],
+    );
+    let dir = with_scene("bad-spectra-sweep", &format!("{spectral}{}{OBJECT}", light("1")));
+    fails(
+        &dir,
+        &["scene.toml", "--sweep", "lights[0].intensity={ illuminant = \"E\" },{ illuminant = \"X\" }"],
+        &["unknown illuminant `X`"],
+    );
+}
+
+#[test]
 fn every_camera_form_renders() {
     let dir = common::scratch("cli-cameras");
     for keys in [

@@ -372,6 +372,10 @@ pub fn value_text(value: &toml::Value) -> String {
         toml::Value::String(s) => s.clone(),
         toml::Value::Boolean(b) => b.to_string(),
         toml::Value::Array(a) => a.iter().map(value_text).collect::<Vec<_>>().join(", "),
+        // A spectrum table: `illuminant=A scale=0.8`.
+        toml::Value::Table(t) => {
+            t.iter().map(|(k, v)| format!("{k}={}", value_text(v))).collect::<Vec<_>>().join(" ")
+        }
         other => other.to_string(),
     }
 }

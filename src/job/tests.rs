@@ -94,5 +94,6 @@ fn command_line_sweeps_parse_numbers_words_and_vectors() {
     assert!(parse_sweep_arg("k=1,,2").unwrap_err().contains("an empty value"));
     assert!(parse_sweep_arg("k=[1,2").unwrap_err().contains("unbalanced"));
     assert_eq!(value_text(&value("[0.8, 0.2, 0.2]")), "0.8, 0.2, 0.2");
+    assert_eq!(value_text(&value("{ illuminant = \"A\", scale = 0.8 }")), "illuminant=A scale=0.8");
     assert_eq!(template_value(&value("[1, 0.5]")), TemplateValue::Str("1_0.5".into()));
 }

@@ -72,6 +72,7 @@ pub mod job;
 pub mod light;
 pub mod material;
 pub mod mesh;
+pub mod metamers;
 pub mod output;
 pub mod passes;
 pub mod reference;

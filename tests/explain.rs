@@ -88,3 +88,28 @@ fn a_jpg_output_is_a_one_line_error_naming_it_and_writes_nothing() {
     explain_fails(&["-o", "sheet.jpg"], &dir, "sheet.jpg");
     assert!(written(&dir).is_empty(), "nothing written: {:?}", written(&dir));
 }
+
+#[test]
+fn the_metamers_sheet_has_a_column_per_illuminant_and_a_row_per_colour_model() {
+    let dir = common::scratch("explain-metamers");
+    let sheet = explain_ok(&["--metamers", "--size", "96x60"], &dir, "m.png");
+    let layout = vkshade::sheet::SheetLayout::for_frames(6, 3, 96, 60, 2);
+    let cell = 60 + 2 * layout.line_height();
+    assert_eq!(sheet.dimensions(), (3 * 96 + 4 * GAP, 2 * cell + 3 * GAP));
+    // Under A (the middle column) the two patches differ in the spectral row, not in the RGB one.
+    let patches = |row: usize| {
+        let (x, y) = layout.panel_origin(row * 3 + 1);
+        let at = |fx: f32| sheet.get_pixel(x + (fx * 96.0) as u32, y + 30).0;
+        (at(0.33), at(0.67))
+    };
+    let (left, right) = patches(0);
+    assert_ne!(left, right, "spectral: the metamer turns red under A");
+    let (left, right) = patches(1);
+    assert_eq!(left, right, "RGB: one colour");
+    // The demo wants a spectral scene; an RGB one is a one-line error.
+    std::fs::write(dir.join("rgb.toml"), "[[objects]]\nmesh = \"sphere\"\n[[objects]]\nmesh = \"cube\"\n")
+        .unwrap();
+    explain_fails(&["--metamers", "rgb.toml", "-o", "x.png"], &dir, "color_model = \"spectral\"");
+    explain_fails(&["--metamers", "--sweep", "materials.paint.shininess=1,2"], &dir, "--sweep");
+    assert!(!dir.join("x.png").exists());
+}

@@ -4,8 +4,10 @@
 //! Stages: setup (instance + device), pipeline creation with a cold and a warm pipeline
 //! cache, mesh load (OBJ, PLY or STL parse + normals), upload, steady-state frame (render + readback) next
 //! to an unlit pipeline drawing the same mesh and to the same frame with every pass (and the
-//! time to make the pass images from its readback), the CPU reference rendering the
-//! same frame, PNG encode, and the whole `vkshade render` command as a child process; then a
+//! time to make the pass images from its readback) and to the same scene in
+//! `color_model = "spectral"` (its RGB upsampled: the same pipelines, other products), the CPU
+//! reference rendering the same frame, PNG encode, and the whole `vkshade render` command as a
+//! child process; the CPU cost of the spectral products and of the RGB upsampling fits; then a
 //! batch of orbit views written as PNGs by one job and by one process per view ([`batch`]);
 //! then every pass of a made-up frame written as EXR, `.npy` and PNG ([`files`]).
 
@@ -23,7 +25,7 @@ use vkshade::output;
 use vkshade::passes::{Pass, Passes};
 use vkshade::renderer::{Renderer, RendererDesc};
 use vkshade::scene::Scene;
-use vkshade::shading::Interpolation;
+use vkshade::shading::{ColorModel, Interpolation};
 use vkshade::vulkan::pipeline_cache::CacheLocation;
 use vkshade::vulkan::shader::Program;
 
@@ -124,10 +126,12 @@ pub fn run_with(args: &BenchArgs, exe: &Path) -> Result<()> {
     let job_mode = scene.shading.interpolation;
     for mode in modes {
         scene.shading.interpolation = mode;
+        let mut spectral = scene.clone();
+        spectral.set_color_model(ColorModel::Spectral).map_err(vkshade::InputError::new)?;
         let upload = median(runs, || renderer.prepare(&scene).map(drop))?;
         let gpu = renderer.prepare(&scene)?;
         let (cold, warm) = pipeline_times(&desc, &scene, &options, &scratch.join(format!("{mode:?}")), runs)?;
-        let frames = interleaved(runs, &mut renderer, &gpu, &scene, &options)?;
+        let frames = interleaved(runs, &mut renderer, &gpu, &scene, &spectral, &options)?;
         let frame = frames.color;
         let pass_images =
             median_of((0..runs).map(|_| pass_images(&mut renderer, &gpu, &scene)).collect::<Result<_>>()?);
@@ -158,6 +162,11 @@ pub fn run_with(args: &BenchArgs, exe: &Path) -> Result<()> {
             ms(frames.all_passes),
             frames.all_passes.as_secs_f64() / frame.as_secs_f64()
         );
+        println!(
+            "  frame, color_model = spectral  {}   ratio to RGB {:.3}",
+            ms(frames.spectral),
+            frames.spectral.as_secs_f64() / frame.as_secs_f64()
+        );
         println!("  pass images from the readback  {}", ms(pass_images));
         println!(
             "  CPU reference frame            {}   ratio to the device's frame {:.2}",
@@ -167,6 +176,7 @@ pub fn run_with(args: &BenchArgs, exe: &Path) -> Result<()> {
         println!("  PNG encode                     {}", ms(encode));
         println!("  whole `vkshade render`         {}", ms(whole));
     }
+    spectral_costs(&scene, runs);
     if args.batch_views > 0 {
         let batch = batch::Batch {
             exe,
@@ -200,6 +210,8 @@ struct FrameTimes {
     unlit: Option<Duration>,
     /// The scene's pipeline with every pass.
     all_passes: Duration,
+    /// The scene's pipeline, colour only, the scene spectral.
+    spectral: Duration,
 }
 
 /// [`FrameTimes`], the kinds of frame drawn in turn so that a change in the machine's load
@@ -209,15 +221,16 @@ fn interleaved(
     renderer: &mut Renderer,
     gpu: &vkshade::renderer::GpuScene,
     scene: &Scene,
+    spectral: &Scene,
     options: &RenderOptions,
 ) -> Result<FrameTimes> {
     let shaded = Program::Shaded(scene.shading.interpolation);
     let all = RenderOptions { passes: Passes::all(), ..*options };
-    let mut kinds = vec![(shaded, *options), (shaded, all)];
+    let mut kinds = vec![(shaded, *options, scene), (shaded, all, scene), (shaded, *options, spectral)];
     if scene.shading.interpolation != Interpolation::Faceted {
-        kinds.push((Program::Unlit, *options));
+        kinds.push((Program::Unlit, *options, scene));
     }
-    let mut draw = |(program, options): (Program, RenderOptions)| {
+    let mut draw = |(program, options, scene): (Program, RenderOptions, &Scene)| {
         renderer.submit_program(gpu, scene, &options, program)?.wait().map(drop)
     };
     let mut times = vec![Vec::with_capacity(runs); kinds.len()];
@@ -234,7 +247,71 @@ fn interleaved(
     }
     let mut medians = times.into_iter().map(median_of);
     let (color, all_passes) = (medians.next().expect("colour"), medians.next().expect("all passes"));
-    Ok(FrameTimes { color, unlit: medians.next(), all_passes })
+    let spectral = medians.next().expect("spectral");
+    Ok(FrameTimes { color, unlit: medians.next(), all_passes, spectral })
+}
+
+/// The CPU side of spectral shading: the products of one material with one light (three
+/// integrations over the 471 bins), against the RGB products, and one Jakob–Hanika fit of an
+/// RGB colour (at load, once per value). Sixteen coloured lights and a coloured material, so
+/// that no product is a constant's.
+fn spectral_costs(scene: &Scene, runs: usize) {
+    use vkshade::light::{Light, LightKind};
+    use vkshade::material::Material;
+    use vkshade::shading::{Environment, ZeroTest};
+    const LIGHTS: usize = 16;
+    let colour = |i: usize| glam::Vec3::new(0.2 + 0.05 * i as f32, 0.7 - 0.03 * i as f32, 0.4);
+    let mut rgb = scene.clone();
+    rgb.lights = (0..LIGHTS)
+        .map(|i| Light::new(LightKind::Directional { direction: glam::Vec3::NEG_Z }, colour(i)))
+        .collect();
+    rgb.materials = vec![Material { diffuse: colour(3), specular: colour(7), ..Material::default_grey() }];
+    let mut spectral = rgb.clone();
+    spectral.set_color_model(ColorModel::Spectral).expect("valid colours");
+    fn env(s: &Scene) -> Environment<'_> {
+        Environment {
+            ambient: s.ambient,
+            ambient_spectrum: s.ambient_spectrum.as_deref(),
+            lights: &s.lights,
+            flags: s.shading.flags(),
+            eye: s.camera.eye(),
+            view_back: s.camera.backward(),
+            pow_zero_test: ZeroTest::default(),
+        }
+    }
+    let per_pair = |s: &Scene| {
+        let (e, m) = (env(s), &s.materials[0]);
+        let reps = 200;
+        let time = median(runs, || {
+            for _ in 0..reps {
+                std::hint::black_box(e.products(std::hint::black_box(m)));
+            }
+            Ok(())
+        })
+        .expect("timing cannot fail");
+        time / (reps * LIGHTS as u32)
+    };
+    let (rgb_cost, spectral_cost) = (per_pair(&rgb), per_pair(&spectral));
+    let colours: Vec<glam::Vec3> =
+        (0..32).map(|i| colour(i % 12) * glam::Vec3::new(1.0, 1.0, 0.5 + i as f32 / 64.0)).collect();
+    let fit = median(runs, || {
+        for &c in &colours {
+            std::hint::black_box(vkshade::spectral::Spectrum::reflectance_from_rgb(c).expect("a colour"));
+        }
+        Ok(())
+    })
+    .expect("timing cannot fail")
+        / colours.len() as u32;
+    println!("spectral products (CPU, once per view):");
+    println!(
+        "  per material x light           {:8.2} us   RGB {:.3} us",
+        spectral_cost.as_secs_f64() * 1e6,
+        rgb_cost.as_secs_f64() * 1e6
+    );
+    println!(
+        "  RGB upsampling, one fit        {:8.2} us   (once per value, at load)",
+        fit.as_secs_f64() * 1e6
+    );
 }
 
 /// Renders every pass and makes each pass's image from the readback

@@ -173,6 +173,37 @@ mod tests {
     }
 
     #[test]
+    fn a_spectral_scenes_products_are_integrated_once_per_material_and_light() {
+        use crate::spectral::{emission_rgb, product_rgb};
+        let mut scene = Scene::demo();
+        scene.set_color_model(crate::shading::ColorModel::Spectral).unwrap();
+        let (materials, products) = gpu_materials(&scene);
+        let nl = scene.lights.len();
+        let i_la = scene.ambient_spectrum.as_deref().unwrap();
+        for (i, m) in scene.materials.iter().enumerate() {
+            let k = m.spectra.as_deref().unwrap();
+            for (j, light) in scene.lights.iter().enumerate() {
+                let (p, l) = (&products[i * nl + j], light.spectra.as_deref().unwrap());
+                assert_eq!(
+                    p.ambient,
+                    product_rgb(&k.ambient, &l.ambient).to_array(),
+                    "material {i}, light {j}"
+                );
+                assert_eq!(p.diffuse, product_rgb(&k.diffuse, &l.diffuse).to_array());
+                assert_eq!(p.specular, product_rgb(&k.specular, &l.specular).to_array());
+            }
+            let scene_color = emission_rgb(&k.emissive) + product_rgb(&k.ambient, i_la);
+            assert_eq!(materials[i].scene_color, scene_color.to_array());
+        }
+        // The terms apply as in RGB.
+        scene.shading.terms = crate::shading::Terms { emissive: false, ..crate::shading::Terms::ALL };
+        let k = scene.materials[0].spectra.clone().unwrap();
+        assert_eq!(gpu_materials(&scene).0[0].scene_color, product_rgb(&k.ambient, i_la).to_array());
+        scene.shading.terms = crate::shading::Terms::NONE;
+        assert_eq!(gpu_materials(&scene).0[0].scene_color, [0.0; 3]);
+    }
+
+    #[test]
     fn only_lights_with_an_ambient_intensity_have_their_ambient_read() {
         let mut scene = Scene::demo();
         let mut light = scene.lights[0].clone();

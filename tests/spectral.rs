@@ -8,6 +8,7 @@ mod common;
 
 use glam::{Vec2, Vec3};
 use vkshade::frame::{Frame, PixelFormat, Pixels, RenderOptions};
+use vkshade::passes::{Pass, Passes};
 use vkshade::scene::Scene;
 use vkshade::shading::{ColorModel, Interpolation, SpecularModel, Terms, Viewer};
 use vkshade::spectral::{self, Spectrum};
@@ -266,4 +267,50 @@ fn rgb_values_rendered_spectrally_under_grey_lights_are_the_rgb_render() {
     // Coloured lights: a product of two upsampled spectra is not the product of their RGBs, so
     // the demo differs (what spectral shading is for); measured, not bounded.
     eprintln!("RGB vs spectral renders of RGB values (max LSB): {differences:?}");
+}
+
+/// The four term passes and the float colour add the same products in another order (see
+/// tests/passes.rs); relative to the terms' magnitudes, since in a spectral scene a product
+/// outside the sRGB gamut has negative components and the terms may partly cancel.
+const TERM_SUM_REL: f32 = 1e-5;
+/// [`TERM_SUM_REL`] for Gouraud, where the colour and each term are interpolated apart: a thin
+/// triangle's plane setup (near a silhouette) scales the vertices' roundings by how fast the
+/// value changes across it (tests/vertex_colors.rs has the same bound; measured here 2.3·10⁻⁵,
+/// faceted and Phong 7.3·10⁻⁷).
+const GOURAUD_TERM_SUM_REL: f32 = 5e-5;
+/// The floor under [`TERM_SUM_REL`], six orders of magnitude below one 8-bit step.
+const TERM_SUM_ABS: f32 = 1e-8;
+
+#[test]
+fn a_spectral_scenes_term_passes_add_up_to_its_colour() {
+    let options =
+        RenderOptions { format: PixelFormat::Rgba32Float, read_depth: false, passes: Passes::all() };
+    let frames = with_renderer(|r| {
+        MODES.map(|mode| {
+            let mut scene = scene_file("spectral-lights.toml");
+            scene.shading.interpolation = mode;
+            r.render(&scene, &options).unwrap()
+        })
+    });
+    for (mode, frame) in MODES.into_iter().zip(&frames) {
+        let Pixels::Rgba32F(color) = &frame.color else { panic!("a float frame") };
+        let terms = Pass::TERMS.map(|t| frame.pass(t).expect("asked for").f32s());
+        for (i, c) in color.pixels().enumerate() {
+            for k in 0..3 {
+                let parts = terms.map(|t| t[3 * i + k]);
+                let sum: f32 = parts.iter().sum();
+                let size: f32 = parts.iter().map(|v| v.abs()).sum();
+                let rel = if mode == Interpolation::Gouraud { GOURAUD_TERM_SUM_REL } else { TERM_SUM_REL };
+                let bound = rel * size + TERM_SUM_ABS;
+                assert!(
+                    (sum - c.0[k]).abs() <= bound,
+                    "{mode}: pixel {i} channel {k}: {parts:?} vs {}",
+                    c.0[k]
+                );
+            }
+        }
+        for (t, values) in Pass::TERMS.iter().zip(terms) {
+            assert!(values.iter().any(|&v| v > 1e-3), "{mode}: {t} is empty");
+        }
+    }
 }

@@ -372,12 +372,17 @@ pub fn value_text(value: &toml::Value) -> String {
         toml::Value::String(s) => s.clone(),
         toml::Value::Boolean(b) => b.to_string(),
         toml::Value::Array(a) => a.iter().map(value_text).collect::<Vec<_>>().join(", "),
+        // A spectrum table: `illuminant=A scale=0.8`.
+        toml::Value::Table(t) => {
+            t.iter().map(|(k, v)| format!("{k}={}", value_text(v))).collect::<Vec<_>>().join(" ")
+        }
         other => other.to_string(),
     }
 }
 
 /// Parses a command-line sweep, `KEY=V1,V2,...`: each value as TOML (`10`, `0.5`, `[1, 0, 0]`,
-/// `"x"`), and a bare word as a string (`phong`). Commas inside brackets belong to the value.
+/// `"x"`, `{ illuminant = "A" }`), and a bare word as a string (`phong`). Commas inside brackets
+/// and braces belong to the value.
 pub fn parse_sweep_arg(text: &str) -> std::result::Result<(String, Vec<toml::Value>), String> {
     let (key, list) = text.split_once('=').ok_or_else(|| format!("`{text}` is not KEY=VALUE,VALUE,..."))?;
     let (mut items, mut current, mut depth) = (Vec::new(), String::new(), 0i32);
@@ -386,8 +391,8 @@ pub fn parse_sweep_arg(text: &str) -> std::result::Result<(String, Vec<toml::Val
             ',' if depth == 0 => items.push(std::mem::take(&mut current)),
             c => {
                 depth += match c {
-                    '[' => 1,
-                    ']' => -1,
+                    '[' | '{' => 1,
+                    ']' | '}' => -1,
                     _ => 0,
                 };
                 current.push(c);

@@ -2,8 +2,9 @@
 //!
 //! The classic local shading model — emissive, ambient, Lambertian diffuse, Phong and
 //! Blinn-Phong specular, many lights with distance attenuation and spotlights, per RGB
-//! channel — rendered offscreen on Vulkan in three interpolation modes (faceted, Gouraud,
-//! Phong), with a CPU reference implementation of the same pipeline to hold it to.
+//! channel or per wavelength — rendered offscreen on Vulkan in three interpolation modes
+//! (faceted, Gouraud, Phong), with a CPU reference implementation of the same pipeline to hold
+//! it to.
 //!
 //! ```no_run
 //! use vkshade::frame::RenderOptions;
@@ -36,6 +37,12 @@
 //!   and draws, built per frame on the CPU and written into a frame slot) and the frame's (a
 //!   pool of slots: command buffer, fence, target, readback; `submit` returns at once). One
 //!   upload draws any number of views.
+//! - **Spectral shading costs the GPU nothing** ([`spectral`], [`shading::ColorModel`]): per
+//!   wavelength every term of the equation is a product of two spectra times weights that do
+//!   not depend on λ, so each product is integrated into linear sRGB once per material and light
+//!   on the CPU (`Environment::products`) and the shaders read products as in RGB; the
+//!   reference can evaluate every wavelength bin instead, to check that
+//!   ([`reference::render_per_wavelength`]).
 //! - **Passes from the same draw** ([`passes`]): a set of passes travels with the render
 //!   options into the render pass (which colour attachments), the target (their images) and
 //!   the readback (their buffers); labels and geometry are never averaged (the first covered

@@ -285,6 +285,19 @@ pub struct MaterialProducts {
     pub lights: Vec<LightProduct>,
 }
 
+impl MaterialProducts {
+    /// The row from its parts: `k_e` and `k_a·I_La` (each 0 where its term is off), whose sum
+    /// is the light-independent scene colour, `n_s`, and the products with each light.
+    fn new(
+        emissive: Vec3,
+        scene_ambient: Vec3,
+        shininess: f32,
+        lights: Vec<LightProduct>,
+    ) -> MaterialProducts {
+        MaterialProducts { scene_color: emissive + scene_ambient, emissive, scene_ambient, shininess, lights }
+    }
+}
+
 /// A material's coefficients times one light's intensities.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LightProduct {
@@ -388,13 +401,7 @@ impl Environment<'_> {
                 specular: m.specular * light.specular,
             })
             .collect();
-        MaterialProducts {
-            scene_color: emissive + ambient,
-            emissive,
-            scene_ambient: ambient,
-            shininess: m.shininess,
-            lights,
-        }
+        MaterialProducts::new(emissive, ambient, m.shininess, lights)
     }
 
     /// The products of `m`'s spectra with this environment's, each integrated once into linear
@@ -422,13 +429,7 @@ impl Environment<'_> {
                 }
             })
             .collect();
-        MaterialProducts {
-            scene_color: emissive + ambient,
-            emissive,
-            scene_ambient: ambient,
-            shininess: m.shininess,
-            lights,
-        }
+        MaterialProducts::new(emissive, ambient, m.shininess, lights)
     }
 
     /// The row of `m` a draw whose vertex colours replace `k_d` and `k_a` is shaded with: the

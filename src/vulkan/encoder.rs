@@ -50,8 +50,8 @@ impl<'a> Encoder<'a> {
     ) -> T {
         assert_eq!(target.desc.pass, pass.desc, "the target was made for this render pass");
         let (w, h) = (target.desc.width, target.desc.height);
-        // Pass attachments clear to zeros (float and integer alike); single-sample images
-        // are not cleared, so their value is ignored.
+        // Pass attachments clear to zeros (float and integer alike); values of attachments
+        // the load op does not clear are ignored.
         let clear: Vec<_> = pass
             .desc
             .roles()
@@ -85,6 +85,17 @@ impl<'a> Encoder<'a> {
             self.device.cmd_begin_render_pass(self.cmd, &begin, vk::SubpassContents::INLINE);
             self.device.cmd_set_viewport(self.cmd, 0, &[viewport]);
             self.device.cmd_set_scissor(self.cmd, 0, &[area]);
+        }
+        if pass.desc.color_cleared_in_pass() {
+            let attachment = [vk::ClearAttachment {
+                aspect_mask: vk::ImageAspectFlags::COLOR,
+                color_attachment: 0,
+                clear_value: clear[pass.desc.index(Role::Color).expect("a colour attachment") as usize],
+            }];
+            let rect = [vk::ClearRect { rect: area, base_array_layer: 0, layer_count: 1 }];
+            // SAFETY: inside the render pass begun above, whose colour slot 0 is the colour
+            // attachment; the rectangle is the whole framebuffer's single layer.
+            unsafe { self.device.cmd_clear_attachments(self.cmd, &attachment, &rect) };
         }
         let mut encoder = PassEncoder {
             device: self.device,

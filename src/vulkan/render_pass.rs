@@ -113,57 +113,66 @@ impl RenderPassDesc {
         }
     }
 
+    /// Whether `role`'s load op clears it. Which pixels no triangle covers the frame reads from
+    /// the depth buffer (1 sample) or the IDs (4 samples), and gives them the background's
+    /// values on the host: so no pass attachment is cleared but the 4-sample IDs and terms
+    /// (a sample without a triangle must add zeros to the terms' average). Resolve and pick
+    /// targets are written in every pixel.
+    fn load_clears(&self, role: Role) -> bool {
+        match role {
+            Role::Color => !self.color_cleared_in_pass(),
+            Role::Depth => true,
+            Role::Pass(a) => self.pass_cleared(a),
+            Role::ColorResolve | Role::PassSingle(_) => false,
+        }
+    }
+
+    /// Whether pass attachment `a` is cleared (to zeros): the 4-sample IDs and terms.
+    fn pass_cleared(&self, a: PassAttachment) -> bool {
+        self.multisampled() && (a == PassAttachment::Ids || a.averaged())
+    }
+
+    /// Whether the colour attachment is cleared by a clear command at the start of the first
+    /// subpass ([`super::encoder::Encoder::render_pass`]) rather than by its load op: where
+    /// pass attachments are cleared too (to zeros, 4 samples). lavapipe clears the attachments
+    /// a render pass clears in one go, binned per tile and in parallel, only where they share
+    /// one clear value; otherwise one by one, on one thread, before anything is drawn (at
+    /// 1920x1080 with every pass, a third of the frame).
+    pub fn color_cleared_in_pass(&self) -> bool {
+        self.groups.attachments().into_iter().any(|a| self.pass_cleared(a))
+    }
+
     /// The attachment description of `role`.
     fn description(&self, role: Role) -> vk::AttachmentDescription {
         let ms = self.multisampled();
         let (format, samples) = self.image_format(role);
-        // Which pixels no triangle covers the frame reads from the depth buffer (single
-        // sample) or the IDs (4 samples), and gives them the background's values: so no pass
-        // attachment is cleared but the 4-sample IDs and terms (which a sample without a
-        // triangle must add zeros to). lavapipe clears all attachments at once only when they
-        // share one clear value, one by one otherwise (as long as drawing them).
-        let cleared = match role {
-            Role::Pass(PassAttachment::Position | PassAttachment::Normal) => false,
-            Role::Pass(_) => ms,
-            _ => true,
+        let load = if self.load_clears(role) {
+            vk::AttachmentLoadOp::CLEAR
+        } else {
+            vk::AttachmentLoadOp::DONT_CARE
         };
-        let clear = if cleared { vk::AttachmentLoadOp::CLEAR } else { vk::AttachmentLoadOp::DONT_CARE };
-        let (load, store, final_layout) = match role {
-            // Read by the host where they lie (only `GENERAL` allows it), loaded as when copied.
-            r if self.read_in_place(r) => {
-                let load = if ms { vk::AttachmentLoadOp::DONT_CARE } else { vk::AttachmentLoadOp::CLEAR };
-                (load, vk::AttachmentStoreOp::STORE, vk::ImageLayout::GENERAL)
+        let (store, final_layout) = match role {
+            // Read by the host where they lie (only `GENERAL` allows it).
+            r if self.read_in_place(r) => (vk::AttachmentStoreOp::STORE, vk::ImageLayout::GENERAL),
+            Role::Color | Role::Pass(_) if !ms => {
+                (vk::AttachmentStoreOp::STORE, vk::ImageLayout::TRANSFER_SRC_OPTIMAL)
             }
-            Role::Color | Role::Pass(_) if !ms => (
-                vk::AttachmentLoadOp::CLEAR,
-                vk::AttachmentStoreOp::STORE,
-                vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-            ),
             // Read by the pick subpass, then no longer needed.
-            Role::Pass(a) if !a.averaged() => (
-                vk::AttachmentLoadOp::CLEAR,
-                vk::AttachmentStoreOp::DONT_CARE,
-                vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
-            ),
-            Role::Color | Role::Pass(_) => {
-                (clear, vk::AttachmentStoreOp::DONT_CARE, vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+            Role::Pass(a) if !a.averaged() => {
+                (vk::AttachmentStoreOp::DONT_CARE, vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL)
             }
-            Role::Depth if self.keep_depth && !ms => (
-                vk::AttachmentLoadOp::CLEAR,
-                vk::AttachmentStoreOp::STORE,
-                vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-            ),
-            Role::Depth => (
-                vk::AttachmentLoadOp::CLEAR,
-                vk::AttachmentStoreOp::DONT_CARE,
-                vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL,
-            ),
-            // Every pixel is written by the resolve or the pick.
-            Role::ColorResolve | Role::PassSingle(_) => (
-                vk::AttachmentLoadOp::DONT_CARE,
-                vk::AttachmentStoreOp::STORE,
-                vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-            ),
+            Role::Color | Role::Pass(_) => {
+                (vk::AttachmentStoreOp::DONT_CARE, vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+            }
+            Role::Depth if self.keep_depth && !ms => {
+                (vk::AttachmentStoreOp::STORE, vk::ImageLayout::TRANSFER_SRC_OPTIMAL)
+            }
+            Role::Depth => {
+                (vk::AttachmentStoreOp::DONT_CARE, vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL)
+            }
+            Role::ColorResolve | Role::PassSingle(_) => {
+                (vk::AttachmentStoreOp::STORE, vk::ImageLayout::TRANSFER_SRC_OPTIMAL)
+            }
         };
         vk::AttachmentDescription::default()
             .format(format)

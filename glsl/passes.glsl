@@ -1,5 +1,5 @@
 // The render passes' fragment outputs, compiled in by variant (build.rs): PASS_GEOMETRY adds
-// the position, normal and ID attachments, PASS_TERMS the four term attachments. Locations are
+// the position, normal and ID attachments, PASS_TERMS the three term attachments. Locations are
 // attachment slots: src/attachments.rs (PassAttachment) is the twin. Every output written is
 // exactly what the frame reads back: unclamped, linear.
 
@@ -16,15 +16,14 @@ void write_geometry(vec3 p_world, vec3 n) {
 #endif
 
 #ifdef PASS_TERMS
-layout(location = 4) out vec4 out_emissive;
-layout(location = 5) out vec4 out_ambient;
-layout(location = 6) out vec4 out_diffuse;
-layout(location = 7) out vec4 out_specular;
+// The four terms' twelve channels, four to an attachment (src/attachments.rs, term_word).
+layout(location = 4) out vec4 out_terms0;  // emissive rgb, ambient r
+layout(location = 5) out vec4 out_terms1;  // ambient gb, diffuse rg
+layout(location = 6) out vec4 out_terms2;  // diffuse b, specular rgb
 
 void write_terms(vec3 emissive, vec3 ambient, vec3 diffuse, vec3 specular) {
-    out_emissive = vec4(emissive, 0.0);
-    out_ambient = vec4(ambient, 0.0);
-    out_diffuse = vec4(diffuse, 0.0);
-    out_specular = vec4(specular, 0.0);
+    out_terms0 = vec4(emissive, ambient.r);
+    out_terms1 = vec4(ambient.gb, diffuse.rg);
+    out_terms2 = vec4(diffuse.b, specular);
 }
 #endif

@@ -101,15 +101,15 @@ pub enum PassAttachment {
     Normal = 2,
     /// `RGBA32UI`: object ID, material ID, covered samples.
     Ids = 3,
-    /// `RGBA32F` each: one term of the equation in rgb. This one holds
-    /// [`crate::passes::Pass::Emissive`].
-    Emissive = 4,
-    /// `RGBA32F`: [`crate::passes::Pass::Ambient`] in rgb.
-    Ambient = 5,
-    /// `RGBA32F`: [`crate::passes::Pass::Diffuse`] in rgb.
-    Diffuse = 6,
-    /// `RGBA32F`: [`crate::passes::Pass::Specular`] in rgb.
-    Specular = 7,
+    /// `RGBA32F` each, the three together: the four terms of the equation, twelve floats in
+    /// order (emissive rgb, ambient rgb, diffuse rgb, specular rgb), four to an attachment
+    /// ([`term_word`]); packed, since on lavapipe a frame's cost grows with the number of
+    /// attachments written more than with their bytes.
+    Terms0 = 4,
+    /// Ambient gb, diffuse rg.
+    Terms1 = 5,
+    /// Diffuse b, specular rgb.
+    Terms2 = 6,
 }
 
 impl PassAttachment {
@@ -117,12 +117,8 @@ impl PassAttachment {
     pub const GEOMETRY: [PassAttachment; 3] =
         [PassAttachment::Position, PassAttachment::Normal, PassAttachment::Ids];
     /// The term group: made together, averaged with 4 samples.
-    pub const TERMS: [PassAttachment; 4] = [
-        PassAttachment::Emissive,
-        PassAttachment::Ambient,
-        PassAttachment::Diffuse,
-        PassAttachment::Specular,
-    ];
+    pub const TERMS: [PassAttachment; 3] =
+        [PassAttachment::Terms0, PassAttachment::Terms1, PassAttachment::Terms2];
 
     /// The fragment output location, and index in the subpass's colour attachments.
     pub fn location(self) -> u32 {
@@ -150,12 +146,18 @@ impl PassAttachment {
             PassAttachment::Position => "position",
             PassAttachment::Normal => "normal",
             PassAttachment::Ids => "ids",
-            PassAttachment::Emissive => "emissive",
-            PassAttachment::Ambient => "ambient",
-            PassAttachment::Diffuse => "diffuse",
-            PassAttachment::Specular => "specular",
+            PassAttachment::Terms0 => "terms 0",
+            PassAttachment::Terms1 => "terms 1",
+            PassAttachment::Terms2 => "terms 2",
         }
     }
+}
+
+/// Where channel `channel` (0..3) of term `term` (0..4: emissive, ambient, diffuse, specular)
+/// lies in the term attachments: the index into [`PassAttachment::TERMS`] and the component.
+pub fn term_word(term: usize, channel: usize) -> (usize, usize) {
+    let word = 3 * term + channel;
+    (word / 4, word % 4)
 }
 
 /// Which groups of [`PassAttachment`]s a render pass has: what a set of passes needs. Each

@@ -25,7 +25,7 @@
 
 use std::fmt;
 
-use crate::attachments::DEPTH_CLEAR;
+use crate::attachments::{DEPTH_CLEAR, term_word};
 
 /// One render pass.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -404,8 +404,9 @@ pub(crate) struct Attachments<'a> {
     pub normal: Option<&'a [f32]>,
     /// Object ID, material ID, covered samples, 0.
     pub ids: Option<&'a [u32]>,
-    /// Emissive, ambient, diffuse, specular.
-    pub terms: [Option<&'a [f32]>; 4],
+    /// The term attachments ([`crate::attachments::PassAttachment::TERMS`]): emissive, ambient,
+    /// diffuse and specular packed, four channels per pixel in each ([`term_word`]).
+    pub terms: Option<[&'a [f32]; 3]>,
 }
 
 impl Attachments<'_> {
@@ -418,7 +419,7 @@ impl Attachments<'_> {
             Pass::Depth | Pass::Distance | Pass::Position => self.position.is_some(),
             Pass::Normal => self.normal.is_some(),
             Pass::ObjectId | Pass::MaterialId | Pass::Mask => self.ids.is_some(),
-            _ => term(pass).is_some_and(|k| self.terms[k].is_some()),
+            _ => term(pass).is_some() && self.terms.is_some(),
         };
         if !rendered {
             return None;
@@ -472,9 +473,17 @@ impl Attachments<'_> {
                 }
             }
             Pass::Emissive | Pass::Ambient | Pass::Diffuse | Pass::Specular => {
-                // (`rgb` makes −0 +0: a sum's sign of zero depends on an order of operations
-                // that the shader compiler may change, and a contribution of −0 means nothing.)
-                PassData::F32(rgb(self.terms[term(pass)?]?))
+                // `+ 0.0` makes −0 +0: a sum's sign of zero depends on an order of operations
+                // that the shader compiler may change, and a contribution of −0 means nothing.
+                let (k, terms) = (term(pass)?, self.terms?);
+                let words = [0, 1, 2].map(|c| term_word(k, c));
+                let mut out = vec![0.0; 3 * n];
+                for (i, o) in out.chunks_exact_mut(3).enumerate().filter(|&(i, _)| covered(i)) {
+                    for (o, &(a, c)) in o.iter_mut().zip(&words) {
+                        *o = terms[a][4 * i + c] + 0.0;
+                    }
+                }
+                PassData::F32(out)
             }
         };
         debug_assert!(match &data {

@@ -214,7 +214,10 @@ fn render_in_batches(
         position: out.position.as_deref(),
         normal: out.normal.as_deref(),
         ids: out.ids.as_deref(),
-        terms: [0, 1, 2, 3].map(|k| out.terms[k].as_deref()),
+        terms: match &out.terms {
+            [Some(a), Some(b), Some(c)] => Some([a, b, c]),
+            _ => None,
+        },
     };
     let passes = attachments.passes(options.passes);
     let mut color = match target {

@@ -15,7 +15,7 @@ use super::output::Texel;
 use super::raster::{FIXED_ONE, PixelRect, SAMPLE_POSITIONS_4X, SetupState, Triangle, sample_positions};
 use super::stages::{self, FragmentOut, Uniforms};
 use super::{EDGE_BAND_PX, Mask};
-use crate::attachments::{ColorFormat, DEPTH_CLEAR};
+use crate::attachments::{ColorFormat, DEPTH_CLEAR, term_word};
 use crate::draw::DrawList;
 use crate::fmath::DenormalsFlushed;
 use crate::shading::Interpolation;
@@ -48,7 +48,8 @@ pub(super) struct Output {
     pub position: Option<Vec<f32>>,
     pub normal: Option<Vec<f32>>,
     pub ids: Option<Vec<u32>>,
-    pub terms: [Option<Vec<f32>>; 4],
+    /// The term attachments, packed as the device packs them ([`term_word`]).
+    pub terms: [Option<Vec<f32>>; 3],
 }
 
 /// One pixel's values of the pass attachments.
@@ -57,7 +58,7 @@ struct PassTexels {
     position: [f32; 4],
     normal: [f32; 4],
     ids: [u32; 4],
-    terms: [[f32; 4]; 4],
+    terms: [[f32; 4]; 3],
 }
 
 /// A tile's depth buffer and, per sample, the triangle visible there (`NONE`: none).
@@ -238,15 +239,28 @@ impl Raster<'_> {
         let mut texels = PassTexels::default();
         let groups = self.state.groups;
         if groups.terms {
-            for (k, term) in texels.terms.iter_mut().enumerate() {
-                let samples: Vec<Texel> = outs
-                    .iter()
-                    .map(|o| Texel::F32(o.map_or([0.0; 4], |o| o.terms[k].extend(0.0).to_array())))
-                    .collect();
+            // Each sample's twelve term channels, packed into the three attachments.
+            let packed: Vec<[[f32; 4]; 3]> = outs
+                .iter()
+                .map(|o| {
+                    let mut words = [[0.0; 4]; 3];
+                    if let Some(o) = o {
+                        for (k, term) in o.terms.iter().enumerate() {
+                            for c in 0..3 {
+                                let (a, w) = term_word(k, c);
+                                words[a][w] = term[c];
+                            }
+                        }
+                    }
+                    words
+                })
+                .collect();
+            for (a, texel) in texels.terms.iter_mut().enumerate() {
+                let samples: Vec<Texel> = packed.iter().map(|p| Texel::F32(p[a])).collect();
                 let resolved =
                     if samples.len() == 1 { samples[0] } else { ColorFormat::Float32.resolve(&samples) };
                 let Texel::F32(v) = resolved else { unreachable!("a float texel") };
-                *term = v;
+                *texel = v;
             }
         }
         if groups.geometry {
@@ -365,7 +379,7 @@ impl Raster<'_> {
         let floats = |on: bool| on.then(|| vec![0f32; 4 * n]);
         let (mut position, mut normal) = (floats(groups.geometry), floats(groups.geometry));
         let mut ids = groups.geometry.then(|| vec![0u32; 4 * n]);
-        let mut terms = [(); 4].map(|_| floats(groups.terms));
+        let mut terms = [(); 3].map(|_| floats(groups.terms));
         let mut u8s = vec![0u8; if self.target == ColorFormat::Float32 { 0 } else { 4 * n }];
         let mut f32s = vec![0f32; if self.target == ColorFormat::Float32 { 4 * n } else { 0 }];
         for t in tiles {

@@ -312,7 +312,10 @@ impl RenderedFrame {
             position: floats(PassAttachment::Position),
             normal: floats(PassAttachment::Normal),
             ids,
-            terms: PassAttachment::TERMS.map(floats),
+            terms: match PassAttachment::TERMS.map(floats) {
+                [Some(a), Some(b), Some(c)] => Some([a, b, c]),
+                _ => None,
+            },
         }
     }
 

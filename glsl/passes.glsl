@@ -6,12 +6,16 @@
 #ifdef PASS_GEOMETRY
 layout(location = 1) out vec4 out_position;  // xyz: world position
 layout(location = 2) out vec4 out_normal;    // xyz: shading normal as lit (after the two-sided flip)
-layout(location = 3) out uvec4 out_ids;      // object_id, material_id (1-based), 1 per covered sample
+layout(location = 3) out uvec4 out_ids;      // object_id, material_id (1-based), 1 per covered sample, COVERED_MARK
+
+// Where a fragment was drawn (src/attachments.rs, COVERED_MARK): the single-sample IDs are
+// cleared with the colour's clear value, whose alpha never has these bits.
+const uint COVERED_MARK = 0xFFFFFFFFu;
 
 void write_geometry(vec3 p_world, vec3 n) {
     out_position = vec4(p_world, 0.0);
     out_normal = vec4(n, 0.0);
-    out_ids = uvec4(object.object_id, object.material_id, 1u, 0u);
+    out_ids = uvec4(object.object_id, object.material_id, 1u, COVERED_MARK);
 }
 #endif
 

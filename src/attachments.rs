@@ -8,6 +8,11 @@ use crate::scene::ColorEncoding;
 /// The value the depth buffer is cleared to: the far plane (Vulkan's z runs 0..1).
 pub const DEPTH_CLEAR: f32 = 1.0;
 
+/// The fourth channel of the IDs attachment where a fragment was drawn (`glsl/passes.glsl`):
+/// single-sample IDs are cleared with the colour's clear value, whose alpha, a float in 0..1,
+/// never has these bits; so this channel says which pixels a triangle covers.
+pub const COVERED_MARK: u32 = u32::MAX;
+
 /// Bytes of one depth value (D32).
 pub const DEPTH_BYTES: u64 = 4;
 
@@ -99,7 +104,7 @@ pub enum PassAttachment {
     Position = 1,
     /// `RGBA32F`: the shading normal in xyz.
     Normal = 2,
-    /// `RGBA32UI`: object ID, material ID, covered samples.
+    /// `RGBA32UI`: object ID, material ID, covered samples, and [`COVERED_MARK`] (1 sample).
     Ids = 3,
     /// `RGBA32F` each, the three together: the four terms of the equation, twelve floats in
     /// order (emissive rgb, ambient rgb, diffuse rgb, specular rgb), four to an attachment

@@ -25,7 +25,7 @@
 
 use std::fmt;
 
-use crate::attachments::{DEPTH_CLEAR, term_word};
+use crate::attachments::{COVERED_MARK, DEPTH_CLEAR, term_word};
 
 /// One render pass.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -398,11 +398,12 @@ pub(crate) struct Attachments<'a> {
     pub height: u32,
     pub samples: u32,
     pub viewpoint: Viewpoint,
-    /// The D32 depth buffer (single-sample): where it is still the clear value, no triangle is.
+    /// The D32 depth buffer (single-sample, read back for the terms without the IDs): where it
+    /// is still the clear value, no triangle is.
     pub depth: Option<&'a [f32]>,
     pub position: Option<&'a [f32]>,
     pub normal: Option<&'a [f32]>,
-    /// Object ID, material ID, covered samples, 0.
+    /// Object ID, material ID, covered samples, and [`COVERED_MARK`] where drawn (1 sample).
     pub ids: Option<&'a [u32]>,
     /// The term attachments ([`crate::attachments::PassAttachment::TERMS`]): emissive, ambient,
     /// diffuse and specular packed, four channels per pixel in each ([`term_word`]).
@@ -424,14 +425,15 @@ impl Attachments<'_> {
         if !rendered {
             return None;
         }
-        // Where no triangle is — the depth buffer's clear value (1 sample), object 0 (4
-        // samples) — a value is the background's: the device clears no pass attachment but the
-        // 4-sample IDs and terms.
-        let covered: Vec<bool> = match (self.samples, self.depth, self.ids) {
-            (1, Some(depth), _) => depth.iter().map(|&z| z < DEPTH_CLEAR).collect(),
-            (1, None, _) => panic!("single-sample passes need the depth buffer for their coverage"),
-            (_, _, Some(ids)) => ids.iter().step_by(4).map(|&id| id != 0).collect(),
-            (_, _, None) => vec![true; n], // 4-sample terms alone: cleared and resolved
+        // Where no triangle is — no COVERED_MARK in the IDs (1 sample), else the depth buffer's
+        // clear value (1 sample, terms alone), object 0 (4 samples) — a value is the
+        // background's: the device clears no pass attachment but the IDs and the 4-sample terms.
+        let covered: Vec<bool> = match (self.samples, self.ids, self.depth) {
+            (1, Some(ids), _) => ids.chunks_exact(4).map(|id| id[3] == COVERED_MARK).collect(),
+            (1, None, Some(depth)) => depth.iter().map(|&z| z < DEPTH_CLEAR).collect(),
+            (1, None, None) => panic!("single-sample terms need the depth buffer for their coverage"),
+            (_, Some(ids), _) => ids.iter().step_by(4).map(|&id| id != 0).collect(),
+            (_, None, _) => vec![true; n], // 4-sample terms alone: cleared and resolved
         };
         let covered = |i: usize| covered[i];
         // RGB of the covered pixels' RGBA, 0 elsewhere; `+ 0.0` turns −0 into +0.

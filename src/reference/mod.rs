@@ -199,7 +199,7 @@ fn render_in_batches(
         background: image.clear_color(),
         with_band,
         // The passes' coverage, single-sample (as on the device).
-        read_depth: (options.read_depth || groups != PassGroups::NONE) && image.samples == 1,
+        read_depth: (options.read_depth || (groups.terms && !groups.geometry)) && image.samples == 1,
     };
     let mut visibility = tiles.visibility();
     let clipped =

@@ -15,7 +15,7 @@ use super::output::Texel;
 use super::raster::{FIXED_ONE, PixelRect, SAMPLE_POSITIONS_4X, SetupState, Triangle, sample_positions};
 use super::stages::{self, FragmentOut, Uniforms};
 use super::{EDGE_BAND_PX, Mask};
-use crate::attachments::{ColorFormat, DEPTH_CLEAR, term_word};
+use crate::attachments::{COVERED_MARK, ColorFormat, DEPTH_CLEAR, term_word};
 use crate::draw::DrawList;
 use crate::fmath::DenormalsFlushed;
 use crate::shading::Interpolation;
@@ -270,7 +270,9 @@ impl Raster<'_> {
                 let push = &self.list.draws[triangles[ids[first] as usize].draw as usize].push;
                 texels.position = out.position.extend(0.0).to_array();
                 texels.normal = out.normal.extend(0.0).to_array();
-                texels.ids = [push.object_id, push.material_id, covered, 0];
+                // One sample: as drawn, marked; four: as the pick writes them.
+                let mark = if ids.len() == 1 { COVERED_MARK } else { 0 };
+                texels.ids = [push.object_id, push.material_id, covered, mark];
             }
         }
         texels

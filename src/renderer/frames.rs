@@ -38,6 +38,8 @@ pub(crate) struct FrameShape {
     pub height: u32,
     pub format: ColorFormat,
     pub depth: bool,
+    /// The depth buffer was read back (asked for, or the coverage of single-sample terms).
+    pub depth_kept: bool,
     pub samples: u32,
     /// The background is transparent: the colour is turned to straight alpha once read back.
     pub straight_alpha: bool,
@@ -301,7 +303,7 @@ impl RenderedFrame {
         let depth = slot
             .depth
             .as_ref()
-            .filter(|_| shape.samples == 1)
+            .filter(|_| shape.depth_kept)
             .map(|b| bytemuck::cast_slice::<u8, f32>(b.mapped()));
         Attachments {
             width: shape.width,

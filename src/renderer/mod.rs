@@ -223,6 +223,7 @@ impl Renderer {
                     height: image.height,
                     format,
                     depth: options.read_depth && samples == 1,
+                    depth_kept: pass.keep_depth,
                     samples,
                     straight_alpha: image.transparent(),
                     passes: options.passes.with(Pass::Color),
@@ -357,7 +358,8 @@ fn pipeline_desc(
         Program::Shaded(_) => PassGroups::for_passes(options.passes),
         Program::Unlit => PassGroups::NONE,
     };
-    let keep_depth = image.samples == 1 && (options.read_depth || groups != PassGroups::NONE);
+    // The coverage of single-sample terms without the IDs comes from the depth buffer.
+    let keep_depth = image.samples == 1 && (options.read_depth || (groups.terms && !groups.geometry));
     let passes_in_place =
         groups != PassGroups::NONE && device.reads_passes_in_place(image.width, image.height);
     let pass =

@@ -15,7 +15,7 @@ use super::descriptors::ViewDescriptors;
 use super::memory::{Buffer, Image};
 use super::pick::{PickInputs, PickPipeline};
 use super::pipeline::{Pipeline, PipelineLayout};
-use super::render_pass::{RenderPass, Role};
+use super::render_pass::{PassClear, RenderPass, Role};
 use super::target::RenderTarget;
 use crate::gpu_types::VertexColor;
 
@@ -50,8 +50,7 @@ impl<'a> Encoder<'a> {
     ) -> T {
         assert_eq!(target.desc.pass, pass.desc, "the target was made for this render pass");
         let (w, h) = (target.desc.width, target.desc.height);
-        // Pass attachments clear to zeros (float and integer alike); values of attachments
-        // the load op does not clear are ignored.
+        // Values of attachments the load op does not clear are ignored.
         let clear: Vec<_> = pass
             .desc
             .roles()
@@ -61,6 +60,9 @@ impl<'a> Encoder<'a> {
                 Role::Depth => vk::ClearValue {
                     depth_stencil: vk::ClearDepthStencilValue { depth: clear.depth, stencil: 0 },
                 },
+                Role::Pass(a) if pass.desc.pass_clear(a) == PassClear::AsColor => {
+                    vk::ClearValue { color: vk::ClearColorValue { float32: clear.color } }
+                }
                 _ => vk::ClearValue { color: vk::ClearColorValue { uint32: [0; 4] } },
             })
             .collect();

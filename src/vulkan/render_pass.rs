@@ -114,32 +114,38 @@ impl RenderPassDesc {
     }
 
     /// Whether `role`'s load op clears it. Which pixels no triangle covers the frame reads from
-    /// the depth buffer (1 sample) or the IDs (4 samples), and gives them the background's
-    /// values on the host: so no pass attachment is cleared but the 4-sample IDs and terms
-    /// (a sample without a triangle must add zeros to the terms' average). Resolve and pick
-    /// targets are written in every pixel.
+    /// the IDs (their fourth channel [`crate::attachments::COVERED_MARK`] with 1 sample, their object ID with 4)
+    /// or, for the terms alone, the depth buffer, and gives them the background's values on
+    /// the host: so the other pass attachments are not cleared, but for the 4-sample terms (a
+    /// sample without a triangle must add zeros to their average). Resolve and pick targets are
+    /// written in every pixel.
     fn load_clears(&self, role: Role) -> bool {
         match role {
             Role::Color => !self.color_cleared_in_pass(),
             Role::Depth => true,
-            Role::Pass(a) => self.pass_cleared(a),
+            Role::Pass(a) => self.pass_clear(a) != PassClear::None,
             Role::ColorResolve | Role::PassSingle(_) => false,
         }
     }
 
-    /// Whether pass attachment `a` is cleared (to zeros): the 4-sample IDs and terms.
-    fn pass_cleared(&self, a: PassAttachment) -> bool {
-        self.multisampled() && (a == PassAttachment::Ids || a.averaged())
+    /// What pass attachment `a` is cleared to.
+    pub fn pass_clear(&self, a: PassAttachment) -> PassClear {
+        match (self.multisampled(), a) {
+            (false, PassAttachment::Ids) => PassClear::AsColor,
+            (true, PassAttachment::Ids) => PassClear::Zeros,
+            (true, a) if a.averaged() => PassClear::Zeros,
+            _ => PassClear::None,
+        }
     }
 
     /// Whether the colour attachment is cleared by a clear command at the start of the first
     /// subpass ([`super::encoder::Encoder::render_pass`]) rather than by its load op: where
-    /// pass attachments are cleared too (to zeros, 4 samples). lavapipe clears the attachments
-    /// a render pass clears in one go, binned per tile and in parallel, only where they share
-    /// one clear value; otherwise one by one, on one thread, before anything is drawn (at
-    /// 1920x1080 with every pass, a third of the frame).
+    /// pass attachments are cleared to zeros (4 samples). lavapipe clears the attachments a
+    /// render pass clears in one go, binned per tile and in parallel, only where they share one
+    /// clear value; otherwise one by one, on one thread, before anything is drawn (at 1920x1080
+    /// with every pass, a third of the frame).
     pub fn color_cleared_in_pass(&self) -> bool {
-        self.groups.attachments().into_iter().any(|a| self.pass_cleared(a))
+        self.groups.attachments().into_iter().any(|a| self.pass_clear(a) == PassClear::Zeros)
     }
 
     /// The attachment description of `role`.
@@ -184,6 +190,18 @@ impl RenderPassDesc {
             .initial_layout(vk::ImageLayout::UNDEFINED)
             .final_layout(final_layout)
     }
+}
+
+/// What a pass attachment's load op clears it to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PassClear {
+    /// Nothing: every pixel that matters is drawn (or resolved, or picked).
+    None,
+    /// Zeros, float and integer alike.
+    Zeros,
+    /// The colour attachment's clear value, the same bytes (so that lavapipe clears both in
+    /// one go); where it lies no fragment has written [`crate::attachments::COVERED_MARK`].
+    AsColor,
 }
 
 /// A `VkRenderPass`.

@@ -8,10 +8,31 @@ use crate::scene::ColorEncoding;
 /// The value the depth buffer is cleared to: the far plane (Vulkan's z runs 0..1).
 pub const DEPTH_CLEAR: f32 = 1.0;
 
-/// The fourth channel of the IDs attachment where a fragment was drawn (`glsl/passes.glsl`):
-/// single-sample IDs are cleared with the colour's clear value, whose alpha, a float in 0..1,
-/// never has these bits; so this channel says which pixels a triangle covers.
-pub const COVERED_MARK: u32 = u32::MAX;
+/// The IDs word (the fourth channel of [`PassAttachment::PositionId`]): bit 31 set where a
+/// fragment was drawn, bits 29-30 the covered samples less one (set by the 4-sample pick, 0
+/// when drawn), bits 0-28 the 1-based object ID. Where bit 31 is clear, or the ID is 0, no
+/// triangle is: single-sample IDs are cleared with the colour's clear value, whose alpha, a
+/// float in 0..1, has bit 31 clear (or is -0, ID 0); 4-sample ones with zeros.
+pub mod id_word {
+    /// Bit 31: drawn.
+    pub const COVERED: u32 = 1 << 31;
+    /// The object ID's bits.
+    pub const OBJECT: u32 = (1 << 29) - 1;
+    /// The largest object ID the word holds.
+    pub const MAX_OBJECT_ID: u32 = OBJECT;
+
+    /// The word of a pixel drawn by object `object_id` with `covered` samples (1..=4).
+    pub fn new(object_id: u32, covered: u32) -> u32 {
+        debug_assert!((1..=OBJECT).contains(&object_id) && (1..=4).contains(&covered));
+        COVERED | (covered - 1) << 29 | object_id
+    }
+
+    /// The object ID and covered samples of `word`, or `None` where no triangle is.
+    pub fn decode(word: u32) -> Option<(u32, u32)> {
+        let object_id = word & OBJECT;
+        (word & COVERED != 0 && object_id != 0).then_some((object_id, (word >> 29 & 3) + 1))
+    }
+}
 
 /// Bytes of one depth value (D32).
 pub const DEPTH_BYTES: u64 = 4;
@@ -100,27 +121,25 @@ impl ColorFormat {
 /// the fragment output location of the same number (`glsl/passes.glsl` is the twin).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum PassAttachment {
-    /// `RGBA32F`: world position in xyz.
-    Position = 1,
-    /// `RGBA32F`: the shading normal in xyz.
-    Normal = 2,
-    /// `RGBA32UI`: object ID, material ID, covered samples, and [`COVERED_MARK`] (1 sample).
-    Ids = 3,
+    /// `RGBA32UI`: the world position's bits in xyz, the [`id_word`] in w.
+    PositionId = 1,
+    /// `RGBA32UI`: the shading normal's bits in xyz, the 1-based material ID in w.
+    NormalMaterial = 2,
     /// `RGBA32F` each, the three together: the four terms of the equation, twelve floats in
     /// order (emissive rgb, ambient rgb, diffuse rgb, specular rgb), four to an attachment
     /// ([`term_word`]); packed, since on lavapipe a frame's cost grows with the number of
     /// attachments written more than with their bytes.
-    Terms0 = 4,
+    Terms0 = 3,
     /// Ambient gb, diffuse rg.
-    Terms1 = 5,
+    Terms1 = 4,
     /// Diffuse b, specular rgb.
-    Terms2 = 6,
+    Terms2 = 5,
 }
 
 impl PassAttachment {
-    /// The geometry group: made together, never averaged.
-    pub const GEOMETRY: [PassAttachment; 3] =
-        [PassAttachment::Position, PassAttachment::Normal, PassAttachment::Ids];
+    /// The geometry group: made together, never averaged; eight 32-bit words, packed for the
+    /// same reason as the terms.
+    pub const GEOMETRY: [PassAttachment; 2] = [PassAttachment::PositionId, PassAttachment::NormalMaterial];
     /// The term group: made together, averaged with 4 samples.
     pub const TERMS: [PassAttachment; 3] =
         [PassAttachment::Terms0, PassAttachment::Terms1, PassAttachment::Terms2];
@@ -132,7 +151,7 @@ impl PassAttachment {
 
     /// Whether it holds integers (`RGBA32UI`) rather than floats (`RGBA32F`).
     pub fn is_integer(self) -> bool {
-        self == PassAttachment::Ids
+        PassAttachment::GEOMETRY.contains(&self)
     }
 
     /// Whether 4-sample renders resolve (average) it; the others are picked, one sample's.
@@ -148,9 +167,8 @@ impl PassAttachment {
     /// A name for debug labels.
     pub fn name(self) -> &'static str {
         match self {
-            PassAttachment::Position => "position",
-            PassAttachment::Normal => "normal",
-            PassAttachment::Ids => "ids",
+            PassAttachment::PositionId => "position and ID",
+            PassAttachment::NormalMaterial => "normal and material",
             PassAttachment::Terms0 => "terms 0",
             PassAttachment::Terms1 => "terms 1",
             PassAttachment::Terms2 => "terms 2",
@@ -215,4 +233,29 @@ pub fn srgb_encode(c: f32) -> f32 {
 /// Its inverse, encoded → linear.
 pub fn srgb_decode(c: f32) -> f32 {
     if c <= 0.040_45 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn id_words_round_trip_and_no_clear_alpha_reads_as_drawn() {
+        for (object_id, covered) in [(1, 1), (7, 4), (id_word::MAX_OBJECT_ID, 3)] {
+            assert_eq!(id_word::decode(id_word::new(object_id, covered)), Some((object_id, covered)));
+        }
+        // Single-sample words are cleared with the colour's clear value: its alpha, any float
+        // in 0..=1 (and -0), is never a drawn pixel's word; nor are 4-sample zeros.
+        for alpha in [0.0f32, -0.0, 1e-45, 1e-40, 0.5, 1.0] {
+            assert_eq!(id_word::decode(alpha.to_bits()), None, "alpha {alpha}");
+        }
+        assert_eq!(id_word::decode(0), None);
+    }
+
+    #[test]
+    fn the_terms_fill_three_attachments_in_order() {
+        let words: Vec<_> = (0..4).flat_map(|t| (0..3).map(move |c| term_word(t, c))).collect();
+        let expected: Vec<_> = (0..3).flat_map(|a| (0..4).map(move |c| (a, c))).collect();
+        assert_eq!(words, expected);
+    }
 }

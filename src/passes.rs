@@ -25,7 +25,7 @@
 
 use std::fmt;
 
-use crate::attachments::{COVERED_MARK, DEPTH_CLEAR, term_word};
+use crate::attachments::{DEPTH_CLEAR, id_word, term_word};
 
 /// One render pass.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -398,13 +398,12 @@ pub(crate) struct Attachments<'a> {
     pub height: u32,
     pub samples: u32,
     pub viewpoint: Viewpoint,
-    /// The D32 depth buffer (single-sample, read back for the terms without the IDs): where it
-    /// is still the clear value, no triangle is.
+    /// The D32 depth buffer (single-sample, read back for the terms without the geometry
+    /// attachments): where it is still the clear value, no triangle is.
     pub depth: Option<&'a [f32]>,
-    pub position: Option<&'a [f32]>,
-    pub normal: Option<&'a [f32]>,
-    /// Object ID, material ID, covered samples, and [`COVERED_MARK`] where drawn (1 sample).
-    pub ids: Option<&'a [u32]>,
+    /// The geometry attachments ([`crate::attachments::PassAttachment::GEOMETRY`]): the
+    /// position's bits and the [`id_word`], then the normal's bits and the material ID.
+    pub geometry: Option<[&'a [u32]; 2]>,
     /// The term attachments ([`crate::attachments::PassAttachment::TERMS`]): emissive, ambient,
     /// diffuse and specular packed, four channels per pixel in each ([`term_word`]).
     pub terms: Option<[&'a [f32]; 3]>,
@@ -417,62 +416,64 @@ impl Attachments<'_> {
         let term = |pass: Pass| Pass::TERMS.iter().position(|&t| t == pass);
         let rendered = match pass {
             Pass::Color => false,
-            Pass::Depth | Pass::Distance | Pass::Position => self.position.is_some(),
-            Pass::Normal => self.normal.is_some(),
-            Pass::ObjectId | Pass::MaterialId | Pass::Mask => self.ids.is_some(),
-            _ => term(pass).is_some() && self.terms.is_some(),
+            Pass::Emissive | Pass::Ambient | Pass::Diffuse | Pass::Specular => self.terms.is_some(),
+            _ => self.geometry.is_some(),
         };
         if !rendered {
             return None;
         }
-        // Where no triangle is — no COVERED_MARK in the IDs (1 sample), else the depth buffer's
-        // clear value (1 sample, terms alone), object 0 (4 samples) — a value is the
-        // background's: the device clears no pass attachment but the IDs and the 4-sample terms.
-        let covered: Vec<bool> = match (self.samples, self.ids, self.depth) {
-            (1, Some(ids), _) => ids.chunks_exact(4).map(|id| id[3] == COVERED_MARK).collect(),
-            (1, None, Some(depth)) => depth.iter().map(|&z| z < DEPTH_CLEAR).collect(),
-            (1, None, None) => panic!("single-sample terms need the depth buffer for their coverage"),
-            (_, Some(ids), _) => ids.iter().step_by(4).map(|&id| id != 0).collect(),
-            (_, None, _) => vec![true; n], // 4-sample terms alone: cleared and resolved
+        // Where no triangle is — an ID word that says so (`id_word`: cleared with the colour's
+        // clear value with 1 sample, zeros with 4), else the depth buffer's clear value (terms
+        // alone, 1 sample) — a value is the background's: the device clears no pass attachment
+        // but these and the 4-sample terms.
+        let ids: Option<Vec<Option<(u32, u32)>>> =
+            self.geometry.map(|[g, _]| g.chunks_exact(4).map(|p| id_word::decode(p[3])).collect());
+        let covered: Vec<bool> = match (&ids, self.samples, self.depth) {
+            (Some(ids), _, _) => ids.iter().map(Option::is_some).collect(),
+            (None, 1, Some(depth)) => depth.iter().map(|&z| z < DEPTH_CLEAR).collect(),
+            (None, 1, None) => panic!("single-sample terms need the depth buffer for their coverage"),
+            (None, _, _) => vec![true; n], // 4-sample terms alone: cleared and resolved
         };
         let covered = |i: usize| covered[i];
-        // RGB of the covered pixels' RGBA, 0 elsewhere; `+ 0.0` turns −0 into +0.
-        let rgb = |v: &[f32]| -> Vec<f32> {
+        // The xyz of the covered pixels' float bits, 0 elsewhere; `+ 0.0` turns −0 into +0.
+        let xyz = |words: &[u32]| -> Vec<f32> {
             let mut out = vec![0.0; 3 * n];
-            for (i, (o, c)) in out.chunks_exact_mut(3).zip(v.chunks_exact(4)).enumerate() {
+            for (i, (o, c)) in out.chunks_exact_mut(3).zip(words.chunks_exact(4)).enumerate() {
                 if covered(i) {
-                    o.copy_from_slice(&[c[0] + 0.0, c[1] + 0.0, c[2] + 0.0]);
+                    o.copy_from_slice(&[0, 1, 2].map(|k| f32::from_bits(c[k]) + 0.0));
                 }
             }
             out
         };
-        let ids = || self.ids.map(|ids| ids.chunks_exact(4));
         let data = match pass {
             Pass::Color => return None,
             Pass::Depth | Pass::Distance => {
-                let values = self.position?.chunks_exact(4).enumerate().map(|(i, p)| {
+                let [g, _] = self.geometry?;
+                let values = g.chunks_exact(4).enumerate().map(|(i, p)| {
                     if !covered(i) {
                         return f32::INFINITY;
                     }
-                    let (along, distance) = self.viewpoint.depth_and_distance(p);
+                    let p = [0, 1, 2, 3].map(|k| f32::from_bits(p[k]));
+                    let (along, distance) = self.viewpoint.depth_and_distance(&p);
                     if pass == Pass::Depth { along } else { distance }
                 });
                 PassData::F32(values.collect())
             }
-            Pass::Normal => PassData::F32(rgb(self.normal?)),
-            Pass::Position => PassData::F32(rgb(self.position?)),
-            Pass::ObjectId | Pass::MaterialId | Pass::Mask => {
-                let channel = match pass {
-                    Pass::ObjectId => 0,
-                    Pass::MaterialId => 1,
-                    _ => 2,
-                };
-                let values = ids()?.enumerate().map(|(i, id)| if covered(i) { id[channel] } else { 0 });
-                if pass == Pass::Mask {
-                    PassData::F32(values.map(|n| n as f32 / self.samples as f32).collect())
-                } else {
-                    PassData::U32(values.collect())
-                }
+            Pass::Normal => PassData::F32(xyz(self.geometry?[1])),
+            Pass::Position => PassData::F32(xyz(self.geometry?[0])),
+            Pass::ObjectId => {
+                PassData::U32(ids?.iter().map(|id| id.map_or(0, |(object, _)| object)).collect())
+            }
+            Pass::MaterialId => {
+                let [_, g] = self.geometry?;
+                PassData::U32(
+                    g.chunks_exact(4).enumerate().map(|(i, p)| if covered(i) { p[3] } else { 0 }).collect(),
+                )
+            }
+            Pass::Mask => {
+                let fraction =
+                    |id: &Option<(u32, u32)>| id.map_or(0.0, |(_, k)| k as f32 / self.samples as f32);
+                PassData::F32(ids?.iter().map(fraction).collect())
             }
             Pass::Emissive | Pass::Ambient | Pass::Diffuse | Pass::Specular => {
                 // `+ 0.0` makes −0 +0: a sum's sign of zero depends on an order of operations

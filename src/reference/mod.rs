@@ -211,9 +211,10 @@ fn render_in_batches(
         samples: image.samples,
         viewpoint: Viewpoint::of(&scene.camera),
         depth: out.depth.as_deref(),
-        position: out.position.as_deref(),
-        normal: out.normal.as_deref(),
-        ids: out.ids.as_deref(),
+        geometry: match &out.geometry {
+            [Some(a), Some(b)] => Some([a, b]),
+            _ => None,
+        },
         terms: match &out.terms {
             [Some(a), Some(b), Some(c)] => Some([a, b, c]),
             _ => None,

@@ -15,7 +15,7 @@ use super::output::Texel;
 use super::raster::{FIXED_ONE, PixelRect, SAMPLE_POSITIONS_4X, SetupState, Triangle, sample_positions};
 use super::stages::{self, FragmentOut, Uniforms};
 use super::{EDGE_BAND_PX, Mask};
-use crate::attachments::{COVERED_MARK, ColorFormat, DEPTH_CLEAR, term_word};
+use crate::attachments::{ColorFormat, DEPTH_CLEAR, id_word, term_word};
 use crate::draw::DrawList;
 use crate::fmath::DenormalsFlushed;
 use crate::shading::Interpolation;
@@ -44,10 +44,9 @@ pub(super) struct Output {
     pub depth: Option<Vec<f32>>,
     pub coverage: Mask,
     pub edge_band: Mask,
-    /// The pass attachments' single-sample values, four channels per pixel.
-    pub position: Option<Vec<f32>>,
-    pub normal: Option<Vec<f32>>,
-    pub ids: Option<Vec<u32>>,
+    /// The geometry attachments' single-sample words, four per pixel, packed as the device
+    /// packs them (position bits and [`id_word`], normal bits and material ID).
+    pub geometry: [Option<Vec<u32>>; 2],
     /// The term attachments, packed as the device packs them ([`term_word`]).
     pub terms: [Option<Vec<f32>>; 3],
 }
@@ -55,9 +54,7 @@ pub(super) struct Output {
 /// One pixel's values of the pass attachments.
 #[derive(Debug, Clone, Copy, Default)]
 struct PassTexels {
-    position: [f32; 4],
-    normal: [f32; 4],
-    ids: [u32; 4],
+    geometry: [[u32; 4]; 2],
     terms: [[f32; 4]; 3],
 }
 
@@ -268,11 +265,11 @@ impl Raster<'_> {
             if let Some(first) = ids.iter().position(|&id| id != NONE) {
                 let out = outs[first].expect("a covered sample has its fragment");
                 let push = &self.list.draws[triangles[ids[first] as usize].draw as usize].push;
-                texels.position = out.position.extend(0.0).to_array();
-                texels.normal = out.normal.extend(0.0).to_array();
-                // One sample: as drawn, marked; four: as the pick writes them.
-                let mark = if ids.len() == 1 { COVERED_MARK } else { 0 };
-                texels.ids = [push.object_id, push.material_id, covered, mark];
+                let [p, n] = [out.position, out.normal].map(|v| v.to_array().map(f32::to_bits));
+                texels.geometry = [
+                    [p[0], p[1], p[2], id_word::new(push.object_id, covered)],
+                    [n[0], n[1], n[2], push.material_id],
+                ];
             }
         }
         texels
@@ -379,8 +376,7 @@ impl Raster<'_> {
         let mut depth = self.read_depth.then(|| vec![DEPTH_CLEAR; n]);
         let groups = self.state.groups;
         let floats = |on: bool| on.then(|| vec![0f32; 4 * n]);
-        let (mut position, mut normal) = (floats(groups.geometry), floats(groups.geometry));
-        let mut ids = groups.geometry.then(|| vec![0u32; 4 * n]);
+        let mut geometry = [(); 2].map(|_| groups.geometry.then(|| vec![0u32; 4 * n]));
         let mut terms = [(); 3].map(|_| floats(groups.terms));
         let mut u8s = vec![0u8; if self.target == ColorFormat::Float32 { 0 } else { 4 * n }];
         let mut f32s = vec![0f32; if self.target == ColorFormat::Float32 { 4 * n } else { 0 }];
@@ -398,10 +394,10 @@ impl Raster<'_> {
                 if !t.passes.is_empty() {
                     for (i, texels) in global.clone().zip(&t.passes[local.clone()]) {
                         let at = 4 * i..4 * i + 4;
-                        if let (Some(p), Some(nm), Some(id)) = (&mut position, &mut normal, &mut ids) {
-                            p[at.clone()].copy_from_slice(&texels.position);
-                            nm[at.clone()].copy_from_slice(&texels.normal);
-                            id[at.clone()].copy_from_slice(&texels.ids);
+                        for (g, values) in geometry.iter_mut().zip(&texels.geometry) {
+                            if let Some(g) = g {
+                                g[at.clone()].copy_from_slice(values);
+                            }
                         }
                         for (term, values) in terms.iter_mut().zip(&texels.terms) {
                             if let Some(term) = term {
@@ -422,7 +418,7 @@ impl Raster<'_> {
             ColorFormat::Float32 => (None, Rgba32FImage::from_raw(width, height, f32s)),
             _ => (RgbaImage::from_raw(width, height, u8s), None),
         };
-        Output { color_u8, color_f32, depth, coverage, edge_band, position, normal, ids, terms }
+        Output { color_u8, color_f32, depth, coverage, edge_band, geometry, terms }
     }
 }
 

@@ -299,7 +299,7 @@ impl RenderedFrame {
         let shape = self.shape();
         let slot = self.slot.as_ref().expect("a rendered frame has its slot");
         let floats = |a: PassAttachment| slot.pass_bytes(a).map(bytemuck::cast_slice::<u8, f32>);
-        let ids = slot.pass_bytes(PassAttachment::Ids).map(bytemuck::cast_slice::<u8, u32>);
+        let words = |a: PassAttachment| slot.pass_bytes(a).map(bytemuck::cast_slice::<u8, u32>);
         let depth = slot
             .depth
             .as_ref()
@@ -311,9 +311,10 @@ impl RenderedFrame {
             samples: shape.samples,
             viewpoint: shape.viewpoint,
             depth,
-            position: floats(PassAttachment::Position),
-            normal: floats(PassAttachment::Normal),
-            ids,
+            geometry: match PassAttachment::GEOMETRY.map(words) {
+                [Some(a), Some(b)] => Some([a, b]),
+                _ => None,
+            },
             terms: match PassAttachment::TERMS.map(floats) {
                 [Some(a), Some(b), Some(c)] => Some([a, b, c]),
                 _ => None,

@@ -1,9 +1,9 @@
 //! The sample pick: the second subpass of a 4-sample render pass with geometry attachments
 //! (`glsl/pick.frag`). Its pipeline draws one fullscreen triangle that reads each pixel's
-//! position, normal and ID samples as input attachments and writes one sample's values — the
+//! geometry samples (position and ID, normal and material) as input attachments and writes one sample's values — the
 //! first covered — to single-sample images, so that labels and positions are never averaged.
 //!
-//! The layout (three input attachments, `PipelineLayout::pick`) is the renderer's; the
+//! The layout (two input attachments, `PipelineLayout::pick`) is the renderer's; the
 //! descriptor set pointing at a target's images is the target's ([`PickInputs`]).
 
 use std::sync::Arc;
@@ -67,8 +67,7 @@ impl Drop for PickPipeline {
     }
 }
 
-/// A pool with one pick descriptor set, pointing at one target's multisampled position, normal
-/// and ID images.
+/// A pool with one pick descriptor set, pointing at one target's multisampled geometry images.
 pub struct PickInputs {
     pub(crate) set: vk::DescriptorSet,
     pool: vk::DescriptorPool,
@@ -76,14 +75,15 @@ pub struct PickInputs {
 }
 
 impl PickInputs {
-    /// The set for `layout`, pointing at `views` (position, normal, IDs).
+    /// The set for `layout`, pointing at `views` ([`PassAttachment::GEOMETRY`]'s).
     pub fn new(
         device: &Arc<Device>,
         layout: vk::DescriptorSetLayout,
-        views: [vk::ImageView; 3],
+        views: [vk::ImageView; PassAttachment::GEOMETRY.len()],
     ) -> Result<Self> {
+        let count = views.len() as u32;
         let sizes =
-            [vk::DescriptorPoolSize { ty: vk::DescriptorType::INPUT_ATTACHMENT, descriptor_count: 3 }];
+            [vk::DescriptorPoolSize { ty: vk::DescriptorType::INPUT_ATTACHMENT, descriptor_count: count }];
         let pool_info = vk::DescriptorPoolCreateInfo::default().max_sets(1).pool_sizes(&sizes);
         // SAFETY: the device is alive.
         let pool = unsafe { device.raw.create_descriptor_pool(&pool_info, None) }

@@ -41,10 +41,11 @@ impl PipelineLayout {
         Self::with(device, &bindings, stages, push_bytes, "scene")
     }
 
-    /// The sample pick's (`super::pick`): set 0 binds the position, normal and ID samples as
-    /// input attachments 0, 1, 2; no push constants.
+    /// The sample pick's (`super::pick`): set 0 binds the geometry samples as input
+    /// attachments 0 and 1; no push constants.
     pub fn pick(device: &Arc<Device>) -> Result<PipelineLayout> {
-        let bindings = [0, 1, 2].map(|b| (b, vk::DescriptorType::INPUT_ATTACHMENT));
+        let bindings = [0, 1].map(|b| (b, vk::DescriptorType::INPUT_ATTACHMENT));
+        const _: () = assert!(crate::attachments::PassAttachment::GEOMETRY.len() == 2);
         Self::with(device, &bindings, vk::ShaderStageFlags::FRAGMENT, 0, "pick")
     }
 

@@ -114,8 +114,7 @@ impl RenderPassDesc {
     }
 
     /// Whether `role`'s load op clears it. Which pixels no triangle covers the frame reads from
-    /// the IDs (their fourth channel [`crate::attachments::COVERED_MARK`] with 1 sample, their object ID with 4)
-    /// or, for the terms alone, the depth buffer, and gives them the background's values on
+    /// the ID words ([`crate::attachments::id_word`]) or, for the terms alone, the depth buffer, and gives them the background's values on
     /// the host: so the other pass attachments are not cleared, but for the 4-sample terms (a
     /// sample without a triangle must add zeros to their average). Resolve and pick targets are
     /// written in every pixel.
@@ -131,8 +130,8 @@ impl RenderPassDesc {
     /// What pass attachment `a` is cleared to.
     pub fn pass_clear(&self, a: PassAttachment) -> PassClear {
         match (self.multisampled(), a) {
-            (false, PassAttachment::Ids) => PassClear::AsColor,
-            (true, PassAttachment::Ids) => PassClear::Zeros,
+            (false, PassAttachment::PositionId) => PassClear::AsColor,
+            (true, PassAttachment::PositionId) => PassClear::Zeros,
             (true, a) if a.averaged() => PassClear::Zeros,
             _ => PassClear::None,
         }
@@ -200,7 +199,7 @@ pub enum PassClear {
     /// Zeros, float and integer alike.
     Zeros,
     /// The colour attachment's clear value, the same bytes (so that lavapipe clears both in
-    /// one go); where it lies no fragment has written [`crate::attachments::COVERED_MARK`].
+    /// one go): its alpha's bits are no [`crate::attachments::id_word`] of a drawn pixel.
     AsColor,
 }
 

@@ -6,20 +6,21 @@
 //! attachments exist), the target (their images) and the readback (their buffers); the frame
 //! comes back with one [`PassImage`] per pass asked for. How each is made:
 //!
-//! | pass | attachment | with 4 samples |
+//! | pass | attachment ([`crate::attachments::PassAttachment`]) | with 4 samples |
 //! |---|---|---|
 //! | `color` | the colour target | resolved (averaged) |
-//! | `position` | `RGBA32F` world position | one sample's (see below) |
+//! | `position` | `RGBA32UI` `PositionId`: the position's float bits, xyz | one sample's (see below) |
 //! | `depth`, `distance` | from `position` and the camera, on the host | one sample's |
-//! | `normal` | `RGBA32F` shading normal | one sample's |
-//! | `object_id`, `material_id` | `RGBA32UI` (object, material, covered samples) | one sample's |
-//! | `mask` | covered samples / samples, from the same `RGBA32UI` | the fraction covered |
-//! | `emissive` … `specular` | `RGBA32F` each | resolved (averaged) |
+//! | `normal` | `RGBA32UI` `NormalMaterial`: the normal's float bits, xyz | one sample's |
+//! | `object_id` | the [`id_word`] in `PositionId`'s w | one sample's |
+//! | `material_id` | `NormalMaterial`'s w | one sample's |
+//! | `mask` | covered samples / samples, from the ID word | the fraction covered |
+//! | `emissive` … `specular` | `RGBA32F` `Terms0..2`, twelve channels packed ([`term_word`]) | resolved (averaged) |
 //!
 //! **Which sample.** With 4 samples the labels (`object_id`, `material_id`) and the geometry
 //! (`position`, `depth`, `distance`, `normal`) are never averaged: a second subpass takes,
 //! for each pixel, the first covered sample in Vulkan's sample order 0, 1, 2, 3 (covered: its
-//! object ID is not 0), and its values. The fragment shader runs once per pixel, at the pixel
+//! ID word is not 0), and its values. The fragment shader runs once per pixel, at the pixel
 //! centre, so that sample's values are those of the triangle that covers it, evaluated at the
 //! centre.
 
@@ -139,7 +140,7 @@ impl Pass {
         )
     }
 
-    /// Whether it needs the geometry attachments (position, normal, IDs).
+    /// Whether it needs the geometry attachments (position, normal and IDs).
     pub fn needs_geometry(self) -> bool {
         matches!(
             self,
@@ -401,6 +402,8 @@ pub(crate) struct Attachments<'a> {
     /// The D32 depth buffer (single-sample, read back for the terms without the geometry
     /// attachments): where it is still the clear value, no triangle is.
     pub depth: Option<&'a [f32]>,
+    /// Which pixels a triangle covers, found from the attachments by the first pass made.
+    pub coverage: &'a std::sync::OnceLock<Vec<bool>>,
     /// The geometry attachments ([`crate::attachments::PassAttachment::GEOMETRY`]): the
     /// position's bits and the [`id_word`], then the normal's bits and the material ID.
     pub geometry: Option<[&'a [u32]; 2]>,
@@ -426,14 +429,13 @@ impl Attachments<'_> {
         // clear value with 1 sample, zeros with 4), else the depth buffer's clear value (terms
         // alone, 1 sample) — a value is the background's: the device clears no pass attachment
         // but these and the 4-sample terms.
-        let ids: Option<Vec<Option<(u32, u32)>>> =
-            self.geometry.map(|[g, _]| g.chunks_exact(4).map(|p| id_word::decode(p[3])).collect());
-        let covered: Vec<bool> = match (&ids, self.samples, self.depth) {
-            (Some(ids), _, _) => ids.iter().map(Option::is_some).collect(),
+        let ids = || self.geometry.map(|[g, _]| g.iter().skip(3).step_by(4).map(|&w| id_word::decode(w)));
+        let covered = self.coverage.get_or_init(|| match (ids(), self.samples, self.depth) {
+            (Some(ids), _, _) => ids.map(|id| id.is_some()).collect(),
             (None, 1, Some(depth)) => depth.iter().map(|&z| z < DEPTH_CLEAR).collect(),
             (None, 1, None) => panic!("single-sample terms need the depth buffer for their coverage"),
             (None, _, _) => vec![true; n], // 4-sample terms alone: cleared and resolved
-        };
+        });
         let covered = |i: usize| covered[i];
         // The xyz of the covered pixels' float bits, 0 elsewhere; `+ 0.0` turns −0 into +0.
         let xyz = |words: &[u32]| -> Vec<f32> {
@@ -461,9 +463,7 @@ impl Attachments<'_> {
             }
             Pass::Normal => PassData::F32(xyz(self.geometry?[1])),
             Pass::Position => PassData::F32(xyz(self.geometry?[0])),
-            Pass::ObjectId => {
-                PassData::U32(ids?.iter().map(|id| id.map_or(0, |(object, _)| object)).collect())
-            }
+            Pass::ObjectId => PassData::U32(ids()?.map(|id| id.map_or(0, |(object, _)| object)).collect()),
             Pass::MaterialId => {
                 let [_, g] = self.geometry?;
                 PassData::U32(
@@ -472,8 +472,8 @@ impl Attachments<'_> {
             }
             Pass::Mask => {
                 let fraction =
-                    |id: &Option<(u32, u32)>| id.map_or(0.0, |(_, k)| k as f32 / self.samples as f32);
-                PassData::F32(ids?.iter().map(fraction).collect())
+                    |id: Option<(u32, u32)>| id.map_or(0.0, |(_, k)| k as f32 / self.samples as f32);
+                PassData::F32(ids()?.map(fraction).collect())
             }
             Pass::Emissive | Pass::Ambient | Pass::Diffuse | Pass::Specular => {
                 // `+ 0.0` makes −0 +0: a sum's sign of zero depends on an order of operations

@@ -205,7 +205,9 @@ fn render_in_batches(
     let clipped =
         geometry(&list, &uniforms, &state, batch, &mut |triangles| tiles.add(&mut visibility, triangles));
     let out = tiles.finish(visibility);
+    let coverage = std::sync::OnceLock::new();
     let attachments = Attachments {
+        coverage: &coverage,
         width: image.width,
         height: image.height,
         samples: image.samples,

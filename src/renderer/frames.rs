@@ -234,6 +234,8 @@ pub struct SubmittedFrame {
 pub struct RenderedFrame {
     slot: Option<Box<FrameSlot>>,
     pool: Arc<SlotPool>,
+    /// Which pixels a triangle covers, found once for all the passes made from this frame.
+    coverage: std::sync::OnceLock<Vec<bool>>,
 }
 
 impl SubmittedFrame {
@@ -253,7 +255,8 @@ impl SubmittedFrame {
                 shape.format.unpremultiply(color.mapped_mut());
             }
         }
-        let rendered = RenderedFrame { slot: Some(slot), pool: self.pool.clone() };
+        let rendered =
+            RenderedFrame { slot: Some(slot), pool: self.pool.clone(), coverage: std::sync::OnceLock::new() };
         waited.map(|()| rendered)
     }
 }
@@ -311,6 +314,7 @@ impl RenderedFrame {
             samples: shape.samples,
             viewpoint: shape.viewpoint,
             depth,
+            coverage: &self.coverage,
             geometry: match PassAttachment::GEOMETRY.map(words) {
                 [Some(a), Some(b)] => Some([a, b]),
                 _ => None,

@@ -51,18 +51,17 @@ impl<'a> Encoder<'a> {
         assert_eq!(target.desc.pass, pass.desc, "the target was made for this render pass");
         let (w, h) = (target.desc.width, target.desc.height);
         // Values of attachments the load op does not clear are ignored.
+        let color = vk::ClearValue { color: vk::ClearColorValue { float32: clear.color } };
         let clear: Vec<_> = pass
             .desc
             .roles()
             .into_iter()
             .map(|role| match role {
-                Role::Color => vk::ClearValue { color: vk::ClearColorValue { float32: clear.color } },
+                Role::Color => color,
                 Role::Depth => vk::ClearValue {
                     depth_stencil: vk::ClearDepthStencilValue { depth: clear.depth, stencil: 0 },
                 },
-                Role::Pass(a) if pass.desc.pass_clear(a) == PassClear::AsColor => {
-                    vk::ClearValue { color: vk::ClearColorValue { float32: clear.color } }
-                }
+                Role::Pass(a) if pass.desc.pass_clear(a) == PassClear::AsColor => color,
                 _ => vk::ClearValue { color: vk::ClearColorValue { uint32: [0; 4] } },
             })
             .collect();
@@ -92,7 +91,7 @@ impl<'a> Encoder<'a> {
             let attachment = [vk::ClearAttachment {
                 aspect_mask: vk::ImageAspectFlags::COLOR,
                 color_attachment: 0,
-                clear_value: clear[pass.desc.index(Role::Color).expect("a colour attachment") as usize],
+                clear_value: color,
             }];
             let rect = [vk::ClearRect { rect: area, base_array_layer: 0, layer_count: 1 }];
             // SAFETY: inside the render pass begun above, whose colour slot 0 is the colour

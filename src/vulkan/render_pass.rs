@@ -114,10 +114,10 @@ impl RenderPassDesc {
     }
 
     /// Whether `role`'s load op clears it. Which pixels no triangle covers the frame reads from
-    /// the ID words ([`crate::attachments::id_word`]) or, for the terms alone, the depth buffer, and gives them the background's values on
-    /// the host: so the other pass attachments are not cleared, but for the 4-sample terms (a
-    /// sample without a triangle must add zeros to their average). Resolve and pick targets are
-    /// written in every pixel.
+    /// the ID words ([`crate::attachments::id_word`]) or, for the terms alone, the depth
+    /// buffer, and gives them the background's values on the host: so the other pass
+    /// attachments are not cleared, but for the 4-sample terms (a sample without a triangle
+    /// must add zeros to their average). Resolve and pick targets are written in every pixel.
     fn load_clears(&self, role: Role) -> bool {
         match role {
             Role::Color => !self.color_cleared_in_pass(),

@@ -25,7 +25,7 @@ pub struct RenderPassDesc {
     /// 1 or 4.
     pub samples: u32,
     /// Store depth and leave it ready to copy (single-sample only): asked for, or the coverage
-    /// of single-sample passes.
+    /// of single-sample terms without the geometry attachments.
     pub keep_depth: bool,
     /// The pass attachments beyond colour and depth.
     pub groups: PassGroups,

@@ -209,6 +209,12 @@ impl PassGroups {
         geometry.chain(terms).copied().collect()
     }
 
+    /// Whether a single-sample frame takes its coverage from the depth buffer: the terms
+    /// without the geometry attachments, whose ID words say it otherwise ([`id_word`]).
+    pub fn coverage_from_depth(self) -> bool {
+        self.terms && !self.geometry
+    }
+
     /// Colour attachments of the drawing subpass: one past the highest location used.
     pub fn color_slots(self) -> u32 {
         self.attachments().last().map_or(1, |a| a.location() + 1)

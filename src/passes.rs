@@ -412,6 +412,14 @@ pub(crate) struct Attachments<'a> {
     pub terms: Option<[&'a [f32]; 3]>,
 }
 
+/// Every part of a group of attachments, or `None` if one is missing (a group is made whole).
+pub(crate) fn all_present<T, const N: usize>(parts: [Option<T>; N]) -> Option<[T; N]> {
+    if parts.iter().any(Option::is_none) {
+        return None;
+    }
+    Some(parts.map(|p| p.expect("checked above")))
+}
+
 impl Attachments<'_> {
     /// The image of `pass` (not colour), or `None` if its attachment was not rendered.
     pub fn pass(&self, pass: Pass) -> Option<PassImage> {

@@ -64,7 +64,7 @@ use crate::shading::{Environment, Interpolation};
 use crate::view;
 
 use crate::attachments::{ColorFormat, PassGroups};
-use crate::passes::{Attachments, Viewpoint};
+use crate::passes::{Attachments, Viewpoint, all_present};
 use clip::{clip_mask, clip_triangle};
 use profile::Profile;
 use raster::{PostVertex, SetupState, Triangle, Viewport, setup_triangle};
@@ -199,7 +199,7 @@ fn render_in_batches(
         background: image.clear_color(),
         with_band,
         // The passes' coverage, single-sample (as on the device).
-        read_depth: (options.read_depth || (groups.terms && !groups.geometry)) && image.samples == 1,
+        read_depth: (options.read_depth || groups.coverage_from_depth()) && image.samples == 1,
     };
     let mut visibility = tiles.visibility();
     let clipped =
@@ -213,14 +213,8 @@ fn render_in_batches(
         samples: image.samples,
         viewpoint: Viewpoint::of(&scene.camera),
         depth: out.depth.as_deref(),
-        geometry: match &out.geometry {
-            [Some(a), Some(b)] => Some([a, b]),
-            _ => None,
-        },
-        terms: match &out.terms {
-            [Some(a), Some(b), Some(c)] => Some([a, b, c]),
-            _ => None,
-        },
+        geometry: all_present(out.geometry.each_ref().map(|g| g.as_deref())),
+        terms: all_present(out.terms.each_ref().map(|t| t.as_deref())),
     };
     let passes = attachments.passes(options.passes);
     let mut color = match target {

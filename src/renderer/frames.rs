@@ -18,7 +18,7 @@ use super::scene::SceneGeometry;
 use crate::attachments::{ColorFormat, DEPTH_BYTES, PassAttachment};
 use crate::error::{Error, Result};
 use crate::frame::{Frame, PixelView};
-use crate::passes::{Attachments, Pass, PassImage, Passes, Viewpoint};
+use crate::passes::{Attachments, Pass, PassImage, Passes, Viewpoint, all_present};
 use crate::view::ViewData;
 use crate::vulkan::commands::CommandBuffer;
 use crate::vulkan::descriptors::{ViewDescriptors, ViewRegions};
@@ -315,14 +315,8 @@ impl RenderedFrame {
             viewpoint: shape.viewpoint,
             depth,
             coverage: &self.coverage,
-            geometry: match PassAttachment::GEOMETRY.map(words) {
-                [Some(a), Some(b)] => Some([a, b]),
-                _ => None,
-            },
-            terms: match PassAttachment::TERMS.map(floats) {
-                [Some(a), Some(b), Some(c)] => Some([a, b, c]),
-                _ => None,
-            },
+            geometry: all_present(PassAttachment::GEOMETRY.map(words)),
+            terms: all_present(PassAttachment::TERMS.map(floats)),
         }
     }
 

@@ -358,8 +358,7 @@ fn pipeline_desc(
         Program::Shaded(_) => PassGroups::for_passes(options.passes),
         Program::Unlit => PassGroups::NONE,
     };
-    // The coverage of single-sample terms without the IDs comes from the depth buffer.
-    let keep_depth = image.samples == 1 && (options.read_depth || (groups.terms && !groups.geometry));
+    let keep_depth = image.samples == 1 && (options.read_depth || groups.coverage_from_depth());
     let passes_in_place =
         groups != PassGroups::NONE && device.reads_passes_in_place(image.width, image.height);
     let pass =

@@ -43,6 +43,7 @@ use std::collections::HashMap;
 use std::hash::Hash;
 
 use glam::Vec3;
+use rayon::prelude::*;
 
 mod high_valence;
 
@@ -171,6 +172,11 @@ struct AroundFace {
 
 /// The normal of every corner (3 per triangle), steps 2 and 3 of the algorithm: exactly at
 /// positions of at most `max_exact_valence` corners, through [`high_valence`] above.
+///
+/// Positions are independent (each sums the faces around it, in triangle order), so they are
+/// shared out to rayon's threads: in waves of about [`CORNERS_PER_WAVE`] corners, each cut into
+/// tasks of about [`CORNERS_PER_TASK`], written in `by_position`'s order into a buffer the size
+/// of a wave and from there put in corner order. The same bits on any number of threads.
 fn corner_normals(
     positions: &[Vec3],
     triangles: &[[u32; 3]],
@@ -179,18 +185,38 @@ fn corner_normals(
     groups: Option<&[u32]>,
     max_exact_valence: usize,
 ) -> Vec<Vec3> {
+    let runs = Runs { task: CORNERS_PER_TASK, wave: CORNERS_PER_WAVE };
+    corner_normals_in_runs(positions, triangles, by_position, crease_degrees, groups, max_exact_valence, runs)
+}
+
+/// About how many corners make a task and a wave of [`corner_normals`].
+#[derive(Debug, Clone, Copy)]
+struct Runs {
+    task: usize,
+    wave: usize,
+}
+
+/// [`corner_normals`] in runs of the given sizes.
+fn corner_normals_in_runs(
+    positions: &[Vec3],
+    triangles: &[[u32; 3]],
+    by_position: &CornersByPosition,
+    crease_degrees: f32,
+    groups: Option<&[u32]>,
+    max_exact_valence: usize,
+    runs: Runs,
+) -> Vec<Vec3> {
     let area_normals: Vec<Vec3> = triangles
-        .iter()
+        .par_iter()
         .map(|t| face_normal(positions[t[0] as usize], positions[t[1] as usize], positions[t[2] as usize]))
         .collect();
-    let unit_normals: Vec<Vec3> = area_normals.iter().map(|&n| try_unit(n).unwrap_or(Vec3::ZERO)).collect();
+    let unit_normals: Vec<Vec3> =
+        area_normals.par_iter().map(|&n| try_unit(n).unwrap_or(Vec3::ZERO)).collect();
     let crease = Crease::new(crease_degrees);
-    let mut normals = vec![Vec3::Z; area_normals.len() * 3];
-    // The faces of the corners at the current position: copied once so that the valence² loop
-    // reads contiguous memory. Reused, not reallocated.
-    let mut around: Vec<AroundFace> = Vec::new();
-    for p in 0..by_position.position_count() {
+    let at_position = |p: usize, normals: &mut [Vec3], around: &mut Vec<AroundFace>| {
         let corners = by_position.at(p);
+        // The faces of the corners at the position: copied once so that the valence² loop
+        // reads contiguous memory.
         around.clear();
         around.extend(corners.iter().map(|&c| c as usize / 3).map(|face| AroundFace {
             face,
@@ -198,25 +224,59 @@ fn corner_normals(
             area: area_normals[face],
         }));
         if corners.len() <= max_exact_valence {
-            exact_at(corners, &around, groups, crease, &mut normals);
+            exact_at(around, groups, crease, normals);
         } else {
-            high_valence::corner_normals_at(corners, &around, groups, crease, &mut normals);
+            high_valence::corner_normals_at(around, groups, crease, normals);
         }
+    };
+    let mut normals = vec![Vec3::Z; area_normals.len() * 3];
+    let mut wave_normals = Vec::new();
+    let mut first = 0;
+    while first < by_position.position_count() {
+        let end = by_position.run_end(first, runs.wave);
+        let slots = by_position.slots(first..end);
+        wave_normals.resize(slots.len(), Vec3::Z);
+        let mut tasks = Vec::new();
+        let mut rest = &mut wave_normals[..];
+        let mut p = first;
+        while p < end {
+            let q = by_position.run_end(p, runs.task).min(end);
+            let (task, after) = std::mem::take(&mut rest).split_at_mut(by_position.slots(p..q).len());
+            tasks.push((p..q, task));
+            rest = after;
+            p = q;
+        }
+        tasks.into_par_iter().for_each(|(positions, out)| {
+            let mut around = Vec::new();
+            let mut at = 0;
+            for p in positions {
+                let n = by_position.at(p).len();
+                at_position(p, &mut out[at..at + n], &mut around);
+                at += n;
+            }
+        });
+        for (&c, &n) in by_position.corners[slots].iter().zip(&wave_normals) {
+            normals[c as usize] = n;
+        }
+        first = end;
     }
     normals
 }
 
+/// About how many corners one task of [`corner_normals`] shades: enough to outweigh rayon's
+/// cost per task, few enough to balance two to a few dozen threads.
+const CORNERS_PER_TASK: usize = 1 << 14;
+
+/// About how many corners [`corner_normals`] shades before putting them in corner order: its
+/// buffer's size (12 MiB), small beside the million-corner meshes it pays off on.
+const CORNERS_PER_WAVE: usize = 1 << 20;
+
 /// Step 2 at one position, for each corner over every face around it: valence² crease tests.
-fn exact_at(
-    corners: &[u32],
-    around: &[AroundFace],
-    groups: Option<&[u32]>,
-    crease: Crease,
-    normals: &mut [Vec3],
-) {
+/// One normal per corner into `normals`, in the order of `around` (the face of each corner).
+fn exact_at(around: &[AroundFace], groups: Option<&[u32]>, crease: Crease, normals: &mut [Vec3]) {
     let Crease { smooth_all, cos: cos_crease } = crease;
     let sum_all = around.iter().map(|g| g.area).sum::<Vec3>();
-    for (&c, &AroundFace { face: f, unit: u_f, area: area_f }) in corners.iter().zip(around) {
+    for (normal, &AroundFace { face: f, unit: u_f, area: area_f }) in normals.iter_mut().zip(around) {
         let sum = if let Some(groups) = groups {
             let group = groups[f];
             let shares = |g: usize, u_g: Vec3| {
@@ -235,7 +295,7 @@ fn exact_at(
         } else {
             around.iter().filter(|g| g.face == f || u_f.dot(g.unit) >= cos_crease).map(|g| g.area).sum()
         };
-        normals[c as usize] = corner_normal(sum, u_f);
+        *normal = corner_normal(sum, u_f);
     }
 }
 
@@ -280,6 +340,21 @@ impl CornersByPosition {
     /// The corners at position `p`, in triangle order.
     pub(crate) fn at(&self, p: usize) -> &[u32] {
         &self.corners[self.offsets[p] as usize..self.offsets[p + 1] as usize]
+    }
+
+    /// The end of a run of whole positions from `first` of about `corners` corners: the first
+    /// position after `first` whose corners begin at least `corners` after its own (a position
+    /// of more is a run of its own), else the position count.
+    fn run_end(&self, first: usize, corners: usize) -> usize {
+        let start = self.offsets[first] as usize;
+        let after =
+            self.offsets[first + 1..].partition_point(|&o| (o as usize) < start.saturating_add(corners));
+        (first + 1 + after).min(self.position_count())
+    }
+
+    /// The range of `corners` that positions `positions` hold.
+    fn slots(&self, positions: std::ops::Range<usize>) -> std::ops::Range<usize> {
+        self.offsets[positions.start] as usize..self.offsets[positions.end] as usize
     }
 }
 
@@ -452,6 +527,57 @@ mod tests {
         assert_eq!(mesh.triangle_count(), 12946);
         let smooth = super::super::obj::load_obj(path.as_ref(), 180.0).unwrap().mesh;
         assert_eq!(smooth.positions.len(), file_positions);
+    }
+
+    #[test]
+    fn positions_shared_out_in_any_runs_give_the_same_normals() {
+        // A noisy 40x40 grid, a fan of 300 triangles about one position (the high-valence path)
+        // and an unused position between them; smoothing groups 1, 2 and none in turn.
+        let mut seed = 1u32;
+        let mut noise = || {
+            seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            (seed >> 8) as f32 / (1u32 << 24) as f32 - 0.5
+        };
+        let w = 40u32;
+        let mut positions: Vec<Vec3> =
+            (0..w * w).map(|i| Vec3::new((i % w) as f32, (i / w) as f32, noise())).collect();
+        let mut triangles: Vec<[u32; 3]> = (0..w - 1)
+            .flat_map(|y| (0..w - 1).map(move |x| y * w + x))
+            .flat_map(|a| [[a, a + 1, a + w + 1], [a, a + w + 1, a + w]])
+            .collect();
+        positions.push(Vec3::splat(9.0));
+        let centre = positions.len() as u32;
+        positions.push(Vec3::new(0.0, 0.0, 5.0));
+        let rim = positions.len() as u32;
+        for k in 0..301 {
+            let phi = k as f32 * 0.02;
+            positions.push(Vec3::new(phi.cos(), phi.sin(), 5.0 + noise()));
+        }
+        triangles.extend((0..300).map(|k| [centre, rim + k, rim + k + 1]));
+        let groups: Vec<u32> = (0..triangles.len() as u32).map(|t| t % 3).collect();
+        let by_position = CornersByPosition::new(positions.len(), &triangles);
+        let bits = |n: Vec<Vec3>| n.iter().map(|n| n.to_array().map(f32::to_bits)).collect::<Vec<_>>();
+        for groups in [None, Some(&groups[..])] {
+            let normals = |runs| {
+                bits(corner_normals_in_runs(
+                    &positions,
+                    &triangles,
+                    &by_position,
+                    30.0,
+                    groups,
+                    MAX_EXACT_VALENCE,
+                    runs,
+                ))
+            };
+            let whole = normals(Runs { task: usize::MAX, wave: usize::MAX });
+            for (task, wave) in [(1, 1), (1, 7), (5, 64), (100, 1000), (CORNERS_PER_TASK, CORNERS_PER_WAVE)] {
+                assert!(
+                    normals(Runs { task, wave }) == whole,
+                    "tasks of {task}, waves of {wave}, groups {}",
+                    groups.is_some()
+                );
+            }
+        }
     }
 
     #[test]

@@ -59,9 +59,9 @@ const NORMALISED_SQUARED_AT_MOST: f64 = 1.0 + 1e-6;
 /// of at most 4, with a margin of three orders of magnitude.
 const F64_SLACK: f64 = 1e-12;
 
-/// The normal of each corner at one position (`corners`, and the face of each, `around`).
+/// The normal of each corner at one position into `normals`, one per corner in the order of
+/// `around` (the face of each corner).
 pub(super) fn corner_normals_at(
-    corners: &[u32],
     around: &[AroundFace],
     groups: Option<&[u32]>,
     crease: Crease,
@@ -76,7 +76,7 @@ pub(super) fn corner_normals_at(
             for (i, f) in around.iter().enumerate() {
                 let group = groups[f.face];
                 if group == NO_SMOOTHING_GROUP {
-                    normals[corners[i] as usize] = corner_normal(f.area, f.unit);
+                    normals[i] = corner_normal(f.area, f.unit);
                     continue;
                 }
                 let k = *group_index.entry(group).or_insert_with(|| {
@@ -88,7 +88,7 @@ pub(super) fn corner_normals_at(
         }
     }
     for members in &members {
-        smooth_group(corners, around, members, crease, normals);
+        smooth_group(around, members, crease, normals);
     }
 }
 
@@ -106,14 +106,9 @@ enum Rule<'a> {
     Spread(Box<Spread<'a>>),
 }
 
-/// The normals of the corners `members` (indices into `around`) of one smoothing group.
-fn smooth_group(
-    corners: &[u32],
-    around: &[AroundFace],
-    members: &[usize],
-    crease: Crease,
-    normals: &mut [Vec3],
-) {
+/// The normals of the corners `members` (indices into `around`, and into `normals`) of one
+/// smoothing group.
+fn smooth_group(around: &[AroundFace], members: &[usize], crease: Crease, normals: &mut [Vec3]) {
     let faces = || members.iter().map(|&i| around[i]);
     let degenerate = |f: &AroundFace| f.unit == Vec3::ZERO;
     let sum_all: Vec3 = faces().map(|f| f.area).sum();
@@ -144,7 +139,7 @@ fn smooth_group(
             Rule::Ball(sum) => *sum,
             Rule::Spread(spread) => spread.sum(i),
         };
-        normals[corners[i] as usize] = corner_normal(sum, f.unit);
+        normals[i] = corner_normal(sum, f.unit);
     }
 }
 

@@ -18,6 +18,8 @@ use super::assemble::{self, FileMesh};
 use super::{LoadOptions, Loaded};
 use crate::error::InputError;
 
+mod binary;
+
 /// Loads the PLY file at `path`.
 pub fn load_ply(path: &Path, options: &LoadOptions) -> Result<Loaded, InputError> {
     let bytes = super::read_file(path)?;
@@ -116,10 +118,16 @@ impl Element {
 
 /// Parses a whole PLY file; errors carry a line or a byte offset but no file.
 pub(crate) fn parse(bytes: &[u8]) -> Result<Ply, InputError> {
+    parse_with(bytes, true)
+}
+
+/// [`parse`], reading a binary body's vertices and faces in bulk ([`binary`]) where they allow
+/// it if `bulk`, else value by value.
+fn parse_with(bytes: &[u8], bulk: bool) -> Result<Ply, InputError> {
     let (format, elements, body_start, body_line) = header(bytes)?;
     let mut body = match format {
         Format::Ascii => Body::Ascii { tokens: Tokens::new(bytes, body_start, body_line) },
-        Format::Binary { big_endian } => Body::Binary { bytes, at: body_start, big_endian },
+        Format::Binary { big_endian } => Body::Binary { bytes, at: body_start, big_endian, bulk },
     };
     let mut ply = Ply::default();
     let mut vertex_count = None;
@@ -207,8 +215,16 @@ fn header(bytes: &[u8]) -> Result<(Format, Vec<Element>, usize, usize), InputErr
 
 /// The body, read one value at a time.
 enum Body<'a> {
-    Ascii { tokens: Tokens<'a> },
-    Binary { bytes: &'a [u8], at: usize, big_endian: bool },
+    Ascii {
+        tokens: Tokens<'a>,
+    },
+    /// `bulk`: vertices and faces through [`binary`] where they allow it.
+    Binary {
+        bytes: &'a [u8],
+        at: usize,
+        big_endian: bool,
+        bulk: bool,
+    },
 }
 
 impl Body<'_> {
@@ -246,7 +262,7 @@ impl Body<'_> {
                 }
                 Ok(v)
             }
-            Body::Binary { bytes, at, big_endian } => {
+            Body::Binary { bytes, at, big_endian, .. } => {
                 let size = ty.size();
                 let Some(raw) = bytes.get(*at..*at + size) else {
                     return Err(format!("the file ends early (at byte {})", bytes.len()));
@@ -385,6 +401,19 @@ fn read_vertices(body: &mut Body, element: &Element, ply: &mut Ply) -> Result<()
         },
         None => 1.0,
     };
+    if let Body::Binary { bytes, at, big_endian, bulk: true } = body {
+        let columns = binary::Columns {
+            position: &position,
+            normal: normal.as_deref(),
+            color: color.as_deref(),
+            color_scale,
+        };
+        if let Some(read) = binary::vertices(bytes, *at, *big_endian, element, &columns) {
+            *at = read.end;
+            (ply.positions, ply.normals, ply.colors) = (read.positions, read.normals, read.colors);
+            return Ok(());
+        }
+    }
     let capacity = element.count.min(body.room(element.properties.len()));
     ply.positions.reserve(capacity);
     let mut normals = normal.as_ref().map(|_| Vec::with_capacity(capacity));
@@ -438,6 +467,17 @@ fn read_faces(body: &mut Body, element: &Element, vertices: usize, ply: &mut Ply
         return Err(InputError::new("the face property `vertex_indices` is not a list of integers"));
     }
     ply.triangles.reserve(element.count.min(body.room(4)));
+    if let Body::Binary { bytes, at, big_endian, bulk: true } = body {
+        let read = ply.triangles.len();
+        let types = (count_type, item);
+        match binary::faces(bytes, *at, *big_endian, element, indices, types, vertices, &mut ply.triangles) {
+            Some(end) => {
+                *at = end;
+                return Ok(());
+            }
+            None => ply.triangles.truncate(read), // read again below, to name the problem
+        }
+    }
     let mut corners: Vec<u32> = Vec::new();
     for index in 0..element.count {
         for (k, (_, property)) in element.properties.iter().enumerate() {
@@ -664,6 +704,55 @@ end_header
 
     /// Deterministic mutations of valid files: truncations, byte flips, and header and count
     /// edits. Every one must give `Ok` or `Err`, never a panic, quickly.
+    #[test]
+    fn binary_bodies_read_in_bulk_as_value_by_value() {
+        // The cube with colours too (uchar red green blue after the position).
+        let mut coloured = b"ply\nformat binary_little_endian 1.0\nelement vertex 4\nproperty float x\n\
+            property float y\nproperty float z\nproperty uchar red\nproperty uchar green\n\
+            property uchar blue\nelement face 2\nproperty list uchar int vertex_indices\nend_header\n"
+            .to_vec();
+        for (i, p) in
+            [[0.0f32, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.5]].iter().enumerate()
+        {
+            p.iter().for_each(|c| coloured.extend(c.to_le_bytes()));
+            coloured.extend([40 * i as u8, 255, 7]);
+        }
+        for face in [[0i32, 1, 2, 3], [3, 2, 1, 0]] {
+            coloured.push(4);
+            face.iter().for_each(|i| coloured.extend(i.to_le_bytes()));
+        }
+        // The bulk reader itself reads it whole (not the fallback).
+        let (_, elements, at, _) = header(&coloured).unwrap();
+        let columns = binary::Columns {
+            position: &[0, 1, 2],
+            normal: None,
+            color: Some(&[3, 4, 5]),
+            color_scale: 1.0 / 255.0,
+        };
+        let vertices = binary::vertices(&coloured, at, false, &elements[0], &columns).unwrap();
+        assert_eq!(vertices.colors.unwrap()[1], Vec3::new(40.0, 255.0, 7.0) * (1.0 / 255.0));
+        let mut triangles = Vec::new();
+        let types = (Scalar::U8, Scalar::I32);
+        let end = binary::faces(&coloured, vertices.end, false, &elements[1], 0, types, 4, &mut triangles);
+        assert_eq!((end, triangles.len()), (Some(coloured.len()), 4));
+        let seeds = [binary_cube(false), binary_cube(true), coloured];
+        let (mut cases, mut bulk_read) = (0, 0);
+        for seed in &seeds {
+            assert!(parse_with(seed, true).is_ok_and(|p| p == parse_with(seed, false).unwrap()));
+            for input in super::super::fuzz::mutations(seed, 1500) {
+                let (bulk, by_value) = (parse_with(&input, true), parse_with(&input, false));
+                match (&bulk, &by_value) {
+                    (Ok(a), Ok(b)) => assert_eq!(a, b),
+                    (Err(a), Err(b)) => assert_eq!(a.to_string(), b.to_string()),
+                    _ => panic!("bulk {bulk:?}, value by value {by_value:?}"),
+                }
+                bulk_read += usize::from(bulk.is_ok());
+                cases += 1;
+            }
+        }
+        assert!(cases >= 4500 && bulk_read > 100, "{bulk_read} of {cases} mutations read");
+    }
+
     #[test]
     fn mutated_files_are_errors_not_panics() {
         let seeds = [CUBE_ASCII.as_bytes().to_vec(), binary_cube(false), binary_cube(true)];

@@ -141,8 +141,15 @@ pub(crate) fn smooth_normals_in_groups<K: Eq + Hash>(
     source: impl Fn(usize) -> K,
 ) -> Vertices {
     let by_position = CornersByPosition::new(positions.len(), triangles);
-    let corner_normals =
-        corner_normals(positions, triangles, &by_position, crease_angle_degrees, groups, MAX_EXACT_VALENCE);
+    let corner_normals = corner_normals(
+        positions,
+        triangles,
+        &by_position,
+        crease_angle_degrees,
+        groups,
+        MAX_EXACT_VALENCE,
+        Runs::DEFAULT,
+    );
     weld_with(positions, &by_position, &corner_normals, source, MAX_EXACT_VALENCE)
 }
 
@@ -178,26 +185,6 @@ struct AroundFace {
 /// tasks of about [`CORNERS_PER_TASK`], written in `by_position`'s order into a buffer the size
 /// of a wave and from there put in corner order. The same bits on any number of threads.
 fn corner_normals(
-    positions: &[Vec3],
-    triangles: &[[u32; 3]],
-    by_position: &CornersByPosition,
-    crease_degrees: f32,
-    groups: Option<&[u32]>,
-    max_exact_valence: usize,
-) -> Vec<Vec3> {
-    let runs = Runs { task: CORNERS_PER_TASK, wave: CORNERS_PER_WAVE };
-    corner_normals_in_runs(positions, triangles, by_position, crease_degrees, groups, max_exact_valence, runs)
-}
-
-/// About how many corners make a task and a wave of [`corner_normals`].
-#[derive(Debug, Clone, Copy)]
-struct Runs {
-    task: usize,
-    wave: usize,
-}
-
-/// [`corner_normals`] in runs of the given sizes.
-fn corner_normals_in_runs(
     positions: &[Vec3],
     triangles: &[[u32; 3]],
     by_position: &CornersByPosition,
@@ -270,6 +257,17 @@ const CORNERS_PER_TASK: usize = 1 << 14;
 /// About how many corners [`corner_normals`] shades before putting them in corner order: its
 /// buffer's size (12 MiB), small beside the million-corner meshes it pays off on.
 const CORNERS_PER_WAVE: usize = 1 << 20;
+
+/// About how many corners make a task and a wave of [`corner_normals`].
+#[derive(Debug, Clone, Copy)]
+struct Runs {
+    task: usize,
+    wave: usize,
+}
+
+impl Runs {
+    const DEFAULT: Runs = Runs { task: CORNERS_PER_TASK, wave: CORNERS_PER_WAVE };
+}
 
 /// Step 2 at one position, for each corner over every face around it: valence² crease tests.
 /// One normal per corner into `normals`, in the order of `around` (the face of each corner).
@@ -559,7 +557,7 @@ mod tests {
         let bits = |n: Vec<Vec3>| n.iter().map(|n| n.to_array().map(f32::to_bits)).collect::<Vec<_>>();
         for groups in [None, Some(&groups[..])] {
             let normals = |runs| {
-                bits(corner_normals_in_runs(
+                bits(corner_normals(
                     &positions,
                     &triangles,
                     &by_position,

@@ -1,17 +1,11 @@
 #extension GL_EXT_control_flow_attributes : require
 
-// The data every pipeline sees: specialisation constants, one uniform block, three storage
+// The data every pipeline sees: specialisation constants, two uniform blocks, two storage
 // buffers and the push constants. Twin: src/gpu_types.rs (#[repr(C)] structs with the same
 // fields, in the same order, and `ShaderConstants`).
 // The constants (TERM_*, FLAG_*, LIGHT_*, SPECIALISED_LIGHTS, BINDING_*) come from src/shader_defines.rs via -D.
 //
 // Space: all lighting happens in world space. Clip space is Vulkan's (y down, z in 0..1).
-
-layout(set = 0, binding = BINDING_FRAME, std140) uniform Frame {
-    mat4 view_proj;      // world -> clip
-    vec4 eye;            // xyz: eye position (world)
-    vec4 view_back;      // xyz: unit vector towards the viewer, used when FLAG_VIEWER_INFINITE
-} frame;
 
 // Where a light is and how it falls off. Its intensities reach the shaders only multiplied by
 // a material's coefficients, in `light_products[]`.
@@ -48,15 +42,31 @@ struct LightProduct {
     float pad2;
 };
 
+// Where each value is read from is a matter of speed on lavapipe (llvmpipe 22.3 and 25.0), not
+// of results: it loads a storage buffer lane by lane, one branch per lane and component, but a
+// uniform block at an offset known when the shader is compiled once, for all lanes. So the
+// light geometry and products of the specialised lights (of which a fragment reads about 20
+// numbers) come from uniform blocks at constant offsets: the frame's copy of the first
+// SPECIALISED_LIGHTS lights, and the draw's material row, bound with a dynamic offset per
+// draw. The storage buffers are read only for lights past those.
+layout(set = 0, binding = BINDING_FRAME, std140) uniform Frame {
+    mat4 view_proj;      // world -> clip
+    vec4 eye;            // xyz: eye position (world)
+    vec4 view_back;      // xyz: unit vector towards the viewer, used when FLAG_VIEWER_INFINITE
+    Light lights[SPECIALISED_LIGHTS]; // lights[0..SPECIALISED_LIGHTS] (the rest zeros)
+} frame;
+
+// The draw's row of materials: the material, and its products with the specialised lights.
+layout(set = 0, binding = BINDING_MATERIAL_ROW, std140) uniform MaterialRow {
+    Material material;
+    LightProduct products[SPECIALISED_LIGHTS]; // light_products[row·LIGHT_COUNT + j] (the rest zeros)
+} row;
+
 layout(set = 0, binding = BINDING_LIGHTS, std430) readonly buffer Lights {
     Light lights[];
 };
 
-layout(set = 0, binding = BINDING_MATERIALS, std430) readonly buffer Materials {
-    Material materials[];
-};
-
-// Material i's product with light j is element i·LIGHT_COUNT + j.
+// Material row i's product with light j is element i·LIGHT_COUNT + j.
 layout(set = 0, binding = BINDING_LIGHT_PRODUCTS, std430) readonly buffer LightProducts {
     LightProduct light_products[];
 };
@@ -64,7 +74,7 @@ layout(set = 0, binding = BINDING_LIGHT_PRODUCTS, std430) readonly buffer LightP
 layout(push_constant, std430) uniform Object {
     mat4 model;          // object -> world
     mat3 normal_matrix;  // inverse transpose of model's upper 3x3
-    uint material;       // row of materials[] and light_products[] shaded with
+    uint material;       // material row shaded with (`row` is bound at it)
     uint object_id;      // 1-based index of the scene's object, for the object_id pass
     uint material_id;    // 1-based index of the scene's material, for the material_id pass
     uint vertex_color;   // VERTEX_COLOR_*: what the vertex colour replaces

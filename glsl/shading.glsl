@@ -126,8 +126,7 @@ void add_light(inout vec3 color, inout Terms terms, LightParts j) {
 // vector v, with the vertex colour c used as `vertex_color` says, and each term's part of it
 // in `terms` (unused outside the term passes, where the compiler drops it).
 vec3 shade_terms(uint material, uint vertex_color, vec3 c, vec3 p, vec3 n, vec3 v, out Terms terms) {
-    Material m = materials[material];
-    uint products = material * LIGHT_COUNT;
+    Material m = row.material;
     vec3 color = m.scene_color; // k_e + k_a·I_La
     terms = Terms(m.emissive, m.scene_ambient, vec3(0.0), vec3(0.0));
     if (has_flag(FLAG_VERTEX_COLORS)) {
@@ -141,16 +140,18 @@ vec3 shade_terms(uint material, uint vertex_color, vec3 c, vec3 p, vec3 n, vec3 
             color = terms.emissive + m.scene_ambient;
         }
     }
-    // The first SPECIALISED_LIGHTS (src/shader_defines.rs) unrolled, each reading its light at a
-    // constant offset with its kind known; any further ones in a plain loop. Either way summed in order, j = 0, 1, 2, ...
+    // The first SPECIALISED_LIGHTS (src/shader_defines.rs) unrolled, each reading its light and
+    // product from a uniform block at a constant offset with its kind known; any further ones
+    // from the storage buffers in a plain loop. Either way summed in order, j = 0, 1, 2, ...
     [[unroll]] for (uint j = 0u; j < uint(SPECIALISED_LIGHTS); ++j) {
         if (j < LIGHT_COUNT) {
             uint kind = (LIGHT_KINDS >> (2u * j)) & 3u;
             bool ambient = ((LIGHT_AMBIENT >> j) & 1u) != 0u;
-            LightProduct k = with_vertex_color(light_products[products + j], vertex_color, c);
-            add_light(color, terms, light_parts(lights[j], kind, ambient, k, m.shininess, p, n, v));
+            LightProduct k = with_vertex_color(row.products[j], vertex_color, c);
+            add_light(color, terms, light_parts(frame.lights[j], kind, ambient, k, m.shininess, p, n, v));
         }
     }
+    uint products = material * LIGHT_COUNT;
     for (uint j = uint(SPECIALISED_LIGHTS); j < LIGHT_COUNT; ++j) {
         LightProduct k = with_vertex_color(light_products[products + j], vertex_color, c);
         LightParts parts = light_parts(lights[j], lights[j].kind, true, k, m.shininess, p, n, v);

@@ -5,5 +5,5 @@
 layout(location = 0) out vec4 out_color;
 
 void main() {
-    out_color = vec4(materials[object.material].diffuse, 1.0);
+    out_color = vec4(row.material.diffuse, 1.0);
 }

@@ -1,5 +1,5 @@
 //! The bytes the shaders read. Twin: `glsl/interface.glsl` (same fields, same order; std140
-//! for `Frame`, std430 for the storage buffers and push constants; [`ShaderConstants`] for the
+//! for `Frame` and `MaterialRow`, std430 for the storage buffers and push constants; [`ShaderConstants`] for the
 //! specialisation constants). The sizes are asserted below so a field added on one side only
 //! fails the build.
 
@@ -18,6 +18,8 @@ pub struct FrameUniforms {
     pub view_proj: [[f32; 4]; 4],
     pub eye: [f32; 4],
     pub view_back: [f32; 4],
+    /// The first [`SPECIALISED_LIGHTS`] of `lights[]`, zeros past the scene's lights.
+    pub lights: [GpuLight; SPECIALISED_LIGHTS as usize],
 }
 
 /// The specialisation constants, `constant_id` 0 to 3: fixed per pipeline, so lavapipe
@@ -50,7 +52,7 @@ pub struct GpuLight {
     pub exponent: f32,
 }
 
-/// One element of `materials[]`.
+/// A material row's light-independent part: `MaterialRow::material`.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Pod, Zeroable)]
 pub struct GpuMaterial {
@@ -81,6 +83,34 @@ pub struct GpuLightProduct {
     pub pad2: f32,
 }
 
+/// The `MaterialRow` uniform block, one per material row, [`MaterialRowBlock::STRIDE`] bytes
+/// apart in the view buffer: a draw binds its row's block by a dynamic offset.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+pub struct MaterialRowBlock {
+    pub material: GpuMaterial,
+    /// The row's products with the first [`SPECIALISED_LIGHTS`] lights, zeros past the scene's.
+    pub products: [GpuLightProduct; SPECIALISED_LIGHTS as usize],
+    /// To [`MaterialRowBlock::STRIDE`].
+    pub pad: [u32; 48],
+}
+
+impl MaterialRowBlock {
+    /// Bytes from one row's block to the next: a multiple of 256, the largest
+    /// `minUniformBufferOffsetAlignment` Vulkan allows, so a valid dynamic offset on any device.
+    pub const STRIDE: u64 = size_of::<MaterialRowBlock>() as u64;
+
+    /// The block of `material` and its `products` with the lights (the first
+    /// [`SPECIALISED_LIGHTS`] kept).
+    pub fn new(material: GpuMaterial, products: &[GpuLightProduct]) -> Self {
+        let mut block = MaterialRowBlock { material, ..Zeroable::zeroed() };
+        for (slot, k) in block.products.iter_mut().zip(products) {
+            *slot = *k;
+        }
+        block
+    }
+}
+
 /// The `Object` push constants of one draw.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
@@ -88,7 +118,8 @@ pub struct ObjectPush {
     pub model: [[f32; 4]; 4],
     /// Columns of the 3×3 normal matrix, each padded to 16 bytes (std430 `mat3`).
     pub normal_matrix: [[f32; 4]; 3],
-    /// The row of `materials[]` and `light_products[]` the draw is shaded with: the scene's
+    /// The material row the draw is shaded with (its `MaterialRow` block and its row of
+    /// `light_products[]`): the scene's
     /// material, or its row with `k_d = k_a = 1` for a draw whose vertex colours replace them
     /// ([`crate::draw::material_row`]).
     pub material: u32,
@@ -122,7 +153,8 @@ pub struct FacetedVertex {
 }
 
 const _: () = {
-    assert!(size_of::<FrameUniforms>() == 96);
+    assert!(size_of::<FrameUniforms>() == 96 + 48 * SPECIALISED_LIGHTS as usize);
+    assert!(size_of::<MaterialRowBlock>() % 256 == 0 && size_of::<MaterialRowBlock>() == 1024);
     assert!(size_of::<ShaderConstants>() == 16);
     assert!(size_of::<GpuLight>() == 48);
     assert!(size_of::<GpuMaterial>() == 64);
@@ -134,13 +166,18 @@ const _: () = {
 };
 
 impl FrameUniforms {
-    /// The frame block.
-    pub fn new(view_proj: Mat4, eye: Vec3, view_back: Vec3) -> Self {
-        FrameUniforms {
+    /// The frame block, with a copy of the first [`SPECIALISED_LIGHTS`] of `lights`.
+    pub fn new(view_proj: Mat4, eye: Vec3, view_back: Vec3, lights: &[GpuLight]) -> Self {
+        let mut frame = FrameUniforms {
             view_proj: view_proj.to_cols_array_2d(),
             eye: eye.extend(1.0).to_array(),
             view_back: view_back.extend(0.0).to_array(),
+            lights: Zeroable::zeroed(),
+        };
+        for (slot, light) in frame.lights.iter_mut().zip(lights) {
+            *slot = *light;
         }
+        frame
     }
 }
 

@@ -46,8 +46,9 @@ pub const SPECIALISED_LIGHTS: u32 = 16;
 pub const BINDING_FRAME: u32 = 0;
 /// Descriptor set 0, binding of the `Light` storage buffer.
 pub const BINDING_LIGHTS: u32 = 1;
-/// Descriptor set 0, binding of the `Material` storage buffer.
-pub const BINDING_MATERIALS: u32 = 2;
+/// Descriptor set 0, binding of the draw's `MaterialRow` uniform block (a dynamic offset per
+/// draw picks the row).
+pub const BINDING_MATERIAL_ROW: u32 = 2;
 /// Descriptor set 0, binding of the `LightProduct` storage buffer.
 pub const BINDING_LIGHT_PRODUCTS: u32 = 3;
 
@@ -72,6 +73,6 @@ pub const SHADER_DEFINES: &[(&str, u32)] = &[
     ("SPECIALISED_LIGHTS", SPECIALISED_LIGHTS),
     ("BINDING_FRAME", BINDING_FRAME),
     ("BINDING_LIGHTS", BINDING_LIGHTS),
-    ("BINDING_MATERIALS", BINDING_MATERIALS),
+    ("BINDING_MATERIAL_ROW", BINDING_MATERIAL_ROW),
     ("BINDING_LIGHT_PRODUCTS", BINDING_LIGHT_PRODUCTS),
 ];

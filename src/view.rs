@@ -8,7 +8,9 @@
 
 use crate::attachments::ColorFormat;
 use crate::draw::{Draw, Geometries, draws, has_vertex_diffuse_rows, vertex_color_uses};
-use crate::gpu_types::{FrameUniforms, GpuLight, GpuLightProduct, GpuMaterial, ShaderConstants};
+use crate::gpu_types::{
+    FrameUniforms, GpuLight, GpuLightProduct, GpuMaterial, MaterialRowBlock, ShaderConstants,
+};
 use crate::material::Material;
 use crate::scene::Scene;
 use crate::shader_defines::FLAG_VERTEX_COLORS;
@@ -21,10 +23,13 @@ pub struct ViewData {
     pub frame: FrameUniforms,
     /// `lights[]`.
     pub lights: Vec<GpuLight>,
-    /// `materials[]`.
+    /// The material rows' light-independent parts (on the device, in `material_rows`).
     pub materials: Vec<GpuMaterial>,
     /// `light_products[]`: one row of `lights.len()` per material.
     pub light_products: Vec<GpuLightProduct>,
+    /// The `MaterialRow` blocks: each material row with its products with the specialised
+    /// lights (a copy of the start of its row of `light_products`).
+    pub material_rows: Vec<MaterialRowBlock>,
     /// The pipeline's specialisation constants (`FLAG_CLAMP` as `format` needs).
     pub constants: ShaderConstants,
     /// One per (object, material group), indexing the geometries the view was built against.
@@ -35,9 +40,19 @@ impl ViewData {
     /// The values of `scene` drawn into `format`, its draws indexing `geometries`.
     pub fn new(scene: &Scene, geometries: &Geometries, format: ColorFormat) -> ViewData {
         let (materials, light_products) = gpu_materials(scene);
+        let lights = gpu_lights(scene);
+        let n = lights.len();
+        let mut material_rows: Vec<MaterialRowBlock> = (0..materials.len())
+            .map(|i| MaterialRowBlock::new(materials[i], &light_products[i * n..(i + 1) * n]))
+            .collect();
+        if material_rows.is_empty() {
+            // A binding cannot be empty: one zeroed, unread block.
+            material_rows.push(bytemuck::Zeroable::zeroed());
+        }
         ViewData {
-            frame: frame_uniforms(scene),
-            lights: gpu_lights(scene),
+            frame: frame_uniforms(scene, &lights),
+            material_rows,
+            lights,
             materials,
             light_products,
             constants: shader_constants(scene, format.clamps()),
@@ -50,8 +65,8 @@ impl ViewData {
     /// many of both meets the limit (128 MiB on many GPUs).
     pub fn check_fits(&self, device: &crate::vulkan::adapter::AdapterInfo) -> crate::error::Result<()> {
         let limit = u64::from(device.max_storage_buffer_range);
-        let [_, lights, materials, products] = self.binding_bytes().map(|b| b.len() as u64);
-        if lights.max(materials).max(products) <= limit {
+        let [_, lights, _, products] = self.binding_bytes().map(|b| b.len() as u64);
+        if lights.max(products) <= limit {
             return Ok(());
         }
         let rows = self.materials.len();
@@ -59,14 +74,14 @@ impl ViewData {
         Err(crate::error::Error::Unsupported(format!(
             "the scene's {rows} material row(s) × {per_row} light(s) need {} MiB of light products \
              ({} bytes each), more than {}'s maxStorageBufferRange of {} MiB: use fewer lights or materials",
-            products.max(lights).max(materials) >> 20,
+            products.max(lights) >> 20,
             size_of::<crate::gpu_types::GpuLightProduct>(),
             device.name,
             limit >> 20
         )))
     }
 
-    /// The bytes of the four bindings — frame, lights, materials, light products. A storage
+    /// The bytes of the four bindings — frame, lights, material rows, light products. A storage
     /// buffer cannot be empty, so an empty array (no lights, say) is one zeroed, unread element.
     pub fn binding_bytes(&self) -> [&[u8]; 4] {
         fn storage<T: bytemuck::Pod>(items: &[T]) -> &[u8] {
@@ -76,19 +91,20 @@ impl ViewData {
         [
             bytemuck::bytes_of(&self.frame),
             storage(&self.lights),
-            storage(&self.materials),
+            bytemuck::cast_slice(&self.material_rows),
             storage(&self.light_products),
         ]
     }
 }
 
-/// Per-frame constants of `scene`, as the shaders read them.
-pub fn frame_uniforms(scene: &Scene) -> FrameUniforms {
+/// Per-frame constants of `scene`, as the shaders read them, with the copy of its `lights`.
+pub fn frame_uniforms(scene: &Scene, lights: &[GpuLight]) -> FrameUniforms {
     let camera = &scene.camera;
     FrameUniforms::new(
         camera.view_proj(scene.image.width, scene.image.height),
         camera.eye(),
         camera.backward(),
+        lights,
     )
 }
 

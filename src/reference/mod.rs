@@ -175,7 +175,7 @@ fn render_in_batches(
                 .collect()
         });
     let uniforms = Uniforms {
-        view_proj: glam::Mat4::from_cols_array_2d(&view::frame_uniforms(scene).view_proj),
+        view_proj: glam::Mat4::from_cols_array_2d(&view::frame_uniforms(scene, &[]).view_proj),
         env: Environment { pow_zero_test: profile.pow_zero_test, ..view::environment(scene) },
         materials: &materials,
         per_wavelength: spectra.as_deref(),

@@ -196,7 +196,7 @@ impl FrameSlot {
             self.descriptors.point_at(buffer, &regions);
             *pointed = Some(regions);
         }
-        let offsets = [regions.frame, regions.lights, regions.materials, regions.light_products];
+        let offsets = [regions.frame, regions.lights, regions.material_rows, regions.light_products];
         for (region, bytes) in offsets.iter().zip(bytes) {
             buffer.write_at(region.offset, bytes);
         }

@@ -280,8 +280,8 @@ impl Renderer {
         let pass_readback = &slot.pass_readback;
         slot.commands.record(|encoder| {
             encoder.render_pass(pass, rt, clear, |p| {
-                p.bind_pipeline(pipeline, layout, descriptors);
-                let mut bound = None;
+                p.bind_pipeline(pipeline, layout);
+                let (mut bound, mut row) = (None, None);
                 for draw in &view.draws {
                     let g = &geometry[draw.geometry];
                     if bound != Some(draw.geometry) {
@@ -305,6 +305,10 @@ impl Renderer {
                             p.bind_vertex_colors(white, false);
                         }
                         bound = Some(draw.geometry);
+                    }
+                    if row != Some(draw.push.material) {
+                        p.bind_view(layout, descriptors, draw.push.material);
+                        row = Some(draw.push.material);
                     }
                     p.push_constants(layout, &draw.push);
                     if faceted {

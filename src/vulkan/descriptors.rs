@@ -1,6 +1,6 @@
-//! A view's descriptor set: the `Frame` uniform block, `lights[]`, `materials[]` and
-//! `light_products[]`, all regions of one host-visible view buffer that a frame slot writes
-//! before each frame.
+//! A view's descriptor set: the `Frame` uniform block, `lights[]`, the `MaterialRow` blocks
+//! (one bound per draw, by a dynamic offset) and `light_products[]`, all regions of one
+//! host-visible view buffer that a frame slot writes before each frame.
 
 use std::sync::Arc;
 
@@ -10,7 +10,8 @@ use super::device::Device;
 use super::memory::Buffer;
 use super::pipeline::PipelineLayout;
 use crate::error::{Result, vk_err};
-use crate::shader_defines::{BINDING_FRAME, BINDING_LIGHT_PRODUCTS, BINDING_LIGHTS, BINDING_MATERIALS};
+use crate::gpu_types::MaterialRowBlock;
+use crate::shader_defines::{BINDING_FRAME, BINDING_LIGHT_PRODUCTS, BINDING_LIGHTS, BINDING_MATERIAL_ROW};
 
 /// A byte range of a buffer.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -28,8 +29,9 @@ pub struct ViewRegions {
     pub frame: Region,
     /// The lights in world space: `BINDING_LIGHTS`.
     pub lights: Region,
-    /// The materials' coefficients: `BINDING_MATERIALS`.
-    pub materials: Region,
+    /// The `MaterialRow` blocks, [`MaterialRowBlock::STRIDE`] apart: `BINDING_MATERIAL_ROW`,
+    /// one block at a time.
+    pub material_rows: Region,
     /// Each material's coefficients times each light's intensities: `BINDING_LIGHT_PRODUCTS`.
     pub light_products: Region,
 }
@@ -42,13 +44,13 @@ impl ViewRegions {
     /// Consecutive aligned regions of these sizes (none may be 0: a binding cannot be empty).
     pub fn packed(sizes: [u64; 4]) -> ViewRegions {
         let mut offset = 0;
-        let [frame, lights, materials, light_products] = sizes.map(|size| {
+        let [frame, lights, material_rows, light_products] = sizes.map(|size| {
             assert!(size > 0, "descriptor ranges are not empty");
             let region = Region { offset, size };
             offset += size.div_ceil(Self::ALIGN) * Self::ALIGN;
             region
         });
-        ViewRegions { frame, lights, materials, light_products }
+        ViewRegions { frame, lights, material_rows, light_products }
     }
 
     /// Bytes of a buffer holding every region.
@@ -69,7 +71,8 @@ impl ViewDescriptors {
     pub fn new(device: &Arc<Device>, layout: &PipelineLayout) -> Result<Self> {
         let sizes = [
             vk::DescriptorPoolSize { ty: vk::DescriptorType::UNIFORM_BUFFER, descriptor_count: 1 },
-            vk::DescriptorPoolSize { ty: vk::DescriptorType::STORAGE_BUFFER, descriptor_count: 3 },
+            vk::DescriptorPoolSize { ty: vk::DescriptorType::UNIFORM_BUFFER_DYNAMIC, descriptor_count: 1 },
+            vk::DescriptorPoolSize { ty: vk::DescriptorType::STORAGE_BUFFER, descriptor_count: 2 },
         ];
         let pool_info = vk::DescriptorPoolCreateInfo::default().max_sets(1).pool_sizes(&sizes);
         // SAFETY: the device is alive.
@@ -93,16 +96,14 @@ impl ViewDescriptors {
         assert!(regions.total() <= buffer.size, "the regions lie inside the buffer");
         let info =
             |r: Region| [vk::DescriptorBufferInfo { buffer: buffer.raw, offset: r.offset, range: r.size }];
-        let (f, l, m, k) = (
-            info(regions.frame),
-            info(regions.lights),
-            info(regions.materials),
-            info(regions.light_products),
-        );
+        // The first row's block; a draw's dynamic offset moves to its own.
+        let first_row = Region { offset: regions.material_rows.offset, size: MaterialRowBlock::STRIDE };
+        let (f, l, m, k) =
+            (info(regions.frame), info(regions.lights), info(first_row), info(regions.light_products));
         let writes = [
             (BINDING_FRAME, vk::DescriptorType::UNIFORM_BUFFER, &f),
             (BINDING_LIGHTS, vk::DescriptorType::STORAGE_BUFFER, &l),
-            (BINDING_MATERIALS, vk::DescriptorType::STORAGE_BUFFER, &m),
+            (BINDING_MATERIAL_ROW, vk::DescriptorType::UNIFORM_BUFFER_DYNAMIC, &m),
             (BINDING_LIGHT_PRODUCTS, vk::DescriptorType::STORAGE_BUFFER, &k),
         ]
         .map(|(binding, ty, buffer)| {
@@ -133,7 +134,7 @@ mod tests {
     fn regions_are_aligned_and_do_not_overlap() {
         let r = ViewRegions::packed([96, 48 * 3, 32, 1]);
         assert_eq!(
-            [r.frame.offset, r.lights.offset, r.materials.offset, r.light_products.offset],
+            [r.frame.offset, r.lights.offset, r.material_rows.offset, r.light_products.offset],
             [0, 256, 512, 768]
         );
         assert_eq!(r.total(), 769);

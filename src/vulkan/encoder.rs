@@ -17,7 +17,7 @@ use super::pick::{PickInputs, PickPipeline};
 use super::pipeline::{Pipeline, PipelineLayout};
 use super::render_pass::{PassClear, RenderPass, Role};
 use super::target::RenderTarget;
-use crate::gpu_types::VertexColor;
+use crate::gpu_types::{MaterialRowBlock, VertexColor};
 
 /// Clear values of a render pass: the colour (linear RGBA) and the depth.
 #[derive(Debug, Clone, Copy)]
@@ -236,22 +236,30 @@ pub struct PassEncoder<'a> {
 }
 
 impl PassEncoder<'_> {
-    /// Binds `pipeline` and the view's descriptor set through `layout`.
-    pub fn bind_pipeline(&mut self, pipeline: &Pipeline, layout: &PipelineLayout, set: &ViewDescriptors) {
-        // SAFETY: recording inside the pass; the pipeline was made with `layout`, whose set 0
-        // the descriptor set was allocated for.
+    /// Binds `pipeline`, made with `layout`.
+    pub fn bind_pipeline(&mut self, pipeline: &Pipeline, layout: &PipelineLayout) {
+        // SAFETY: recording inside the pass.
+        unsafe { self.device.cmd_bind_pipeline(self.cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.raw) };
+        self.push = layout.push_bytes;
+    }
+
+    /// Binds the view's descriptor set through `layout`, its `MaterialRow` at material row
+    /// `row` (which the view buffer holds: the set's caller wrote it).
+    pub fn bind_view(&mut self, layout: &PipelineLayout, set: &ViewDescriptors, row: u32) {
+        let offset = u64::from(row) * MaterialRowBlock::STRIDE;
+        let offset = u32::try_from(offset).expect("material rows within 4 GiB of the view buffer");
+        // SAFETY: recording inside the pass; `layout`'s set 0 the descriptor set was allocated
+        // for, whose one dynamic descriptor takes the offset.
         unsafe {
-            self.device.cmd_bind_pipeline(self.cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.raw);
             self.device.cmd_bind_descriptor_sets(
                 self.cmd,
                 vk::PipelineBindPoint::GRAPHICS,
                 layout.raw,
                 0,
                 &[set.set],
-                &[],
+                &[offset],
             );
         }
-        self.push = layout.push_bytes;
     }
 
     /// Binds `buffer` as vertex binding 0, whose vertices are `stride` bytes apart.

@@ -1,5 +1,5 @@
-//! The pipeline layout (one descriptor set: frame uniforms, lights, materials; push constants
-//! per object) and the graphics pipelines, one per [`Program`], built state by state.
+//! The pipeline layout (one descriptor set: frame uniforms, lights, the draw's material row,
+//! light products; push constants per object) and the graphics pipelines, one per [`Program`], built state by state.
 
 use std::sync::Arc;
 
@@ -13,7 +13,7 @@ use super::shader::{Program, ShaderModule};
 use crate::error::{Result, vk_err};
 use crate::gpu_types::{FacetedVertex, ObjectPush, ShaderConstants, SmoothVertex, VertexColor};
 use crate::shader_defines::{
-    BINDING_FRAME, BINDING_LIGHT_PRODUCTS, BINDING_LIGHTS, BINDING_MATERIALS, FLAG_VERTEX_COLORS,
+    BINDING_FRAME, BINDING_LIGHT_PRODUCTS, BINDING_LIGHTS, BINDING_MATERIAL_ROW, FLAG_VERTEX_COLORS,
 };
 use crate::shading::Cull;
 
@@ -27,14 +27,14 @@ pub struct PipelineLayout {
 }
 
 impl PipelineLayout {
-    /// Set 0: `Frame` (uniform), `lights[]`, `materials[]` and `light_products[]` (storage);
-    /// `Object` push constants.
+    /// Set 0: `Frame` (uniform), `lights[]` (storage), `MaterialRow` (uniform, dynamic offset)
+    /// and `light_products[]` (storage); `Object` push constants.
     pub fn new(device: &Arc<Device>) -> Result<PipelineLayout> {
         let stages = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
         let bindings = [
             (BINDING_FRAME, vk::DescriptorType::UNIFORM_BUFFER),
             (BINDING_LIGHTS, vk::DescriptorType::STORAGE_BUFFER),
-            (BINDING_MATERIALS, vk::DescriptorType::STORAGE_BUFFER),
+            (BINDING_MATERIAL_ROW, vk::DescriptorType::UNIFORM_BUFFER_DYNAMIC),
             (BINDING_LIGHT_PRODUCTS, vk::DescriptorType::STORAGE_BUFFER),
         ];
         let push_bytes = size_of::<ObjectPush>() as u32;

@@ -133,24 +133,102 @@ pub const NO_SMOOTHING_GROUP: u32 = 0;
 /// [`smooth_normals`] where faces share normals only within their smoothing group
 /// (`groups[t]` for triangle `t`; [`NO_SMOOTHING_GROUP`]: none, faceted), and corners at one
 /// position share a vertex only where their `source` (of the corner number) is equal too.
-pub(crate) fn smooth_normals_in_groups<K: Eq + Hash>(
+pub(crate) fn smooth_normals_in_groups<K: Eq + Hash + Send>(
     positions: &[Vec3],
     triangles: &[[u32; 3]],
     crease_angle_degrees: f32,
     groups: Option<&[u32]>,
-    source: impl Fn(usize) -> K,
+    source: impl Fn(usize) -> K + Sync,
+) -> Vertices {
+    let crease = Crease::new(crease_angle_degrees);
+    smooth_normals_in_runs(positions, triangles, crease, groups, source, Runs::DEFAULT)
+}
+
+/// Steps 1 to 4 in parallel. Positions are independent (each sums the faces around it, in
+/// triangle order, and makes its own vertices), so they are shared out to rayon's threads: in
+/// waves of about [`CORNERS_PER_WAVE`] corners, each cut into tasks of about
+/// [`CORNERS_PER_TASK`]; a task writes its corners' normals and which of them share a vertex
+/// into buffers the size of a wave, in `by_position`'s order, and then the wave's vertices are
+/// made in position order. The same vertices, bit for bit, on any number of threads; and no
+/// array of every corner's normal (at 4 M triangles, 144 MB).
+fn smooth_normals_in_runs<K: Eq + Hash + Send>(
+    positions: &[Vec3],
+    triangles: &[[u32; 3]],
+    crease: Crease,
+    groups: Option<&[u32]>,
+    source: impl Fn(usize) -> K + Sync,
+    runs: Runs,
 ) -> Vertices {
     let by_position = CornersByPosition::new(positions.len(), triangles);
-    let corner_normals = corner_normals(
-        positions,
-        triangles,
-        &by_position,
-        crease_angle_degrees,
-        groups,
-        MAX_EXACT_VALENCE,
-        Runs::DEFAULT,
-    );
-    weld_with(positions, &by_position, &corner_normals, source, MAX_EXACT_VALENCE)
+    let faces = FaceNormals::new(positions, triangles);
+    let mut out = Vertices::with_corners(positions.len(), triangles.len() * 3);
+    let (mut normals, mut firsts, mut vertices) = (Vec::new(), Vec::new(), Vec::new());
+    let mut first = 0;
+    while first < by_position.position_count() {
+        let end = by_position.run_end(first, runs.wave);
+        let slots = by_position.slots(first..end).len();
+        normals.resize(slots, Vec3::Z);
+        firsts.resize(slots, 0);
+        let mut tasks = Vec::new();
+        let (mut normals_left, mut firsts_left) = (&mut normals[..], &mut firsts[..]);
+        let mut p = first;
+        while p < end {
+            let q = by_position.run_end(p, runs.task).min(end);
+            let n = by_position.slots(p..q).len();
+            let (task_normals, rest) = std::mem::take(&mut normals_left).split_at_mut(n);
+            normals_left = rest;
+            let (task_firsts, rest) = std::mem::take(&mut firsts_left).split_at_mut(n);
+            firsts_left = rest;
+            tasks.push((p..q, task_normals, task_firsts));
+            p = q;
+        }
+        tasks.into_par_iter().for_each(|(task, normals, firsts)| {
+            let mut around = Vec::new();
+            let mut at = 0;
+            for p in task {
+                let corners = by_position.at(p);
+                let range = at..at + corners.len();
+                faces.corner_normals_at(
+                    corners,
+                    groups,
+                    crease,
+                    MAX_EXACT_VALENCE,
+                    &mut around,
+                    &mut normals[range.clone()],
+                );
+                first_equal(corners, &normals[range.clone()], &source, MAX_EXACT_VALENCE, &mut firsts[range]);
+                at += corners.len();
+            }
+        });
+        let mut at = 0;
+        for (p, &position) in positions.iter().enumerate().take(end).skip(first) {
+            let corners = by_position.at(p);
+            let range = at..at + corners.len();
+            out.add(position, corners, &normals[range.clone()], &firsts[range], &mut vertices);
+            at += corners.len();
+        }
+        first = end;
+    }
+    out
+}
+
+/// About how many corners one task of [`smooth_normals_in_runs`] shades: enough to outweigh
+/// rayon's cost per task, few enough to balance two to a few dozen threads.
+const CORNERS_PER_TASK: usize = 1 << 14;
+
+/// About how many corners [`smooth_normals_in_runs`] shades before making their vertices: its
+/// buffers' size (16 MiB), small beside the million-corner meshes it pays off on.
+const CORNERS_PER_WAVE: usize = 1 << 20;
+
+/// About how many corners make a task and a wave of [`smooth_normals_in_runs`].
+#[derive(Debug, Clone, Copy)]
+struct Runs {
+    task: usize,
+    wave: usize,
+}
+
+impl Runs {
+    const DEFAULT: Runs = Runs { task: CORNERS_PER_TASK, wave: CORNERS_PER_WAVE };
 }
 
 /// The crease test as the exact path evaluates it.
@@ -177,13 +255,56 @@ struct AroundFace {
     area: Vec3,
 }
 
-/// The normal of every corner (3 per triangle), steps 2 and 3 of the algorithm: exactly at
-/// positions of at most `max_exact_valence` corners, through [`high_valence`] above.
-///
-/// Positions are independent (each sums the faces around it, in triangle order), so they are
-/// shared out to rayon's threads: in waves of about [`CORNERS_PER_WAVE`] corners, each cut into
-/// tasks of about [`CORNERS_PER_TASK`], written in `by_position`'s order into a buffer the size
-/// of a wave and from there put in corner order. The same bits on any number of threads.
+/// Step 1: each face's area normal, and its unit normal (zero for a degenerate face).
+struct FaceNormals {
+    area: Vec<Vec3>,
+    unit: Vec<Vec3>,
+}
+
+impl FaceNormals {
+    fn new(positions: &[Vec3], triangles: &[[u32; 3]]) -> Self {
+        let area: Vec<Vec3> = triangles
+            .par_iter()
+            .map(|t| {
+                face_normal(positions[t[0] as usize], positions[t[1] as usize], positions[t[2] as usize])
+            })
+            .collect();
+        let unit = area.par_iter().map(|&n| try_unit(n).unwrap_or(Vec3::ZERO)).collect();
+        FaceNormals { area, unit }
+    }
+
+    /// Steps 2 and 3 at one position: the normal of each of its `corners` into `normals`,
+    /// exactly where it has at most `max_exact_valence` corners, through [`high_valence`]
+    /// above. `around` is scratch space.
+    fn corner_normals_at(
+        &self,
+        corners: &[u32],
+        groups: Option<&[u32]>,
+        crease: Crease,
+        max_exact_valence: usize,
+        around: &mut Vec<AroundFace>,
+        normals: &mut [Vec3],
+    ) {
+        // The faces of the corners: copied once so that the valence² loop reads contiguous
+        // memory.
+        around.clear();
+        around.extend(corners.iter().map(|&c| c as usize / 3).map(|face| AroundFace {
+            face,
+            unit: self.unit[face],
+            area: self.area[face],
+        }));
+        if corners.len() <= max_exact_valence {
+            exact_at(around, groups, crease, normals);
+        } else {
+            high_valence::corner_normals_at(around, groups, crease, normals);
+        }
+    }
+}
+
+/// The normal of every corner (3 per triangle), steps 1 to 3 one position after another: the
+/// plain form of what [`smooth_normals_in_runs`] does in parallel, which the tests hold it to,
+/// with the exact path up to `max_exact_valence` corners.
+#[cfg(test)]
 fn corner_normals(
     positions: &[Vec3],
     triangles: &[[u32; 3]],
@@ -191,82 +312,19 @@ fn corner_normals(
     crease_degrees: f32,
     groups: Option<&[u32]>,
     max_exact_valence: usize,
-    runs: Runs,
 ) -> Vec<Vec3> {
-    let area_normals: Vec<Vec3> = triangles
-        .par_iter()
-        .map(|t| face_normal(positions[t[0] as usize], positions[t[1] as usize], positions[t[2] as usize]))
-        .collect();
-    let unit_normals: Vec<Vec3> =
-        area_normals.par_iter().map(|&n| try_unit(n).unwrap_or(Vec3::ZERO)).collect();
+    let faces = FaceNormals::new(positions, triangles);
     let crease = Crease::new(crease_degrees);
-    let at_position = |p: usize, normals: &mut [Vec3], around: &mut Vec<AroundFace>| {
+    let (mut normals, mut here, mut around) = (vec![Vec3::Z; triangles.len() * 3], Vec::new(), Vec::new());
+    for p in 0..by_position.position_count() {
         let corners = by_position.at(p);
-        // The faces of the corners at the position: copied once so that the valence² loop
-        // reads contiguous memory.
-        around.clear();
-        around.extend(corners.iter().map(|&c| c as usize / 3).map(|face| AroundFace {
-            face,
-            unit: unit_normals[face],
-            area: area_normals[face],
-        }));
-        if corners.len() <= max_exact_valence {
-            exact_at(around, groups, crease, normals);
-        } else {
-            high_valence::corner_normals_at(around, groups, crease, normals);
-        }
-    };
-    let mut normals = vec![Vec3::Z; area_normals.len() * 3];
-    let mut wave_normals = Vec::new();
-    let mut first = 0;
-    while first < by_position.position_count() {
-        let end = by_position.run_end(first, runs.wave);
-        let slots = by_position.slots(first..end);
-        wave_normals.resize(slots.len(), Vec3::Z);
-        let mut tasks = Vec::new();
-        let mut rest = &mut wave_normals[..];
-        let mut p = first;
-        while p < end {
-            let q = by_position.run_end(p, runs.task).min(end);
-            let (task, after) = std::mem::take(&mut rest).split_at_mut(by_position.slots(p..q).len());
-            tasks.push((p..q, task));
-            rest = after;
-            p = q;
-        }
-        tasks.into_par_iter().for_each(|(positions, out)| {
-            let mut around = Vec::new();
-            let mut at = 0;
-            for p in positions {
-                let n = by_position.at(p).len();
-                at_position(p, &mut out[at..at + n], &mut around);
-                at += n;
-            }
-        });
-        for (&c, &n) in by_position.corners[slots].iter().zip(&wave_normals) {
+        here.resize(corners.len(), Vec3::Z);
+        faces.corner_normals_at(corners, groups, crease, max_exact_valence, &mut around, &mut here);
+        for (&c, &n) in corners.iter().zip(&here) {
             normals[c as usize] = n;
         }
-        first = end;
     }
     normals
-}
-
-/// About how many corners one task of [`corner_normals`] shades: enough to outweigh rayon's
-/// cost per task, few enough to balance two to a few dozen threads.
-const CORNERS_PER_TASK: usize = 1 << 14;
-
-/// About how many corners [`corner_normals`] shades before putting them in corner order: its
-/// buffer's size (12 MiB), small beside the million-corner meshes it pays off on.
-const CORNERS_PER_WAVE: usize = 1 << 20;
-
-/// About how many corners make a task and a wave of [`corner_normals`].
-#[derive(Debug, Clone, Copy)]
-struct Runs {
-    task: usize,
-    wave: usize,
-}
-
-impl Runs {
-    const DEFAULT: Runs = Runs { task: CORNERS_PER_TASK, wave: CORNERS_PER_WAVE };
 }
 
 /// Step 2 at one position, for each corner over every face around it: valence² crease tests.
@@ -369,10 +427,7 @@ pub(crate) fn weld<K: Eq + Hash>(
     weld_with(positions, by_position, corner_normals, source, MAX_EXACT_VALENCE)
 }
 
-/// [`weld`], comparing each corner with every vertex made so far at its position where it has
-/// at most `max_linear_valence` corners, else looking its (normal, source) up in a hash map:
-/// the same vertices, since both find the one vertex of equal normal and source if there is
-/// one (−0 and +0 are one key, as `==` takes them to be equal; normals are never NaN).
+/// [`weld`], with [`first_equal`]'s linear search up to `max_linear_valence` corners.
 fn weld_with<K: Eq + Hash>(
     positions: &[Vec3],
     by_position: &CornersByPosition,
@@ -380,42 +435,82 @@ fn weld_with<K: Eq + Hash>(
     source: impl Fn(usize) -> K,
     max_linear_valence: usize,
 ) -> Vertices {
-    let mut out = Vertices {
-        positions: Vec::with_capacity(positions.len()),
-        normals: Vec::with_capacity(positions.len()),
-        indices: vec![0; corner_normals.len()],
-    };
-    // The corner each vertex was made from, to compare later corners with.
-    let mut vertex_corner: Vec<usize> = Vec::with_capacity(positions.len());
+    let mut out = Vertices::with_corners(positions.len(), corner_normals.len());
+    let (mut normals, mut firsts, mut vertices) = (Vec::new(), Vec::new(), Vec::new());
     for (p, &position) in positions.iter().enumerate().take(by_position.position_count()) {
-        let first_here = vertex_corner.len();
         let corners = by_position.at(p);
-        // Made afresh for each such position: clearing one map would cost its largest capacity.
-        let mut vertex_of: Option<HashMap<([u32; 3], K), u32>> =
-            (corners.len() > max_linear_valence).then(|| HashMap::with_capacity(corners.len()));
-        for &c in corners {
-            let c = c as usize;
-            let key = vertex_of.is_some().then(|| (super::weld::bits(corner_normals[c]), source(c)));
-            let found = match (&vertex_of, &key) {
-                (Some(vertex_of), Some(key)) => vertex_of.get(key).copied(),
-                _ => vertex_corner[first_here..]
-                    .iter()
-                    .position(|&v| corner_normals[v] == corner_normals[c] && source(v) == source(c))
-                    .map(|i| (first_here + i) as u32),
-            };
-            out.indices[c] = found.unwrap_or_else(|| {
-                vertex_corner.push(c);
-                out.positions.push(position);
-                out.normals.push(corner_normals[c]);
-                let vertex = (vertex_corner.len() - 1) as u32;
-                if let (Some(vertex_of), Some(key)) = (&mut vertex_of, key) {
-                    vertex_of.insert(key, vertex);
-                }
-                vertex
-            });
-        }
+        normals.clear();
+        normals.extend(corners.iter().map(|&c| corner_normals[c as usize]));
+        firsts.resize(corners.len(), 0);
+        first_equal(corners, &normals, &source, max_linear_valence, &mut firsts);
+        out.add(position, corners, &normals, &firsts, &mut vertices);
     }
     out
+}
+
+/// Step 4 at one position: for each of its `corners` (whose normals are `normals`), the index
+/// among them of the first whose normal and source equal its own (its own index if none before
+/// it does) into `firsts`. Each corner is compared with every earlier first where the position
+/// has at most `max_linear_valence` corners, else looked up by (normal, source) in a hash map:
+/// the same answer, since at most one earlier first can be equal (−0 and +0 are one key, as
+/// `==` takes them to be equal; normals are never NaN).
+fn first_equal<K: Eq + Hash>(
+    corners: &[u32],
+    normals: &[Vec3],
+    source: &impl Fn(usize) -> K,
+    max_linear_valence: usize,
+    firsts: &mut [u32],
+) {
+    let source_of = |j: usize| source(corners[j] as usize);
+    if corners.len() > max_linear_valence {
+        let mut first_of: HashMap<([u32; 3], K), u32> = HashMap::with_capacity(corners.len());
+        for (j, first) in firsts.iter_mut().enumerate() {
+            *first = *first_of.entry((super::weld::bits(normals[j]), source_of(j))).or_insert(j as u32);
+        }
+        return;
+    }
+    for j in 0..corners.len() {
+        let earlier = (0..j)
+            .find(|&i| firsts[i] == i as u32 && normals[i] == normals[j] && source_of(i) == source_of(j));
+        firsts[j] = earlier.unwrap_or(j) as u32;
+    }
+}
+
+impl Vertices {
+    /// Room for the vertices of `positions` positions and the indices of `corners` corners.
+    fn with_corners(positions: usize, corners: usize) -> Self {
+        Vertices {
+            positions: Vec::with_capacity(positions),
+            normals: Vec::with_capacity(positions),
+            indices: vec![0; corners],
+        }
+    }
+
+    /// The vertices at `position` of its `corners`, whose normals are `normals` and whose firsts
+    /// ([`first_equal`]) are `firsts`: one per first (with its normal), which the others index
+    /// too. `vertices` is scratch space.
+    fn add(
+        &mut self,
+        position: Vec3,
+        corners: &[u32],
+        normals: &[Vec3],
+        firsts: &[u32],
+        vertices: &mut Vec<u32>,
+    ) {
+        vertices.clear();
+        for (j, &c) in corners.iter().enumerate() {
+            let first = firsts[j] as usize;
+            let vertex = if first == j {
+                self.positions.push(position);
+                self.normals.push(normals[j]);
+                (self.positions.len() - 1) as u32
+            } else {
+                vertices[first]
+            };
+            vertices.push(vertex);
+            self.indices[c as usize] = vertex;
+        }
+    }
 }
 
 #[cfg(test)]
@@ -528,7 +623,7 @@ mod tests {
     }
 
     #[test]
-    fn positions_shared_out_in_any_runs_give_the_same_normals() {
+    fn positions_shared_out_in_any_runs_give_the_plain_paths_vertices() {
         // A noisy 40x40 grid, a fan of 300 triangles about one position (the high-valence path)
         // and an unused position between them; smoothing groups 1, 2 and none in turn.
         let mut seed = 1u32;
@@ -554,26 +649,40 @@ mod tests {
         triangles.extend((0..300).map(|k| [centre, rim + k, rim + k + 1]));
         let groups: Vec<u32> = (0..triangles.len() as u32).map(|t| t % 3).collect();
         let by_position = CornersByPosition::new(positions.len(), &triangles);
-        let bits = |n: Vec<Vec3>| n.iter().map(|n| n.to_array().map(f32::to_bits)).collect::<Vec<_>>();
+        let bits =
+            |v: &Vertices| v.normals.iter().map(|n| n.to_array().map(f32::to_bits)).collect::<Vec<_>>();
+        // Sources split some vertices: the corners of every seventh triangle are apart.
+        let source = |c: usize| (c / 3 % 7 == 0).then_some(c / 3);
         for groups in [None, Some(&groups[..])] {
-            let normals = |runs| {
-                bits(corner_normals(
-                    &positions,
-                    &triangles,
-                    &by_position,
-                    30.0,
-                    groups,
-                    MAX_EXACT_VALENCE,
-                    runs,
-                ))
-            };
-            let whole = normals(Runs { task: usize::MAX, wave: usize::MAX });
-            for (task, wave) in [(1, 1), (1, 7), (5, 64), (100, 1000), (CORNERS_PER_TASK, CORNERS_PER_WAVE)] {
-                assert!(
-                    normals(Runs { task, wave }) == whole,
-                    "tasks of {task}, waves of {wave}, groups {}",
-                    groups.is_some()
-                );
+            for crease in [30.0, 180.0] {
+                let corners =
+                    corner_normals(&positions, &triangles, &by_position, crease, groups, MAX_EXACT_VALENCE);
+                let plain = weld_with(&positions, &by_position, &corners, source, MAX_EXACT_VALENCE);
+                assert!(plain.positions.len() > positions.len(), "sources and creases split vertices");
+                let sizes = [
+                    (1, 1),
+                    (1, 7),
+                    (5, 64),
+                    (100, 1000),
+                    (usize::MAX, usize::MAX),
+                    (CORNERS_PER_TASK, CORNERS_PER_WAVE),
+                ];
+                for (task, wave) in sizes {
+                    let runs = Runs { task, wave };
+                    let v = smooth_normals_in_runs(
+                        &positions,
+                        &triangles,
+                        Crease::new(crease),
+                        groups,
+                        source,
+                        runs,
+                    );
+                    let what = format!(
+                        "tasks of {task}, waves of {wave}, crease {crease}, groups {}",
+                        groups.is_some()
+                    );
+                    assert!(v == plain && bits(&v) == bits(&plain), "{what}");
+                }
             }
         }
     }

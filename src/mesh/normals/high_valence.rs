@@ -403,9 +403,7 @@ const CUBE_CORNERS: [IVec3; 8] = [
 
 #[cfg(test)]
 mod tests {
-    use super::super::{
-        CornersByPosition, Runs, Vertices, corner_normals, face_normal, smooth_normals, weld_with,
-    };
+    use super::super::{CornersByPosition, Vertices, corner_normals, face_normal, smooth_normals, weld_with};
     use super::*;
 
     /// [`smooth_normals`] with groups, the exact path taken at positions of at most
@@ -418,8 +416,7 @@ mod tests {
         max_exact: usize,
     ) -> Vertices {
         let by_position = CornersByPosition::new(positions.len(), triangles);
-        let normals =
-            corner_normals(positions, triangles, &by_position, crease, groups, max_exact, Runs::DEFAULT);
+        let normals = corner_normals(positions, triangles, &by_position, crease, groups, max_exact);
         weld_with(positions, &by_position, &normals, |_| (), max_exact)
     }
 

@@ -5,6 +5,7 @@
 mod common;
 
 use vkshade::frame::{PixelFormat, RenderOptions};
+use vkshade::passes::Passes;
 use vkshade::renderer::{Renderer, RendererDesc};
 use vkshade::vulkan::memory::{Buffer, BufferDesc};
 use vkshade::vulkan::pipeline_cache::CacheLocation;
@@ -20,6 +21,31 @@ fn renderers_created_and_dropped_in_a_loop_leak_nothing() {
     let first = common::render(&scene);
     for _ in 0..15 {
         assert_eq!(common::render(&scene), first, "same scene, same bytes");
+    }
+}
+
+#[test]
+fn a_warm_up_makes_the_pipeline_of_the_frame_and_changes_none_of_its_bytes() {
+    // The bunny-like case of `vkshade render MESH`: one image of a scene of a mesh, in each
+    // mode and with every pass; the warm-up draws the built-in cube in its place.
+    let mut scene = common::scene(&format!(
+        "[image]\nwidth = 48\nheight = 32\n[[objects]]\nmesh = \"{}\"\n",
+        common::data("meshes/suzanne.obj").display()
+    ));
+    for (mode, passes) in
+        [("faceted", "color"), ("gouraud", "color"), ("phong", "color,normal,object_id,diffuse")]
+    {
+        scene.shading.interpolation = mode.parse().unwrap();
+        let options =
+            RenderOptions { passes: Passes::parse_list(passes).unwrap(), ..RenderOptions::default() };
+        let fresh = common::with_renderer(|r| r.render(&scene, &options).unwrap());
+        common::with_renderer(|r| {
+            r.warm_up(&scene, &options).unwrap();
+            let made = r.pipeline_count();
+            assert!(made >= 1, "{mode}: the warm-up made its pipelines");
+            assert_eq!(r.render(&scene, &options).unwrap(), fresh, "{mode}: same bytes");
+            assert_eq!(r.pipeline_count(), made, "{mode}: the frame found its pipeline made");
+        });
     }
 }
 

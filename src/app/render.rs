@@ -225,7 +225,15 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     let renderer = (!args.cpu).then(|| {
         vkshade::vulkan::instance::keep_drivers_loaded();
         let desc = args.device.renderer_desc();
-        std::thread::spawn(move || Renderer::new(&desc))
+        let stand_in = stand_in(args);
+        let overrides = (args.mode, args.samples.clone());
+        std::thread::spawn(move || -> Result<Renderer> {
+            let mut renderer = Renderer::new(&desc)?;
+            if let Some(source) = stand_in {
+                warm_up(&mut renderer, &source, overrides);
+            }
+            Ok(renderer)
+        })
     });
     let loaded = source(args).and_then(|source| job::load(&source));
     // Joined before anything returns: a process must not exit with a thread inside the driver.
@@ -244,12 +252,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     if args.strict && !job.scene.warnings.is_empty() {
         return Err(InputError::new(format!("{} warning(s) with --strict", job.scene.warnings.len())).into());
     }
-    if let Some(mode) = args.mode {
-        job.scene.shading.interpolation = mode;
-    }
-    if let Some(samples) = &args.samples {
-        job.scene.image.samples = samples.parse().expect("clap allows only 1 and 4");
-    }
+    override_scene(&mut job, args.mode, args.samples.as_deref());
     if args.print_camera {
         print_cameras(&job);
     }
@@ -315,6 +318,48 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         );
     }
     Ok(())
+}
+
+/// `--mode` and `--samples` over the scene's.
+fn override_scene(job: &mut Job, mode: Option<Interpolation>, samples: Option<&str>) {
+    if let Some(mode) = mode {
+        job.scene.shading.interpolation = mode;
+    }
+    if let Some(samples) = samples {
+        job.scene.image.samples = samples.parse().expect("clap allows only 1 and 4");
+    }
+}
+
+/// For one image of a mesh file: the same job with the built-in cube as its mesh, which the
+/// renderer draws while the mesh loads ([`warm_up`]). `None` for scene files (their meshes and
+/// lights are known only once parsed) and bad flags (reported by the real job).
+fn stand_in(args: &RenderArgs) -> Option<JobSource> {
+    let input = std::path::Path::new(args.input.as_deref()?);
+    if !vkshade::mesh::is_mesh_file(input) || !input.is_file() {
+        return None;
+    }
+    let mut source = source(args).ok()?;
+    source.input = Some("cube".into());
+    Some(source)
+}
+
+/// Makes the pipelines of one image of `source` (with the flags' mode and sample count) and
+/// runs them once on a small target ([`Renderer::warm_up`]): lavapipe compiles its shaders at
+/// a pipeline's first draw, which thus happens while the real mesh loads, on the other core.
+/// Anything that goes wrong is left for the real frame to meet (and report).
+fn warm_up(
+    renderer: &mut Renderer,
+    source: &JobSource,
+    (mode, samples): (Option<Interpolation>, Option<String>),
+) {
+    let Ok(mut job) = job::load(source) else { return };
+    override_scene(&mut job, mode, samples.as_deref());
+    if job::load::is_batch(&job) {
+        return; // a job of many frames pays its first frame's compile once
+    }
+    if let Ok(scene) = job.scene_for(&job.frame(0), &mut Default::default()) {
+        let _ = renderer.warm_up(&scene, &job.render_options());
+    }
 }
 
 /// The job the flags describe over the input.

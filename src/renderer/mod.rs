@@ -137,10 +137,35 @@ impl Renderer {
         self.pipelines.cache_loaded_bytes()
     }
 
+    /// How many graphics pipelines the renderer holds: one per pipeline description (mode,
+    /// compiled-in scene options, render pass) it has drawn with, kept for its lifetime.
+    pub fn pipeline_count(&self) -> usize {
+        self.pipelines.count()
+    }
+
     /// Checks that the device can render `image` into `format`.
     pub fn check_image(&self, image: &ImageSettings, format: PixelFormat) -> Result<()> {
         let color = ColorFormat::new(format, image.color);
         capabilities::check_image(&self.device.info, image, color)
+    }
+
+    /// Makes the pipelines `scene` needs for `options` and draws `scene` once into a small
+    /// target, with its meshes replaced by a stand-in (the built-in cube), so that the first
+    /// real frame finds them ready: lavapipe compiles its shader variants at a pipeline's first
+    /// draw, which is 25-30 ms of a single 1080p image (the Stanford bunny's). Worth it only
+    /// where something else runs meanwhile: `vkshade render` warms up while a mesh loads. It
+    /// changes no later output (the pipelines are what the frame would make itself); a
+    /// stand-in differs from the real scene only where the meshes decide the pipeline (vertex
+    /// colours), and then the real frame makes its own.
+    pub fn warm_up(&mut self, scene: &Scene, options: &RenderOptions) -> Result<()> {
+        let mut stand_in = scene.clone();
+        let cube = Arc::new(crate::mesh::builtin::builtin("cube").expect("the cube is built in"));
+        for object in &mut stand_in.objects {
+            object.mesh = cube.clone();
+        }
+        stand_in.image.width = stand_in.image.width.min(16);
+        stand_in.image.height = stand_in.image.height.min(16);
+        self.render(&stand_in, options).map(drop)
     }
 
     /// Uploads `scene` and renders it: one image, waited for.

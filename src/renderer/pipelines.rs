@@ -86,6 +86,11 @@ impl Pipelines {
         })
     }
 
+    /// The graphics pipelines made so far (one per [`PipelineDesc`] drawn with).
+    pub fn count(&self) -> usize {
+        self.pipelines.len()
+    }
+
     /// Bytes of pipeline cache found on disk when the renderer opened (0: cold cache).
     pub fn cache_loaded_bytes(&self) -> usize {
         self.cache.loaded_bytes()

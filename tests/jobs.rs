@@ -525,3 +525,36 @@ fn an_orbit_with_passes_writes_each_pass_and_lists_depth_and_mask_for_nerfstudio
         assert!(parts.get(name) == Some(bytes), "{name} differs between the whole job and its shards");
     }
 }
+
+#[test]
+fn vertex_color_sweeps_as_each_value_renders_alone() {
+    // One job switches the pipeline's vertex-colour code in and out between frames; each frame
+    // is the image of a job of that value alone.
+    let dir = scratch("jobs-vertex-color-sweep");
+    let mesh = common::data("ply/cube-colors.ply");
+    let mesh = mesh.to_str().unwrap();
+    let key = "materials.default.vertex_color";
+    render(
+        &dir,
+        &[
+            mesh,
+            "--size",
+            "48x40",
+            "--sweep",
+            &format!("{key}=diffuse,emissive,ignore"),
+            "-o",
+            "all/{vertex_color}.png",
+        ],
+    );
+    let all = files(&dir.join("all"));
+    assert_eq!(all.len(), 3, "{:?}", all.keys());
+    for value in ["diffuse", "emissive", "ignore"] {
+        render(
+            &dir,
+            &[mesh, "--size", "48x40", "--sweep", &format!("{key}={value}"), "-o", "one/{vertex_color}.png"],
+        );
+        assert_eq!(all[&format!("{value}.png")], files(&dir.join("one"))[&format!("{value}.png")], "{value}");
+    }
+    assert_ne!(all["diffuse.png"], all["ignore.png"], "the colours show");
+    assert_ne!(all["diffuse.png"], all["emissive.png"]);
+}

@@ -65,6 +65,7 @@ enum MaterialKey {
     Diffuse,
     Specular,
     Shininess,
+    VertexColor,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -111,6 +112,7 @@ const MATERIAL: &[(&str, MaterialKey)] = &[
     ("diffuse", MaterialKey::Diffuse),
     ("specular", MaterialKey::Specular),
     ("shininess", MaterialKey::Shininess),
+    ("vertex_color", MaterialKey::VertexColor),
 ];
 const LIGHT: &[(&str, LightKey)] = &[
     ("intensity", LightKey::Intensity),
@@ -243,6 +245,7 @@ impl SceneKey {
                         scene.materials.iter_mut().filter(|m| &m.name == name).for_each(|m| m.shininess = n);
                         return Ok(());
                     }
+                    MaterialKey::VertexColor => return set_vertex_color(scene, name, value),
                 };
                 let role = if coefficient.is_emission() { Role::Emission } else { Role::Reflectance };
                 let c = color_value(scene, value, role)?;
@@ -261,6 +264,19 @@ impl fmt::Display for SceneKey {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(&self.path)
     }
+}
+
+/// `materials.NAME.vertex_color`, refused (and the scene left as it was) where a spectral
+/// scene would then use a mesh's vertex colours.
+fn set_vertex_color(scene: &mut Scene, name: &str, value: &toml::Value) -> Result<(), String> {
+    let use_ = check::vertex_color(&decode::<String>(value)?)?;
+    let before: Vec<_> = scene.materials.iter().map(|m| m.vertex_color).collect();
+    scene.materials.iter_mut().filter(|m| m.name == name).for_each(|m| m.vertex_color = use_);
+    if let Err((_, why)) = scene.check_spectral() {
+        scene.materials.iter_mut().zip(before).for_each(|(m, v)| m.vertex_color = v);
+        return Err(why);
+    }
+    Ok(())
 }
 
 fn set_shading(scene: &mut Scene, key: ShadingKey, value: &toml::Value) -> Result<(), String> {
@@ -614,6 +630,27 @@ mod tests {
         let e = set(&mut scene, "shading.color_model", "\"spectral\"").unwrap_err();
         assert!(e.contains("has vertex colours"), "{e}");
         assert!(scene.shading.color_model == ColorModel::Rgb && scene.materials[gold].spectra.is_none());
+    }
+
+    #[test]
+    fn vertex_color_is_a_key_checked_as_the_file_checks_it() {
+        let mut scene = Scene::demo();
+        set(&mut scene, "materials.gold.vertex_color", "\"emissive\"").unwrap();
+        let gold = scene.materials.iter().position(|m| m.name == "gold").unwrap();
+        assert_eq!(scene.materials[gold].vertex_color, crate::material::VertexColor::Emissive);
+        let e = set(&mut scene, "materials.gold.vertex_color", "\"bright\"").unwrap_err();
+        assert!(e.contains("unknown vertex_color `bright` (known: diffuse, emissive, ignore)"), "{e}");
+        // A spectral scene of a mesh with colours takes "ignore" only, and is left as it was.
+        let mut mesh = (*scene.objects[0].mesh).clone();
+        mesh.colors = Some(vec![glam::Vec3::ONE; mesh.positions.len()]);
+        scene.objects[0].mesh = Arc::new(mesh);
+        let used = scene.objects[0].materials[0];
+        let name = scene.materials[used].name.clone();
+        set(&mut scene, &format!("materials.{name}.vertex_color"), "\"ignore\"").unwrap();
+        set(&mut scene, "shading.color_model", "\"spectral\"").unwrap();
+        let e = set(&mut scene, &format!("materials.{name}.vertex_color"), "\"diffuse\"").unwrap_err();
+        assert!(e.contains("has vertex colours"), "{e}");
+        assert_eq!(scene.materials[used].vertex_color, crate::material::VertexColor::Ignore);
     }
 
     #[test]

@@ -255,22 +255,24 @@ struct AroundFace {
     area: Vec3,
 }
 
-/// Step 1: each face's area normal, and its unit normal (zero for a degenerate face).
-struct FaceNormals {
-    area: Vec<Vec3>,
-    unit: Vec<Vec3>,
+/// Step 1: each face's area normal, and its unit normal (zero for a degenerate face), computed
+/// where a position needs them (three times a face, the same bits each time) rather than kept:
+/// 24 bytes a face, 96 MB at 4 M triangles, would otherwise be the largest part of the peak.
+struct FaceNormals<'a> {
+    positions: &'a [Vec3],
+    triangles: &'a [[u32; 3]],
 }
 
-impl FaceNormals {
-    fn new(positions: &[Vec3], triangles: &[[u32; 3]]) -> Self {
-        let area: Vec<Vec3> = triangles
-            .par_iter()
-            .map(|t| {
-                face_normal(positions[t[0] as usize], positions[t[1] as usize], positions[t[2] as usize])
-            })
-            .collect();
-        let unit = area.par_iter().map(|&n| try_unit(n).unwrap_or(Vec3::ZERO)).collect();
-        FaceNormals { area, unit }
+impl<'a> FaceNormals<'a> {
+    fn new(positions: &'a [Vec3], triangles: &'a [[u32; 3]]) -> Self {
+        FaceNormals { positions, triangles }
+    }
+
+    /// Face `face` as the paths read it.
+    fn around(&self, face: usize) -> AroundFace {
+        let [a, b, c] = self.triangles[face].map(|p| self.positions[p as usize]);
+        let area = face_normal(a, b, c);
+        AroundFace { face, unit: try_unit(area).unwrap_or(Vec3::ZERO), area }
     }
 
     /// Steps 2 and 3 at one position: the normal of each of its `corners` into `normals`,
@@ -288,11 +290,7 @@ impl FaceNormals {
         // The faces of the corners: copied once so that the valence² loop reads contiguous
         // memory.
         around.clear();
-        around.extend(corners.iter().map(|&c| c as usize / 3).map(|face| AroundFace {
-            face,
-            unit: self.unit[face],
-            area: self.area[face],
-        }));
+        around.extend(corners.iter().map(|&c| self.around(c as usize / 3)));
         if corners.len() <= max_exact_valence {
             exact_at(around, groups, crease, normals);
         } else {

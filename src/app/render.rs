@@ -222,10 +222,11 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     // The instance and device are made while the scene and its meshes load (most of a single
     // image's time goes to these two; neither needs the other). A bad scene is still the
     // error reported, whatever the device does.
+    let source = source(args);
     let renderer = (!args.cpu).then(|| {
         vkshade::vulkan::instance::keep_drivers_loaded();
         let desc = args.device.renderer_desc();
-        let stand_in = stand_in(args);
+        let stand_in = source.as_ref().ok().and_then(|source| stand_in(args, source));
         let overrides = (args.mode, args.samples.clone());
         std::thread::spawn(move || -> Result<Renderer> {
             let mut renderer = Renderer::new(&desc)?;
@@ -235,7 +236,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
             Ok(renderer)
         })
     });
-    let loaded = source(args).and_then(|source| job::load(&source));
+    let loaded = source.and_then(|source| job::load(&source));
     // Joined before anything returns: a process must not exit with a thread inside the driver.
     let renderer = renderer.map(|r| r.join().expect("making a renderer does not panic"));
     let mut job = loaded?;
@@ -330,17 +331,15 @@ fn override_scene(job: &mut Job, mode: Option<Interpolation>, samples: Option<&s
     }
 }
 
-/// For one image of a mesh file: the same job with the built-in cube as its mesh, which the
+/// For a job of a mesh file: the same job with the built-in cube as its mesh, which the
 /// renderer draws while the mesh loads ([`warm_up`]). `None` for scene files (their meshes and
-/// lights are known only once parsed) and bad flags (reported by the real job).
-fn stand_in(args: &RenderArgs) -> Option<JobSource> {
+/// lights are known only once parsed).
+fn stand_in(args: &RenderArgs, source: &JobSource) -> Option<JobSource> {
     let input = std::path::Path::new(args.input.as_deref()?);
     if !vkshade::mesh::is_mesh_file(input) || !input.is_file() {
         return None;
     }
-    let mut source = source(args).ok()?;
-    source.input = Some("cube".into());
-    Some(source)
+    Some(JobSource { input: Some("cube".into()), ..source.clone() })
 }
 
 /// Makes the pipelines of one image of `source` (with the flags' mode and sample count) and

@@ -29,8 +29,8 @@ pub struct ViewRegions {
     pub frame: Region,
     /// The lights in world space: `BINDING_LIGHTS`.
     pub lights: Region,
-    /// The `MaterialRow` blocks, [`MaterialRowBlock::STRIDE`] apart: `BINDING_MATERIAL_ROW`,
-    /// one block at a time.
+    /// The `MaterialRow` blocks, 1024 bytes (`MaterialRowBlock::STRIDE`) apart:
+    /// `BINDING_MATERIAL_ROW`, one block at a time.
     pub material_rows: Region,
     /// Each material's coefficients times each light's intensities: `BINDING_LIGHT_PRODUCTS`.
     pub light_products: Region,

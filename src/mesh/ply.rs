@@ -268,21 +268,7 @@ impl Body<'_> {
                     return Err(format!("the file ends early (at byte {})", bytes.len()));
                 };
                 *at += size;
-                let mut b = [0u8; 8];
-                b[..size].copy_from_slice(raw);
-                if *big_endian {
-                    b[..size].reverse();
-                }
-                Ok(match ty {
-                    Scalar::I8 => b[0] as i8 as f64,
-                    Scalar::U8 => b[0] as f64,
-                    Scalar::I16 => i16::from_le_bytes([b[0], b[1]]) as f64,
-                    Scalar::U16 => u16::from_le_bytes([b[0], b[1]]) as f64,
-                    Scalar::I32 => i32::from_le_bytes([b[0], b[1], b[2], b[3]]) as f64,
-                    Scalar::U32 => u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as f64,
-                    Scalar::F32 => f32::from_le_bytes([b[0], b[1], b[2], b[3]]) as f64,
-                    Scalar::F64 => f64::from_le_bytes(b),
-                })
+                Ok(binary::decoder(ty, *big_endian)(raw).expect("a slice of the value's size"))
             }
         }
     }

@@ -9,10 +9,12 @@ use glam::Vec3;
 
 use super::{Element, Property, Scalar};
 
-/// One value of a type and byte order, from the start of a slice of at least its size.
+/// One value of a type and byte order, from the start of a slice of at least its size (`None`
+/// for a shorter one).
 type Decode = fn(&[u8]) -> Option<f64>;
 
-fn decoder(ty: Scalar, big_endian: bool) -> Decode {
+/// The decoder of `ty` in the byte order given, which the value-by-value reader uses too.
+pub(super) fn decoder(ty: Scalar, big_endian: bool) -> Decode {
     macro_rules! decode {
         ($t:ty) => {
             if big_endian {

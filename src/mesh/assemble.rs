@@ -86,7 +86,7 @@ fn file_vertices(path: &Path, file: FileMesh, file_normals: &[Vec3], warnings: &
     let (corner_normals, bad) = normals::file_corner_normals(file.positions, file_normals, corners);
     warnings.extend(normals::bad_normals_warning(path, file.normal_name, bad));
     let by_position = CornersByPosition::new(file.positions.len(), file.triangles);
-    normals::weld(file.positions, &by_position, &corner_normals, |_| ())
+    normals::weld(file.positions, file.triangles, &by_position, &corner_normals, |_| ())
 }
 
 /// The [`Mesh`] of `vertices`, checked.

@@ -161,8 +161,8 @@ fn smooth_normals_in_runs<K: Eq + Hash + Send>(
 ) -> Vertices {
     let by_position = CornersByPosition::new(positions.len(), triangles);
     let faces = FaceNormals::new(positions, triangles);
-    let mut out = Vertices::with_corners(positions.len(), triangles.len() * 3);
-    let (mut normals, mut firsts, mut vertices) = (Vec::new(), Vec::new(), Vec::new());
+    let mut out = VertexBuilder::new(positions.len(), triangles.len() * 3);
+    let (mut normals, mut firsts, mut ranks) = (Vec::new(), Vec::new(), Vec::new());
     let mut first = 0;
     while first < by_position.position_count() {
         let end = by_position.run_end(first, runs.wave);
@@ -204,12 +204,13 @@ fn smooth_normals_in_runs<K: Eq + Hash + Send>(
         for (p, &position) in positions.iter().enumerate().take(end).skip(first) {
             let corners = by_position.at(p);
             let range = at..at + corners.len();
-            out.add(position, corners, &normals[range.clone()], &firsts[range], &mut vertices);
+            out.add(p, position, corners, &normals[range.clone()], &firsts[range], &mut ranks);
             at += corners.len();
         }
         first = end;
     }
-    out
+    drop((by_position, normals, firsts));
+    out.finish(triangles)
 }
 
 /// About how many corners one task of [`smooth_normals_in_runs`] shades: enough to outweigh
@@ -217,8 +218,8 @@ fn smooth_normals_in_runs<K: Eq + Hash + Send>(
 const CORNERS_PER_TASK: usize = 1 << 14;
 
 /// About how many corners [`smooth_normals_in_runs`] shades before making their vertices: its
-/// buffers' size (16 MiB), small beside the million-corner meshes it pays off on.
-const CORNERS_PER_WAVE: usize = 1 << 20;
+/// buffers' size (4 MiB: 16 bytes a corner), small beside the million-corner meshes it pays off on.
+const CORNERS_PER_WAVE: usize = 1 << 18;
 
 /// About how many corners make a task and a wave of [`smooth_normals_in_runs`].
 #[derive(Debug, Clone, Copy)]
@@ -268,7 +269,9 @@ impl<'a> FaceNormals<'a> {
         FaceNormals { positions, triangles }
     }
 
-    /// Face `face` as the paths read it.
+    /// Face `face` as the paths read it. Inlined: it runs once per corner, and as a call it
+    /// cost a tenth of a 4 M-triangle load.
+    #[inline(always)]
     fn around(&self, face: usize) -> AroundFace {
         let [a, b, c] = self.triangles[face].map(|p| self.positions[p as usize]);
         let area = face_normal(a, b, c);
@@ -412,38 +415,41 @@ impl CornersByPosition {
     }
 }
 
-/// Gives every corner an output vertex (step 4). Corners at one position share a vertex when
+/// Gives every corner (of `triangles`, which `by_position` was made from) an output vertex
+/// (step 4). Corners at one position share a vertex when
 /// their normals are equal and so are their `source`s (the OBJ loader's `vn` index keeps
 /// different `vn` apart, a welded mesh's colour different colours). Vertices come out in
 /// position order, and within a position in the order of their first corner.
 pub(crate) fn weld<K: Eq + Hash>(
     positions: &[Vec3],
+    triangles: &[[u32; 3]],
     by_position: &CornersByPosition,
     corner_normals: &[Vec3],
     source: impl Fn(usize) -> K,
 ) -> Vertices {
-    weld_with(positions, by_position, corner_normals, source, MAX_EXACT_VALENCE)
+    weld_with(positions, triangles, by_position, corner_normals, source, MAX_EXACT_VALENCE)
 }
 
 /// [`weld`], with [`first_equal`]'s linear search up to `max_linear_valence` corners.
 fn weld_with<K: Eq + Hash>(
     positions: &[Vec3],
+    triangles: &[[u32; 3]],
     by_position: &CornersByPosition,
     corner_normals: &[Vec3],
     source: impl Fn(usize) -> K,
     max_linear_valence: usize,
 ) -> Vertices {
-    let mut out = Vertices::with_corners(positions.len(), corner_normals.len());
-    let (mut normals, mut firsts, mut vertices) = (Vec::new(), Vec::new(), Vec::new());
+    let mut out = VertexBuilder::new(positions.len(), corner_normals.len());
+    let (mut normals, mut firsts, mut ranks) = (Vec::new(), Vec::new(), Vec::new());
     for (p, &position) in positions.iter().enumerate().take(by_position.position_count()) {
         let corners = by_position.at(p);
         normals.clear();
         normals.extend(corners.iter().map(|&c| corner_normals[c as usize]));
         firsts.resize(corners.len(), 0);
         first_equal(corners, &normals, &source, max_linear_valence, &mut firsts);
-        out.add(position, corners, &normals, &firsts, &mut vertices);
+        out.add(p, position, corners, &normals, &firsts, &mut ranks);
     }
-    out
+    out.finish(triangles)
 }
 
 /// Step 4 at one position: for each of its `corners` (whose normals are `normals`), the index
@@ -474,40 +480,89 @@ fn first_equal<K: Eq + Hash>(
     }
 }
 
-impl Vertices {
-    /// Room for the vertices of `positions` positions and the indices of `corners` corners.
-    fn with_corners(positions: usize, corners: usize) -> Self {
-        Vertices {
+/// The vertices of a mesh made position by position, and which of them each corner is: its
+/// position's first vertex and, per corner, a rank among that position's vertices (one byte;
+/// the few corners past [`RANK_ELSEWHERE`] keep their vertex in a map). The indices, 4 bytes a
+/// corner, are made at the end ([`Self::finish`]), once the caller has freed its tables: at
+/// 4 M triangles, 48 MB fewer at the peak than indices written as the vertices are made.
+struct VertexBuilder {
+    positions: Vec<Vec3>,
+    normals: Vec<Vec3>,
+    /// Per position, the index of its first vertex (unused positions: never read).
+    first_vertex: Vec<u32>,
+    /// Per corner, its vertex minus its position's first vertex, or [`RANK_ELSEWHERE`].
+    rank: Vec<u8>,
+    /// The vertex of each corner whose rank is [`RANK_ELSEWHERE`].
+    elsewhere: HashMap<u32, u32>,
+}
+
+/// The rank of a corner whose vertex is kept in [`VertexBuilder::elsewhere`]: the 255th and
+/// later vertices at one position (a cone's tip split at every face, say).
+const RANK_ELSEWHERE: u8 = u8::MAX;
+
+impl VertexBuilder {
+    /// Room for the vertices of `positions` positions and the ranks of `corners` corners.
+    fn new(positions: usize, corners: usize) -> Self {
+        VertexBuilder {
             positions: Vec::with_capacity(positions),
             normals: Vec::with_capacity(positions),
-            indices: vec![0; corners],
+            first_vertex: vec![0; positions],
+            rank: vec![0; corners],
+            elsewhere: HashMap::new(),
         }
     }
 
-    /// The vertices at `position` of its `corners`, whose normals are `normals` and whose firsts
-    /// ([`first_equal`]) are `firsts`: one per first (with its normal), which the others index
-    /// too. `vertices` is scratch space.
+    /// The vertices at position `p` (at `position`) of its `corners`, whose normals are
+    /// `normals` and whose firsts ([`first_equal`]) are `firsts`: one per first (with its
+    /// normal), which the others share. `ranks` is scratch space.
     fn add(
         &mut self,
+        p: usize,
         position: Vec3,
         corners: &[u32],
         normals: &[Vec3],
         firsts: &[u32],
-        vertices: &mut Vec<u32>,
+        ranks: &mut Vec<u32>,
     ) {
-        vertices.clear();
+        let first_vertex = self.positions.len() as u32;
+        self.first_vertex[p] = first_vertex;
+        ranks.clear();
         for (j, &c) in corners.iter().enumerate() {
             let first = firsts[j] as usize;
-            let vertex = if first == j {
+            let rank = if first == j {
                 self.positions.push(position);
                 self.normals.push(normals[j]);
-                (self.positions.len() - 1) as u32
+                self.positions.len() as u32 - 1 - first_vertex
             } else {
-                vertices[first]
+                ranks[first]
             };
-            vertices.push(vertex);
-            self.indices[c as usize] = vertex;
+            ranks.push(rank);
+            self.rank[c as usize] = match u8::try_from(rank) {
+                Ok(r) if r < RANK_ELSEWHERE => r,
+                _ => {
+                    self.elsewhere.insert(c, first_vertex + rank);
+                    RANK_ELSEWHERE
+                }
+            };
         }
+    }
+
+    /// The vertices with their indices: corner `c` (at position `triangles[c / 3][c % 3]`)
+    /// indexes its position's first vertex plus its rank.
+    fn finish(self, triangles: &[[u32; 3]]) -> Vertices {
+        let VertexBuilder { positions, normals, first_vertex, rank, elsewhere } = self;
+        let corner_positions = triangles.as_flattened();
+        let indices = corner_positions
+            .par_iter()
+            .zip(&rank)
+            .enumerate()
+            .with_min_len(CORNERS_PER_TASK)
+            .map(|(c, (&p, &r))| match r {
+                RANK_ELSEWHERE => elsewhere[&(c as u32)],
+                r => first_vertex[p as usize] + u32::from(r),
+            })
+            .collect();
+        Vertices { positions, normals, indices }
     }
 }
 
@@ -655,7 +710,8 @@ mod tests {
             for crease in [30.0, 180.0] {
                 let corners =
                     corner_normals(&positions, &triangles, &by_position, crease, groups, MAX_EXACT_VALENCE);
-                let plain = weld_with(&positions, &by_position, &corners, source, MAX_EXACT_VALENCE);
+                let plain =
+                    weld_with(&positions, &triangles, &by_position, &corners, source, MAX_EXACT_VALENCE);
                 assert!(plain.positions.len() > positions.len(), "sources and creases split vertices");
                 let sizes = [
                     (1, 1),
@@ -686,6 +742,28 @@ mod tests {
     }
 
     #[test]
+    fn a_position_of_more_than_255_vertices_indexes_each_of_them() {
+        // A fan of 600 triangles about position 0 whose corners all have sources of their own:
+        // every corner is a vertex of its own, 600 of them at position 0 (ranks past a byte).
+        let positions: Vec<Vec3> = (0..602).map(|i| Vec3::new(i as f32, (i * i) as f32, 0.0)).collect();
+        let triangles: Vec<[u32; 3]> = (1..601).map(|i| [0, i, i + 1]).collect();
+        let by_position = CornersByPosition::new(positions.len(), &triangles);
+        let normals = vec![Vec3::Z; 3 * triangles.len()];
+        let welded = weld(&positions, &triangles, &by_position, &normals, |c| c);
+        let computed = smooth_normals_in_groups(&positions, &triangles, 30.0, None, |c| c);
+        for v in [welded, computed] {
+            assert_eq!(v.positions.len(), 3 * triangles.len(), "a vertex per corner");
+            let mut seen = vec![false; v.positions.len()];
+            for (c, &i) in v.indices.iter().enumerate() {
+                assert_eq!(v.positions[i as usize], positions[triangles.as_flattened()[c] as usize]);
+                assert!(!std::mem::replace(&mut seen[i as usize], true), "vertex {i} indexed twice");
+            }
+            // Position 0's vertices come first, in triangle order.
+            assert!((0..triangles.len()).all(|t| v.indices[3 * t] == t as u32));
+        }
+    }
+
+    #[test]
     fn a_hashed_weld_makes_the_same_vertices_as_the_linear_one() {
         // A fan of 400 triangles about position 0, with corner normals of three kinds (−0 among
         // them) and sources of five.
@@ -696,8 +774,8 @@ mod tests {
             .map(|c| [Vec3::Z, Vec3::new(-0.0, 0.0, 1.0), Vec3::X][c % 7 % 3])
             .collect();
         let source = |c: usize| c % 5;
-        let linear = weld_with(&positions, &by_position, &normals, source, usize::MAX);
-        let hashed = weld_with(&positions, &by_position, &normals, source, 0);
+        let linear = weld_with(&positions, &triangles, &by_position, &normals, source, usize::MAX);
+        let hashed = weld_with(&positions, &triangles, &by_position, &normals, source, 0);
         assert_eq!(linear, hashed);
         let bits =
             |v: &Vertices| v.normals.iter().map(|n| n.to_array().map(f32::to_bits)).collect::<Vec<_>>();

@@ -496,7 +496,7 @@ fn file_vertices(
     warnings.extend(normals::bad_normals_warning(path, "vn", bad));
     let by_position = CornersByPosition::new(positions.len(), &scan.triangles);
     let vn = scan.triangle_normals.as_flattened();
-    normals::weld(positions, &by_position, &corner_normals, |c| vn[c])
+    normals::weld(positions, &scan.triangles, &by_position, &corner_normals, |c| vn[c])
 }
 
 /// tobj's models as material groups, neighbours with the same material merged.

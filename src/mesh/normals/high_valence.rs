@@ -417,7 +417,7 @@ mod tests {
     ) -> Vertices {
         let by_position = CornersByPosition::new(positions.len(), triangles);
         let normals = corner_normals(positions, triangles, &by_position, crease, groups, max_exact);
-        weld_with(positions, &by_position, &normals, |_| (), max_exact)
+        weld_with(positions, triangles, &by_position, &normals, |_| (), max_exact)
     }
 
     /// Every output bit of both paths: positions, normals (bit for bit, so −0 is not +0) and

@@ -110,6 +110,11 @@ impl Geometries {
         scene.objects.iter().all(|o| self.index(&o.mesh, o.transform.mirrors()).is_some())
     }
 
+    /// The meshes, in order, as the scene shares them.
+    pub fn meshes(&self) -> impl Iterator<Item = &Arc<Mesh>> {
+        self.keys.iter().map(|(mesh, _)| mesh)
+    }
+
     /// Whether any of the meshes has vertex colours (then every geometry carries colours).
     pub fn have_colors(&self) -> bool {
         self.keys.iter().any(|(mesh, _)| mesh.colors.is_some())

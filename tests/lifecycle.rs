@@ -122,10 +122,19 @@ fn each_mode_uploads_what_it_reads_in_place_or_staged_with_the_same_bytes() {
         s
     };
     let expected: Vec<_> = [Faceted, Gouraud, Phong].map(|m| common::render(&in_mode(m))).into();
+    let [sphere, cube] = [0, 1].map(|i| &*scene.objects[i].mesh);
+    let vec3s = |n: usize| (n * 12) as u64;
+    // Drawn in place on a device that imports host memory: the sphere's positions and normals
+    // (its indices are re-wound: mirrored), the cube's positions, normals, indices and colours.
+    let own = vec3s(2 * sphere.positions.len() + 3 * cube.positions.len()) + 4 * cube.indices.len() as u64;
     for staged in [false, true] {
         let desc = RendererDesc { staged_uploads: staged, ..common::renderer_desc() };
         common::with_renderer_from(&desc, |r| {
+            let imports = r.adapter().host_import_alignment.is_some() && !staged;
+            let lavapipe_imports = r.adapter().host_import_alignment.is_some() || !r.adapter().is_lavapipe();
+            assert!(lavapipe_imports, "lavapipe (22.3 and later) has VK_EXT_external_memory_host");
             let faceted = r.prepare(&in_mode(Faceted)).unwrap();
+            assert_eq!(faceted.in_place_bytes(), 0, "faceted vertices are made, not a mesh's own");
             assert!(faceted.has_faceted() && !faceted.has_smooth(), "faceted uploads only its own vertices");
             assert!(!faceted.can_draw(&in_mode(Phong), Program::Shaded(Phong)));
             assert_eq!(r.draw(&faceted, &in_mode(Faceted), &RenderOptions::default()).unwrap(), expected[0]);
@@ -135,6 +144,7 @@ fn each_mode_uploads_what_it_reads_in_place_or_staged_with_the_same_bytes() {
                 "the smooth modes upload no faceted vertices"
             );
             assert!(phong.can_draw(&in_mode(Gouraud), Program::Unlit));
+            assert_eq!(phong.in_place_bytes(), if imports { own } else { 0 }, "staged: {staged}");
             let all = r.prepare_for(&scene, &[Faceted, Phong]).unwrap();
             for (mode, expected) in [Faceted, Gouraud, Phong].into_iter().zip(&expected) {
                 let from_one = if mode == Faceted { &faceted } else { &phong };

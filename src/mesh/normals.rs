@@ -159,7 +159,7 @@ fn smooth_normals_in_runs<K: Eq + Hash + Send>(
     source: impl Fn(usize) -> K + Sync,
     runs: Runs,
 ) -> Vertices {
-    let by_position = CornersByPosition::new(positions.len(), triangles);
+    let mut by_position = CornersByPosition::new(positions.len(), triangles);
     let faces = FaceNormals::new(positions, triangles);
     let mut out = VertexBuilder::new(positions.len(), triangles.len() * 3);
     let (mut normals, mut firsts, mut ranks) = (Vec::new(), Vec::new(), Vec::new());
@@ -204,13 +204,16 @@ fn smooth_normals_in_runs<K: Eq + Hash + Send>(
         for (p, &position) in positions.iter().enumerate().take(end).skip(first) {
             let corners = by_position.at(p);
             let range = at..at + corners.len();
-            out.add(p, position, corners, &normals[range.clone()], &firsts[range], &mut ranks);
+            let first_vertex =
+                out.add(position, corners, &normals[range.clone()], &firsts[range], &mut ranks);
             at += corners.len();
+            by_position.made(p, first_vertex);
         }
         first = end;
     }
-    drop((by_position, normals, firsts));
-    out.finish(triangles)
+    drop((normals, firsts));
+    let first_vertex = by_position.into_first_vertices();
+    out.finish(triangles, &first_vertex)
 }
 
 /// About how many corners one task of [`smooth_normals_in_runs`] shades: enough to outweigh
@@ -413,6 +416,22 @@ impl CornersByPosition {
     fn slots(&self, positions: std::ops::Range<usize>) -> std::ops::Range<usize> {
         self.offsets[positions.start] as usize..self.offsets[positions.end] as usize
     }
+
+    /// Records that position `p`'s vertices are made, the first of them `first_vertex`, where
+    /// positions are made in order: `p`'s offset is read again by no later position (each
+    /// reads its own and the next), so its slot keeps `first_vertex` from here on, for
+    /// [`Self::into_first_vertices`] (8 MB at 4 M triangles that no other array then needs).
+    fn made(&mut self, p: usize, first_vertex: u32) {
+        self.offsets[p] = first_vertex;
+    }
+
+    /// The first vertex of each position, once every position is [`Self::made`]; the corners
+    /// are freed.
+    fn into_first_vertices(self) -> Vec<u32> {
+        let mut offsets = self.offsets;
+        offsets.pop();
+        offsets
+    }
 }
 
 /// Gives every corner (of `triangles`, which `by_position` was made from) an output vertex
@@ -441,15 +460,16 @@ fn weld_with<K: Eq + Hash>(
 ) -> Vertices {
     let mut out = VertexBuilder::new(positions.len(), corner_normals.len());
     let (mut normals, mut firsts, mut ranks) = (Vec::new(), Vec::new(), Vec::new());
+    let mut first_vertex = vec![0; by_position.position_count()];
     for (p, &position) in positions.iter().enumerate().take(by_position.position_count()) {
         let corners = by_position.at(p);
         normals.clear();
         normals.extend(corners.iter().map(|&c| corner_normals[c as usize]));
         firsts.resize(corners.len(), 0);
         first_equal(corners, &normals, &source, max_linear_valence, &mut firsts);
-        out.add(p, position, corners, &normals, &firsts, &mut ranks);
+        first_vertex[p] = out.add(position, corners, &normals, &firsts, &mut ranks);
     }
-    out.finish(triangles)
+    out.finish(triangles, &first_vertex)
 }
 
 /// Step 4 at one position: for each of its `corners` (whose normals are `normals`), the index
@@ -481,15 +501,14 @@ fn first_equal<K: Eq + Hash>(
 }
 
 /// The vertices of a mesh made position by position, and which of them each corner is: its
-/// position's first vertex and, per corner, a rank among that position's vertices (one byte;
-/// the few corners past [`RANK_ELSEWHERE`] keep their vertex in a map). The indices, 4 bytes a
-/// corner, are made at the end ([`Self::finish`]), once the caller has freed its tables: at
-/// 4 M triangles, 48 MB fewer at the peak than indices written as the vertices are made.
+/// position's first vertex (which the caller keeps) and, per corner, a rank among that
+/// position's vertices (one byte; the few corners past [`RANK_ELSEWHERE`] keep their vertex in
+/// a map). The indices, 4 bytes a corner, are made at the end ([`Self::finish`]), once the
+/// caller has freed its tables: at 4 M triangles, 48 MB fewer at the peak than indices written
+/// as the vertices are made.
 struct VertexBuilder {
     positions: Vec<Vec3>,
     normals: Vec<Vec3>,
-    /// Per position, the index of its first vertex (unused positions: never read).
-    first_vertex: Vec<u32>,
     /// Per corner, its vertex minus its position's first vertex, or [`RANK_ELSEWHERE`].
     rank: Vec<u8>,
     /// The vertex of each corner whose rank is [`RANK_ELSEWHERE`].
@@ -506,26 +525,23 @@ impl VertexBuilder {
         VertexBuilder {
             positions: Vec::with_capacity(positions),
             normals: Vec::with_capacity(positions),
-            first_vertex: vec![0; positions],
             rank: vec![0; corners],
             elsewhere: HashMap::new(),
         }
     }
 
-    /// The vertices at position `p` (at `position`) of its `corners`, whose normals are
-    /// `normals` and whose firsts ([`first_equal`]) are `firsts`: one per first (with its
-    /// normal), which the others share. `ranks` is scratch space.
+    /// The vertices at `position` of its `corners`, whose normals are `normals` and whose
+    /// firsts ([`first_equal`]) are `firsts`: one per first (with its normal), which the others
+    /// share. Returns the first of them, the position's first vertex. `ranks` is scratch space.
     fn add(
         &mut self,
-        p: usize,
         position: Vec3,
         corners: &[u32],
         normals: &[Vec3],
         firsts: &[u32],
         ranks: &mut Vec<u32>,
-    ) {
+    ) -> u32 {
         let first_vertex = self.positions.len() as u32;
-        self.first_vertex[p] = first_vertex;
         ranks.clear();
         for (j, &c) in corners.iter().enumerate() {
             let first = firsts[j] as usize;
@@ -545,12 +561,13 @@ impl VertexBuilder {
                 }
             };
         }
+        first_vertex
     }
 
-    /// The vertices with their indices: corner `c` (at position `triangles[c / 3][c % 3]`)
-    /// indexes its position's first vertex plus its rank.
-    fn finish(self, triangles: &[[u32; 3]]) -> Vertices {
-        let VertexBuilder { positions, normals, first_vertex, rank, elsewhere } = self;
+    /// The vertices with their indices: corner `c` (at position `p = triangles[c / 3][c % 3]`)
+    /// indexes `first_vertex[p]` (what [`Self::add`] returned for `p`) plus its rank.
+    fn finish(self, triangles: &[[u32; 3]], first_vertex: &[u32]) -> Vertices {
+        let VertexBuilder { positions, normals, rank, elsewhere } = self;
         let corner_positions = triangles.as_flattened();
         let indices = corner_positions
             .par_iter()

@@ -25,7 +25,7 @@ use std::sync::{Arc, Mutex};
 use crate::attachments::{ColorFormat, DEPTH_CLEAR, PassGroups};
 use crate::error::{Error, Result};
 use crate::frame::{Frame, PixelFormat, RenderOptions};
-use crate::gpu_types::{FacetedVertex, SmoothVertex};
+use crate::gpu_types::FacetedVertex;
 use crate::passes::{Pass, Viewpoint};
 use crate::scene::{ImageSettings, Scene};
 use crate::shading::Interpolation;
@@ -316,7 +316,8 @@ impl Renderer {
                             &f.colors
                         } else {
                             let s = g.smooth.as_ref().expect("prepared smooth");
-                            p.bind_vertices(&s.vertices, size_of::<SmoothVertex>() as u64);
+                            p.bind_vertices(&s.positions, size_of::<[f32; 3]>() as u64);
+                            p.bind_normals(&s.normals);
                             p.bind_indices(&s.indices);
                             &s.colors
                         };

@@ -10,6 +10,7 @@ use ash::vk;
 use crate::draw::{Geometries, Streams, WHITE};
 use crate::error::Result;
 use crate::gpu_types::VertexColor;
+use crate::mesh::Mesh;
 use crate::scene::Scene;
 use crate::shading::Interpolation;
 use crate::vulkan::commands::CommandBuffer;
@@ -42,9 +43,12 @@ pub(crate) struct GpuGeometry {
     pub(crate) faceted: Option<FacetedBuffers>,
 }
 
-/// Indexed vertices (`draw::Geometry::vertices`, `indices`).
+/// Indexed vertices (`draw::Geometry::vertices`, as two arrays, and `indices`): on a device
+/// that imports host memory, the mesh's own arrays (indices re-wound for a mirrored draw
+/// excepted).
 pub(crate) struct SmoothBuffers {
-    pub(crate) vertices: Buffer,
+    pub(crate) positions: Buffer,
+    pub(crate) normals: Buffer,
     pub(crate) indices: Buffer,
     /// One colour per vertex (`draw::Geometry::colors`): made where some mesh of the scene
     /// has colours.
@@ -73,6 +77,16 @@ impl GpuScene {
         streams && self.geometry.keys.covers(scene)
     }
 
+    /// Bytes of its buffers that are the meshes' own memory, drawn in place with no copy
+    /// (positions, normals, unmirrored indices and vertex colours, on a device that imports
+    /// host memory: lavapipe); the rest was written.
+    pub fn in_place_bytes(&self) -> u64 {
+        let smooth = self.geometry.buffers.iter().filter_map(|g| g.smooth.as_ref());
+        let buffers =
+            smooth.flat_map(|s| [Some(&s.positions), Some(&s.normals), Some(&s.indices), s.colors.as_ref()]);
+        buffers.flatten().filter(|b| b.is_imported()).map(|b| b.size).sum()
+    }
+
     /// Whether it was prepared with the faceted pipeline's vertices.
     pub fn has_faceted(&self) -> bool {
         self.geometry.buffers.iter().all(|g| g.faceted.is_some())
@@ -87,7 +101,8 @@ impl GpuScene {
 /// Uploads the geometry of `scene` for drawing in any of `modes`: the smooth pipelines'
 /// vertices if a mode other than faceted is among them, the faceted vertices if faceted is.
 /// Each buffer is written straight from the scene's meshes into its memory or, on `path`
-/// [`UploadPath::Staged`], into the staging buffer.
+/// [`UploadPath::Staged`], into the staging buffer; where the device imports host memory, a
+/// buffer whose contents are a mesh's own array is that array ([`Upload::shared`]).
 pub(crate) fn prepare(
     device: &Arc<Device>,
     commands: &mut CommandBuffer,
@@ -100,14 +115,28 @@ pub(crate) fn prepare(
     let streams = Streams::for_modes(modes);
     let colors = keys.have_colors();
     let mut uploads = Vec::new();
-    for g in keys.sources(streams) {
-        let (vertices, indices) = (g.vertex_count(), g.index_count());
+    for (g, shared) in keys.sources(streams).zip(keys.meshes()) {
+        let indices = g.index_count();
         if streams.smooth {
-            uploads.push(Upload::of("vertices", vertices, VERTEX, move |o| g.write_vertices(o)));
-            let usage = vk::BufferUsageFlags::INDEX_BUFFER;
-            uploads.push(Upload::of("indices", indices, usage, move |o| g.write_indices(o)));
+            const INDEX: vk::BufferUsageFlags = vk::BufferUsageFlags::INDEX_BUFFER;
+            uploads.push(Upload::shared("positions", shared, |m: &Mesh| &m.positions, VERTEX));
+            uploads.push(Upload::shared("normals", shared, |m: &Mesh| &m.normals, VERTEX));
+            uploads.push(if g.mirrored {
+                Upload::of("indices", indices, INDEX, move |o| g.write_indices(o))
+            } else {
+                Upload::shared("indices", shared, |m: &Mesh| &m.indices, INDEX)
+            });
             if colors {
-                uploads.push(Upload::of("vertex colours", vertices, VERTEX, move |o| g.write_colors(o)));
+                uploads.push(if g.mesh.colors.is_some() {
+                    Upload::shared(
+                        "vertex colours",
+                        shared,
+                        |m: &Mesh| m.colors.as_deref().unwrap_or(&[]),
+                        VERTEX,
+                    )
+                } else {
+                    Upload::of("vertex colours", g.vertex_count(), VERTEX, move |o| g.write_colors(o))
+                });
             }
         }
         if streams.faceted {
@@ -125,7 +154,8 @@ pub(crate) fn prepare(
         .sources(streams)
         .map(|_| GpuGeometry {
             smooth: streams.smooth.then(|| SmoothBuffers {
-                vertices: next(),
+                positions: next(),
+                normals: next(),
                 indices: next(),
                 colors: colors.then(&mut next),
             }),

@@ -56,6 +56,11 @@ pub struct AdapterInfo {
     /// (`R32G32B32A32_SFLOAT` and `_UINT`), or `None` where linear images of them cannot be
     /// drawn into: the bound on reading pass images in place ([`Self::reads_passes_in_place`]).
     pub linear_pass_extent: Option<(u32, u32)>,
+    /// Where vkshade draws meshes from their own memory (`VK_EXT_external_memory_host`): a
+    /// CPU device, whose device memory is host memory, with the extension; the value is its
+    /// `minImportedHostPointerAlignment`. `None` elsewhere: a GPU reads imported host memory
+    /// across the bus on every draw, so meshes are uploaded there.
+    pub host_import_alignment: Option<u64>,
     pub(crate) raw: vk::PhysicalDevice,
 }
 
@@ -113,6 +118,7 @@ impl AdapterInfo {
             device_local_bytes,
             graphics_queue_family,
             linear_pass_extent: linear_pass_extent(instance, raw),
+            host_import_alignment: host_import_alignment(instance, raw, props.device_type),
             raw,
         }
     }
@@ -187,6 +193,29 @@ impl fmt::Display for AdapterInfo {
             sample_counts(self.color_sample_counts & self.depth_sample_counts),
         )
     }
+}
+
+/// [`AdapterInfo::host_import_alignment`]: a CPU device's `minImportedHostPointerAlignment`
+/// where it has `VK_EXT_external_memory_host` (a power of two, as the extension promises).
+fn host_import_alignment(
+    instance: &Instance,
+    raw: vk::PhysicalDevice,
+    device_type: vk::PhysicalDeviceType,
+) -> Option<u64> {
+    if device_type != vk::PhysicalDeviceType::CPU {
+        return None;
+    }
+    // SAFETY: `raw` comes from this instance's enumeration.
+    let extensions = unsafe { instance.raw.enumerate_device_extension_properties(raw) }.ok()?;
+    let name = ash::ext::external_memory_host::NAME;
+    extensions.iter().find(|e| e.extension_name_as_c_str() == Ok(name))?;
+    let mut host = vk::PhysicalDeviceExternalMemoryHostPropertiesEXT::default();
+    let mut props2 = vk::PhysicalDeviceProperties2::default().push_next(&mut host);
+    // SAFETY: the instance is Vulkan 1.3, where `vkGetPhysicalDeviceProperties2` is core, and
+    // the device has the extension whose properties are chained.
+    unsafe { instance.raw.get_physical_device_properties2(raw, &mut props2) };
+    let alignment = host.min_imported_host_pointer_alignment;
+    alignment.is_power_of_two().then_some(alignment)
 }
 
 /// The extent bound of [`AdapterInfo::linear_pass_extent`]: the pass formats' linear tiling

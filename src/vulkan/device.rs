@@ -19,6 +19,9 @@ const MEMORY_BLOCK_BYTES: u64 = 16 << 20;
 pub struct Device {
     allocator: ManuallyDrop<Mutex<Allocator>>,
     debug_utils: Option<ash::ext::debug_utils::Device>,
+    /// `VK_EXT_external_memory_host`, enabled where [`AdapterInfo::host_import_alignment`]
+    /// is known: buffers then draw from host memory in place ([`super::memory::Buffer::import`]).
+    pub(crate) external_memory_host: Option<ash::ext::external_memory_host::Device>,
     pub(crate) raw: ash::Device,
     pub(crate) queue: vk::Queue,
     /// `vkQueueSubmit` needs the queue externally synchronised: submitters take this lock.
@@ -39,7 +42,13 @@ impl Device {
         let queues = [vk::DeviceQueueCreateInfo::default()
             .queue_family_index(queue_family)
             .queue_priorities(&priorities)];
-        let info = vk::DeviceCreateInfo::default().queue_create_infos(&queues);
+        let extensions: Vec<*const std::ffi::c_char> = adapter
+            .host_import_alignment
+            .map(|_| ash::ext::external_memory_host::NAME.as_ptr())
+            .into_iter()
+            .collect();
+        let info =
+            vk::DeviceCreateInfo::default().queue_create_infos(&queues).enabled_extension_names(&extensions);
         // SAFETY: `adapter.raw` belongs to `instance`; `info` points at live locals.
         let raw = unsafe { instance.raw.create_device(adapter.raw, &info, None) }
             .map_err(vk_err("vkCreateDevice"))?;
@@ -63,9 +72,13 @@ impl Device {
         };
         let debug_utils =
             instance.debug_utils().then(|| ash::ext::debug_utils::Device::new(&instance.raw, &raw));
+        let external_memory_host = adapter
+            .host_import_alignment
+            .map(|_| ash::ext::external_memory_host::Device::new(&instance.raw, &raw));
         let device = Arc::new(Device {
             allocator: ManuallyDrop::new(Mutex::new(allocator)),
             debug_utils,
+            external_memory_host,
             raw,
             queue,
             queue_lock: Mutex::new(()),

@@ -262,25 +262,35 @@ impl PassEncoder<'_> {
         }
     }
 
-    /// Binds `buffer` as vertex binding 0, whose vertices are `stride` bytes apart.
+    /// Binds `buffer` as vertex binding 0, whose vertices are `stride` bytes apart: the
+    /// faceted vertices, or the positions of the smooth pipelines' vertices.
     pub fn bind_vertices(&mut self, buffer: &Buffer, stride: u64) {
         // SAFETY: recording inside the pass; the buffer was made with VERTEX_BUFFER usage.
-        unsafe { self.device.cmd_bind_vertex_buffers(self.cmd, 0, &[buffer.raw], &[0]) };
+        unsafe { self.device.cmd_bind_vertex_buffers(self.cmd, 0, &[buffer.raw], &[buffer.offset]) };
         self.vertices = buffer.size / stride;
+    }
+
+    /// Binds `buffer` as vertex binding 2, the smooth pipelines' normals (`vec3`, one per
+    /// vertex, as many as the positions at binding 0; indexed draws only).
+    pub fn bind_normals(&mut self, buffer: &Buffer) {
+        // SAFETY: recording inside the pass; the buffer was made with VERTEX_BUFFER usage.
+        unsafe { self.device.cmd_bind_vertex_buffers(self.cmd, 2, &[buffer.raw], &[buffer.offset]) };
     }
 
     /// Binds `buffer` as vertex binding 1, the vertex colours: one per vertex if `per_vertex`,
     /// else one for all (a pipeline whose binding 1 has stride 0).
     pub fn bind_vertex_colors(&mut self, buffer: &Buffer, per_vertex: bool) {
         // SAFETY: recording inside the pass; the buffer was made with VERTEX_BUFFER usage.
-        unsafe { self.device.cmd_bind_vertex_buffers(self.cmd, 1, &[buffer.raw], &[0]) };
+        unsafe { self.device.cmd_bind_vertex_buffers(self.cmd, 1, &[buffer.raw], &[buffer.offset]) };
         self.colors = if per_vertex { buffer.size / size_of::<VertexColor>() as u64 } else { u64::MAX };
     }
 
     /// Binds `buffer` as the `u32` index buffer.
     pub fn bind_indices(&mut self, buffer: &Buffer) {
         // SAFETY: recording inside the pass; the buffer was made with INDEX_BUFFER usage.
-        unsafe { self.device.cmd_bind_index_buffer(self.cmd, buffer.raw, 0, vk::IndexType::UINT32) };
+        unsafe {
+            self.device.cmd_bind_index_buffer(self.cmd, buffer.raw, buffer.offset, vk::IndexType::UINT32)
+        };
         self.indices = buffer.size / 4;
     }
 

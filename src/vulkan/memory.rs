@@ -61,12 +61,34 @@ impl<'a> BufferDesc<'a> {
     }
 }
 
+/// Bytes in host memory that a buffer can read in place ([`Buffer::import`]), which holds
+/// this for as long as it lives: the same bytes, unchanged, at every call. Implemented for a
+/// part of a value shared through an `Arc` (`(Arc<O>, fn(&O) -> &[T])`), which stays allocated
+/// while the buffer holds the `Arc` and, shared, is never changed.
+pub trait HostBytes: Send + Sync {
+    /// The bytes.
+    fn bytes(&self) -> &[u8];
+}
+
+impl<O: Send + Sync, T: bytemuck::Pod> HostBytes for (Arc<O>, fn(&O) -> &[T]) {
+    fn bytes(&self) -> &[u8] {
+        bytemuck::cast_slice((self.1)(&self.0))
+    }
+}
+
 /// A buffer and its memory.
 pub struct Buffer {
     allocation: Option<Allocation>,
+    /// Host memory imported for this buffer alone ([`Buffer::import`]); null otherwise.
+    imported: vk::DeviceMemory,
+    /// What `imported` lies in, held until the memory is freed (fields drop after `drop`).
+    host: Option<Box<dyn HostBytes>>,
     pub(crate) raw: vk::Buffer,
     /// [`BufferDesc::size`]: the bytes [`Buffer::mapped`] exposes, not the allocation's size.
     pub size: u64,
+    /// Where in the `VkBuffer` the contents begin: 0, except for an imported buffer, which
+    /// covers whole pages around them. Binding the buffer binds from here.
+    pub offset: u64,
     device: Arc<Device>,
 }
 
@@ -84,7 +106,15 @@ impl Buffer {
             desc.size,
             "vkCreateBuffer",
         ))?;
-        let mut buffer = Buffer { allocation: None, raw, size: desc.size, device: device.clone() };
+        let mut buffer = Buffer {
+            allocation: None,
+            imported: vk::DeviceMemory::null(),
+            host: None,
+            raw,
+            size: desc.size,
+            offset: 0,
+            device: device.clone(),
+        };
         // SAFETY: `raw` was just created on this device.
         let mut requirements = unsafe { device.raw.get_buffer_memory_requirements(raw) };
         if desc.memory == MemoryUse::GpuMapped {
@@ -109,6 +139,108 @@ impl Buffer {
         ))?;
         device.set_name(raw, desc.name);
         Ok(buffer)
+    }
+
+    /// A buffer of `usage` whose contents are `host`'s bytes where they lie, with no copy, on
+    /// a device that imports host memory ([`AdapterInfo::host_import_alignment`]: lavapipe):
+    /// the whole pages around them imported as its memory, the bytes at [`Buffer::offset`];
+    /// the buffer holds `host` until that memory is freed. `Ok(None)` where the device imports
+    /// none, there are no bytes, or the pages cannot back a buffer of `usage`: the caller
+    /// writes a buffer instead.
+    ///
+    /// [`AdapterInfo::host_import_alignment`]: super::adapter::AdapterInfo::host_import_alignment
+    pub fn import(
+        device: &Arc<Device>,
+        name: &str,
+        host: Box<dyn HostBytes>,
+        usage: vk::BufferUsageFlags,
+    ) -> Result<Option<Buffer>> {
+        let (Some(ext), Some(align)) = (&device.external_memory_host, device.info.host_import_alignment)
+        else {
+            return Ok(None);
+        };
+        let bytes = host.bytes();
+        if bytes.is_empty() {
+            return Ok(None);
+        }
+        // The pages holding the bytes: mapped (readable and writable) for as long as any byte
+        // of them is allocated, which `host`, held by the buffer, keeps them.
+        let address = bytes.as_ptr() as u64;
+        let start = address & !(align - 1);
+        let size = (address + bytes.len() as u64).next_multiple_of(align) - start;
+        let (len, pointer) = (bytes.len() as u64, start as usize as *mut std::ffi::c_void);
+        let handle = vk::ExternalMemoryHandleTypeFlags::HOST_ALLOCATION_EXT;
+        let mut properties = vk::MemoryHostPointerPropertiesEXT::default();
+        // SAFETY: `pointer` is aligned to `minImportedHostPointerAlignment` and points at
+        // mapped host memory; `properties` is a complete output structure.
+        unsafe {
+            (ext.fp().get_memory_host_pointer_properties_ext)(
+                device.raw.handle(),
+                handle,
+                pointer,
+                &mut properties,
+            )
+        }
+        .result()
+        .map_err(vk_err("vkGetMemoryHostPointerPropertiesEXT"))?;
+        let mut external = vk::ExternalMemoryBufferCreateInfo::default().handle_types(handle);
+        let info = vk::BufferCreateInfo::default()
+            .size(size)
+            .usage(usage)
+            .sharing_mode(vk::SharingMode::EXCLUSIVE)
+            .push_next(&mut external);
+        // SAFETY: the device is alive and `info` is complete.
+        let raw = unsafe { device.raw.create_buffer(&info, None) }.map_err(oom_or(
+            device,
+            name,
+            size,
+            "vkCreateBuffer",
+        ))?;
+        let mut buffer = Buffer {
+            allocation: None,
+            imported: vk::DeviceMemory::null(),
+            host: None,
+            raw,
+            size: len,
+            offset: address - start,
+            device: device.clone(),
+        };
+        // SAFETY: `raw` was just created on this device.
+        let requirements = unsafe { device.raw.get_buffer_memory_requirements(raw) };
+        let types = requirements.memory_type_bits & properties.memory_type_bits;
+        if types == 0 || requirements.size > size {
+            return Ok(None);
+        }
+        let mut import =
+            vk::ImportMemoryHostPointerInfoEXT::default().handle_type(handle).host_pointer(pointer);
+        let allocate = vk::MemoryAllocateInfo::default()
+            .allocation_size(size)
+            .memory_type_index(types.trailing_zeros())
+            .push_next(&mut import);
+        // SAFETY: the pointer and size are multiples of the import alignment, the type one the
+        // pointer allows; the buffer holds `host`, so the pages stay allocated while the
+        // memory exists, and the bytes unchanged.
+        buffer.imported = unsafe { device.raw.allocate_memory(&allocate, None) }.map_err(oom_or(
+            device,
+            name,
+            size,
+            "vkAllocateMemory",
+        ))?;
+        buffer.host = Some(host);
+        // SAFETY: the memory is this buffer's alone, as large as its requirements.
+        unsafe { device.raw.bind_buffer_memory(raw, buffer.imported, 0) }.map_err(oom_or(
+            device,
+            name,
+            size,
+            "vkBindBufferMemory",
+        ))?;
+        device.set_name(raw, name);
+        Ok(Some(buffer))
+    }
+
+    /// Whether its memory is host memory imported in place ([`Buffer::import`]).
+    pub fn is_imported(&self) -> bool {
+        self.imported != vk::DeviceMemory::null()
     }
 
     /// The `VkBuffer`.
@@ -150,6 +282,10 @@ impl Drop for Buffer {
         unsafe { self.device.raw.destroy_buffer(self.raw, None) };
         if let Some(a) = self.allocation.take() {
             let _ = self.device.allocator().free(a);
+        }
+        if self.imported != vk::DeviceMemory::null() {
+            // SAFETY: the memory was imported for this buffer alone, destroyed above.
+            unsafe { self.device.raw.free_memory(self.imported, None) };
         }
     }
 }

@@ -11,7 +11,7 @@ use super::pipeline_cache::PipelineCache;
 use super::render_pass::{RenderPass, RenderPassDesc};
 use super::shader::{Program, ShaderModule};
 use crate::error::{Result, vk_err};
-use crate::gpu_types::{FacetedVertex, ObjectPush, ShaderConstants, SmoothVertex, VertexColor};
+use crate::gpu_types::{FacetedVertex, ObjectPush, ShaderConstants, VertexColor};
 use crate::shader_defines::{
     BINDING_FRAME, BINDING_LIGHT_PRODUCTS, BINDING_LIGHTS, BINDING_MATERIAL_ROW, FLAG_VERTEX_COLORS,
 };
@@ -245,43 +245,40 @@ pub(crate) fn create_graphics(
     Ok(raw)
 }
 
-/// Binding 0, per vertex: `SmoothVertex` (position, normal) or `FacetedVertex` (position,
-/// centroid, face normal), all `vec3`. Binding 1, for the shaded programs: the vertex colour
-/// (`vec3`, the next location), per vertex if `colors`, else with stride 0 (Vulkan reads
-/// the one colour for every vertex; the shaders compile its use out).
+/// Binding 0, per vertex: for the faceted program `FacetedVertex` (position, centroid, face
+/// normal), else the position, with the normal in binding 2 (so that both can be a mesh's own
+/// arrays, [`crate::mesh::Mesh::positions`] and [`crate::mesh::Mesh::normals`]); all `vec3`.
+/// Binding 1, for the shaded programs: the vertex colour (`vec3`, the next location), per
+/// vertex if `colors`, else with stride 0 (Vulkan reads the one colour for every vertex; the
+/// shaders compile its use out).
 fn vertex_layout(
     program: Program,
     colors: bool,
 ) -> (Vec<vk::VertexInputBindingDescription>, Vec<vk::VertexInputAttributeDescription>) {
-    let stride =
-        if program.faceted_vertices() { size_of::<FacetedVertex>() } else { size_of::<SmoothVertex>() };
-    let mut bindings = vec![vk::VertexInputBindingDescription {
-        binding: 0,
-        stride: stride as u32,
+    const VEC3: u32 = size_of::<[f32; 3]>() as u32;
+    let per_vertex = |binding, stride| vk::VertexInputBindingDescription {
+        binding,
+        stride,
         input_rate: vk::VertexInputRate::VERTEX,
-    }];
-    let count = if program.faceted_vertices() { 3 } else { 2 };
-    let mut attributes: Vec<_> = (0..count)
-        .map(|location| vk::VertexInputAttributeDescription {
-            location,
-            binding: 0,
-            format: vk::Format::R32G32B32_SFLOAT,
-            offset: location * 12,
-        })
-        .collect();
+    };
+    let attribute = |location, binding, offset| vk::VertexInputAttributeDescription {
+        location,
+        binding,
+        format: vk::Format::R32G32B32_SFLOAT,
+        offset,
+    };
+    let (mut bindings, mut attributes) = if program.faceted_vertices() {
+        let stride = size_of::<FacetedVertex>() as u32;
+        (
+            vec![per_vertex(0, stride)],
+            (0..3).map(|location| attribute(location, 0, location * VEC3)).collect(),
+        )
+    } else {
+        (vec![per_vertex(0, VEC3), per_vertex(2, VEC3)], vec![attribute(0, 0, 0), attribute(1, 2, 0)])
+    };
     if let Program::Shaded(_) = program {
-        let stride = if colors { size_of::<VertexColor>() as u32 } else { 0 };
-        bindings.push(vk::VertexInputBindingDescription {
-            binding: 1,
-            stride,
-            input_rate: vk::VertexInputRate::VERTEX,
-        });
-        attributes.push(vk::VertexInputAttributeDescription {
-            location: count,
-            binding: 1,
-            format: vk::Format::R32G32B32_SFLOAT,
-            offset: 0,
-        });
+        bindings.push(per_vertex(1, if colors { size_of::<VertexColor>() as u32 } else { 0 }));
+        attributes.push(attribute(attributes.len() as u32, 1, 0));
     }
     (bindings, attributes)
 }

@@ -1,10 +1,13 @@
 //! Buffers the GPU reads, filled once by the CPU. Their contents are written straight into
-//! where they end up, never built in host memory first:
+//! where they end up, never built in host memory first, or not written at all:
 //!
 //! - [`UploadPath::InPlace`], where the device has device-local memory the host can map
 //!   ([`super::memory::writes_in_place`]: lavapipe, integrated GPUs, resizable BAR): each
 //!   buffer is made there and written through its mapping; the submission that first reads
-//!   it makes the writes visible (the memory is coherent);
+//!   it makes the writes visible (the memory is coherent). A buffer whose contents already
+//!   lie in host memory ([`Upload::shared`]: a mesh's own positions, normals, indices) is,
+//!   on a device that imports host memory (lavapipe), that memory itself
+//!   ([`Buffer::import`]): nothing is copied;
 //! - [`UploadPath::Staged`] elsewhere: every buffer's contents are written into one
 //!   host-visible staging buffer, and one submission copies each part into its device-local
 //!   buffer.
@@ -15,7 +18,7 @@ use ash::vk;
 
 use super::commands::CommandBuffer;
 use super::device::Device;
-use super::memory::{Buffer, BufferDesc};
+use super::memory::{Buffer, BufferDesc, HostBytes};
 use crate::error::Result;
 
 /// How the contents reach the buffers (see the module's text).
@@ -39,6 +42,9 @@ pub struct Upload<'a> {
     /// 4-byte values (vkshade's vertex data is all `f32` and `u32`), maybe write-combined
     /// (written once, never read back).
     pub fill: Fill<'a>,
+    /// The contents where they already lie ([`Upload::shared`]), for a device to read in
+    /// place; `fill` copies them elsewhere.
+    host: Option<Box<dyn HostBytes>>,
 }
 
 /// What writes an [`Upload`]'s bytes.
@@ -53,7 +59,23 @@ impl<'a> Upload<'a> {
         fill: impl FnOnce(&mut [T]) + 'a,
     ) -> Self {
         let size = (count * size_of::<T>()) as u64;
-        Upload { name, size, usage, fill: Box::new(move |bytes| fill(bytemuck::cast_slice_mut(bytes))) }
+        let fill = Box::new(move |bytes: &mut [u8]| fill(bytemuck::cast_slice_mut(bytes)));
+        Upload { name, size, usage, fill, host: None }
+    }
+
+    /// A buffer whose contents are `part(owner)`, a part of a value shared through an `Arc`
+    /// (a mesh's positions): where the device imports host memory, those very bytes, read in
+    /// place by a buffer that holds `owner` ([`Buffer::import`]); else a copy of them.
+    pub fn shared<O: Send + Sync + 'static, T: bytemuck::Pod>(
+        name: &'a str,
+        owner: &Arc<O>,
+        part: fn(&O) -> &[T],
+        usage: vk::BufferUsageFlags,
+    ) -> Self {
+        let size = std::mem::size_of_val(part(owner)) as u64;
+        let copied = (owner.clone(), part);
+        let fill = Box::new(move |bytes: &mut [u8]| bytes.copy_from_slice(copied.bytes()));
+        Upload { name, size, usage, fill, host: Some(Box::new((owner.clone(), part))) }
     }
 }
 
@@ -66,6 +88,11 @@ pub fn upload(
 ) -> Result<Vec<Buffer>> {
     if path == UploadPath::InPlace {
         let write = |u: Upload| {
+            if let Some(host) = u.host {
+                if let Some(buffer) = Buffer::import(device, u.name, host, u.usage)? {
+                    return Ok(buffer);
+                }
+            }
             let mut buffer = Buffer::new(device, &BufferDesc::gpu_mapped(u.name, u.size, u.usage))?;
             (u.fill)(buffer.mapped_mut());
             Ok(buffer)

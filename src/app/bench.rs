@@ -149,7 +149,13 @@ pub fn run_with(args: &BenchArgs, exe: &Path) -> Result<()> {
         println!("{name}:");
         println!("  pipeline, cold cache           {}", ms(cold));
         println!("  pipeline, warm cache           {}", ms(warm));
-        println!("  upload                         {}", ms(upload));
+        let mb = |bytes: u64| bytes as f64 / 1e6;
+        println!(
+            "  upload                         {}  ({:.1} MB, {:.1} MB of it the mesh's own memory, drawn in place)",
+            ms(upload),
+            mb(gpu.bytes()),
+            mb(gpu.in_place_bytes())
+        );
         match frames.unlit {
             Some(c) => println!(
                 "  frame (render + readback)      {}   unlit pipeline {}   ratio {:.2}",

@@ -77,6 +77,23 @@ impl GpuScene {
         streams && self.geometry.keys.covers(scene)
     }
 
+    /// Bytes of its vertex and index buffers (all the meshes' geometry, written or in place).
+    pub fn bytes(&self) -> u64 {
+        self.buffers().map(|b| b.size).sum()
+    }
+
+    /// Every vertex and index buffer.
+    fn buffers(&self) -> impl Iterator<Item = &Buffer> {
+        self.geometry.buffers.iter().flat_map(|g| {
+            let smooth = g
+                .smooth
+                .iter()
+                .flat_map(|s| [Some(&s.positions), Some(&s.normals), Some(&s.indices), s.colors.as_ref()]);
+            let faceted = g.faceted.iter().flat_map(|f| [Some(&f.vertices), f.colors.as_ref()]);
+            smooth.chain(faceted).flatten()
+        })
+    }
+
     /// Bytes of its buffers that are the meshes' own memory, drawn in place with no copy
     /// (positions, normals, unmirrored indices and vertex colours, on a device that imports
     /// host memory: lavapipe); the rest was written.

@@ -48,7 +48,8 @@ impl Streams {
 }
 
 /// The vertex data of one mesh, in `Vec`s (the CPU reference's input; the Vulkan renderer
-/// writes the same values straight into its buffers with [`GeometrySource`]).
+/// writes the same values straight into its buffers with [`GeometrySource`], or, on lavapipe,
+/// draws the smooth ones from the mesh's own arrays).
 #[derive(Debug, Clone)]
 pub struct Geometry {
     /// Indexed vertices for the Gouraud and Phong pipelines. Empty unless drawing smooth.

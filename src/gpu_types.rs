@@ -131,7 +131,9 @@ pub struct ObjectPush {
     pub vertex_color: u32,
 }
 
-/// A vertex of the Gouraud, Phong and constant pipelines.
+/// A vertex of the Gouraud, Phong and constant pipelines, as the CPU reference reads it. The
+/// Vulkan pipelines read the same two values from two vertex bindings (positions at 0,
+/// normals at 2), so that both can be a mesh's own arrays.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
 pub struct SmoothVertex {

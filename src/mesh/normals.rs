@@ -515,8 +515,8 @@ struct VertexBuilder {
     elsewhere: HashMap<u32, u32>,
 }
 
-/// The rank of a corner whose vertex is kept in [`VertexBuilder::elsewhere`]: the 255th and
-/// later vertices at one position (a cone's tip split at every face, say).
+/// The rank of a corner whose vertex is kept in [`VertexBuilder::elsewhere`]: the 256th and
+/// later vertices at one position (ranks from 255; a cone's tip split at every face, say).
 const RANK_ELSEWHERE: u8 = u8::MAX;
 
 impl VertexBuilder {

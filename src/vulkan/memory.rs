@@ -99,22 +99,8 @@ impl Buffer {
             .size(desc.size.max(4))
             .usage(desc.usage)
             .sharing_mode(vk::SharingMode::EXCLUSIVE);
-        // SAFETY: the device is alive and `info` is complete.
-        let raw = unsafe { device.raw.create_buffer(&info, None) }.map_err(oom_or(
-            device,
-            desc.name,
-            desc.size,
-            "vkCreateBuffer",
-        ))?;
-        let mut buffer = Buffer {
-            allocation: None,
-            imported: vk::DeviceMemory::null(),
-            host: None,
-            raw,
-            size: desc.size,
-            offset: 0,
-            device: device.clone(),
-        };
+        let mut buffer = Buffer::unbound(device, desc.name, &info, desc.size, 0)?;
+        let raw = buffer.raw;
         // SAFETY: `raw` was just created on this device.
         let mut requirements = unsafe { device.raw.get_buffer_memory_requirements(raw) };
         if desc.memory == MemoryUse::GpuMapped {
@@ -189,22 +175,8 @@ impl Buffer {
             .usage(usage)
             .sharing_mode(vk::SharingMode::EXCLUSIVE)
             .push_next(&mut external);
-        // SAFETY: the device is alive and `info` is complete.
-        let raw = unsafe { device.raw.create_buffer(&info, None) }.map_err(oom_or(
-            device,
-            name,
-            size,
-            "vkCreateBuffer",
-        ))?;
-        let mut buffer = Buffer {
-            allocation: None,
-            imported: vk::DeviceMemory::null(),
-            host: None,
-            raw,
-            size: len,
-            offset: address - start,
-            device: device.clone(),
-        };
+        let mut buffer = Buffer::unbound(device, name, &info, len, address - start)?;
+        let raw = buffer.raw;
         // SAFETY: `raw` was just created on this device.
         let requirements = unsafe { device.raw.get_buffer_memory_requirements(raw) };
         let types = requirements.memory_type_bits & properties.memory_type_bits;
@@ -241,6 +213,26 @@ impl Buffer {
     /// Whether its memory is host memory imported in place ([`Buffer::import`]).
     pub fn is_imported(&self) -> bool {
         self.imported != vk::DeviceMemory::null()
+    }
+
+    /// The `VkBuffer` of `info`, with no memory yet: `size` bytes of contents from `offset`.
+    /// Dropped, it destroys the buffer (and whatever memory is bound by then).
+    fn unbound(
+        device: &Arc<Device>,
+        name: &str,
+        info: &vk::BufferCreateInfo,
+        size: u64,
+        offset: u64,
+    ) -> Result<Buffer> {
+        // SAFETY: the device is alive and `info` is complete.
+        let raw = unsafe { device.raw.create_buffer(info, None) }.map_err(oom_or(
+            device,
+            name,
+            info.size,
+            "vkCreateBuffer",
+        ))?;
+        let imported = vk::DeviceMemory::null();
+        Ok(Buffer { allocation: None, imported, host: None, raw, size, offset, device: device.clone() })
     }
 
     /// The `VkBuffer`.

@@ -226,6 +226,7 @@ mod tests {
             device_local_bytes: 0,
             graphics_queue_family: Some(0),
             linear_pass_extent: None,
+            linear_color_extent: None,
             host_import_alignment: Some(4096),
             raw: vk::PhysicalDevice::null(),
         }

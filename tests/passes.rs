@@ -791,3 +791,43 @@ fn only_the_passes_asked_for_come_back_and_the_colour_does_not_change() {
         }
     }
 }
+
+// ---------------------------------------------------------------------------------------
+// Reading back.
+
+#[test]
+fn frames_read_in_place_are_the_frames_copied_out() {
+    // 37 pixels wide: a row of RGBA8 (148 bytes) or RGBA32 (592) is no multiple of lavapipe's
+    // 64-byte row alignment, so its linear images pad their rows and the host packs them; 64
+    // wide, they are packed already. The half-transparent background makes the host turn the
+    // colour to straight alpha where it lies.
+    let copied = vkshade::renderer::RendererDesc { copied_readback: true, ..common::renderer_desc() };
+    for (width, height) in [(37, 23), (64, 16)] {
+        for samples in [1, 4] {
+            let mut s = Scene::demo_sized(Some((width, height)));
+            s.image.samples = samples;
+            s.image.background = glam::Vec4::new(0.2, 0.1, 0.05, 0.5);
+            for format in [PixelFormat::Rgba8, PixelFormat::Rgba32Float] {
+                let options = RenderOptions { format, read_depth: samples == 1, passes: Passes::all() };
+                let in_place = with_renderer(|r| {
+                    if r.adapter().is_lavapipe() {
+                        assert!(
+                            r.adapter().reads_color_in_place(width, height),
+                            "lavapipe draws linear colour"
+                        );
+                        assert!(r.adapter().reads_passes_in_place(width, height), "and linear passes");
+                    }
+                    r.render(&s, &options).unwrap()
+                });
+                let copied = common::with_renderer_from(&copied, |r| r.render(&s, &options).unwrap());
+                let what = format!("{width}x{height}, {samples} sample(s), {format:?}");
+                assert!(in_place.color == copied.color, "{what}: colour");
+                assert_eq!(in_place.depth, copied.depth, "{what}: depth");
+                assert_eq!(in_place.passes.len(), Pass::ALL.len() - 1, "{what}");
+                for (a, b) in in_place.passes.iter().zip(&copied.passes) {
+                    assert!(a == b, "{what}: {}", a.pass);
+                }
+            }
+        }
+    }
+}

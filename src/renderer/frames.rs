@@ -3,9 +3,9 @@
 //! set pointing into it. The renderer keeps a pool of idle slots. Submitting takes one (or
 //! makes one), records and submits, and hands it out as a [`SubmittedFrame`]; waiting turns
 //! that into a [`RenderedFrame`], whose pixels are read straight from the mapped readback
-//! memory (no copy) — or, for the pass attachments where the device allows it, from the
-//! target's linear images themselves (no copy on the GPU either); dropping it returns the slot
-//! to the pool, from any thread.
+//! memory (no copy) — or, where the device allows it, from the target's linear colour and
+//! pass images themselves (no copy on the GPU either); dropping it returns the slot to the
+//! pool, from any thread.
 //!
 //! There are as many slots as frames held at once, so whoever holds them bounds the memory:
 //! the job runner keeps a fixed number in flight and a bounded queue of frames to encode.
@@ -48,14 +48,33 @@ pub(crate) struct FrameShape {
     pub viewpoint: Viewpoint,
 }
 
-/// Where the host reads a pass attachment's final values.
-pub(crate) enum PassReadback {
+/// Where the host reads the final values of the colour or a pass attachment.
+pub(crate) enum Readback {
     /// From a readback buffer the image is copied into.
     Copied(Buffer),
     /// From the target's linear image itself ([`RenderTarget::output`]); `packed` holds its
     /// rows packed where the image pads them (filled when the frame is waited for), and is
     /// empty where it does not.
     InPlace { packed: Vec<u8> },
+}
+
+impl Readback {
+    /// Read in place, or copied into a readback buffer of `size` bytes named after `what`.
+    fn new(device: &Arc<Device>, what: &str, size: u64, in_place: bool) -> Result<Readback> {
+        Ok(if in_place {
+            Readback::InPlace { packed: Vec::new() }
+        } else {
+            Readback::Copied(Buffer::new(device, &BufferDesc::readback(&format!("{what} readback"), size))?)
+        })
+    }
+
+    /// Whether this reads an image of `size` bytes the way `in_place` asks.
+    fn fits(&self, size: u64, in_place: bool) -> bool {
+        match self {
+            Readback::Copied(b) => !in_place && b.size == size,
+            Readback::InPlace { .. } => in_place,
+        }
+    }
 }
 
 /// Everything one frame in flight uses. Fields are declared child-first.
@@ -65,10 +84,11 @@ pub(crate) struct FrameSlot {
     pub(crate) descriptors: ViewDescriptors,
     /// The view buffer, and the regions `descriptors` points at in it (none yet).
     view: Option<(Buffer, Option<ViewRegions>)>,
-    pub(crate) color: Option<Buffer>,
+    /// Where the colour is read.
+    pub(crate) color: Option<Readback>,
     pub(crate) depth: Option<Buffer>,
     /// Where each pass attachment of the target is read, in location order.
-    pub(crate) pass_readback: Vec<(PassAttachment, PassReadback)>,
+    pub(crate) pass_readback: Vec<(PassAttachment, Readback)>,
     pub(crate) target: Option<RenderTarget>,
     pub(crate) commands: CommandBuffer,
     pub(crate) shape: Option<FrameShape>,
@@ -117,7 +137,11 @@ impl FrameSlot {
         }
         let pixels = u64::from(desc.width) * u64::from(desc.height);
         let color_bytes = pixels * desc.pass.color_format.bytes_per_pixel();
-        fit_buffer(device, &mut self.color, "colour readback", color_bytes)?;
+        let color_in_place = desc.pass.color_in_place;
+        if !self.color.as_ref().is_some_and(|r| r.fits(color_bytes, color_in_place)) {
+            self.color = None;
+            self.color = Some(Readback::new(device, "colour", color_bytes, color_in_place)?);
+        }
         if desc.pass.keep_depth {
             fit_buffer(device, &mut self.depth, "depth readback", pixels * DEPTH_BYTES)?;
         }
@@ -125,54 +149,68 @@ impl FrameSlot {
         let size = |a: PassAttachment| pixels * a.bytes_per_pixel();
         let in_place = desc.pass.passes_in_place;
         let fits = self.pass_readback.len() == attachments.len()
-            && self.pass_readback.iter().zip(&attachments).all(|((a, r), &want)| {
-                *a == want
-                    && match r {
-                        PassReadback::Copied(b) => !in_place && b.size == size(want),
-                        PassReadback::InPlace { .. } => in_place,
-                    }
-            });
+            && self
+                .pass_readback
+                .iter()
+                .zip(&attachments)
+                .all(|((a, r), &want)| *a == want && r.fits(size(want), in_place));
         if !fits {
             self.pass_readback.clear();
             for a in attachments {
-                let readback = if in_place {
-                    PassReadback::InPlace { packed: Vec::new() }
-                } else {
-                    let name = format!("{} readback", a.name());
-                    PassReadback::Copied(Buffer::new(device, &BufferDesc::readback(&name, size(a)))?)
-                };
-                self.pass_readback.push((a, readback));
+                self.pass_readback.push((a, Readback::new(device, a.name(), size(a), in_place)?));
             }
         }
         Ok(())
     }
 
-    /// Packs the rows of the pass images read in place whose rows the device pads (once the
-    /// frame has completed).
+    /// Packs the rows of the images read in place whose rows the device pads (once the frame
+    /// has completed).
     fn pack_in_place(&mut self) {
         let Some(target) = self.target.as_ref() else { return };
-        let (width, height) = (target.desc.width as usize, target.desc.height as usize);
-        for (a, readback) in &mut self.pass_readback {
-            let PassReadback::InPlace { packed } = readback else { continue };
-            let (bytes, pitch) = target.output(Role::Pass(*a)).mapped_rows();
-            let row = width * a.bytes_per_pixel() as usize;
-            pack_rows(bytes, pitch, row, height, packed);
+        let height = target.desc.height as usize;
+        let color = self.color.iter_mut().map(|r| (Role::Color, r));
+        let passes = self.pass_readback.iter_mut().map(|(a, r)| (Role::Pass(*a), r));
+        for (role, readback) in color.chain(passes) {
+            let Readback::InPlace { packed } = readback else { continue };
+            let (bytes, pitch) = target.output(role).mapped_rows();
+            pack_rows(bytes, pitch, row_bytes(target, role), height, packed);
         }
     }
 
-    /// The bytes of pass attachment `a`, rows packed (if the target has it).
-    fn pass_bytes(&self, a: PassAttachment) -> Option<&[u8]> {
-        let (_, readback) = self.pass_readback.iter().find(|(b, _)| *b == a)?;
-        Some(match readback {
-            PassReadback::Copied(buffer) => buffer.mapped(),
-            PassReadback::InPlace { packed } if !packed.is_empty() => packed,
-            PassReadback::InPlace { .. } => {
+    /// The readback of `role` (`Color` or `Pass`), if the target has it.
+    fn readback(&self, role: Role) -> Option<&Readback> {
+        match role {
+            Role::Color => self.color.as_ref(),
+            Role::Pass(a) => self.pass_readback.iter().find(|(b, _)| *b == a).map(|(_, r)| r),
+            _ => None,
+        }
+    }
+
+    /// The bytes of `role`'s final values (`Color` or `Pass`), rows packed, if the target has
+    /// them.
+    fn output_bytes(&self, role: Role) -> Option<&[u8]> {
+        Some(match self.readback(role)? {
+            Readback::Copied(buffer) => buffer.mapped(),
+            Readback::InPlace { packed } if !packed.is_empty() => packed,
+            Readback::InPlace { .. } => {
                 let target = self.target.as_ref().expect("a slot reading in place has its target");
-                let (bytes, _) = target.output(Role::Pass(a)).mapped_rows();
-                let size = target.desc.width as usize * target.desc.height as usize;
-                &bytes[..size * a.bytes_per_pixel() as usize]
+                let (bytes, _) = target.output(role).mapped_rows();
+                &bytes[..row_bytes(target, role) * target.desc.height as usize]
             }
         })
+    }
+
+    /// The colour's bytes, rows packed, writable.
+    fn color_bytes_mut(&mut self) -> &mut [u8] {
+        match self.color.as_mut().expect("a rendered frame has colour") {
+            Readback::Copied(buffer) => buffer.mapped_mut(),
+            Readback::InPlace { packed } if !packed.is_empty() => packed,
+            Readback::InPlace { .. } => {
+                let target = self.target.as_mut().expect("a slot reading in place has its target");
+                let size = row_bytes(target, Role::Color) * target.desc.height as usize;
+                &mut target.output_mut(Role::Color).mapped_rows_mut().0[..size]
+            }
+        }
     }
 
     /// Writes `view` into the view buffer (grown if needed) and points the set at it.
@@ -202,6 +240,15 @@ impl FrameSlot {
         }
         Ok(())
     }
+}
+
+/// The bytes of one row of `role`'s final values (`Color` or `Pass`).
+fn row_bytes(target: &RenderTarget, role: Role) -> usize {
+    let bytes_per_pixel = match role {
+        Role::Pass(a) | Role::PassSingle(a) => a.bytes_per_pixel(),
+        _ => target.desc.pass.color_format.bytes_per_pixel(),
+    };
+    target.desc.width as usize * bytes_per_pixel as usize
 }
 
 /// Fills `packed` with the `height` rows of `row` bytes that lie `pitch` bytes apart in
@@ -251,8 +298,7 @@ impl SubmittedFrame {
         if let (Ok(()), Some(shape)) = (&waited, slot.shape) {
             slot.pack_in_place();
             if shape.straight_alpha {
-                let color = slot.color.as_mut().expect("a rendered frame has colour");
-                shape.format.unpremultiply(color.mapped_mut());
+                shape.format.unpremultiply(slot.color_bytes_mut());
             }
         }
         let rendered =
@@ -282,11 +328,16 @@ impl RenderedFrame {
         (s.width, s.height)
     }
 
-    /// The colour pixels, read in place from the readback buffer.
+    /// The colour pixels, read in place from the readback buffer or the colour image.
     pub fn color(&self) -> PixelView<'_> {
         let shape = self.shape();
-        let buffer = self.slot.as_ref().and_then(|s| s.color.as_ref()).expect("a rendered frame has colour");
-        PixelView::new(shape.width, shape.height, shape.format.pixel_format(), buffer.mapped())
+        let bytes = self.slot.as_ref().and_then(|s| s.output_bytes(Role::Color));
+        PixelView::new(
+            shape.width,
+            shape.height,
+            shape.format.pixel_format(),
+            bytes.expect("a rendered frame has colour"),
+        )
     }
 
     /// The D32 depth values, row-major, row 0 at the top (when they were asked for).
@@ -301,8 +352,9 @@ impl RenderedFrame {
     fn attachments(&self) -> Attachments<'_> {
         let shape = self.shape();
         let slot = self.slot.as_ref().expect("a rendered frame has its slot");
-        let floats = |a: PassAttachment| slot.pass_bytes(a).map(bytemuck::cast_slice::<u8, f32>);
-        let words = |a: PassAttachment| slot.pass_bytes(a).map(bytemuck::cast_slice::<u8, u32>);
+        let floats =
+            |a: PassAttachment| slot.output_bytes(Role::Pass(a)).map(bytemuck::cast_slice::<u8, f32>);
+        let words = |a: PassAttachment| slot.output_bytes(Role::Pass(a)).map(bytemuck::cast_slice::<u8, u32>);
         let depth = slot
             .depth
             .as_ref()

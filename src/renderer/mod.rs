@@ -47,7 +47,7 @@ use crate::vulkan::upload::UploadPath;
 pub use frames::{RenderedFrame, SubmittedFrame};
 pub use scene::GpuScene;
 
-use frames::{FrameShape, FrameSlot, PassReadback, SlotPool};
+use frames::{FrameShape, FrameSlot, Readback, SlotPool};
 use pipelines::{Bound, Pipelines};
 
 /// How to open the renderer.
@@ -68,6 +68,10 @@ pub struct RendererDesc {
     /// CPU write them in place ([`crate::vulkan::memory::writes_in_place`]): the path of a
     /// discrete GPU without resizable BAR, for testing it anywhere.
     pub staged_uploads: bool,
+    /// Copy the colour and pass images into readback buffers even where the host could read
+    /// them in place ([`AdapterInfo::reads_color_in_place`]): a discrete GPU's path, for
+    /// testing it anywhere.
+    pub copied_readback: bool,
 }
 
 impl RendererDesc {
@@ -82,6 +86,7 @@ impl RendererDesc {
             pipeline_cache: CacheLocation::UserCache,
             loader: var("VKSHADE_VULKAN_LOADER").map(PathBuf::from),
             staged_uploads: false,
+            copied_readback: false,
         }
     }
 }
@@ -94,6 +99,7 @@ pub struct Renderer {
     pipelines: Pipelines,
     device: Arc<Device>,
     staged_uploads: bool,
+    copied_readback: bool,
 }
 
 impl Renderer {
@@ -113,6 +119,7 @@ impl Renderer {
             pipelines: Pipelines::new(&device, &desc.pipeline_cache)?,
             device,
             staged_uploads: desc.staged_uploads,
+            copied_readback: desc.copied_readback,
         })
     }
 
@@ -233,7 +240,7 @@ impl Renderer {
         capabilities::check_image(&self.device.info, image, format)?;
         let view = ViewData::new(scene, &gpu.geometry.keys, format);
         let samples = image.samples;
-        let desc = pipeline_desc(&self.device.info, scene, options, program);
+        let desc = self.pipeline_desc(scene, options, program);
         debug_assert_eq!(desc.constants, view.constants);
         let pass = desc.pass;
         let target = TargetDesc { width: image.width, height: image.height, pass };
@@ -268,7 +275,7 @@ impl Renderer {
     /// that the first frame does not pay for compiling them.
     pub fn warm(&mut self, scene: &Scene, options: &RenderOptions) -> Result<()> {
         let program = Program::Shaded(scene.shading.interpolation);
-        let desc = pipeline_desc(&self.device.info, scene, options, program);
+        let desc = self.pipeline_desc(scene, options, program);
         self.pipelines.get(&self.device, &desc).map(drop)
     }
 
@@ -302,6 +309,8 @@ impl Renderer {
         let (geometry, white) = (&gpu.geometry.buffers, &gpu.geometry.white);
         let (rt, descriptors) = (slot.target.as_ref().expect("fitted"), &slot.descriptors);
         let (color, depth) = (slot.color.as_ref().expect("fitted"), slot.depth.as_ref());
+        let mut readbacks = std::iter::once(color).chain(slot.pass_readback.iter().map(|(_, r)| r));
+        let any_in_place = readbacks.any(|r| matches!(r, Readback::InPlace { .. }));
         let pass_readback = &slot.pass_readback;
         slot.commands.record(|encoder| {
             encoder.render_pass(pass, rt, clear, |p| {
@@ -353,13 +362,15 @@ impl Renderer {
             });
             let bytes_per_pixel = desc.pass.color_format.bytes_per_pixel();
             let color_aspect = ash::vk::ImageAspectFlags::COLOR;
-            encoder.read_back(rt.output(Role::Color), color, color_aspect, bytes_per_pixel);
+            if let Readback::Copied(buffer) = color {
+                encoder.read_back(rt.output(Role::Color), buffer, color_aspect, bytes_per_pixel);
+            }
             for (a, readback) in pass_readback {
-                if let PassReadback::Copied(buffer) = readback {
+                if let Readback::Copied(buffer) = readback {
                     encoder.read_back(rt.output(Role::Pass(*a)), buffer, color_aspect, a.bytes_per_pixel());
                 }
             }
-            if target.pass.passes_in_place && !pass_readback.is_empty() {
+            if any_in_place {
                 encoder.attachments_to_host();
             }
             if let Some(depth) = depth.filter(|_| desc.pass.keep_depth) {
@@ -372,29 +383,33 @@ impl Renderer {
             }
         })
     }
-}
 
-/// The pipeline that draws `scene` into `options` with `program` on `device`.
-fn pipeline_desc(
-    device: &AdapterInfo,
-    scene: &Scene,
-    options: &RenderOptions,
-    program: Program,
-) -> PipelineDesc {
-    let image = &scene.image;
-    let format = ColorFormat::new(options.format, image.color);
-    // The unlit baseline draws colour only.
-    let groups = match program {
-        Program::Shaded(_) => PassGroups::for_passes(options.passes),
-        Program::Unlit => PassGroups::NONE,
-    };
-    let keep_depth = image.samples == 1 && (options.read_depth || groups.coverage_from_depth());
-    let passes_in_place =
-        groups != PassGroups::NONE && device.reads_passes_in_place(image.width, image.height);
-    let pass =
-        RenderPassDesc { color_format: format, samples: image.samples, keep_depth, groups, passes_in_place };
-    let constants = crate::view::shader_constants(scene, format.clamps());
-    PipelineDesc { program, cull: scene.shading.cull, constants, pass }
+    /// The pipeline that draws `scene` into `options` with `program`.
+    fn pipeline_desc(&self, scene: &Scene, options: &RenderOptions, program: Program) -> PipelineDesc {
+        let device = &self.device.info;
+        let in_place = !self.copied_readback;
+        let image = &scene.image;
+        let format = ColorFormat::new(options.format, image.color);
+        // The unlit baseline draws colour only.
+        let groups = match program {
+            Program::Shaded(_) => PassGroups::for_passes(options.passes),
+            Program::Unlit => PassGroups::NONE,
+        };
+        let keep_depth = image.samples == 1 && (options.read_depth || groups.coverage_from_depth());
+        let passes_in_place =
+            in_place && groups != PassGroups::NONE && device.reads_passes_in_place(image.width, image.height);
+        let color_in_place = in_place && device.reads_color_in_place(image.width, image.height);
+        let pass = RenderPassDesc {
+            color_format: format,
+            samples: image.samples,
+            keep_depth,
+            groups,
+            passes_in_place,
+            color_in_place,
+        };
+        let constants = crate::view::shader_constants(scene, format.clamps());
+        PipelineDesc { program, cull: scene.shading.cull, constants, pass }
+    }
 }
 
 impl Drop for Renderer {

@@ -56,6 +56,9 @@ pub struct AdapterInfo {
     /// (`R32G32B32A32_SFLOAT` and `_UINT`), or `None` where linear images of them cannot be
     /// drawn into: the bound on reading pass images in place ([`Self::reads_passes_in_place`]).
     pub linear_pass_extent: Option<(u32, u32)>,
+    /// The same for every colour format (`R8G8B8A8_SRGB`, `_UNORM`, `R32G32B32A32_SFLOAT`):
+    /// the bound on reading the colour image in place ([`Self::reads_color_in_place`]).
+    pub linear_color_extent: Option<(u32, u32)>,
     /// Where vkshade draws meshes from their own memory (`VK_EXT_external_memory_host`): a
     /// CPU device, whose device memory is host memory, with the extension; the value is its
     /// `minImportedHostPointerAlignment`. `None` elsewhere: a GPU reads imported host memory
@@ -117,7 +120,8 @@ impl AdapterInfo {
             max_storage_buffer_range: limits.max_storage_buffer_range,
             device_local_bytes,
             graphics_queue_family,
-            linear_pass_extent: linear_pass_extent(instance, raw),
+            linear_pass_extent: linear_extent(instance, raw, &PASS_FORMATS),
+            linear_color_extent: linear_extent(instance, raw, &COLOR_FORMATS),
             host_import_alignment: host_import_alignment(instance, raw, props.device_type),
             raw,
         }
@@ -150,9 +154,21 @@ impl AdapterInfo {
     /// and integrated devices that can draw into such images (one memory for both, so drawing
     /// there costs nothing and the copy is saved; a discrete GPU would draw over its bus).
     pub fn reads_passes_in_place(&self, width: u32, height: u32) -> bool {
+        self.draws_linear_images(self.linear_pass_extent, width, height)
+    }
+
+    /// Whether the single-sample colour image of a `width` x `height` frame is read in place,
+    /// as [`Self::reads_passes_in_place`] says of the pass images.
+    pub fn reads_color_in_place(&self, width: u32, height: u32) -> bool {
+        self.draws_linear_images(self.linear_color_extent, width, height)
+    }
+
+    /// Whether this is a CPU or integrated device that draws linear images of `extent` or
+    /// smaller, and `width` x `height` is.
+    fn draws_linear_images(&self, extent: Option<(u32, u32)>, width: u32, height: u32) -> bool {
         let unified =
             matches!(self.device_type, vk::PhysicalDeviceType::CPU | vk::PhysicalDeviceType::INTEGRATED_GPU);
-        unified && self.linear_pass_extent.is_some_and(|(w, h)| width <= w && height <= h)
+        unified && extent.is_some_and(|(w, h)| width <= w && height <= h)
     }
 
     /// The largest image side this device renders.
@@ -218,12 +234,20 @@ fn host_import_alignment(
     alignment.is_power_of_two().then_some(alignment)
 }
 
-/// The extent bound of [`AdapterInfo::linear_pass_extent`]: the pass formats' linear tiling
-/// must offer `COLOR_ATTACHMENT`, and a linear 2D image with only that usage must be allowed.
-fn linear_pass_extent(instance: &Instance, raw: vk::PhysicalDevice) -> Option<(u32, u32)> {
-    let formats = [vk::Format::R32G32B32A32_SFLOAT, vk::Format::R32G32B32A32_UINT];
+/// The pass attachments' formats ([`super::conv::map_pass_format`]).
+const PASS_FORMATS: [vk::Format; 2] = [vk::Format::R32G32B32A32_SFLOAT, vk::Format::R32G32B32A32_UINT];
+
+/// The colour attachment's formats ([`super::conv::map_color_format`]).
+const COLOR_FORMATS: [vk::Format; 3] =
+    [vk::Format::R8G8B8A8_SRGB, vk::Format::R8G8B8A8_UNORM, vk::Format::R32G32B32A32_SFLOAT];
+
+/// The largest linear, single-sample colour attachment every one of `formats` allows (the
+/// bound of [`AdapterInfo::linear_pass_extent`] and `linear_color_extent`): each format's
+/// linear tiling must offer `COLOR_ATTACHMENT`, and a linear 2D image with only that usage
+/// must be allowed.
+fn linear_extent(instance: &Instance, raw: vk::PhysicalDevice, formats: &[vk::Format]) -> Option<(u32, u32)> {
     let mut extent = (u32::MAX, u32::MAX);
-    for format in formats {
+    for &format in formats {
         // SAFETY: `raw` comes from this instance's enumeration.
         let features = unsafe { instance.raw.get_physical_device_format_properties(raw, format) };
         if !features.linear_tiling_features.contains(vk::FormatFeatureFlags::COLOR_ATTACHMENT) {

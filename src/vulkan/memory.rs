@@ -300,7 +300,7 @@ pub struct ImageDesc<'a> {
     /// The aspect its view covers: colour or depth.
     pub aspect: vk::ImageAspectFlags,
     /// Linear tiling in host-visible memory, so that the host reads it in place (single-sample
-    /// colour images in `GENERAL` layout only); else optimal tiling in device-local memory.
+    /// colour attachments in `GENERAL` layout only); else optimal tiling in device-local memory.
     pub host_read: bool,
 }
 
@@ -401,6 +401,16 @@ impl Image {
         let memory = slice.expect("host_read images are mapped");
         let (offset, size) = (layout.offset as usize, layout.size as usize);
         (&memory[offset..offset + size], layout.row_pitch as usize)
+    }
+
+    /// [`Self::mapped_rows`], writable: the host may change the texels of a completed frame
+    /// before it reads them (the next frame's render pass overwrites them).
+    pub fn mapped_rows_mut(&mut self) -> (&mut [u8], usize) {
+        let layout = self.host_layout.expect("only host_read images are read in place");
+        let slice = self.allocation.as_mut().and_then(Allocation::mapped_slice_mut);
+        let memory = slice.expect("host_read images are mapped");
+        let (offset, size) = (layout.offset as usize, layout.size as usize);
+        (&mut memory[offset..offset + size], layout.row_pitch as usize)
     }
 }
 

@@ -2,8 +2,8 @@
 //! ([`crate::attachments::PassGroups`]); 1 sample, or 4 samples resolved into single-sample
 //! images. With 4 samples and the geometry attachments a second subpass picks one sample of
 //! each (`glsl/pick.frag`), since labels and positions must not be averaged. Whatever is copied
-//! out ends in `TRANSFER_SRC_OPTIMAL`; single-sample pass images read in place by the host
-//! ([`RenderPassDesc::passes_in_place`]) end in `GENERAL`.
+//! out ends in `TRANSFER_SRC_OPTIMAL`; single-sample colour and pass images read in place by
+//! the host ([`RenderPassDesc::read_in_place`]) end in `GENERAL`.
 
 use std::sync::Arc;
 
@@ -32,6 +32,8 @@ pub struct RenderPassDesc {
     /// The single-sample pass images are linear and host-visible, and the host reads them in
     /// place ([`Self::read_in_place`]); else they are copied into readback buffers.
     pub passes_in_place: bool,
+    /// The same for the single-sample colour image.
+    pub color_in_place: bool,
 }
 
 /// The part an attachment plays, in the order of the render pass's (and framebuffer's)
@@ -92,14 +94,16 @@ impl RenderPassDesc {
         }
     }
 
-    /// Whether `role`'s image holds final pass values that the host reads in place.
+    /// Whether `role`'s image holds final colour or pass values that the host reads in place.
     pub fn read_in_place(&self, role: Role) -> bool {
-        let output = match role {
-            Role::Pass(_) => !self.multisampled(),
-            Role::PassSingle(_) => true,
-            _ => false,
-        };
-        output && self.passes_in_place
+        let single = !self.multisampled();
+        match role {
+            Role::Color => single && self.color_in_place,
+            Role::ColorResolve => self.color_in_place,
+            Role::Pass(_) => single && self.passes_in_place,
+            Role::PassSingle(_) => self.passes_in_place,
+            Role::Depth => false,
+        }
     }
 
     /// The Vulkan format and sample count of `role`'s image.

@@ -38,7 +38,7 @@ pub struct RenderTarget {
 /// How `role`'s image is used besides as an attachment.
 fn usage(desc: &RenderPassDesc, role: Role) -> vk::ImageUsageFlags {
     if desc.read_in_place(role) {
-        // What `AdapterInfo::linear_pass_extent` checked.
+        // What `AdapterInfo::linear_pass_extent` and `linear_color_extent` checked.
         return vk::ImageUsageFlags::empty();
     }
     let ms = desc.multisampled();
@@ -124,6 +124,12 @@ impl RenderTarget {
     /// The single-sample image that holds the final values of `role` (`Color` or `Pass`).
     pub(crate) fn output(&self, role: Role) -> &Image {
         self.image(self.desc.pass.output(role))
+    }
+
+    /// [`Self::output`], writable.
+    pub(crate) fn output_mut(&mut self, role: Role) -> &mut Image {
+        let role = self.desc.pass.output(role);
+        &mut self.images.iter_mut().find(|(r, _)| *r == role).expect("an attachment of the render pass").1
     }
 }
 

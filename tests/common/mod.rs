@@ -26,6 +26,7 @@ pub fn renderer_desc() -> RendererDesc {
         pipeline_cache: CacheLocation::Off,
         loader: None,
         staged_uploads: false,
+        copied_readback: false,
     }
 }
 

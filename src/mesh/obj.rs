@@ -72,7 +72,7 @@ fn load_with(path: &Path, options: &super::LoadOptions) -> Result<LoadedObj, Inp
     let in_file = |e: InputError| e.in_file(path);
     let bytes = super::read_file(path)?;
     // A leading byte-order mark is not part of the first line.
-    let text = String::from_utf8_lossy(bytes.strip_prefix("\u{feff}".as_bytes()).unwrap_or(&bytes));
+    let text = super::text(bytes.strip_prefix("\u{feff}".as_bytes()).unwrap_or(&bytes));
     if let Some(loaded) = super::obj_fast::load(path, &text, options)? {
         return Ok(LoadedObj { mesh: loaded.mesh, warnings: loaded.warnings });
     }

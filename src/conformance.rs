@@ -228,6 +228,7 @@ mod tests {
             linear_pass_extent: None,
             linear_color_extent: None,
             host_import_alignment: Some(4096),
+            timestamp_valid_bits: 64,
             raw: vk::PhysicalDevice::null(),
         }
     }

@@ -200,6 +200,55 @@ pub fn draws(scene: &Scene, geometries: &Geometries) -> Vec<Draw> {
     draws
 }
 
+/// The fewest triangles in a part of a frame drawn in parts
+/// ([`crate::vulkan::adapter::AdapterInfo::draws_in_parts`]): below this, handing a part to
+/// the rasterizer early gains less than the part costs.
+pub const MIN_PART_TRIANGLES: u32 = 16384;
+/// The most parts a frame is drawn in (bunny, 69 k triangles at 1920x1080 on 2 cores: one
+/// part 134.7 ms median, four 129.6 ms; two and eight as four within noise).
+pub const MAX_PARTS: u32 = 4;
+
+/// How many parts a frame of `triangles` is drawn in, where a device draws in parts.
+pub fn parts_for(triangles: u64) -> u32 {
+    (triangles / u64::from(MIN_PART_TRIANGLES)).clamp(1, u64::from(MAX_PARTS)) as u32
+}
+
+/// A range of one draw's indices (or faceted vertices): `count` from `first` of `draws[draw]`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Piece {
+    pub draw: usize,
+    pub first: u32,
+    pub count: u32,
+    /// A part of the frame ends after this piece (never after the last).
+    pub ends_part: bool,
+}
+
+/// `draws` in order, cut into `parts` runs of equal triangle counts (the last may be
+/// shorter): a draw is cut where a run ends inside it, always between triangles.
+pub fn pieces(draws: &[Draw], parts: u32) -> Vec<Piece> {
+    let total: u64 = draws.iter().map(|d| u64::from(d.count / 3)).sum();
+    // At most `parts` runs of `per`: `total <= per * parts`.
+    let per = total.div_ceil(u64::from(parts.max(1))).max(1);
+    let (mut pieces, mut in_part) = (Vec::new(), 0);
+    for (index, d) in draws.iter().enumerate() {
+        let mut at = 0;
+        while at < d.count {
+            let count = ((per - in_part) * 3).min(u64::from(d.count - at)) as u32;
+            in_part += u64::from(count / 3);
+            let ends_part = in_part == per;
+            if ends_part {
+                in_part = 0;
+            }
+            pieces.push(Piece { draw: index, first: d.first + at, count, ends_part });
+            at += count;
+        }
+    }
+    if let Some(last) = pieces.last_mut() {
+        last.ends_part = false; // the frame's end hands over the last part
+    }
+    pieces
+}
+
 /// Everything of a scene drawn in one mode: its geometry and draws (the CPU reference's input).
 #[derive(Debug, Clone)]
 pub struct DrawList {
@@ -373,6 +422,46 @@ mod tests {
         }
         assert_eq!(built.colors, vec![WHITE; mesh.positions.len()]);
         assert_eq!(built.faceted_colors.len(), mesh.indices.len());
+    }
+
+    #[test]
+    fn pieces_cut_the_draws_into_equal_parts_between_triangles() {
+        let push = ObjectPush::new(glam::Mat4::IDENTITY, glam::Mat3::IDENTITY, 0, 0, 1, VertexColorUse::None);
+        let draw = |first: u32, triangles: u32| Draw { geometry: 0, first, count: 3 * triangles, push };
+        let draws = [draw(0, 5), draw(30, 2), draw(60, 7)]; // 14 triangles
+        for parts in 1..=16 {
+            let pieces = pieces(&draws, parts);
+            // Every index of every draw once, in order.
+            let mut expected =
+                draws.iter().enumerate().flat_map(|(i, d)| (d.first..d.first + d.count).map(move |k| (i, k)));
+            for p in &pieces {
+                assert_eq!(p.count % 3, 0, "{parts} parts: {p:?} cuts a triangle");
+                assert!(p.count > 0);
+                for k in p.first..p.first + p.count {
+                    assert_eq!(expected.next(), Some((p.draw, k)), "{parts} parts");
+                }
+            }
+            assert_eq!(expected.next(), None, "{parts} parts: every index drawn");
+            // Runs of ceil(14 / parts) triangles, one fewer hand-over than runs.
+            let per = 14u32.div_ceil(parts);
+            let mut run = 0;
+            let mut ends = 0;
+            for p in &pieces {
+                run += p.count / 3;
+                if p.ends_part {
+                    assert_eq!(run, per, "{parts} parts");
+                    (run, ends) = (0, ends + 1);
+                }
+            }
+            assert_eq!(ends, 14u32.div_ceil(per) - 1, "{parts} parts");
+            assert!(ends < parts.max(1));
+            assert!(!pieces.last().unwrap().ends_part);
+        }
+        assert_eq!(pieces(&draws, 1).len(), 3, "one part: the draws whole");
+        assert!(pieces(&[], 4).is_empty());
+        assert_eq!(parts_for(0), 1);
+        assert_eq!(parts_for(69_451), 4);
+        assert_eq!(parts_for(40_000), 2);
     }
 
     #[test]

@@ -117,6 +117,15 @@ fn meshes() {
     }
     let text = "[image]\nwidth = 160\nheight = 120\ncolor = \"linear\"\n[[objects]]\nmesh = \"fandisk.obj\"\ncrease_angle = 30\n";
     cells.push(cell("fandisk-crease30", toml_scene(text)));
+    // 208 k triangles in three draws of two geometries (one mirrored), overlapping in depth:
+    // lavapipe draws them in four parts, cut inside the draws (AdapterInfo::draws_in_parts).
+    let bunnies = "[image]\nwidth = 160\nheight = 120\ncolor = \"linear\"\n\
+        [materials.gold]\npreset = \"metal\"\ncolor = [1.0, 0.76, 0.33]\n\
+        [materials.red]\npreset = \"plastic\"\ncolor = [0.85, 0.12, 0.1]\n\
+        [[objects]]\nmesh = \"stanford-bunny.obj\"\nmaterial = \"gold\"\ntranslate = [-0.06, 0, 0]\n\
+        [[objects]]\nmesh = \"stanford-bunny.obj\"\nmaterial = \"red\"\nscale = [-1, 1, 1]\ntranslate = [0, 0, -0.04]\n\
+        [[objects]]\nmesh = \"stanford-bunny.obj\"\ntranslate = [0.06, 0, 0.02]\n";
+    cells.push(cell("bunnies-drawn-in-parts", toml_scene(bunnies)));
     run("meshes", cells);
 }
 

@@ -133,6 +133,8 @@ fn each_mode_uploads_what_it_reads_in_place_or_staged_with_the_same_bytes() {
             let imports = r.adapter().host_import_alignment.is_some() && !staged;
             let lavapipe_imports = r.adapter().host_import_alignment.is_some() || !r.adapter().is_lavapipe();
             assert!(lavapipe_imports, "lavapipe (22.3 and later) has VK_EXT_external_memory_host");
+            let lavapipe_in_parts = r.adapter().draws_in_parts() || !r.adapter().is_lavapipe();
+            assert!(lavapipe_in_parts, "lavapipe writes timestamps: its frames are drawn in parts");
             let faceted = r.prepare(&in_mode(Faceted)).unwrap();
             assert_eq!(faceted.in_place_bytes(), 0, "faceted vertices are made, not a mesh's own");
             assert!(faceted.has_faceted() && !faceted.has_smooth(), "faceted uploads only its own vertices");

@@ -36,8 +36,8 @@ pub(super) fn load_library(obj: &Path, line: Option<usize>, mtllib: &str) -> Res
             }
         };
         let mut warnings = Vec::new();
-        let materials = parse_mtl_checked(&super::text(&bytes), &mut warnings)
-            .map_err(|e| e.in_file(&mtl_path))?;
+        let materials =
+            parse_mtl_checked(&super::text(&bytes), &mut warnings).map_err(|e| e.in_file(&mtl_path))?;
         library.warnings.extend(warnings.into_iter().map(|(line, m)| warning(&mtl_path, Some(line), m)));
         let offset = library.materials.len();
         library.names.extend(materials.iter().enumerate().map(|(i, m)| (m.name.clone(), i + offset)));

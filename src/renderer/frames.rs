@@ -1,6 +1,6 @@
 //! The frame lifetime: a frame slot holds what one frame in flight needs — its command buffer
-//! and fence, the render target, the readback buffers, and the view buffer with the descriptor
-//! set pointing into it. The renderer keeps a pool of idle slots. Submitting takes one (or
+//! and fence, the render target, the readback buffers, the view buffer with the descriptor
+//! set pointing into it, and the timestamps between the parts of its draws. The renderer keeps a pool of idle slots. Submitting takes one (or
 //! makes one), records and submits, and hands it out as a [`SubmittedFrame`]; waiting turns
 //! that into a [`RenderedFrame`], whose pixels are read straight from the mapped readback
 //! memory (no copy) — or, where the device allows it, from the target's linear colour and
@@ -16,6 +16,7 @@ use ash::vk;
 
 use super::scene::SceneGeometry;
 use crate::attachments::{ColorFormat, DEPTH_BYTES, PassAttachment};
+use crate::draw::MAX_PARTS;
 use crate::error::{Error, Result};
 use crate::frame::{Frame, PixelView};
 use crate::passes::{Attachments, Pass, PassImage, Passes, Viewpoint, all_present};
@@ -25,6 +26,7 @@ use crate::vulkan::descriptors::{ViewDescriptors, ViewRegions};
 use crate::vulkan::device::Device;
 use crate::vulkan::memory::{Buffer, BufferDesc, MemoryUse};
 use crate::vulkan::pipeline::PipelineLayout;
+use crate::vulkan::query::TimestampQueries;
 use crate::vulkan::render_pass::{RenderPass, Role};
 use crate::vulkan::target::{RenderTarget, TargetDesc};
 
@@ -90,6 +92,8 @@ pub(crate) struct FrameSlot {
     /// Where each pass attachment of the target is read, in location order.
     pub(crate) pass_readback: Vec<(PassAttachment, Readback)>,
     pub(crate) target: Option<RenderTarget>,
+    /// Where the device draws a frame in parts, the timestamps written between them.
+    pub(crate) part_ends: Option<TimestampQueries>,
     pub(crate) commands: CommandBuffer,
     pub(crate) shape: Option<FrameShape>,
 }
@@ -105,6 +109,10 @@ impl FrameSlot {
             depth: None,
             pass_readback: Vec::new(),
             target: None,
+            part_ends: match device.info.draws_in_parts() {
+                true => Some(TimestampQueries::new(device, "frame part ends", MAX_PARTS - 1)?),
+                false => None,
+            },
             commands: CommandBuffer::new(device, "frame commands")?,
             shape: None,
         }))

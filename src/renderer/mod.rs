@@ -23,6 +23,7 @@ use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
 
 use crate::attachments::{ColorFormat, DEPTH_CLEAR, PassGroups};
+use crate::draw;
 use crate::error::{Error, Result};
 use crate::frame::{Frame, PixelFormat, RenderOptions};
 use crate::gpu_types::FacetedVertex;
@@ -312,11 +313,19 @@ impl Renderer {
         let mut readbacks = std::iter::once(color).chain(slot.pass_readback.iter().map(|(_, r)| r));
         let any_in_place = readbacks.any(|r| matches!(r, Readback::InPlace { .. }));
         let pass_readback = &slot.pass_readback;
+        let part_ends = slot.part_ends.as_ref();
+        let triangles = view.draws.iter().map(|d| u64::from(d.count / 3)).sum();
+        let parts = part_ends.map_or(1, |_| draw::parts_for(triangles));
+        let pieces = draw::pieces(&view.draws, parts);
         slot.commands.record(|encoder| {
+            if let Some(queries) = part_ends.filter(|_| parts > 1) {
+                encoder.reset_queries(queries);
+            }
             encoder.render_pass(pass, rt, clear, |p| {
                 p.bind_pipeline(pipeline, layout);
-                let (mut bound, mut row) = (None, None);
-                for draw in &view.draws {
+                let (mut bound, mut row, mut pushed, mut ended) = (None, None, None, 0);
+                for piece in &pieces {
+                    let draw = &view.draws[piece.draw];
                     let g = &geometry[draw.geometry];
                     if bound != Some(draw.geometry) {
                         let vertex_colors = if faceted {
@@ -345,11 +354,18 @@ impl Renderer {
                         p.bind_view(layout, descriptors, draw.push.material);
                         row = Some(draw.push.material);
                     }
-                    p.push_constants(layout, &draw.push);
+                    if pushed != Some(piece.draw) {
+                        p.push_constants(layout, &draw.push);
+                        pushed = Some(piece.draw);
+                    }
                     if faceted {
-                        p.draw(draw.first, draw.count);
+                        p.draw(piece.first, piece.count);
                     } else {
-                        p.draw_indexed(draw.first, draw.count);
+                        p.draw_indexed(piece.first, piece.count);
+                    }
+                    if let (true, Some(queries)) = (piece.ends_part, part_ends) {
+                        p.write_timestamp(queries, ended);
+                        ended += 1;
                     }
                 }
                 if let Some((pipeline, layout)) = pick {

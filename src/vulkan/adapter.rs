@@ -64,6 +64,8 @@ pub struct AdapterInfo {
     /// `minImportedHostPointerAlignment`. `None` elsewhere: a GPU reads imported host memory
     /// across the bus on every draw, so meshes are uploaded there.
     pub host_import_alignment: Option<u64>,
+    /// `timestampValidBits` of the graphics queue family: 0 where it writes no timestamps.
+    pub timestamp_valid_bits: u32,
     pub(crate) raw: vk::PhysicalDevice,
 }
 
@@ -100,6 +102,8 @@ impl AdapterInfo {
             .unwrap_or(0);
         let graphics_queue_family =
             families.iter().position(|f| f.queue_flags.contains(vk::QueueFlags::GRAPHICS)).map(|i| i as u32);
+        let timestamp_valid_bits =
+            graphics_queue_family.map_or(0, |i| families[i as usize].timestamp_valid_bits);
         AdapterInfo {
             index,
             name: props.device_name_as_c_str().map_or("?".into(), |n| n.to_string_lossy().into_owned()),
@@ -123,6 +127,7 @@ impl AdapterInfo {
             linear_pass_extent: linear_extent(instance, raw, &PASS_FORMATS),
             linear_color_extent: linear_extent(instance, raw, &COLOR_FORMATS),
             host_import_alignment: host_import_alignment(instance, raw, props.device_type),
+            timestamp_valid_bits,
             raw,
         }
     }
@@ -141,6 +146,16 @@ impl AdapterInfo {
     pub fn is_lavapipe(&self) -> bool {
         self.driver_id == vk::DriverId::MESA_LLVMPIPE
             || (self.driver_id == vk::DriverId::default() && self.name.starts_with("llvmpipe"))
+    }
+
+    /// Whether a frame's draws are recorded in parts with a timestamp written between them
+    /// ([`crate::vulkan::query::TimestampQueries`]): on lavapipe, where writing a timestamp at
+    /// any stage but the top of the pipe flushes what was binned so far to the rasterizer
+    /// threads (`handle_write_timestamp2` in `lvp_execute.c`, 22.3 and later), which then
+    /// rasterize it while the queue thread shades and bins the next part. Elsewhere a frame
+    /// is drawn in one part.
+    pub fn draws_in_parts(&self) -> bool {
+        self.is_lavapipe() && self.timestamp_valid_bits > 0
     }
 
     /// Whether `samples` per pixel work for both colour and depth.

@@ -15,6 +15,7 @@ use super::descriptors::ViewDescriptors;
 use super::memory::{Buffer, Image};
 use super::pick::{PickInputs, PickPipeline};
 use super::pipeline::{Pipeline, PipelineLayout};
+use super::query::TimestampQueries;
 use super::render_pass::{PassClear, RenderPass, Role};
 use super::target::RenderTarget;
 use crate::gpu_types::{MaterialRowBlock, VertexColor};
@@ -37,6 +38,12 @@ pub struct Encoder<'a> {
 impl<'a> Encoder<'a> {
     pub(super) fn new(device: &'a ash::Device, cmd: vk::CommandBuffer) -> Self {
         Encoder { device, cmd }
+    }
+
+    /// Resets every query of `queries` (outside a render pass, before they are written).
+    pub fn reset_queries(&mut self, queries: &TimestampQueries) {
+        // SAFETY: recording outside a render pass; the range is the whole pool.
+        unsafe { self.device.cmd_reset_query_pool(self.cmd, queries.raw, 0, queries.count) };
     }
 
     /// Records the render pass `pass` into all of `target`: clears, sets the viewport and scissor
@@ -330,6 +337,22 @@ impl PassEncoder<'_> {
         assert!(end <= self.vertices.min(self.colors), "draw within the vertex buffers");
         // SAFETY: recording inside the pass with a pipeline bound; the range is in bounds.
         unsafe { self.device.cmd_draw(self.cmd, count, 1, first, 0) };
+    }
+
+    /// Writes a timestamp into query `query` of `queries` once the commands before it have
+    /// completed (reset since its last write: [`Encoder::reset_queries`]).
+    pub fn write_timestamp(&mut self, queries: &TimestampQueries, query: u32) {
+        assert!(query < queries.count, "query {query} of a pool of {}", queries.count);
+        // SAFETY: recording; the query is in the pool (asserted). One not reset since its last
+        // write is a validation error, not a fault.
+        unsafe {
+            self.device.cmd_write_timestamp(
+                self.cmd,
+                vk::PipelineStageFlags::BOTTOM_OF_PIPE,
+                queries.raw,
+                query,
+            )
+        };
     }
 
     /// Draws `count` indices of the bound index buffer from `first`.

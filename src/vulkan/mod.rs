@@ -6,7 +6,8 @@
 //! (offscreen images, framebuffer) → [`shader`], [`pipeline`], [`pick`] (the subpass that picks
 //! one sample of the labels), [`pipeline_cache`] →
 //! [`descriptors`] → [`commands`] (record, submit, wait) with [`encoder`] (the safe recording
-//! of draws, copies and barriers, readback included). Pure translations live in [`conv`].
+//! of draws, copies and barriers, readback included) and [`query`] (the timestamps between a
+//! frame's parts). Pure translations live in [`conv`].
 //!
 //! Ownership: each wrapper destroys its handle on drop and holds an `Arc` of its parent
 //! ([`device::Device`] holds the [`instance::Instance`], everything else the device), so a
@@ -25,6 +26,7 @@ pub mod memory;
 pub mod pick;
 pub mod pipeline;
 pub mod pipeline_cache;
+pub mod query;
 pub mod render_pass;
 pub mod shader;
 pub mod target;

@@ -208,8 +208,17 @@ pub const MIN_PART_TRIANGLES: u32 = 16384;
 /// part 134.7 ms median, four 129.6 ms; two and eight as four within noise).
 pub const MAX_PARTS: u32 = 4;
 
-/// How many parts a frame of `triangles` is drawn in, where a device draws in parts.
-pub fn parts_for(triangles: u64) -> u32 {
+/// The fewest pixels of a frame drawn in parts: below, there is too little rasterizing to
+/// overlap with the binning, and the parts only cost memory (lavapipe keeps a scene of bins
+/// per part in flight: 4 M triangles at 64x64 peaked 15 MB higher in four parts, no faster).
+pub const MIN_PART_PIXELS: u64 = 512 * 512;
+
+/// How many parts a frame of `triangles` and `pixels` is drawn in, where a device draws in
+/// parts.
+pub fn parts_for(triangles: u64, pixels: u64) -> u32 {
+    if pixels < MIN_PART_PIXELS {
+        return 1;
+    }
     (triangles / u64::from(MIN_PART_TRIANGLES)).clamp(1, u64::from(MAX_PARTS)) as u32
 }
 
@@ -459,9 +468,11 @@ mod tests {
         }
         assert_eq!(pieces(&draws, 1).len(), 3, "one part: the draws whole");
         assert!(pieces(&[], 4).is_empty());
-        assert_eq!(parts_for(0), 1);
-        assert_eq!(parts_for(69_451), 4);
-        assert_eq!(parts_for(40_000), 2);
+        let full_hd = 1920 * 1080;
+        assert_eq!(parts_for(0, full_hd), 1);
+        assert_eq!(parts_for(69_451, full_hd), 4);
+        assert_eq!(parts_for(40_000, full_hd), 2);
+        assert_eq!(parts_for(4_000_000, 64 * 64), 1, "a small frame has little to rasterize");
     }
 
     #[test]

@@ -118,8 +118,9 @@ fn meshes() {
     let text = "[image]\nwidth = 160\nheight = 120\ncolor = \"linear\"\n[[objects]]\nmesh = \"fandisk.obj\"\ncrease_angle = 30\n";
     cells.push(cell("fandisk-crease30", toml_scene(text)));
     // 208 k triangles in three draws of two geometries (one mirrored), overlapping in depth:
-    // lavapipe draws them in four parts, cut inside the draws (AdapterInfo::draws_in_parts).
-    let bunnies = "[image]\nwidth = 160\nheight = 120\ncolor = \"linear\"\n\
+    // lavapipe draws them in four parts, cut inside the draws (AdapterInfo::draws_in_parts;
+    // 512x512, the fewest pixels drawn in parts: draw::MIN_PART_PIXELS).
+    let bunnies = "[image]\nwidth = 512\nheight = 512\ncolor = \"linear\"\n\
         [materials.gold]\npreset = \"metal\"\ncolor = [1.0, 0.76, 0.33]\n\
         [materials.red]\npreset = \"plastic\"\ncolor = [0.85, 0.12, 0.1]\n\
         [[objects]]\nmesh = \"stanford-bunny.obj\"\nmaterial = \"gold\"\ntranslate = [-0.06, 0, 0]\n\

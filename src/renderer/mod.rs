@@ -315,7 +315,8 @@ impl Renderer {
         let pass_readback = &slot.pass_readback;
         let part_ends = slot.part_ends.as_ref();
         let triangles = view.draws.iter().map(|d| u64::from(d.count / 3)).sum();
-        let parts = part_ends.map_or(1, |_| draw::parts_for(triangles));
+        let pixels = u64::from(target.width) * u64::from(target.height);
+        let parts = part_ends.map_or(1, |_| draw::parts_for(triangles, pixels));
         let pieces = draw::pieces(&view.draws, parts);
         slot.commands.record(|encoder| {
             if let Some(queries) = part_ends.filter(|_| parts > 1) {

@@ -1,11 +1,11 @@
 //! The frame lifetime: a frame slot holds what one frame in flight needs — its command buffer
 //! and fence, the render target, the readback buffers, the view buffer with the descriptor
-//! set pointing into it, and the timestamps between the parts of its draws. The renderer keeps a pool of idle slots. Submitting takes one (or
-//! makes one), records and submits, and hands it out as a [`SubmittedFrame`]; waiting turns
-//! that into a [`RenderedFrame`], whose pixels are read straight from the mapped readback
-//! memory (no copy) — or, where the device allows it, from the target's linear colour and
-//! pass images themselves (no copy on the GPU either); dropping it returns the slot to the
-//! pool, from any thread.
+//! set pointing into it, and the timestamps between the parts of its draws. The renderer
+//! keeps a pool of idle slots. Submitting takes one (or makes one), records and submits, and
+//! hands it out as a [`SubmittedFrame`]; waiting turns that into a [`RenderedFrame`], whose
+//! pixels are read straight from the mapped readback memory (no copy) — or, where the device
+//! allows it, from the target's linear colour and pass images themselves (no copy on the GPU
+//! either); dropping it returns the slot to the pool, from any thread.
 //!
 //! There are as many slots as frames held at once, so whoever holds them bounds the memory:
 //! the job runner keeps a fixed number in flight and a bounded queue of frames to encode.

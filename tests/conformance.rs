@@ -127,6 +127,11 @@ fn meshes() {
         [[objects]]\nmesh = \"stanford-bunny.obj\"\nmaterial = \"red\"\nscale = [-1, 1, 1]\ntranslate = [0, 0, -0.04]\n\
         [[objects]]\nmesh = \"stanford-bunny.obj\"\ntranslate = [0.06, 0, 0.02]\n";
     cells.push(cell("bunnies-drawn-in-parts", toml_scene(bunnies)));
+    // The same with 4 samples and every pass: the parts in the first subpass, then the pick.
+    let mut c = cell("bunnies-drawn-in-parts-msaa4-passes", toml_scene(bunnies));
+    c.scene.image.samples = 4;
+    c.options.passes = vkshade::passes::Passes::all();
+    cells.push(c);
     run("meshes", cells);
 }
 

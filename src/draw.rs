@@ -222,6 +222,11 @@ pub fn parts_for(triangles: u64, pixels: u64) -> u32 {
     (triangles / u64::from(MIN_PART_TRIANGLES)).clamp(1, u64::from(MAX_PARTS)) as u32
 }
 
+/// The triangles `draws` draw.
+pub fn triangles(draws: &[Draw]) -> u64 {
+    draws.iter().map(|d| u64::from(d.count / 3)).sum()
+}
+
 /// A range of one draw's indices (or faceted vertices): `count` from `first` of `draws[draw]`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Piece {
@@ -235,7 +240,7 @@ pub struct Piece {
 /// `draws` in order, cut into `parts` runs of equal triangle counts (the last may be
 /// shorter): a draw is cut where a run ends inside it, always between triangles.
 pub fn pieces(draws: &[Draw], parts: u32) -> Vec<Piece> {
-    let total: u64 = draws.iter().map(|d| u64::from(d.count / 3)).sum();
+    let total = triangles(draws);
     // At most `parts` runs of `per`: `total <= per * parts`.
     let per = total.div_ceil(u64::from(parts.max(1))).max(1);
     let (mut pieces, mut in_part) = (Vec::new(), 0);

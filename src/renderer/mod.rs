@@ -314,9 +314,8 @@ impl Renderer {
         let any_in_place = readbacks.any(|r| matches!(r, Readback::InPlace { .. }));
         let pass_readback = &slot.pass_readback;
         let part_ends = slot.part_ends.as_ref();
-        let triangles = view.draws.iter().map(|d| u64::from(d.count / 3)).sum();
         let pixels = u64::from(target.width) * u64::from(target.height);
-        let parts = part_ends.map_or(1, |_| draw::parts_for(triangles, pixels));
+        let parts = part_ends.map_or(1, |_| draw::parts_for(draw::triangles(&view.draws), pixels));
         let pieces = draw::pieces(&view.draws, parts);
         slot.commands.record(|encoder| {
             if let Some(queries) = part_ends.filter(|_| parts > 1) {

@@ -201,8 +201,9 @@ pub fn draws(scene: &Scene, geometries: &Geometries) -> Vec<Draw> {
 }
 
 /// The fewest triangles in a part of a frame drawn in parts
-/// ([`crate::vulkan::adapter::AdapterInfo::draws_in_parts`]): below this, handing a part to
-/// the rasterizer early gains less than the part costs.
+/// ([`crate::vulkan::adapter::AdapterInfo::draws_in_parts`]): a frame of fewer than twice
+/// this is drawn whole. Not tuned finely: the bunny's four parts of 17 k triangles gain
+/// ([`MAX_PARTS`]), and every part in flight holds a scene of lavapipe's bins.
 pub const MIN_PART_TRIANGLES: u32 = 16384;
 /// The most parts a frame is drawn in (bunny, 69 k triangles at 1920x1080 on 2 cores: one
 /// part 134.7 ms median, four 129.6 ms; two and eight as four within noise).

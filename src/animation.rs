@@ -2,17 +2,18 @@
 //! browser, with no video codec to install.
 //!
 //! Streaming, so a long job holds one frame at a time: each frame is compressed into the file
-//! as it is pushed. The file is written the way [`crate::output`] writes every output: to a
-//! temporary file beside `path`, renamed over it by [`ApngWriter::finish`]. A job that fails
-//! halfway (an error, a panic, an interrupt that unwinds) drops the writer, which removes the
-//! temporary file and leaves an existing `path` as it was.
+//! as it is pushed. The file is written the way [`crate::output`] writes every output: a
+//! regular file to a temporary file beside `path`, renamed over it by [`ApngWriter::finish`]
+//! (a FIFO or a device is written into as frames come, [`crate::output::file`]). A job that
+//! fails halfway (an error, a panic, an interrupt that unwinds) drops the writer, which
+//! removes the temporary file and leaves an existing `path` as it was.
 
 use std::fs::File;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
-use crate::output::TempFile;
+use crate::output::OutputFile;
 
 /// Plays forever, as viewers expect of a turntable.
 const LOOP_FOREVER: u32 = 0;
@@ -22,7 +23,7 @@ pub struct ApngWriter {
     /// `None` once finished; dropped before the temporary file is removed.
     writer: Option<png::Writer<BufWriter<File>>>,
     /// The temporary file the encoder writes a clone of, persisted by `finish`.
-    temp: Option<TempFile>,
+    temp: Option<OutputFile>,
     path: PathBuf,
     frame_bytes: usize,
     frame_count: u32,
@@ -41,7 +42,7 @@ impl ApngWriter {
         }
         let frame_bytes = usize::try_from(u64::from(width) * u64::from(height) * 4)
             .map_err(|_| encode(format!("{width}×{height} frames are too large")))?;
-        let mut temp = TempFile::create(path)?;
+        let mut temp = OutputFile::create(path)?;
         let sink = temp.file().try_clone().map_err(|e| Error::io(path, e))?;
         let mut this = ApngWriter {
             writer: None,

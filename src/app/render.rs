@@ -70,6 +70,10 @@ pub struct RenderArgs {
     /// Write an animated PNG of the frames here.
     #[arg(long)]
     pub animation: Option<PathBuf>,
+    /// Let the scene file's [output] paths write outside its folder and the working
+    /// directory (by default they must stay inside: a scene file may be someone else's).
+    #[arg(long)]
+    pub output_anywhere: bool,
     #[command(flatten)]
     pub run: RunArgs,
     /// Print each view's camera as a [camera] block (with its K and [R|t]) to stdout.
@@ -308,17 +312,24 @@ pub fn run(args: &RenderArgs) -> Result<()> {
             summary.written as f64 / seconds.max(1e-9),
         );
     } else if let Some(path) = job.path_for(&job.frame(0)) {
-        let scene = &job.scene;
-        eprintln!(
-            "wrote {path}: {}x{}, {:?}, {} sample(s), {} triangles, {device}, {seconds:.2} s",
-            scene.image.width,
-            scene.image.height,
-            scene.shading.interpolation,
-            scene.image.samples,
-            scene.triangle_count(),
-        );
+        // The frame's own scene: a views file's one view may have a size of its own.
+        let scene = job.scene_for(&job.frame(0), &mut Default::default()).map_err(InputError::new)?;
+        eprintln!("{}", wrote_line(&path, &scene, &device, seconds));
     }
     Ok(())
+}
+
+/// `wrote out.png: 16x16, Phong, 1 sample(s), 12 triangles, DEVICE, 0.15 s`, for one image.
+fn wrote_line(path: &str, scene: &vkshade::scene::Scene, device: &str, seconds: f64) -> String {
+    let path = if path == vkshade::output::STDOUT { "standard output" } else { path };
+    format!(
+        "wrote {path}: {}x{}, {:?}, {} sample(s), {} triangles, {device}, {seconds:.2} s",
+        scene.image.width,
+        scene.image.height,
+        scene.shading.interpolation,
+        scene.image.samples,
+        scene.triangle_count(),
+    )
 }
 
 /// `--mode` and `--samples` over the scene's.
@@ -409,6 +420,7 @@ fn source(args: &RenderArgs) -> Result<JobSource> {
         passes: args.passes,
         id_preview: args.id_preview,
         default_path: Some("vkshade.png".into()),
+        output_anywhere: args.output_anywhere,
     })
 }
 
@@ -474,15 +486,7 @@ fn render_cpu(job: &Job, start: Instant) -> Result<()> {
     let path = job.path_for(&frame).expect("render always has an output path");
     let files = job.files_for(&frame);
     job::run::write_files(&files, rendered.color.view(), &|p| rendered.pass(p).cloned(), scene.image.color)?;
-    eprintln!(
-        "wrote {path}: {}x{}, {:?}, {} sample(s), {} triangles, the CPU reference, {:.2} s",
-        scene.image.width,
-        scene.image.height,
-        scene.shading.interpolation,
-        scene.image.samples,
-        scene.triangle_count(),
-        start.elapsed().as_secs_f64()
-    );
+    eprintln!("{}", wrote_line(&path, &scene, "the CPU reference", start.elapsed().as_secs_f64()));
     Ok(())
 }
 

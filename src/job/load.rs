@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 
 use super::transforms;
-use super::{Job, Outputs, Sweep, Template, View};
+use super::{Job, JobInput, OutputKey, Outputs, SceneOrigin, Sweep, Template, View};
 use crate::camera::{CameraSpec, Intrinsics};
 use crate::error::{Error, InputError, Result};
 use crate::passes::Passes;
@@ -52,6 +52,9 @@ pub struct JobSource {
     /// The image path when neither the command line nor `[output]` gives one (`vkshade.png`
     /// for the binary; `None`: no images, the pixels go to the caller only).
     pub default_path: Option<String>,
+    /// Let the scene file's `[output]` write outside its folder (`--output-anywhere`,
+    /// [`Outputs::anywhere`]).
+    pub output_anywhere: bool,
 }
 
 /// `[views]`: exactly one of its keys.
@@ -179,7 +182,9 @@ pub fn load(source: &JobSource) -> Result<Job> {
         (None, Some(v)) => {
             views(&scene, &camera, v, &input.base, sized).map_err(|m| fail(&KeyPath::root("views"), m))?
         }
-        (None, None) => vec![View { name: "camera".into(), camera: scene.camera, size: None }],
+        (None, None) => {
+            vec![View { name: "camera".into(), camera: scene.camera, size: None, file_path: None }]
+        }
     };
     let mut sweeps = Vec::new();
     for (i, s) in raw.sweep.iter().enumerate() {
@@ -228,7 +233,39 @@ pub fn load(source: &JobSource) -> Result<Job> {
             .map_err(|m| fail(&KeyPath::root("output").key("passes"), m))?,
         (None, None) => Passes::COLOR,
     };
+    // The outputs the scene file names (those the command line does not give).
+    let given = [
+        (OutputKey::Path, source.path.is_none() && out.path.is_some()),
+        (OutputKey::Manifest, source.manifest.is_none() && out.manifest.is_some()),
+        (OutputKey::Transforms, source.transforms.is_none() && out.transforms.is_some()),
+        (OutputKey::Sheet, source.sheet.is_none() && out.sheet.is_some()),
+        (OutputKey::Animation, source.animation.is_none() && out.animation.is_some()),
+    ];
+    let origins = match file {
+        Some(file) => given
+            .iter()
+            .filter(|(_, from_file)| *from_file)
+            .map(|&(key, _)| {
+                let line = locate(&input.text, &KeyPath::root("output").key(key.scene_key())).map(|(l, _)| l);
+                (key, SceneOrigin { file: file.to_path_buf(), line, folder: input.base.clone() })
+            })
+            .collect(),
+        None => Vec::new(),
+    };
+    let mut inputs: Vec<JobInput> =
+        file.map(|f| JobInput { path: f.to_path_buf(), what: "the scene file".into() }).into_iter().collect();
+    match (&source.views, &raw.views) {
+        (Some(ViewsSpec { file: Some(f), .. }), _) => {
+            inputs.push(JobInput { path: f.clone(), what: "--views-file".into() })
+        }
+        (None, Some(ViewsSpec { file: Some(f), .. })) => {
+            inputs.push(JobInput { path: input.base.join(f), what: "the views file ([views] file)".into() })
+        }
+        _ => {}
+    }
     let outputs = Outputs {
+        origins,
+        anywhere: source.output_anywhere,
         passes,
         id_preview: source.id_preview || out.id_preview.unwrap_or(false),
         path,
@@ -252,7 +289,7 @@ pub fn load(source: &JobSource) -> Result<Job> {
         .into());
     }
     // Checked (swept values, templates, collisions) by `run`, before anything renders.
-    Ok(Job { scene, views, sweeps, outputs, mesh_name: input.name })
+    Ok(Job { scene, views, sweeps, outputs, mesh_name: input.name, inputs })
 }
 
 /// The scene of an input (a scene file, a mesh, a built-in mesh; `None`: the demo) at `size`,
@@ -345,7 +382,7 @@ fn views(
         let (vw, vh) = size.unwrap_or((w, h));
         let camera =
             spec.over(camera).resolve(bounds, vw, vh).map_err(|(key, m)| format!("{name}: {key}: {m}"))?;
-        Ok::<View, String>(View { name, camera, size })
+        Ok::<View, String>(View { name, camera, size, file_path: None })
     };
     if let Some(orbit) = spec.orbit {
         if orbit.count == 0 || orbit.count > MAX_FRAMES {
@@ -409,7 +446,9 @@ fn views(
                 ..CameraSpec::default()
             };
             let size = (!sized).then_some((v.width, v.height));
-            resolve(v.file_path.clone(), spec, size)
+            let mut view = resolve(v.file_path.clone(), spec, size)?;
+            view.file_path = Some(v.file_path.clone());
+            Ok(view)
         })
         .collect()
 }

@@ -11,6 +11,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
+use crate::output::OutputFile;
 
 /// One finished frame.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -40,8 +41,13 @@ impl ManifestLine {
     }
 }
 
-/// The lines of the manifest at `path` that parse; a missing file has none.
+/// The lines of the manifest at `path` that parse; a missing file has none. A manifest that is
+/// not a regular file (a FIFO, `/dev/stdout`) cannot be read back: an error, not a wait.
 pub fn read(path: &Path) -> Result<Vec<ManifestLine>> {
+    if std::fs::metadata(path).is_ok_and(|m| !m.is_file()) || path.as_os_str() == crate::output::STDOUT {
+        let why = "a resumed run reads its manifest back, and this is not a regular file";
+        return Err(Error::io(path, std::io::Error::new(std::io::ErrorKind::InvalidInput, why)));
+    }
     match std::fs::read_to_string(path) {
         Ok(text) => Ok(text.lines().filter_map(|l| serde_json::from_str(l).ok()).collect()),
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(Vec::new()),
@@ -57,15 +63,23 @@ pub struct Manifest {
 
 impl Manifest {
     /// Starts the manifest at `path` with `kept` (the lines of an earlier run that a resumed
-    /// run keeps; none for a fresh run). The file is replaced atomically, then appended to.
+    /// run keeps; none for a fresh run). A regular file is replaced atomically, then appended
+    /// to; a FIFO, a device or `-` is written into as lines come (JSON Lines to follow a job).
     pub fn create(path: &Path, kept: &[ManifestLine]) -> Result<Manifest> {
         let mut text = String::new();
         for line in kept {
             text.push_str(&serde_json::to_string(line).expect("a manifest line serialises"));
             text.push('\n');
         }
-        crate::output::write_atomic(path, text.as_bytes())?;
-        let file = std::fs::OpenOptions::new().append(true).open(path).map_err(|e| Error::io(path, e))?;
+        let mut out = OutputFile::create(path)?;
+        out.file().write_all(text.as_bytes()).map_err(|e| Error::io(path, e))?;
+        let file = match out {
+            OutputFile::Stream { file, .. } => file,
+            replace => {
+                replace.persist()?;
+                std::fs::OpenOptions::new().append(true).open(path).map_err(|e| Error::io(path, e))?
+            }
+        };
         Ok(Manifest { file, path: path.to_path_buf() })
     }
 

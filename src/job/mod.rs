@@ -11,6 +11,7 @@ pub mod run;
 pub mod shard;
 pub mod template;
 pub mod transforms;
+pub mod writes;
 
 use std::path::PathBuf;
 
@@ -41,6 +42,18 @@ pub struct Job {
     pub outputs: Outputs,
     /// `{mesh}` in templates: the input's file name without extension.
     pub mesh_name: String,
+    /// The job's own input files (the scene file, the views file), which it must not write
+    /// over; the scene's mesh files are in [`Scene::files`].
+    pub inputs: Vec<JobInput>,
+}
+
+/// A file a job reads, for the check that it writes over none ([`writes`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct JobInput {
+    /// The file.
+    pub path: PathBuf,
+    /// What it is, for messages: `the scene file`, `--views-file`.
+    pub what: String,
 }
 
 /// One camera of a job.
@@ -52,6 +65,9 @@ pub struct View {
     pub camera: Camera,
     /// An image size of its own (a transforms.json frame's `w`×`h`), else the scene's.
     pub size: Option<(u32, u32)>,
+    /// A transforms.json frame's `file_path`, which `{name}` gives with its folders
+    /// ([`template::path_value`]); `None` for other views.
+    pub file_path: Option<String>,
 }
 
 /// A scene value taken through a list of values.
@@ -87,6 +103,82 @@ pub struct Outputs {
     /// Also write a false-colour PNG of each ID pass (`{pass}` = `object_id-preview`, or the
     /// path's stem + `.object_id-preview.png`).
     pub id_preview: bool,
+    /// Which outputs a scene file named (the others are the caller's), for messages and for
+    /// the rule that keeps them inside its folder ([`writes`]).
+    pub origins: Vec<(OutputKey, SceneOrigin)>,
+    /// Write the scene file's outputs wherever they say, outside its folder too (the
+    /// caller's choice: `--output-anywhere`).
+    pub anywhere: bool,
+}
+
+/// One of a job's outputs, as [`Outputs`] holds them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum OutputKey {
+    /// The frames' images ([`Outputs::path`]).
+    Path,
+    /// [`Outputs::manifest`].
+    Manifest,
+    /// [`Outputs::transforms`].
+    Transforms,
+    /// [`Outputs::sheet`].
+    Sheet,
+    /// [`Outputs::animation`].
+    Animation,
+}
+
+impl OutputKey {
+    /// The command-line flag that names it.
+    pub fn flag(self) -> &'static str {
+        match self {
+            OutputKey::Path => "--output",
+            OutputKey::Manifest => "--manifest",
+            OutputKey::Transforms => "--transforms",
+            OutputKey::Sheet => "--sheet",
+            OutputKey::Animation => "--animation",
+        }
+    }
+
+    /// Its key in a scene file's `[output]`.
+    pub fn scene_key(self) -> &'static str {
+        match self {
+            OutputKey::Path => "path",
+            OutputKey::Manifest => "manifest",
+            OutputKey::Transforms => "transforms",
+            OutputKey::Sheet => "sheet",
+            OutputKey::Animation => "animation",
+        }
+    }
+}
+
+/// Where a scene file named an output.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct SceneOrigin {
+    /// The scene file.
+    pub file: PathBuf,
+    /// The line of its key, where found.
+    pub line: Option<usize>,
+    /// The folder its paths start at, and must stay in (or in the working directory).
+    pub folder: PathBuf,
+}
+
+impl Outputs {
+    /// Where the scene file named `key`, if it did (else the caller did).
+    pub fn scene_origin(&self, key: OutputKey) -> Option<&SceneOrigin> {
+        self.origins.iter().find(|(k, _)| *k == key).map(|(_, o)| o)
+    }
+
+    /// Who named `key`, for messages: `--sheet`, or `scene.toml:12: [output] sheet`.
+    pub fn label(&self, key: OutputKey) -> String {
+        match self.scene_origin(key) {
+            Some(SceneOrigin { file, line: Some(line), .. }) => {
+                format!("{}:{line}: [output] {}", file.display(), key.scene_key())
+            }
+            Some(SceneOrigin { file, line: None, .. }) => {
+                format!("{}: [output] {}", file.display(), key.scene_key())
+            }
+            None => key.flag().to_string(),
+        }
+    }
 }
 
 /// One file a frame writes.
@@ -231,7 +323,11 @@ impl Job {
             "view" => Some(TemplateValue::Int(frame.view as i64)),
             "frame" => Some(TemplateValue::Int(frame.index as i64)),
             "mesh" => Some(TemplateValue::Str(self.mesh_name.clone())),
-            "name" => Some(TemplateValue::Str(self.views[frame.view].name.clone())),
+            "name" => {
+                let view = &self.views[frame.view];
+                let path = view.file_path.as_deref().and_then(template::path_value);
+                Some(path.unwrap_or_else(|| TemplateValue::Str(view.name.clone())))
+            }
             _ => {
                 let (sweep, &v) =
                     self.sweeps.iter().zip(&frame.values).find(|(s, _)| s.key.name() == name)?;
@@ -254,15 +350,16 @@ impl Job {
     }
 
     /// Every check that can fail before anything renders: each swept value is valid, sweep
-    /// names are distinct, the template names only what exists, and no two frames write the
-    /// same file.
+    /// names are distinct, the template names only what exists, and every file the job
+    /// writes is its own ([`writes`]: no two outputs one file, none a file the job reads, a
+    /// scene file's outputs inside its folder, no file name too long).
     pub fn check(&self) -> Result<()> {
-        self.check_with(&mut MeshCache::default())
+        self.check_with(&mut MeshCache::default(), &Shard::ALL)
     }
 
-    /// [`Self::check`], loading meshes a swept crease angle needs into `meshes` (where the
-    /// run that follows finds them).
-    pub fn check_with(&self, meshes: &mut MeshCache) -> Result<()> {
+    /// [`Self::check`] for the frames of `shard` (and its manifest), loading meshes a swept
+    /// crease angle needs into `meshes` (where the run that follows finds them).
+    pub fn check_with(&self, meshes: &mut MeshCache, shard: &Shard) -> Result<()> {
         for (i, sweep) in self.sweeps.iter().enumerate() {
             if sweep.values.is_empty() {
                 return Err(InputError::new(format!(
@@ -297,18 +394,22 @@ impl Job {
                 .check_names(&known)
                 .map_err(|e| InputError::new(format!("output path `{template}`: {e}")))?;
             self.check_passes(template, kind)?;
-            let paths: Vec<String> = (0..self.frame_count())
-                .flat_map(|k| self.files_for(&self.frame(k)).into_iter().map(|f| f.path))
-                .collect();
-            if let Some((a, b, path)) = template::find_collisions(&paths) {
-                return Err(InputError::new(format!(
-                    "output path `{template}` writes frames {a} and {b} to the same file `{path}`: add {{frame}}, or \
-                     {{view}} and the swept names, to it"
-                ))
-                .into());
+            if template.uses("name") {
+                let unsafe_path = self.views.iter().enumerate().find_map(|(i, v)| {
+                    let path = v.file_path.as_deref()?;
+                    template::path_value(path).is_none().then_some((i, path))
+                });
+                if let Some((i, path)) = unsafe_path {
+                    return Err(InputError::new(format!(
+                        "output path `{template}`: view {i}'s file_path `{path}` is absolute or has a `..`: \
+                         {{name}} keeps a transforms.json file_path's folders, so it must be a relative path \
+                         below the output's folder"
+                    ))
+                    .into());
+                }
             }
         }
-        Ok(())
+        writes::check(self, shard)
     }
 }
 

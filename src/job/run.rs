@@ -163,12 +163,19 @@ pub fn run(
     on_event: &mut dyn FnMut(Event),
 ) -> Result<Summary> {
     let mut meshes = MeshCache::default();
-    job.check_with(&mut meshes)?;
+    job.check_with(&mut meshes, &options.shard)?;
     let all: Vec<usize> = (0..job.frame_count()).filter(|&k| options.shard.owns(k)).collect();
     let manifest_path = job.outputs.manifest.as_ref().map(|m| options.shard.file_name(m));
     let listed = Listing::new(manifest_path.as_deref());
-    let done =
-        if options.resume { finished_frames(job, manifest_path.as_deref(), &listed)? } else { Vec::new() };
+    let done = if options.resume {
+        let (done, stale) = finished_frames(job, manifest_path.as_deref(), &listed, &mut meshes)?;
+        if let Some(note) = stale.note() {
+            on_event(Event::Note(&note));
+        }
+        done
+    } else {
+        Vec::new()
+    };
     let done_set: HashSet<usize> = done.iter().map(|l| l.frame).collect();
     let kept: Vec<ManifestLine> = done.iter().filter(|l| options.shard.owns(l.frame)).cloned().collect();
     let todo: Vec<usize> = all.iter().copied().filter(|k| !done_set.contains(k)).collect();
@@ -340,15 +347,7 @@ impl Render<'_> {
             frame: index,
             view: p.frame.view,
             files: files.iter().map(|f| self.listed.name(&f.path)).collect(),
-            values: self
-                .job
-                .sweeps
-                .iter()
-                .zip(&p.frame.values)
-                .map(|(s, &v)| {
-                    (s.key.path().to_string(), serde_json::to_value(&s.values[v]).unwrap_or_default())
-                })
-                .collect(),
+            values: frame_values(self.job, &p.frame),
             camera: camera_record(&p.scene),
             render_ms,
             encode_ms: 0.0,
@@ -384,7 +383,7 @@ pub fn write_files(
         } else {
             crate::output::encode_passes(file.kind, file.passes, color, pass, encoding, path)?
         };
-        crate::output::write_atomic(path, &bytes)?;
+        crate::output::write(path, &bytes)?;
     }
     Ok(())
 }
@@ -466,9 +465,92 @@ fn to_rgba8(pixels: PixelView, encoding: ColorEncoding) -> Vec<u8> {
     }
 }
 
+/// What a manifest line records of its frame's settings: each swept key's value.
+fn frame_values(job: &Job, frame: &FrameSpec) -> BTreeMap<String, serde_json::Value> {
+    job.sweeps
+        .iter()
+        .zip(&frame.values)
+        .map(|(s, &v)| (s.key.path().to_string(), serde_json::to_value(&s.values[v]).unwrap_or_default()))
+        .collect()
+}
+
+/// Why manifest lines of an earlier run do not count as done for this one: the frames whose
+/// recorded settings differ from what this job would render, by what differs.
+#[derive(Debug, Default)]
+struct Stale {
+    /// `(what differs, how many frames)`, in the order first met.
+    reasons: Vec<(String, usize)>,
+}
+
+impl Stale {
+    fn add(&mut self, why: String) {
+        match self.reasons.iter_mut().find(|(r, _)| *r == why) {
+            Some((_, n)) => *n += 1,
+            None => self.reasons.push((why, 1)),
+        }
+    }
+
+    /// One line for the user, if any frame is rendered again.
+    fn note(&self) -> Option<String> {
+        if self.reasons.is_empty() {
+            return None;
+        }
+        let total: usize = self.reasons.iter().map(|(_, n)| n).sum();
+        let mut reasons: Vec<String> =
+            self.reasons.iter().take(4).map(|(why, n)| format!("{why} ({n} frame(s))")).collect();
+        if self.reasons.len() > 4 {
+            reasons.push(format!("and {} more differences", self.reasons.len() - 4));
+        }
+        Some(format!(
+            "{total} frame(s) the manifest records as done were made with other settings or their files changed, \
+             and are rendered again: {}",
+            reasons.join("; ")
+        ))
+    }
+}
+
+/// Why `line` does not describe what `job` renders now as frame `line.frame`, if it does not:
+/// its size, camera and swept values must equal this job's, and each of its files be there
+/// at that size.
+fn stale_reason(job: &Job, line: &ManifestLine, listed: &Listing, meshes: &mut MeshCache) -> Option<String> {
+    let frame = job.frame(line.frame);
+    if line.values != frame_values(job, &frame) {
+        return Some("other swept values".into());
+    }
+    let Ok(scene) = job.scene_for(&frame, meshes) else { return Some("a scene that no longer loads".into()) };
+    let camera = camera_record(&scene);
+    let size = |c: &serde_json::Value| (c["width"].as_u64(), c["height"].as_u64());
+    let (was, now) = (size(&line.camera), size(&camera));
+    if was != now {
+        let text = |(w, h): (Option<u64>, Option<u64>)| format!("{}x{}", w.unwrap_or(0), h.unwrap_or(0));
+        return Some(format!("size {}, now {}", text(was), text(now)));
+    }
+    if line.camera != camera {
+        return Some("another camera".into());
+    }
+    let expected = now.0.zip(now.1).map(|(w, h)| (w as u32, h as u32));
+    for file in &line.files {
+        let path = listed.dir.join(file);
+        if !path.is_file() {
+            return Some("a file missing".into());
+        }
+        if crate::output::dimensions(&path) != expected {
+            return Some("a file of another size (or not an image vkshade wrote)".into());
+        }
+    }
+    None
+}
+
 /// The frames done according to the manifest at `path` and, for a whole-job run, its shards'
-/// manifests beside it (so that a run after a job array makes the sheet from their files).
-fn finished_frames(job: &Job, path: Option<&Path>, listed: &Listing) -> Result<Vec<ManifestLine>> {
+/// manifests beside it (so that a run after a job array makes the sheet from their files): the
+/// lines of this job's frames whose settings are still this job's ([`stale_reason`]), and why
+/// the others are not.
+fn finished_frames(
+    job: &Job,
+    path: Option<&Path>,
+    listed: &Listing,
+    meshes: &mut MeshCache,
+) -> Result<(Vec<ManifestLine>, Stale)> {
     let Some(path) = path else {
         return Err(InputError::new("--resume needs a manifest: set [output] manifest or --manifest").into());
     };
@@ -498,12 +580,20 @@ fn finished_frames(job: &Job, path: Option<&Path>, listed: &Listing) -> Result<V
                         .iter()
                         .map(|f| listed.name(&f.path))
                         .collect::<Vec<_>>();
-            if current && line.is_done(&listed.dir) {
+            if current && line.complete {
                 lines.insert(line.frame, line);
             }
         }
     }
-    Ok(lines.into_values().collect())
+    let mut stale = Stale::default();
+    lines.retain(|_, line| match stale_reason(job, line, listed, meshes) {
+        Some(why) => {
+            stale.add(why);
+            false
+        }
+        None => true,
+    });
+    Ok((lines.into_values().collect(), stale))
 }
 
 /// How the manifest names a frame's files: relative to its own directory, as transforms.json

@@ -16,11 +16,11 @@
 //! `1e300` is a 301-character file name. Negative zero prints as `0`: it is the same value.
 //!
 //! A string value cannot leave its directory: `/`, `\`, NUL and other control characters
-//! become `_`, and a value made only of dots (`..`) becomes underscores.
+//! become `_`, and a value made only of dots (`..`) becomes underscores. A path value (a
+//! transforms.json frame's `file_path` as `{name}`, [`path_value`]) keeps its folders, each
+//! made safe the same way; one that is absolute or has a `..` has no path value.
 
-use std::collections::HashMap;
 use std::fmt;
-use std::path::{Component, Path};
 
 use crate::error::InputError;
 
@@ -50,6 +50,33 @@ pub enum TemplateValue {
     /// A string (a view name, `"phong"`): left-aligned, never zero-padded, made safe for a
     /// file name (no `/`, control characters or all-dot values).
     Str(String),
+    /// A relative path's folders and file name, joined by `/`, each made safe as a
+    /// [`TemplateValue::Str`] is; left-aligned.
+    Path(Vec<String>),
+}
+
+/// The extensions a transforms.json `file_path` names its image with, dropped from its path
+/// value (a template gives its own).
+const IMAGE_EXTENSIONS: [&str; 9] = ["png", "jpg", "jpeg", "exr", "npy", "webp", "tif", "tiff", "bmp"];
+
+/// A transforms.json frame's `file_path` as a template value: its folders kept (`images/0001`
+/// from `./images/0001.png`), `.` and empty components dropped, an image extension dropped.
+/// `None` for a path that is absolute or has a `..` (it would lead out of the output's
+/// folder), and for one with no name left.
+pub fn path_value(file_path: &str) -> Option<TemplateValue> {
+    let absolute = file_path.starts_with(['/', '\\']) || file_path.as_bytes().get(1) == Some(&b':');
+    let mut parts: Vec<String> =
+        file_path.split(['/', '\\']).filter(|p| !p.is_empty() && *p != ".").map(str::to_string).collect();
+    if absolute || parts.iter().any(|p| p == "..") {
+        return None;
+    }
+    let last = parts.last_mut()?;
+    if let Some((stem, ext)) = last.rsplit_once('.') {
+        if !stem.is_empty() && IMAGE_EXTENSIONS.contains(&ext.to_ascii_lowercase().as_str()) {
+            *last = stem.to_string();
+        }
+    }
+    Some(TemplateValue::Path(parts))
 }
 
 impl From<i64> for TemplateValue {
@@ -236,12 +263,16 @@ fn push_value(out: &mut String, value: &TemplateValue, width: usize, zero_pad: b
     match value {
         TemplateValue::Int(v) => push_number(out, &v.to_string(), width, zero_pad),
         TemplateValue::Float(v) => push_number(out, &format_float(*v), width, zero_pad),
-        TemplateValue::Str(s) => {
-            let s = sanitize(s);
-            out.push_str(&s);
-            out.extend(std::iter::repeat_n(' ', width.saturating_sub(s.chars().count())));
+        TemplateValue::Str(s) => push_text(out, &sanitize(s), width),
+        TemplateValue::Path(parts) => {
+            push_text(out, &parts.iter().map(|p| sanitize(p)).collect::<Vec<_>>().join("/"), width)
         }
     }
+}
+
+fn push_text(out: &mut String, s: &str, width: usize) {
+    out.push_str(s);
+    out.extend(std::iter::repeat_n(' ', width.saturating_sub(s.chars().count())));
 }
 
 fn push_number(out: &mut String, digits: &str, width: usize, zero_pad: bool) {
@@ -273,21 +304,6 @@ fn sanitize(s: &str) -> String {
         return "_".repeat(s.len());
     }
     s.chars().map(|c| if c == '/' || c == '\\' || c.is_control() { '_' } else { c }).collect()
-}
-
-/// The first two frames whose paths name the same file, as `(first, second, path)`, the
-/// second index the smallest that repeats one before it. Paths are compared by their
-/// components (`out//a.png` and `./out/a.png` are `out/a.png`), not through the file system.
-pub fn find_collisions(paths: &[String]) -> Option<(usize, usize, String)> {
-    let mut seen: HashMap<Vec<Component<'_>>, usize> = HashMap::new();
-    for (i, path) in paths.iter().enumerate() {
-        let key: Vec<_> = Path::new(path).components().filter(|c| *c != Component::CurDir).collect();
-        if let Some(&first) = seen.get(&key) {
-            return Some((first, i, path.clone()));
-        }
-        seen.insert(key, i);
-    }
-    None
 }
 
 impl fmt::Display for Template {
@@ -419,14 +435,5 @@ mod tests {
         assert_eq!(e.to_string(), "unknown placeholder `{colour}`; known: view, frame, mesh");
         assert!(t.check_names(&["view", "colour"]).is_ok());
         assert_eq!(t.render(|_| None), "{view}-{colour}-{view}");
-    }
-
-    #[test]
-    fn collisions_name_the_first_repeat() {
-        let paths: Vec<String> =
-            ["out/a.png", "out/b.png", "out/c.png", "./out//b.png", "out/a.png"].map(String::from).into();
-        assert_eq!(find_collisions(&paths), Some((1, 3, "./out//b.png".to_string())));
-        assert_eq!(find_collisions(&paths[..3]), None);
-        assert_eq!(find_collisions(&[]), None);
     }
 }

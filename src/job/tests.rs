@@ -18,11 +18,12 @@ fn sweep(scene: &Scene, key: &str, values: &[&str]) -> Sweep {
 
 fn job(views: usize, sweeps: &[(&str, &[&str])], path: Option<&str>) -> Job {
     let scene = Scene::demo();
-    let views =
-        (0..views).map(|i| View { name: format!("v{i}"), camera: scene.camera, size: None }).collect();
+    let views = (0..views)
+        .map(|i| View { name: format!("v{i}"), camera: scene.camera, size: None, file_path: None })
+        .collect();
     let sweeps = sweeps.iter().map(|(k, v)| sweep(&scene, k, v)).collect();
     let outputs = Outputs { path: path.map(|p| Template::parse(p).unwrap()), ..Outputs::default() };
-    Job { scene, views, sweeps, outputs, mesh_name: "demo".into() }
+    Job { scene, views, sweeps, outputs, mesh_name: "demo".into(), inputs: Vec::new() }
 }
 
 #[test]

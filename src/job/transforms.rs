@@ -445,7 +445,7 @@ pub fn write(views: &[TransformsView]) -> String {
 
 /// Writes [`write()`]'s text to `path` atomically.
 pub fn save(path: &Path, views: &[TransformsView]) -> Result<()> {
-    crate::output::write_atomic(path, write(views).as_bytes())
+    crate::output::write(path, write(views).as_bytes())
 }
 
 /// `target` relative to the directory `base`, with `/` separators, worked out from the names

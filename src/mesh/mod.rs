@@ -17,7 +17,7 @@ pub mod ply;
 pub mod stl;
 pub mod weld;
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use glam::Vec3;
 
@@ -161,6 +161,8 @@ pub struct Loaded {
     pub mesh: Mesh,
     /// One line each: `file:line: message`.
     pub warnings: Vec<String>,
+    /// The files read: the mesh file, and an OBJ's MTL files.
+    pub files: Vec<PathBuf>,
 }
 
 /// The mesh file formats [`load`] reads, by extension (any case): `obj`, `ply`, `stl`.

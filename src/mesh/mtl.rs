@@ -3,7 +3,7 @@
 //! a bad statement is an error naming the MTL file and line. Not by tobj: tobj 4.0 panics on
 //! `Kd 0.5`, a one-value colour the spec allows, and this way no panic is possible.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use super::assemble::warning;
 use crate::error::InputError;
@@ -14,6 +14,8 @@ pub(super) struct Library {
     pub materials: Vec<tobj::Material>,
     pub names: Vec<(String, usize)>,
     pub warnings: Vec<String>,
+    /// The MTL files read.
+    pub files: Vec<PathBuf>,
 }
 
 /// Loads the MTL files a `mtllib` line names, relative to the OBJ's directory. An unreadable
@@ -35,6 +37,7 @@ pub(super) fn load_library(obj: &Path, line: Option<usize>, mtllib: &str) -> Res
                 continue;
             }
         };
+        library.files.push(mtl_path.clone());
         let mut warnings = Vec::new();
         let materials =
             parse_mtl_checked(&super::text(&bytes), &mut warnings).map_err(|e| e.in_file(&mtl_path))?;

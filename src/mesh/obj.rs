@@ -35,7 +35,7 @@ use std::borrow::Cow;
 use std::cell::RefCell;
 use std::collections::HashSet;
 use std::panic::{self, AssertUnwindSafe};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::str::SplitWhitespace;
 
 use glam::Vec3;
@@ -54,12 +54,14 @@ pub struct LoadedObj {
     pub mesh: Mesh,
     /// One line each: `file:line: message`.
     pub warnings: Vec<String>,
+    /// The files read: the OBJ and its MTL files.
+    pub files: Vec<PathBuf>,
 }
 
 /// Loads the OBJ at `path` with its `mtllib` materials ([`super::load`] for any format).
 pub fn load(path: &Path, options: &super::LoadOptions) -> Result<super::Loaded, InputError> {
     let loaded = load_with(path, options)?;
-    Ok(super::Loaded { mesh: loaded.mesh, warnings: loaded.warnings })
+    Ok(super::Loaded { mesh: loaded.mesh, warnings: loaded.warnings, files: loaded.files })
 }
 
 /// Loads the OBJ at `path` with its `mtllib` materials; where the file has no normals for every
@@ -74,7 +76,7 @@ fn load_with(path: &Path, options: &super::LoadOptions) -> Result<LoadedObj, Inp
     // A leading byte-order mark is not part of the first line.
     let text = super::text(bytes.strip_prefix("\u{feff}".as_bytes()).unwrap_or(&bytes));
     if let Some(loaded) = super::obj_fast::load(path, &text, options)? {
-        return Ok(LoadedObj { mesh: loaded.mesh, warnings: loaded.warnings });
+        return Ok(LoadedObj { mesh: loaded.mesh, warnings: loaded.warnings, files: loaded.files });
     }
     let scan = Scan::new(&text).map_err(in_file)?;
     if let Some(e) = colour_problem(&text) {
@@ -89,7 +91,8 @@ fn load_with(path: &Path, options: &super::LoadOptions) -> Result<LoadedObj, Inp
     } else {
         Cow::Borrowed(text.as_ref())
     };
-    let (models, tobj_materials) = parse_with_tobj(path, &tobj_text, &scan, &mut warnings)?;
+    let mut files = vec![path.to_path_buf()];
+    let (models, tobj_materials) = parse_with_tobj(path, &tobj_text, &scan, &mut warnings, &mut files)?;
     if scan.triangles.is_empty() {
         return Err(in_file(InputError::new("no triangles")));
     }
@@ -115,7 +118,7 @@ fn load_with(path: &Path, options: &super::LoadOptions) -> Result<LoadedObj, Inp
         normal_source,
     };
     mesh.check().map_err(|m| in_file(InputError::new(m)))?;
-    Ok(LoadedObj { mesh, warnings })
+    Ok(LoadedObj { mesh, warnings, files })
 }
 
 /// A face corner without a `vn` index.
@@ -282,6 +285,7 @@ fn parse_with_tobj(
     text: &str,
     scan: &Scan,
     warnings: &mut Vec<String>,
+    files: &mut Vec<PathBuf>,
 ) -> Result<(Vec<tobj::Model>, Vec<tobj::Material>), InputError> {
     // tobj's `merging` and `reordering` features (off here) add fields, hence the update.
     #[allow(clippy::needless_update)]
@@ -293,6 +297,7 @@ fn parse_with_tobj(
         ..Default::default()
     };
     let library_warnings = RefCell::new(Vec::new());
+    let library_files = RefCell::new(Vec::new());
     let library_error = RefCell::new(None);
     let loader = |mtllib: &Path| {
         let name = mtllib.to_string_lossy();
@@ -300,6 +305,7 @@ fn parse_with_tobj(
         match load_library(path, line, &name) {
             Ok(library) => {
                 library_warnings.borrow_mut().extend(library.warnings);
+                library_files.borrow_mut().extend(library.files);
                 // Collected into tobj's map type (an `ahash` map vkshade does not name).
                 Ok((library.materials, library.names.into_iter().collect()))
             }
@@ -314,6 +320,7 @@ fn parse_with_tobj(
         panic::catch_unwind(AssertUnwindSafe(|| tobj::load_obj_buf(&mut text.as_bytes(), &options, loader)))
             .map_err(|_| InputError::new("cannot parse (tobj panicked)").in_file(path))?;
     warnings.extend(library_warnings.into_inner());
+    files.extend(library_files.into_inner());
     if let Some(e) = library_error.into_inner() {
         return Err(e);
     }

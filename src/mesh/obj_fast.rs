@@ -13,7 +13,7 @@
 
 use std::collections::HashMap;
 use std::io::{BufRead, Read};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use glam::Vec3;
 
@@ -95,7 +95,8 @@ pub(super) fn load(path: &Path, text: &str, options: &LoadOptions) -> Result<Opt
             format!("`l` (polyline) lines ignored: {}", notes.polylines),
         ));
     }
-    let (materials, material_of_face) = materials(path, &notes, &mut warnings)?;
+    let mut files = vec![path.to_path_buf()];
+    let (materials, material_of_face) = materials(path, &notes, &mut warnings, &mut files)?;
     let file = FileMesh {
         positions: &positions,
         normals: normals.as_deref(),
@@ -107,7 +108,7 @@ pub(super) fn load(path: &Path, text: &str, options: &LoadOptions) -> Result<Opt
     let vertices = assemble::vertices(path, file, options, &mut warnings);
     let groups = groups(&face_of_triangle, &material_of_face);
     let mesh = assemble::mesh(path, vertices, groups, materials.iter().map(Material::from_mtl).collect())?;
-    Ok(Some(Loaded { mesh, warnings }))
+    Ok(Some(Loaded { mesh, warnings, files }))
 }
 
 /// Polygons fanned from their first corner (as tobj's `triangulate` does), and the face of
@@ -144,12 +145,14 @@ fn materials(
     path: &Path,
     notes: &Notes,
     warnings: &mut Vec<String>,
+    files: &mut Vec<PathBuf>,
 ) -> Result<(Vec<tobj::Material>, Vec<Option<usize>>), InputError> {
     let mut materials = Vec::new();
     let mut by_name: HashMap<String, usize> = HashMap::new();
     for (name, line) in &notes.mtllib {
         let library = load_library(path, Some(*line), name)?;
         warnings.extend(library.warnings);
+        files.extend(library.files);
         by_name.extend(library.names.into_iter().map(|(n, i)| (n, i + materials.len())));
         materials.extend(library.materials);
     }

@@ -37,7 +37,7 @@ pub fn load_ply(path: &Path, options: &LoadOptions) -> Result<Loaded, InputError
     let vertices = assemble::vertices(path, file, options, &mut warnings);
     let groups = assemble::one_group(parsed.triangles.len());
     let mesh = assemble::mesh(path, vertices, groups, Vec::new())?;
-    Ok(Loaded { mesh, warnings })
+    Ok(Loaded { mesh, warnings, files: vec![path.to_path_buf()] })
 }
 
 /// What a PLY file holds that vkshade uses.

@@ -47,7 +47,7 @@ pub fn load_stl(path: &Path, options: &LoadOptions) -> Result<Loaded, InputError
     let mut warnings = Vec::new();
     let vertices = assemble::vertices(path, file, &options, &mut warnings);
     let mesh = assemble::mesh(path, vertices, assemble::one_group(triangles.len()), Vec::new())?;
-    Ok(Loaded { mesh, warnings })
+    Ok(Loaded { mesh, warnings, files: vec![path.to_path_buf()] })
 }
 
 /// The corners of every triangle, three each, of an STL file in either form.

@@ -1,8 +1,11 @@
-//! Writing images: PNG (8-bit) or OpenEXR (linear float), always atomically — the bytes go to
-//! a temporary file in the same directory, which is then renamed over the target, so a
-//! failed render never leaves a broken file or destroys an existing one.
+//! Writing images: PNG (8-bit) or OpenEXR (linear float). A regular file is written
+//! atomically — the bytes go to a temporary file in the same directory, which is then renamed
+//! over the target, so a failed render never leaves a broken file or destroys an existing one;
+//! a FIFO, a character device or `-` (standard output) is written into, never replaced
+//! ([`file`]).
 
 pub mod exr;
+pub mod file;
 pub mod npy;
 pub mod palette;
 pub mod png16;
@@ -21,6 +24,7 @@ use crate::error::{Error, InputError, Result};
 use crate::frame::{PixelFormat, PixelView, Pixels};
 use crate::passes::{Pass, PassData, PassImage, Passes};
 use crate::scene::ColorEncoding;
+pub use file::{Destination, OutputFile, STDOUT};
 pub use temp::TempFile;
 
 /// The kinds of file vkshade writes, by extension.
@@ -36,12 +40,14 @@ pub enum OutputKind {
 }
 
 impl OutputKind {
-    /// The kind for `path`'s extension.
+    /// The kind for `path`'s extension; PNG for a stream without one (`-`, `/dev/stdout`, a
+    /// FIFO).
     pub fn for_path(path: &Path) -> std::result::Result<OutputKind, InputError> {
         match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
             Some("png") => Ok(OutputKind::Png),
             Some("exr") => Ok(OutputKind::Exr),
             Some("npy") => Ok(OutputKind::Npy),
+            None if Destination::of(path).is_ok_and(Destination::is_stream) => Ok(OutputKind::Png),
             _ => Err(InputError::new(format!(
                 "{}: unsupported output type (use .png for 8-bit, .exr for linear float, .npy for arrays)",
                 path.display()
@@ -142,7 +148,26 @@ pub fn encode_passes(
     }
 }
 
-/// Encodes `pixels` for `path` (PNG for 8-bit pixels, EXR for float) and writes atomically.
+/// The width and height of the image file vkshade wrote at `path` (PNG, EXR or `.npy`), read
+/// from its header; `None` if it is not one (missing, another format, truncated).
+pub fn dimensions(path: &Path) -> Option<(u32, u32)> {
+    match OutputKind::for_path(path).ok()? {
+        OutputKind::Png => image::image_dimensions(path).ok(),
+        OutputKind::Exr => {
+            let meta = ::exr::meta::MetaData::read_from_file(path, false).ok()?;
+            let size = meta.headers.first()?.layer_size;
+            Some((u32::try_from(size.width()).ok()?, u32::try_from(size.height()).ok()?))
+        }
+        OutputKind::Npy => {
+            use std::io::Read;
+            let mut head = Vec::new();
+            std::fs::File::open(path).ok()?.take(4096).read_to_end(&mut head).ok()?;
+            npy::dimensions(&head)
+        }
+    }
+}
+
+/// Encodes `pixels` for `path` (PNG for 8-bit pixels, EXR for float) and writes it ([`write`]).
 pub fn save(pixels: &Pixels, path: &Path) -> Result<()> {
     save_view(pixels.view(), path)
 }
@@ -150,7 +175,7 @@ pub fn save(pixels: &Pixels, path: &Path) -> Result<()> {
 /// [`save`] for borrowed pixels (a rendered frame's mapped readback, say).
 pub fn save_view(pixels: PixelView, path: &Path) -> Result<()> {
     let bytes = encode(pixels, path)?;
-    write_atomic(path, &bytes)
+    write(path, &bytes)
 }
 
 /// The encoded file: PNG for 8-bit pixels, OpenEXR for float pixels (`path` names it in errors).
@@ -175,9 +200,17 @@ pub fn encode(pixels: PixelView, path: &Path) -> Result<Vec<u8>> {
     Ok(bytes)
 }
 
+/// Writes an output: a regular file atomically ([`write_atomic`]), a FIFO, a character device
+/// or `-` in place ([`file`]).
+pub fn write(path: &Path, bytes: &[u8]) -> Result<()> {
+    let mut out = OutputFile::create(path)?;
+    out.file().write_all(bytes).map_err(|e| Error::io(path, e))?;
+    out.persist()
+}
+
 /// Writes `bytes` to `path` through a temporary file in the same directory and a rename
 /// ([`temp`]: short temporary names, removed on failure and on signals; the mode of an existing
-/// file kept; symbolic links written through).
+/// file kept; symbolic links written through); a `path` that is not a regular file is refused.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     let mut temp = TempFile::create(path)?;
     temp.file().write_all(bytes).map_err(|e| Error::io(path, e))?;

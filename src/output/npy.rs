@@ -25,6 +25,18 @@ pub fn encode_npy(image: &PassImage) -> Vec<u8> {
     bytes
 }
 
+/// The width and height in the header of a `.npy` file as [`encode_npy`] writes it (shape
+/// `(H, W)` or `(H, W, C)`), from its first bytes.
+pub fn dimensions(bytes: &[u8]) -> Option<(u32, u32)> {
+    let rest = bytes.strip_prefix(&MAGIC[..])?;
+    let len = usize::from(u16::from_le_bytes([*rest.first()?, *rest.get(1)?]));
+    let dict = std::str::from_utf8(rest.get(2..2 + len)?).ok()?;
+    let shape = dict.split_once("'shape': (")?.1.split_once(')')?.0;
+    let mut numbers = shape.split(',').map(str::trim).filter(|s| !s.is_empty()).map(str::parse::<u32>);
+    let (h, w) = (numbers.next()?.ok()?, numbers.next()?.ok()?);
+    Some((w, h))
+}
+
 /// The magic, the header length and the padded header: everything before the data.
 fn header(image: &PassImage) -> Vec<u8> {
     let descr = match image.data {

@@ -10,7 +10,9 @@
 //!
 //! The target keeps what the user made of it: an existing file's permission bits pass to its
 //! replacement, and a symbolic link is written through (its target is replaced, the link
-//! stays).
+//! stays). Only a regular file is ever replaced: a target that is anything else (a FIFO, a
+//! device, a directory, a socket) is refused, so that a rename can never put a file where
+//! `/dev/null` was ([`super::file`] writes into FIFOs and devices instead).
 
 use std::fs::File;
 use std::path::{Path, PathBuf};
@@ -40,6 +42,12 @@ impl TempFile {
         use std::hash::{BuildHasher, Hasher};
         static COUNTER: AtomicU32 = AtomicU32::new(0);
         let target = resolve_links(target)?;
+        if let Ok(meta) = std::fs::symlink_metadata(&target) {
+            if !meta.is_file() {
+                let why = "not a regular file: an atomic write replaces only regular files";
+                return Err(Error::io(&target, std::io::Error::new(std::io::ErrorKind::InvalidInput, why)));
+            }
+        }
         let dir = target.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
         let mut last = None;
         for _ in 0..16 {
@@ -215,5 +223,18 @@ mod tests {
         assert!(std::fs::symlink_metadata(dir.join("link.png")).unwrap().file_type().is_symlink());
         assert_eq!(std::fs::metadata(&target).unwrap().permissions().mode() & 0o777, 0o444);
         assert_eq!(entries(&dir), ["link.png", "real.png"]);
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn only_a_regular_file_is_replaced() {
+        let dir = scratch("nodes");
+        std::os::unix::fs::symlink("/dev/null", dir.join("null.png")).unwrap();
+        std::fs::create_dir(dir.join("sub.png")).unwrap();
+        for name in ["null.png", "sub.png"] {
+            let e = TempFile::create(&dir.join(name)).unwrap_err().to_string();
+            assert!(e.contains("not a regular file"), "{name}: {e}");
+        }
+        assert_eq!(entries(&dir), ["null.png", "sub.png"], "nothing made, nothing replaced");
     }
 }

@@ -81,6 +81,7 @@ fn scene(width: u32, height: u32, objects: Vec<(Mesh, Vec3)>, interpolation: Int
         materials,
         objects,
         warnings: Vec::new(),
+        files: Vec::new(),
     }
 }
 

@@ -13,7 +13,7 @@ pub mod locate;
 pub mod parse;
 pub mod schema;
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use glam::{Mat3, Mat4, Vec3, Vec4};
@@ -56,6 +56,9 @@ pub struct Scene {
     /// Things that are not errors but that a user should hear about (an unresolved
     /// `usemtl`, a missing MTL file).
     pub warnings: Vec<String>,
+    /// The files its meshes were read from (each mesh file and an OBJ's MTL files), so that
+    /// a job can refuse to write over them.
+    pub files: Vec<PathBuf>,
 }
 
 /// Where a scene's lights come from.

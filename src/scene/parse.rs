@@ -72,6 +72,7 @@ pub fn parse_with(text: &str, file: Option<&Path>, options: &ParseOptions) -> Re
         base: options.base.map(Path::to_path_buf).unwrap_or_default(),
         meshes: HashMap::new(),
         warnings: Vec::new(),
+        files: Vec::new(),
         model: ColorModel::Rgb,
     };
     resolver.scene(raw, options.camera)
@@ -96,6 +97,8 @@ struct Resolver<'a> {
     /// Loaded meshes by (resolved path or built-in name, crease angle bits, weld).
     meshes: HashMap<(String, u32, bool), Arc<Mesh>>,
     warnings: Vec<String>,
+    /// The files the meshes were read from.
+    files: Vec<PathBuf>,
     /// `[shading] color_model`, which every colour value is read in.
     model: ColorModel,
 }
@@ -156,6 +159,7 @@ impl Resolver<'_> {
             materials,
             objects,
             warnings: Vec::new(),
+            files: std::mem::take(&mut self.files),
         };
         self.check_extent(&scene)?;
         if let Err((i, message)) = scene.check_spectral() {
@@ -476,6 +480,7 @@ impl Resolver<'_> {
                 }
                 let loaded = mesh::load(&file, options)?;
                 self.warnings.extend(loaded.warnings);
+                self.files.extend(loaded.files);
                 loaded.mesh
             }
         };

@@ -296,3 +296,168 @@ fn mutants_load_or_fail_cleanly() {
     eprintln!("fuzz: {count} inputs in {:.1} s (seed {seed})", start.elapsed().as_secs_f64());
     assert!(failures.is_empty(), "{} failing inputs:\n{}", failures.len(), failures.join("\n"));
 }
+
+/// Output paths a scene file may give: out of its folder, absolute, through a link that leads
+/// out, streams, dotted, too long, the job's own inputs, colliding templates.
+const HOSTILE_PATHS: [&str; 18] = [
+    "../../victim.txt",
+    "/tmp/vkshade-fuzz-absolute/x.png",
+    "a/../../b.png",
+    "{view}/../../{view}-{shininess}.png",
+    "-",
+    "/dev/null",
+    "./out/./{view}-{shininess}.png",
+    "link/x.png",
+    "out/{view:0255}.png",
+    "scene.toml",
+    "out/0-5.png",
+    "..",
+    "out/{name}-{shininess}.png",
+    "out/{frame}.png",
+    "out/{view}.png",
+    "link/../../x.png",
+    "out/../../out/{view}-{shininess}.png",
+    "",
+];
+
+/// The job the output fuzzer starts from: 3 views × 2 values, every job-wide output.
+const OUTPUT_JOB: &str = r#"[image]
+width = 8
+height = 8
+[views]
+orbit = { count = 3 }
+[[sweep]]
+key = "materials.default.shininess"
+values = [5, 10]
+[[objects]]
+mesh = "cube"
+[output]
+path = "out/{view}-{shininess}.png"
+manifest = "out/m.jsonl"
+transforms = "t.json"
+sheet = "sheet.png"
+animation = "a.png"
+"#;
+
+/// `path` made absolute with the links of its existing part resolved (the oracle for where a
+/// write would land, apart from vkshade's own resolver).
+fn landing(path: &Path) -> PathBuf {
+    let absolute = std::path::absolute(path).unwrap();
+    let parts: Vec<_> = absolute.components().collect();
+    for n in (1..=parts.len()).rev() {
+        if let Ok(real) = std::fs::canonicalize(parts[..n].iter().collect::<PathBuf>()) {
+            let mut out = real;
+            for c in &parts[n..] {
+                match c {
+                    std::path::Component::ParentDir => {
+                        out.pop();
+                    }
+                    std::path::Component::CurDir => {}
+                    c => out.push(c),
+                }
+            }
+            return out;
+        }
+    }
+    absolute
+}
+
+#[test]
+fn mutated_job_outputs_and_manifests_are_kept_in_bounds_or_refused() {
+    use vkshade::job::{JobSource, Shard};
+    let seconds: u64 = std::env::var("VKSHADE_FUZZ_SECONDS").ok().and_then(|s| s.parse().ok()).unwrap_or(5);
+    let seed: u64 = std::env::var("VKSHADE_FUZZ_SEED").ok().and_then(|s| s.parse().ok()).unwrap_or(0x5eed);
+    let root = scratch("outputs");
+    let dir = root.join("scene");
+    let outside = root.join("outside");
+    std::fs::create_dir_all(&outside).unwrap();
+    std::fs::create_dir_all(&dir).unwrap();
+    std::os::unix::fs::symlink(&outside, dir.join("link")).unwrap();
+    let scene = dir.join("scene.toml");
+    std::fs::write(&scene, OUTPUT_JOB).unwrap();
+    // A real run makes the manifest and the frames the mutants resume from.
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_vkshade"))
+        .args(["render", "scene.toml", "-q"])
+        .current_dir(&dir)
+        .env("VKSHADE_CACHE_DIR", root.join("cache"))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    image::RgbaImage::new(4, 4).save(dir.join("out/1-5.png")).unwrap();
+    let manifest = std::fs::read(dir.join("out/m.jsonl")).unwrap();
+    let cwd = std::fs::canonicalize(".").unwrap();
+    let folder = std::fs::canonicalize(&dir).unwrap();
+    let mut rng = Rng(seed ^ 0x0a7b);
+    let (start, mut count, mut failures) = (Instant::now(), 0u64, Vec::new());
+    let (mut accepted, mut resumed) = (0u64, 0u64);
+    while start.elapsed() < Duration::from_secs(seconds) && failures.len() < 10 {
+        count += 1;
+        let mut text = OUTPUT_JOB.to_string();
+        for _ in 0..1 + rng.below(2) {
+            let keys = ["path", "manifest", "transforms", "sheet", "animation"];
+            let key = keys[rng.below(keys.len())];
+            let start = text.find(&format!("\n{key} = \"")).unwrap() + key.len() + 5;
+            let end = start + text[start..].find('"').unwrap();
+            text.replace_range(start..end, HOSTILE_PATHS[rng.below(HOSTILE_PATHS.len())]);
+        }
+        let text = if rng.below(3) == 0 { mutate(&mut rng, text.as_bytes(), b"") } else { text.into_bytes() };
+        std::fs::write(&scene, &text).unwrap();
+        let mutant_manifest =
+            if rng.below(2) == 0 { mutate(&mut rng, &manifest, &manifest) } else { manifest.clone() };
+        std::fs::write(dir.join("out/m.jsonl"), &mutant_manifest).unwrap();
+        let what = format!("output mutant {count} of seed {seed}");
+        let result = watched(&what, || {
+            catch_unwind(AssertUnwindSafe(|| -> Result<(), String> {
+                let (accepted, resumed) = (&mut accepted, &mut resumed);
+                let source = JobSource { input: Some(scene.display().to_string()), ..Default::default() };
+                let Ok(job) = vkshade::job::load::load(&source) else { return Ok(()) };
+                if job.check().is_err() {
+                    return Ok(());
+                }
+                *accepted += 1;
+                let o = &job.outputs;
+                let frames =
+                    (0..job.frame_count()).flat_map(|k| job.files_for(&job.frame(k))).map(|f| f.path);
+                let singles = [&o.manifest, &o.transforms, &o.sheet, &o.animation];
+                let singles = singles.into_iter().flatten().map(|p| p.display().to_string());
+                let mut seen = std::collections::HashSet::new();
+                for path in frames.chain(singles) {
+                    let land = landing(Path::new(&path));
+                    let stream = path == "-" || land.starts_with("/dev");
+                    if !stream && !land.starts_with(&folder) && !land.starts_with(&cwd) {
+                        return Err(format!("accepted `{path}`, which lands outside at {}", land.display()));
+                    }
+                    if !seen.insert(land.clone()) || land == std::fs::canonicalize(&scene).unwrap() {
+                        return Err(format!("accepted `{path}`, a second write of {}", land.display()));
+                    }
+                }
+                let Ok((done, _)) = vkshade::job::run::resumed_frames(&job, &Shard::ALL) else {
+                    return Ok(());
+                };
+                for k in done {
+                    *resumed += 1;
+                    let frame = job.frame(k);
+                    let scene = job.scene_for(&frame, &mut Default::default()).unwrap();
+                    let want = (scene.image.width, scene.image.height);
+                    for file in job.files_for(&frame) {
+                        let size = image::image_dimensions(&file.path).ok();
+                        if size != Some(want) {
+                            return Err(format!("frame {k} counted done, its `{}` is {size:?}", file.path));
+                        }
+                    }
+                }
+                Ok(())
+            }))
+            .unwrap_or_else(|_| Err("panicked".into()))
+        });
+        if let Err(e) = result {
+            failures.push(format!("{what}: {e}\n{}", String::from_utf8_lossy(&text)));
+        }
+    }
+    eprintln!(
+        "fuzz: {count} output mutants in {:.1} s (seed {seed}): {accepted} jobs accepted, {resumed} frames found done",
+        start.elapsed().as_secs_f64()
+    );
+    assert!(accepted > 0 && resumed > 0 || count < 100, "the mutants reach the checks they test");
+    assert!(failures.is_empty(), "{} failing mutants:\n{}", failures.len(), failures.join("\n"));
+}

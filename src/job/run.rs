@@ -541,6 +541,17 @@ fn stale_reason(job: &Job, line: &ManifestLine, listed: &Listing, meshes: &mut M
     None
 }
 
+/// The frames of `shard` a resumed run of `job` would skip, as recorded done in its manifest
+/// (and its shards' manifests beside it) and still this job's, and a note on the recorded ones
+/// it renders again (other settings, files changed); what [`run`] does with
+/// [`RunOptions::resume`], without rendering anything.
+pub fn resumed_frames(job: &Job, shard: &Shard) -> Result<(Vec<usize>, Option<String>)> {
+    let manifest_path = job.outputs.manifest.as_ref().map(|m| shard.file_name(m));
+    let listed = Listing::new(manifest_path.as_deref());
+    let (done, stale) = finished_frames(job, manifest_path.as_deref(), &listed, &mut MeshCache::default())?;
+    Ok((done.iter().map(|l| l.frame).filter(|&k| shard.owns(k)).collect(), stale.note()))
+}
+
 /// The frames done according to the manifest at `path` and, for a whole-job run, its shards'
 /// manifests beside it (so that a run after a job array makes the sheet from their files): the
 /// lines of this job's frames whose settings are still this job's ([`stale_reason`]), and why

@@ -176,14 +176,14 @@ pub fn material_row(scene: &Scene, material: usize, vertex_color: VertexColorUse
 /// The draws of `scene`: one per non-empty (object, material group), in scene order, indexing
 /// `geometries`. Panics if an object's mesh is not among them (see [`Geometries::covers`]).
 pub fn draws(scene: &Scene, geometries: &Geometries) -> Vec<Draw> {
-    let mut draws = Vec::new();
+    let mut draws = Vec::with_capacity(scene.objects.len());
     for (index, object) in scene.objects.iter().enumerate() {
         let geometry = geometries
             .index(&object.mesh, object.transform.mirrors())
             .expect("the scene's meshes are the ones its geometry was made for");
         let model = object.transform.matrix();
         let normal_matrix = object.transform.normal_matrix();
-        for (group, &material) in object.mesh.groups.iter().zip(&object.materials) {
+        for (group, &material) in object.mesh.groups.iter().zip(object.materials.iter()) {
             if group.count == 0 {
                 continue; // nothing to draw, and an empty range has no vertex bounds
             }
@@ -492,7 +492,7 @@ mod tests {
         ];
         scene.objects = vec![crate::scene::Object {
             mesh: Arc::new(mesh),
-            materials: vec![0, 0],
+            materials: vec![0, 0].into(),
             ..scene.objects[0].clone()
         }];
         let list = DrawList::new(&scene, Interpolation::Phong);

@@ -310,7 +310,7 @@ fn flat_scene(mesh: Arc<Mesh>, size: u32) -> Scene {
          [[lights]]\nkind = \"point\"\nposition = [0.3, -0.2, 0.4]\nintensity = 0.9\n\
          [[objects]]\nmesh = \"plane\"\n"
     ));
-    s.objects = vec![Object { mesh, transform: Transform::default(), materials: vec![0] }];
+    s.objects = vec![Object { mesh, transform: Transform::default(), materials: vec![0].into() }];
     s
 }
 

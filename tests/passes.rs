@@ -441,7 +441,7 @@ impl Rect {
             rotate_degrees: Vec3::ZERO,
             scale: Vec3::new((x1 - x0) / 2.0, (y_top - y_bottom) / 2.0, 1.0),
         };
-        Object { mesh: like.mesh.clone(), transform, materials: vec![self.material] }
+        Object { mesh: like.mesh.clone(), transform, materials: vec![self.material].into() }
     }
 }
 

@@ -49,7 +49,7 @@ fn scene(width: u32, height: u32, objects: Vec<(Mesh, Vec3)>, interpolation: Int
             Object {
                 mesh: Arc::new(mesh),
                 transform: Transform::default(),
-                materials: vec![materials.len() - 1],
+                materials: vec![materials.len() - 1].into(),
             }
         })
         .collect();

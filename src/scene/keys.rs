@@ -403,7 +403,8 @@ fn set_object(
                 .position(|m| m.name == name)
                 .ok_or_else(|| format!("the scene has no material `{name}`"))?;
             let object = &mut scene.objects[i];
-            let before = std::mem::replace(&mut object.materials, vec![index; object.mesh.groups.len()]);
+            let before =
+                std::mem::replace(&mut object.materials, vec![index; object.mesh.groups.len()].into());
             if let Err((_, why)) = scene.check_spectral() {
                 scene.objects[i].materials = before;
                 return Err(why);

@@ -120,8 +120,9 @@ pub struct Object {
     pub mesh: Arc<Mesh>,
     /// Object space → world space.
     pub transform: Transform,
-    /// One entry per [`Mesh::groups`]: the index into [`Scene::materials`] it is drawn with.
-    pub materials: Vec<usize>,
+    /// One entry per [`Mesh::groups`]: the index into [`Scene::materials`] it is drawn with;
+    /// shared, like the mesh, between the objects that draw it with the same materials.
+    pub materials: Arc<[usize]>,
 }
 
 /// Object → world: scale, then rotate about x, then y, then z (degrees), then translate.

@@ -71,6 +71,7 @@ pub fn parse_with(text: &str, file: Option<&Path>, options: &ParseOptions) -> Re
         file,
         base: options.base.map(Path::to_path_buf).unwrap_or_default(),
         meshes: HashMap::new(),
+        drawn_with: HashMap::new(),
         warnings: Vec::new(),
         model: ColorModel::Rgb,
     };
@@ -95,6 +96,9 @@ struct Resolver<'a> {
     base: PathBuf,
     /// Loaded meshes by (resolved path or built-in name, crease angle bits, weld).
     meshes: HashMap<(String, u32, bool), Arc<Mesh>>,
+    /// The materials of a loaded mesh's groups (by the mesh's address, which `meshes` keeps
+    /// from being reused, and the material the object names, if any): [`Self::materials_of`].
+    drawn_with: HashMap<(*const Mesh, Option<usize>), Arc<[usize]>>,
     warnings: Vec<String>,
     /// `[shading] color_model`, which every colour value is read in.
     model: ColorModel,
@@ -141,7 +145,7 @@ impl Resolver<'_> {
         if raw.objects.is_empty() {
             return Err(self.fail(&KeyPath::root("objects"), "the scene has no [[objects]]"));
         }
-        let mut objects = Vec::new();
+        let mut objects = Vec::with_capacity(raw.objects.len());
         for (i, o) in raw.objects.iter().enumerate() {
             objects.push(self.object(&KeyPath::root("objects").index(i), o, &named, &mut materials)?);
         }
@@ -419,22 +423,47 @@ impl Resolver<'_> {
         };
         let options = LoadOptions { crease_angle_degrees: crease, weld: raw.weld.unwrap_or(false) };
         let mesh = self.mesh(&path.key("mesh"), &raw.mesh, &options)?;
-        let group_materials = match &raw.material {
-            Some(name) => {
-                let &index = named.get(name).ok_or_else(|| {
-                    let known: Vec<&str> = named.keys().map(String::as_str).collect();
-                    let msg = if known.is_empty() {
-                        format!("no material `{name}`: the scene defines no [materials]")
-                    } else {
-                        format!("no material `{name}` in [materials] (defined: {})", known.join(", "))
-                    };
-                    self.fail(&path.key("material"), msg)
-                })?;
-                vec![index; mesh.groups.len()]
-            }
+        let named = match &raw.material {
+            Some(name) => Some(*named.get(name).ok_or_else(|| {
+                let known: Vec<&str> = named.keys().map(String::as_str).collect();
+                let msg = if known.is_empty() {
+                    format!("no material `{name}`: the scene defines no [materials]")
+                } else {
+                    format!("no material `{name}` in [materials] (defined: {})", known.join(", "))
+                };
+                self.fail(&path.key("material"), msg)
+            })?),
+            None => None,
+        };
+        let group_materials = self.materials_of(path, &mesh, named, materials)?;
+        Ok(Object {
+            mesh,
+            transform: Transform { translate, rotate_degrees, scale },
+            materials: group_materials,
+        })
+    }
+
+    /// The materials of `mesh`'s groups: `named` for every group, or, where the object names
+    /// none, the mesh's own (its MTL materials and a default grey for groups without one),
+    /// appended to `materials` (upsampled in a spectral scene) by the first object that draws
+    /// it. Made once per mesh and `named`, and shared by every object that draws the mesh so:
+    /// a million cubes hold one default grey and one list of it.
+    fn materials_of(
+        &mut self,
+        path: &KeyPath,
+        mesh: &Arc<Mesh>,
+        named: Option<usize>,
+        materials: &mut Vec<Material>,
+    ) -> R<Arc<[usize]>> {
+        let key = (Arc::as_ptr(mesh), named);
+        if let Some(indices) = self.drawn_with.get(&key) {
+            return Ok(indices.clone());
+        }
+        let indices: Arc<[usize]> = match named {
+            Some(index) => vec![index; mesh.groups.len()].into(),
             None => {
                 let first = materials.len();
-                let indices = mesh_materials(&mesh, materials);
+                let indices = mesh_materials(mesh, materials);
                 for m in &mut materials[first..] {
                     *m = self.upsampled(m.clone()).map_err(|e| {
                         let why = e.to_string();
@@ -444,30 +473,28 @@ impl Resolver<'_> {
                         )
                     })?;
                 }
-                indices
+                indices.into()
             }
         };
-        Ok(Object {
-            mesh,
-            transform: Transform { translate, rotate_degrees, scale },
-            materials: group_materials,
-        })
+        self.drawn_with.insert(key, indices.clone());
+        Ok(indices)
     }
 
+    /// The mesh `name` loaded with `options`: once per built-in name, or per file and options,
+    /// however many objects name it, so that they share one upload ([`crate::draw::Geometries`]).
     fn mesh(&mut self, path: &KeyPath, name: &str, options: &LoadOptions) -> R<Arc<Mesh>> {
-        let (key, loaded) = if let Some(mesh) = builtin::builtin(name) {
-            ((name.to_string(), 0, false), Some(mesh))
-        } else {
-            let file = self.base.join(name);
-            ((file.display().to_string(), options.crease_angle_degrees.to_bits(), options.weld), None)
+        let is_builtin = builtin::BUILTIN_NAMES.contains(&name);
+        let file = self.base.join(name);
+        let key = match is_builtin {
+            true => (name.to_string(), 0, false), // their normals are fixed: no options apply
+            false => (file.display().to_string(), options.crease_angle_degrees.to_bits(), options.weld),
         };
         if let Some(mesh) = self.meshes.get(&key) {
             return Ok(mesh.clone());
         }
-        let mesh = match loaded {
+        let mesh = match builtin::builtin(name) {
             Some(mesh) => mesh,
             None => {
-                let file = self.base.join(name);
                 if !file.is_file() {
                     let known = builtin::BUILTIN_NAMES.join(", ");
                     let msg =
@@ -569,6 +596,46 @@ mod tests {
             Some(Path::new("s.toml")),
             &ParseOptions { camera: Some(camera), ..Default::default() },
         )
+    }
+
+    /// `count` cubes, every tenth gold, among other tables, then two of an OBJ with materials.
+    fn many_cubes(count: usize) -> String {
+        let mut text = String::from("[image]\nwidth = 8\nheight = 8\n");
+        for i in 0..count {
+            text += &format!("[[objects]]\nmesh = \"cube\"\ntranslate = [{}, 0, 0]\n", 3 * i);
+            if i % 10 == 9 {
+                text += "material = \"gold\"\n";
+            }
+            if i == count / 2 {
+                text += "[materials.gold]\npreset = \"metal\"\n";
+            }
+        }
+        text + "[[objects]]\nmesh = \"tests/data/obj/two_materials.obj\"\n\
+                [[objects]]\nmesh = \"tests/data/obj/two_materials.obj\"\nscale = -1\n"
+    }
+
+    #[test]
+    fn objects_naming_one_mesh_share_it_and_its_materials() {
+        let count = 5000;
+        let scene = parse_with(&many_cubes(count), None, &ParseOptions::default()).unwrap();
+        assert_eq!(scene.objects.len(), count + 2);
+        let (cubes, obj) = scene.objects.split_at(count);
+        let (plain, gold) = (&cubes[0], &cubes[9]);
+        for (i, o) in cubes.iter().enumerate() {
+            assert!(Arc::ptr_eq(&o.mesh, &plain.mesh), "object {i} has its own cube");
+            let like = if i % 10 == 9 { gold } else { plain };
+            assert!(Arc::ptr_eq(&o.materials, &like.materials), "object {i} has its own materials");
+        }
+        assert!(Arc::ptr_eq(&obj[0].mesh, &obj[1].mesh) && Arc::ptr_eq(&obj[0].materials, &obj[1].materials));
+        assert_eq!(obj[0].mesh.materials.len(), 2);
+        assert_eq!(scene.materials.len(), 4, "gold, the cube's default grey and the OBJ's two, once");
+        assert_eq!(&*gold.materials, [0]);
+        // One geometry per mesh and winding: what is uploaded.
+        let geometries = crate::draw::Geometries::of(&scene);
+        assert_eq!(geometries.meshes().count(), 3, "the cube, the OBJ and the OBJ mirrored");
+        // What each object holds besides the shared mesh and materials: two pointers and its
+        // transform.
+        assert!(size_of::<Object>() <= 64, "{} bytes", size_of::<Object>());
     }
 
     #[test]

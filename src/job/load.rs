@@ -155,7 +155,7 @@ pub fn load(source: &JobSource) -> Result<Job> {
         }
         e.into()
     };
-    let raw: RawJob = toml::from_str(&input.text).map_err(|e| {
+    let raw: RawJob = crate::scene::sections::read_head(&input.text).map_err(|e| {
         let mut err = InputError::new(e.message());
         if let Some(span) = e.span() {
             let (line, column) = line_column(&input.text, span.start);

@@ -12,6 +12,7 @@ pub mod keys;
 pub mod locate;
 pub mod parse;
 pub mod schema;
+pub mod sections;
 
 use std::path::Path;
 use std::sync::Arc;

@@ -12,6 +12,7 @@ use super::check;
 use super::color::{self, Color, ColorError, InnerKey, Role};
 use super::locate::{KeyPath, line_column, locate};
 use super::schema::*;
+use super::sections::{OBJECTS_PER_RUN, Sections};
 use super::{ColorEncoding, ImageSettings, LightRig, Object, Scene, Transform};
 use crate::camera::{Camera, CameraSpec};
 use crate::error::{Error, InputError, Result};
@@ -61,7 +62,7 @@ pub struct ParseOptions<'a> {
 
 /// Parses a scene with `options`.
 pub fn parse_with(text: &str, file: Option<&Path>, options: &ParseOptions) -> Result<Scene> {
-    let mut raw: RawScene = toml::from_str(text).map_err(|e| syntax_error(&e, text, file))?;
+    let mut raw = read(text).map_err(|e| syntax_error(&e, text, file))?;
     if let Some((width, height)) = options.size {
         let image = raw.image.get_or_insert_with(Default::default);
         (image.width, image.height) = (Some(width), Some(height));
@@ -76,6 +77,23 @@ pub fn parse_with(text: &str, file: Option<&Path>, options: &ParseOptions) -> Re
         model: ColorModel::Rgb,
     };
     resolver.scene(raw, options.camera)
+}
+
+/// The schema of the scene file `text`, read from its [`Sections`] where they can be cut (the
+/// document tree of at most [`OBJECTS_PER_RUN`] objects exists at a time), else whole. Any
+/// error is the whole file's, as TOML reads it, so the cut changes no message.
+pub fn read(text: &str) -> std::result::Result<RawScene, toml::de::Error> {
+    let Some(sections) = Sections::of(text) else { return toml::from_str(text) };
+    let cut = || -> std::result::Result<RawScene, toml::de::Error> {
+        let mut raw: RawScene = toml::from_str(&sections.head)?;
+        raw.objects.reserve_exact(sections.objects.len() * OBJECTS_PER_RUN);
+        for run in &sections.objects {
+            raw.objects.extend(toml::from_str::<RawObjects>(&text[run.clone()])?.objects);
+        }
+        raw.objects.shrink_to_fit();
+        Ok(raw)
+    };
+    cut().or_else(|_| toml::from_str(text))
 }
 
 fn syntax_error(e: &toml::de::Error, text: &str, file: Option<&Path>) -> Error {
@@ -616,7 +634,7 @@ mod tests {
 
     #[test]
     fn objects_naming_one_mesh_share_it_and_its_materials() {
-        let count = 5000;
+        let count = OBJECTS_PER_RUN + 100; // two runs of [[objects]], the head between them
         let scene = parse_with(&many_cubes(count), None, &ParseOptions::default()).unwrap();
         assert_eq!(scene.objects.len(), count + 2);
         let (cubes, obj) = scene.objects.split_at(count);
@@ -636,6 +654,21 @@ mod tests {
         // What each object holds besides the shared mesh and materials: two pointers and its
         // transform.
         assert!(size_of::<Object>() <= 64, "{} bytes", size_of::<Object>());
+    }
+
+    #[test]
+    fn a_file_read_in_runs_reads_as_it_does_whole() {
+        let text = many_cubes(OBJECTS_PER_RUN + 100);
+        let whole: RawScene = toml::from_str(&text).unwrap();
+        assert!(Sections::of(&text).is_some_and(|s| s.objects.len() == 2), "read in runs");
+        assert_eq!(format!("{:?}", read(&text).unwrap()), format!("{whole:?}"));
+        // An error in a run is the whole file's: its line, its message.
+        let bad = text.replacen("translate = [12450, 0, 0]", "translate = [12450, 0; 0]", 1);
+        let whole = toml::from_str::<RawScene>(&bad).unwrap_err();
+        assert_eq!(read(&bad).unwrap_err(), whole);
+        let Error::Input(e) = parse(&bad, Some(Path::new("s.toml"))).unwrap_err() else { panic!() };
+        let line = 1 + bad.lines().position(|l| l == "translate = [12450, 0; 0]").unwrap();
+        assert_eq!((e.line, e.message.as_str()), (Some(line), whole.message()), "{e}");
     }
 
     #[test]

@@ -48,6 +48,15 @@ pub struct RawScene {
     pub output: Option<toml::Value>,
 }
 
+/// A run of `[[objects]]` tables alone ([`super::sections`]): what [`RawScene::objects`] is
+/// read from, a few thousand at a time.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawObjects {
+    /// `[[objects]]`, in order.
+    pub objects: Vec<RawObject>,
+}
+
 /// `[image]`: the output image.
 #[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -12,6 +12,7 @@ pub mod keys;
 pub mod locate;
 pub mod parse;
 pub mod schema;
+pub mod sections;
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -123,8 +124,9 @@ pub struct Object {
     pub mesh: Arc<Mesh>,
     /// Object space → world space.
     pub transform: Transform,
-    /// One entry per [`Mesh::groups`]: the index into [`Scene::materials`] it is drawn with.
-    pub materials: Vec<usize>,
+    /// One entry per [`Mesh::groups`]: the index into [`Scene::materials`] it is drawn with;
+    /// shared, like the mesh, between the objects that draw it with the same materials.
+    pub materials: Arc<[usize]>,
 }
 
 /// Object → world: scale, then rotate about x, then y, then z (degrees), then translate.

@@ -327,3 +327,20 @@ fn resume_renders_again_the_frames_of_another_size_camera_or_value() {
     assert!(err.contains("a file of another size (or not an image vkshade wrote) (1 frame(s))"), "{err}");
     assert_eq!(size("1.png"), (32, 32));
 }
+
+// ---- messages about what was written ---------------------------------------------------
+
+#[test]
+fn a_one_frame_views_file_reports_the_size_it_rendered() {
+    let dir = scratch("out-one-view");
+    let views = r#"{"camera_angle_x": 0.6, "w": 16, "h": 12, "frames": [{"file_path": "a.png",
+        "transform_matrix": [[1,0,0,0],[0,1,0,0],[0,0,1,4],[0,0,0,1]]}]}"#;
+    std::fs::write(dir.join("t.json"), views).unwrap();
+    let o = vkshade(&["render", "cube", "--views-file", "t.json", "-o", "o/0.png"], &dir);
+    let err = stderr(&o);
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains("wrote o/0.png: 16x12,"), "{err}");
+    assert_eq!(png_size(&std::fs::read(dir.join("o/0.png")).unwrap()), (16, 12));
+    // The camera printed on standard output would corrupt an image written there.
+    refused(&dir, &["cube", "-o", "-", "--print-camera"], &["--print-camera", "--output writes"]);
+}

@@ -259,6 +259,11 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     }
     override_scene(&mut job, args.mode, args.samples.as_deref());
     if args.print_camera {
+        if let Some(key) = writes_to_stdout(&job) {
+            let message =
+                format!("--print-camera prints to standard output, where {key} writes: use one of them");
+            return Err(InputError::new(message).key("--print-camera").into());
+        }
         print_cameras(&job);
     }
     if args.cpu {
@@ -330,6 +335,22 @@ fn wrote_line(path: &str, scene: &vkshade::scene::Scene, device: &str, seconds: 
         scene.image.samples,
         scene.triangle_count(),
     )
+}
+
+/// Which output of `job`, if any, goes to standard output (`-`, `/dev/stdout`).
+fn writes_to_stdout(job: &Job) -> Option<&'static str> {
+    let stdout = |p: &str| p == vkshade::output::STDOUT || p == "/dev/stdout";
+    let o = &job.outputs;
+    let frames =
+        o.path.as_ref().is_some_and(|_| job.files_for(&job.frame(0)).iter().any(|f| stdout(&f.path)));
+    let singles = [
+        (&o.manifest, "--manifest"),
+        (&o.transforms, "--transforms"),
+        (&o.sheet, "--sheet"),
+        (&o.animation, "--animation"),
+    ];
+    let single = singles.into_iter().find(|(p, _)| p.as_ref().is_some_and(|p| stdout(&p.to_string_lossy())));
+    if frames { Some("--output") } else { single.map(|(_, key)| key) }
 }
 
 /// `--mode` and `--samples` over the scene's.

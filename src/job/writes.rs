@@ -61,12 +61,10 @@ pub fn check(job: &Job, shard: &Shard) -> Result<()> {
         // A directory, a socket or a block device in an output's place: before the first frame.
         crate::output::Destination::of(&write.path)?;
         let resolved = resolver.resolve(&write.path);
-        if let Some(origin) = write.owner.key().and_then(|k| outputs.scene_origin(k)) {
-            if !outputs.anywhere {
-                resolver.check_inside(&write.path, &resolved, origin).map_err(|why| {
-                    InputError::new(format!("{}: {why}", write.owner.describe(job, &write.path)))
-                })?;
-            }
+        if let Some(origin) = outputs.scene_origin(write.owner.key()).filter(|_| !outputs.anywhere) {
+            resolver.check_inside(&write.path, &resolved, origin).map_err(|why| {
+                InputError::new(format!("{}: {why}", write.owner.describe(job, &write.path)))
+            })?;
         }
         let id = resolver.id(&write.path, resolved);
         if let Some(&first) = ids.get(&id) {
@@ -143,10 +141,10 @@ enum Owner {
 }
 
 impl Owner {
-    fn key(&self) -> Option<OutputKey> {
+    fn key(&self) -> OutputKey {
         match self {
-            Owner::Frame(..) => Some(OutputKey::Path),
-            Owner::Output(key) => Some(*key),
+            Owner::Frame(..) => OutputKey::Path,
+            Owner::Output(key) => *key,
         }
     }
 
@@ -183,8 +181,7 @@ impl Resolver {
     /// `path` made absolute with every symbolic link and `..` resolved, as far as it exists;
     /// the rest (folders a job will make) resolved by name.
     fn resolve(&mut self, path: &Path) -> PathBuf {
-        let stdout = path.as_os_str() == crate::output::STDOUT;
-        let path = if stdout { Path::new("/dev/stdout") } else { path };
+        let path = named(path);
         if let Ok(real) = std::fs::canonicalize(path) {
             return real;
         }
@@ -211,7 +208,7 @@ impl Resolver {
 
     /// The file's identity: its inode where it exists, else its resolved path.
     fn id(&self, path: &Path, resolved: PathBuf) -> FileId {
-        let path = if path.as_os_str() == crate::output::STDOUT { Path::new("/dev/stdout") } else { path };
+        let path = named(path);
         #[cfg(unix)]
         if let Ok(meta) = std::fs::metadata(path) {
             use std::os::unix::fs::MetadataExt;
@@ -241,6 +238,11 @@ impl Resolver {
             folder.display()
         ))
     }
+}
+
+/// The file system's name of `path`: `/dev/stdout` for `-`.
+fn named(path: &Path) -> &Path {
+    if path.as_os_str() == crate::output::STDOUT { Path::new("/dev/stdout") } else { path }
 }
 
 /// `path` with `.` dropped and each `..` taking the name before it away.

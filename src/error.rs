@@ -184,23 +184,27 @@ impl InputError {
 }
 
 impl fmt::Display for InputError {
+    /// `file:line:column: key: message` on one line, made safe for a terminal
+    /// ([`crate::terminal::line`]): the file, key and message may all echo user text.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        use std::fmt::Write;
+        let mut text = String::new();
         if let Some(file) = &self.file {
-            write!(f, "{}", file.display())?;
+            write!(text, "{}", file.display())?;
             if let Some(line) = self.line {
-                write!(f, ":{line}")?;
+                write!(text, ":{line}")?;
                 if let Some(column) = self.column {
-                    write!(f, ":{column}")?;
+                    write!(text, ":{column}")?;
                 }
             }
-            f.write_str(": ")?;
+            text.push_str(": ");
         }
         if let Some(key) = &self.key {
-            write!(f, "{key}: ")?;
+            write!(text, "{key}: ")?;
         }
         // One line, whatever the source said.
-        let message = self.message.replace('\n', " ");
-        f.write_str(message.trim())
+        text.push_str(self.message.replace('\n', " ").trim());
+        f.write_str(&crate::terminal::line(&text))
     }
 }
 

@@ -89,6 +89,7 @@ pub(crate) mod shader_defines;
 pub mod shading;
 pub mod sheet;
 pub mod spectral;
+pub mod terminal;
 pub(crate) mod view;
 pub mod vulkan;
 

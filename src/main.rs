@@ -14,13 +14,14 @@ fn main() {
         Err(e) => {
             // clap's first line says what is wrong; the rest is a pointer to --help.
             let text = e.render().to_string();
-            eprintln!("{}", text.lines().next().unwrap_or("error: invalid command line"));
+            let first = text.lines().next().unwrap_or("error: invalid command line");
+            eprintln!("{}", vkshade::terminal::line(first));
             std::process::exit(2);
         }
     };
     app::signals::install();
     if let Err(e) = app::run(cli) {
-        eprintln!("error: {e}");
+        eprintln!("error: {}", vkshade::terminal::line(&e.to_string()));
         std::process::exit(1);
     }
 }

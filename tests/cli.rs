@@ -967,3 +967,30 @@ fn check_compares_the_passes_too() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("unknown pass `normals`"), "{}", stderr(&o));
 }
+
+// Issue 21, item 6: messages
+
+#[test]
+fn echoed_input_cannot_drive_the_terminal_and_long_values_are_cut() {
+    // A terminal escape (set the window's title) in an OBJ token, and in a warning.
+    let dir = common::scratch("msg-escapes");
+    std::fs::write(dir.join("title.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 \u{1b}]0;pwned\u{7}3\n").unwrap();
+    fails(&dir, &["title.obj"], &["title.obj:4:7", "`\\u{1b}]0;pwned\\u{7}3`"]);
+    let o = vkshade(&["render", "title.obj", "-o", "out.png"], &dir);
+    assert!(!stderr(&o).contains(['\u{1b}', '\u{7}']), "{:?}", stderr(&o));
+    std::fs::write(dir.join("warn.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl \u{1b}[2J\r\nf 1 2 3\n").unwrap();
+    let o = vkshade(&["render", "warn.obj", "-o", "warn.png", "--size", "8x8"], &dir);
+    let err = stderr(&o);
+    assert!(o.status.success() && err.contains("\\u{1b}[2J"), "{err}");
+    assert!(!err.contains(['\u{1b}', '\r']), "{err:?}");
+    // A 1 MB illuminant name: the line keeps its start, its end and its length.
+    let name = "X".repeat(1 << 20);
+    let text = format!(
+        "[shading]\ncolor_model = \"spectral\"\n[[lights]]\nkind = \"directional\"\n\
+         direction = [0, 0, -1]\nintensity = {{ illuminant = \"{name}\" }}\n{OBJECT}"
+    );
+    let dir = with_scene("msg-long-name", &text);
+    fails(&dir, &["scene.toml"], &["scene.toml:6:28", "unknown illuminant `XXX", "(1048576 characters)", "known: D65"]);
+    let o = vkshade(&["render", "scene.toml", "-o", "out.png"], &dir);
+    assert!(stderr(&o).len() < 600, "{} bytes", stderr(&o).len());
+}

@@ -53,7 +53,7 @@ fn metamers(args: &ExplainArgs, output: &std::path::Path, start: Instant) -> Res
         None => vkshade::metamers::scene(args.size),
     };
     for w in &scene.warnings {
-        eprintln!("warning: {w}");
+        vkshade::terminal::warn(w);
     }
     let (sheet, device) = if args.cpu {
         let cpu = |s: &_, o: &RenderOptions| Ok(vkshade::reference::render(s, o));
@@ -95,7 +95,7 @@ pub fn run(args: &ExplainArgs) -> Result<()> {
     let size = args.size.unwrap_or(PANEL);
     let scene = vkshade::job::load::scene(args.input.as_deref(), Some(size))?;
     for w in &scene.warnings {
-        eprintln!("warning: {w}");
+        vkshade::terminal::warn(w);
     }
     let sweep = match &args.sweep {
         Some(text) => Some(Sweep::parse(text, &scene).map_err(|m| InputError::new(m).key("--sweep"))?),

@@ -280,7 +280,7 @@ fn check(args: &CheckArgs) -> Result<()> {
     use vkshade::conformance;
     let mut scene = vkshade::job::load::scene(args.input.as_deref(), args.size)?;
     for w in &scene.warnings {
-        eprintln!("warning: {w}");
+        vkshade::terminal::warn(w);
     }
     let stem = args.input.as_deref().map_or("demo".to_string(), |i| {
         Path::new(i).file_stem().map_or(i.to_string(), |s| s.to_string_lossy().into_owned())

@@ -241,12 +241,12 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     let renderer = renderer.map(|r| r.join().expect("making a renderer does not panic"));
     let mut job = loaded?;
     for w in &job.scene.warnings {
-        eprintln!("warning: {w}");
+        vkshade::terminal::warn(w);
     }
     if !job::load::is_batch(&job) {
         if let Some(why) = vkshade::scene::in_view::nothing_in_view(&job.scene) {
             let w = format!("the image will be all background: {}", why.describe());
-            eprintln!("warning: {w}");
+            vkshade::terminal::warn(&w);
             job.scene.warnings.push(w);
         }
     }
@@ -277,10 +277,10 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     let summary = job::run(&mut renderer, &job, &options, &mut |event| {
         // One frame's failure is the run's error, printed once by main.
         if let (Event::Failed { frame, error }, true) = (&event, batch) {
-            eprintln!("error: frame {frame}: {error}");
+            eprintln!("error: frame {frame}: {}", vkshade::terminal::line(&error.to_string()));
         }
         if let Event::Note(note) = &event {
-            eprintln!("note: {note}");
+            eprintln!("note: {}", vkshade::terminal::line(note));
         }
         progress.event(&event);
     })?;

@@ -390,7 +390,7 @@ fn views(
     let file = base.join(spec.file.as_ref().expect("one of the four"));
     let read = transforms::read(&file, sized.then_some((w, h))).map_err(|e| e.to_string())?;
     for warning in &read.warnings {
-        eprintln!("warning: {warning}");
+        crate::terminal::warn(warning);
     }
     read.views
         .iter()

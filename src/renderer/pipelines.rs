@@ -75,7 +75,7 @@ impl Pipelines {
         }
         if made {
             if let Err(e) = self.cache.save() {
-                eprintln!("warning: pipeline cache not saved: {e}");
+                crate::terminal::warn(&format!("pipeline cache not saved: {e}"));
             }
         }
         Ok(Bound {

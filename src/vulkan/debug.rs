@@ -27,7 +27,7 @@ impl ValidationLog {
 
     fn push(&self, message: String) {
         if self.echo {
-            eprintln!("vulkan: {message}");
+            eprintln!("vulkan: {}", crate::terminal::escape_controls(&message));
         }
         self.messages.lock().unwrap_or_else(|e| e.into_inner()).push(message);
     }

@@ -994,3 +994,29 @@ fn echoed_input_cannot_drive_the_terminal_and_long_values_are_cut() {
     let o = vkshade(&["render", "scene.toml", "-o", "out.png"], &dir);
     assert!(stderr(&o).len() < 600, "{} bytes", stderr(&o).len());
 }
+
+#[test]
+fn utf16_text_inputs_name_their_encoding() {
+    let dir = common::scratch("msg-utf16");
+    let utf16 = |text: &str, bom: bool, big: bool| -> Vec<u8> {
+        let mark = if bom { "\u{feff}" } else { "" };
+        let units = format!("{mark}{text}").encode_utf16().collect::<Vec<_>>();
+        units.into_iter().flat_map(|u| if big { u.to_be_bytes() } else { u.to_le_bytes() }).collect()
+    };
+    let obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+    for (name, bytes, encoding) in [
+        ("le.obj", utf16(obj, true, false), "UTF-16LE"),
+        ("be.obj", utf16(obj, true, true), "UTF-16BE"),
+        ("bare.obj", utf16(obj, false, false), "UTF-16LE"),
+        ("scene.toml", utf16(&format!("[image]\nwidth = 8\n{OBJECT}"), true, false), "UTF-16LE"),
+        ("cube.ply", utf16("ply\nformat ascii 1.0\nend_header\n", true, false), "UTF-16LE"),
+    ] {
+        std::fs::write(dir.join(name), bytes).unwrap();
+        fails(&dir, &[name], &[&format!("{name}: cannot read: {encoding} text: save it as UTF-8")]);
+    }
+    std::fs::write(dir.join("m.obj"), format!("mtllib m.mtl\nusemtl red\n{obj}")).unwrap();
+    std::fs::write(dir.join("m.mtl"), utf16("newmtl red\nKd 1 0 0\n", true, false)).unwrap();
+    fails(&dir, &["m.obj"], &["m.mtl: cannot read: UTF-16LE text: save it as UTF-8"]);
+    std::fs::write(dir.join("views.json"), utf16("{\"frames\": []}", false, false)).unwrap();
+    fails(&dir, &["sphere", "--views-file", "views.json"], &["views.json: cannot read: UTF-16LE text"]);
+}

@@ -215,6 +215,14 @@ pub(crate) fn read_file(path: &Path) -> Result<Vec<u8>, InputError> {
     crate::input::read(path, crate::input::Limit::Mesh).map_err(|e| InputError::cannot_read(path, &e))
 }
 
+/// [`read_file`] for a text format (OBJ, PLY's header): UTF-16 or UTF-32 text is an error
+/// naming its encoding ([`crate::input::check_utf8`]), not a file of nothing.
+pub(crate) fn read_text_file(path: &Path) -> Result<Vec<u8>, InputError> {
+    let bytes = read_file(path)?;
+    crate::input::check_utf8(&bytes).map_err(|e| InputError::cannot_read(path, &e))?;
+    Ok(bytes)
+}
+
 /// `bytes` as text, any invalid UTF-8 replaced by U+FFFD. Valid text (the usual case) is
 /// borrowed after one check, which runs word by word over ASCII: `String::from_utf8_lossy`
 /// alone walks valid text several times slower (3 ms of the bunny's 2.4 MB OBJ).

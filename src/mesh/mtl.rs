@@ -35,6 +35,7 @@ pub(super) fn load_library(obj: &Path, line: Option<usize>, mtllib: &str) -> Res
                 continue;
             }
         };
+        crate::input::check_utf8(&bytes).map_err(|e| InputError::cannot_read(&mtl_path, &e))?;
         let mut warnings = Vec::new();
         let materials =
             parse_mtl_checked(&super::text(&bytes), &mut warnings).map_err(|e| e.in_file(&mtl_path))?;

@@ -70,7 +70,7 @@ pub fn load_obj(path: &Path, crease_angle_degrees: f32) -> Result<LoadedObj, Inp
 
 fn load_with(path: &Path, options: &super::LoadOptions) -> Result<LoadedObj, InputError> {
     let in_file = |e: InputError| e.in_file(path);
-    let bytes = super::read_file(path)?;
+    let bytes = super::read_text_file(path)?;
     // A leading byte-order mark is not part of the first line.
     let text = super::text(bytes.strip_prefix("\u{feff}".as_bytes()).unwrap_or(&bytes));
     if let Some(loaded) = super::obj_fast::load(path, &text, options)? {

@@ -22,7 +22,8 @@ mod binary;
 
 /// Loads the PLY file at `path`.
 pub fn load_ply(path: &Path, options: &LoadOptions) -> Result<Loaded, InputError> {
-    let bytes = super::read_file(path)?;
+    // Binary or not, a PLY file starts with an ASCII header.
+    let bytes = super::read_text_file(path)?;
     let parsed = parse(&bytes).map_err(|e| e.in_file(path))?;
     drop(bytes); // read out: freed before the normals are computed (peak memory)
     let mut warnings = Vec::new();

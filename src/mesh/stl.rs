@@ -63,6 +63,9 @@ pub(crate) fn parse(bytes: &[u8]) -> Result<Vec<Vec3>, InputError> {
     if bytes[start..].get(..5).is_some_and(|w| w.eq_ignore_ascii_case(b"solid")) {
         return ascii(bytes);
     }
+    if let Some(encoding) = crate::input::wide_encoding(bytes) {
+        return Err(InputError::new(format!("cannot read: {encoding} text: save it as UTF-8")));
+    }
     Err(InputError::new(match (count, binary_size) {
         (Some(n), Some(size)) => format!(
             "not an ASCII STL (no `solid`), and as binary STL its {n} triangles need {size} bytes, \

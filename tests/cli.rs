@@ -1020,3 +1020,16 @@ fn utf16_text_inputs_name_their_encoding() {
     std::fs::write(dir.join("views.json"), utf16("{\"frames\": []}", false, false)).unwrap();
     fails(&dir, &["sphere", "--views-file", "views.json"], &["views.json: cannot read: UTF-16LE text"]);
 }
+
+#[test]
+fn an_eye_too_far_for_f32_names_the_key_that_put_it_there() {
+    let dir = common::scratch("msg-far-eye");
+    let too_far = "too far for f32 arithmetic (at most 1e19)";
+    fails(&dir, &["sphere", "--eye", "0,0,1e30"], &["--eye: the eye is 1.0e30 units from the target", too_far]);
+    fails(&dir, &["sphere", "--distance", "1e30"], &["--distance: puts the eye", too_far]);
+    fails(&dir, &["sphere", "--view", "top", "--distance", "1e30"], &["--distance: puts the eye", too_far]);
+    let dir = with_scene("msg-far-eye", &format!("[camera]\nazimuth = 10\ndistance = 1e25\n{OBJECT}"));
+    fails(&dir, &["scene.toml"], &["scene.toml:3:12", "camera.distance", too_far]);
+    let dir = with_scene("msg-far-eye", &format!("[camera]\neye = [0, 0, 1e30]\n{OBJECT}"));
+    fails(&dir, &["scene.toml"], &["scene.toml:2:7", "camera.eye", too_far]);
+}

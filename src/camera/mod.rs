@@ -249,6 +249,10 @@ impl Camera {
                 if forward.length_squared() == 0.0 {
                     return Err(("eye", "eye and target are the same point".into()));
                 }
+                if !forward.length_squared().is_finite() {
+                    // Not a fault of `up`: the direction cannot be normalised in f32.
+                    return Err(("eye", "eye and target are too far apart for f32 arithmetic".into()));
+                }
                 if up.length_squared() == 0.0 {
                     return Err(("up", "up must not be a zero vector".into()));
                 }

@@ -33,6 +33,11 @@ use super::{Camera, Intrinsics, Orbit, Pose, Projection};
 /// Vertical field of view, degrees, when a camera gives none.
 pub const DEFAULT_FOV_Y: f32 = 30.0;
 
+/// The farthest a look-at eye may be from its target, in scene units. Squared (1e38), the
+/// distance is just inside f32's range (3.4e38): farther, normalising the viewing direction
+/// gives zero, and the camera would fail a check that blames another key (`up`).
+pub const MAX_EYE_DISTANCE: f32 = 1e19;
+
 /// A key of `[camera]` (`"intrinsics.fx"` for a nested one) and what is wrong with it.
 pub type KeyError = (&'static str, String);
 
@@ -191,6 +196,7 @@ impl CameraSpec {
         let placement = self.placement()?;
         self.check_placement_keys(placement)?;
         let pose = self.pose(placement, (center, radius), &projection, width, height)?;
+        self.check_eye_distance(placement, &pose)?;
         // Near and far default to the scene's bounding sphere as seen from the eye.
         let distance = pose.eye().distance(center);
         // Relative to the scene only, so that a scene of any size in
@@ -263,6 +269,31 @@ impl CameraSpec {
                     self.distance.unwrap_or(1.0) * views::view_distance(projection, radius, width, height);
                 Pose::LookAt { eye: center + distance * towards_eye, target: center, up }
             }
+        })
+    }
+
+    /// That a look-at eye is within [`MAX_EYE_DISTANCE`] of its target, naming the key that put
+    /// it there: `eye` (or `target`) as given, or the `distance` that scaled the framing.
+    fn check_eye_distance(&self, placement: Option<Placement>, pose: &Pose) -> Result<(), KeyError> {
+        let Pose::LookAt { eye, target, .. } = *pose else { return Ok(()) };
+        // In f64: squared in f32, a distance past 1.8e19 is already infinite.
+        let distance = eye.as_dvec3().distance(target.as_dvec3());
+        if distance <= f64::from(MAX_EYE_DISTANCE) {
+            return Ok(());
+        }
+        // Infinite only where the eye itself overflowed f32 (a `distance` of 1e38).
+        let far = if distance.is_finite() { format!("{distance:.1e}") } else { "more than 3.4e38".into() };
+        let limit = format!("too far for f32 arithmetic (at most {MAX_EYE_DISTANCE:.0e})");
+        let given = matches!(placement, None | Some(Placement::LookAt)) && self.eye.is_some();
+        Err(match (given, self.target) {
+            (true, Some(t)) if Vec3::from_array(t).length() > eye.length() => {
+                ("target", format!("the target is {far} units from the eye: {limit}"))
+            }
+            (true, _) => ("eye", format!("the eye is {far} units from the target: {limit}")),
+            (false, Some(_)) if self.distance.is_none() => {
+                ("target", format!("the target is {far} units from the eye: {limit}"))
+            }
+            (false, _) => ("distance", format!("puts the eye {far} units from the target: {limit}")),
         })
     }
 

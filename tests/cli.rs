@@ -1033,3 +1033,15 @@ fn an_eye_too_far_for_f32_names_the_key_that_put_it_there() {
     let dir = with_scene("msg-far-eye", &format!("[camera]\neye = [0, 0, 1e30]\n{OBJECT}"));
     fails(&dir, &["scene.toml"], &["scene.toml:2:7", "camera.eye", too_far]);
 }
+
+#[test]
+fn a_swept_value_is_one_value_not_a_toml_document() {
+    let dir = common::scratch("msg-sweep");
+    fails(
+        &dir,
+        &["sphere", "--sweep", "materials.default.shininess=5\nbogus = 1"],
+        // The newline is a space in the one-line message.
+        &["--sweep: `5 bogus = 1` is more than one value", "a swept value is one TOML value"],
+    );
+    fails(&dir, &["sphere", "--sweep", "materials.default.shininess=1,[2]\n[x]\ny = 3"], &["is more than one value"]);
+}

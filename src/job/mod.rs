@@ -382,7 +382,8 @@ pub fn value_text(value: &toml::Value) -> String {
 
 /// Parses a command-line sweep, `KEY=V1,V2,...`: each value as TOML (`10`, `0.5`, `[1, 0, 0]`,
 /// `"x"`, `{ illuminant = "A" }`), and a bare word as a string (`phong`). Commas inside brackets
-/// and braces belong to the value.
+/// and braces belong to the value. An item that is more TOML than one value (`5\nbogus = 1`)
+/// is an error, not its first value.
 pub fn parse_sweep_arg(text: &str) -> std::result::Result<(String, Vec<toml::Value>), String> {
     let (key, list) = text.split_once('=').ok_or_else(|| format!("`{text}` is not KEY=VALUE,VALUE,..."))?;
     let (mut items, mut current, mut depth) = (Vec::new(), String::new(), 0i32);
@@ -408,8 +409,17 @@ pub fn parse_sweep_arg(text: &str) -> std::result::Result<(String, Vec<toml::Val
         if item.is_empty() {
             return Err(format!("`{text}`: an empty value"));
         }
-        let parsed =
-            toml::from_str::<toml::Table>(&format!("v = {item}")).ok().and_then(|mut t| t.remove("v"));
+        let parsed = match toml::from_str::<toml::Table>(&format!("v = {item}")) {
+            // A value, then more TOML after a newline (`5\nbogus = 1`): not one value.
+            Ok(table) if table.len() > 1 || !table.contains_key("v") => {
+                return Err(format!(
+                    "`{item}` is more than one value: a swept value is one TOML value (10, [1, 0, 0], \
+                     \"x\", {{ illuminant = \"A\" }}) or a bare word"
+                ));
+            }
+            Ok(mut table) => table.remove("v"),
+            Err(_) => None,
+        };
         values.push(parsed.unwrap_or_else(|| toml::Value::String(item.to_string())));
     }
     Ok((key.trim().to_string(), values))

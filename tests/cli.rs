@@ -1045,3 +1045,17 @@ fn a_swept_value_is_one_value_not_a_toml_document() {
     );
     fails(&dir, &["sphere", "--sweep", "materials.default.shininess=1,[2]\n[x]\ny = 3"], &["is more than one value"]);
 }
+
+#[test]
+fn a_spectrum_entirely_outside_the_visible_range_is_refused() {
+    let text = format!(
+        "[shading]\ncolor_model = \"spectral\"\n[[lights]]\nkind = \"directional\"\n\
+         direction = [0, 0, -1]\nintensity = {{ spectrum = [[100, 1], [300, 1]] }}\n{OBJECT}"
+    );
+    let dir = with_scene("msg-uv-spectrum", &text);
+    fails(
+        &dir,
+        &["scene.toml"],
+        &["scene.toml:6:26", "lights[0].intensity.spectrum", "100..=300 nm, all outside the 360–830 nm"],
+    );
+}

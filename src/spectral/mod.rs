@@ -97,6 +97,18 @@ pub enum SpectrumError {
         /// The value.
         value: f32,
     },
+    /// Every sample of a tabulated spectrum lies outside the grid ([`START_NM`]–[`END_NM`]):
+    /// extended flat into it, its one end value would fill the visible range, unannounced.
+    #[error(
+        "its samples lie in {first}..={last} nm, all outside the {START_NM}–{END_NM} nm that \
+         colour is computed over: give samples within {START_NM}–{END_NM} nm"
+    )]
+    OutsideGrid {
+        /// The first sample's wavelength.
+        first: f32,
+        /// The last sample's wavelength.
+        last: f32,
+    },
     /// Values on the grid ([`Spectrum::from_bins`]) must number [`BINS`].
     #[error("a spectrum on the grid needs {BINS} values, got {count}")]
     WrongBinCount {

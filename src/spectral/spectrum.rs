@@ -53,7 +53,9 @@ impl Spectrum {
 
     /// Tabulated `[nm, value]` samples, linearly interpolated onto the grid and flat beyond the
     /// first and last. Needs at least 2 samples, wavelengths finite and strictly increasing, values
-    /// finite and ≥ 0; the error names the first sample that is not.
+    /// finite and ≥ 0; the error names the first sample that is not. Samples that all lie outside
+    /// the grid (a UV table at 100–300 nm) are refused: flat, their end value would be the whole
+    /// visible spectrum.
     pub fn tabulated(samples: &[[f32; 2]]) -> Result<Spectrum, SpectrumError> {
         if samples.len() < 2 {
             return Err(SpectrumError::TooFewSamples { count: samples.len() });
@@ -72,6 +74,10 @@ impl Spectrum {
             if !(value.is_finite() && value >= 0.0) {
                 return Err(SpectrumError::BadValue { index, nm, value });
             }
+        }
+        let (first, last) = (samples[0][0], samples[samples.len() - 1][0]);
+        if last < grid::START_NM || first > grid::END_NM {
+            return Err(SpectrumError::OutsideGrid { first, last });
         }
         Ok(Spectrum::from_fn(|i| interpolate(samples, wavelength_nm(i) as f64)))
     }

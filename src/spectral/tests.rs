@@ -241,6 +241,19 @@ fn bad_input_says_what_is_wrong() {
         Spectrum::tabulated(&[[400.0, 1.0], [450.0, -0.5]]),
         Err(E::BadValue { index: 1, nm: 450.0, value: -0.5 })
     );
+    // All outside the grid, below or above; touching it or straddling it is a spectrum.
+    assert_eq!(
+        Spectrum::tabulated(&[[100.0, 1.0], [300.0, 1.0]]),
+        Err(E::OutsideGrid { first: 100.0, last: 300.0 })
+    );
+    assert_eq!(
+        Spectrum::tabulated(&[[900.0, 1.0], [1000.0, 1.0]]).unwrap_err().to_string(),
+        "its samples lie in 900..=1000 nm, all outside the 360–830 nm that colour is computed over: \
+         give samples within 360–830 nm"
+    );
+    for samples in [[[300.0, 1.0], [360.0, 1.0]], [[830.0, 1.0], [900.0, 1.0]], [[300.0, 1.0], [900.0, 1.0]]] {
+        assert!(Spectrum::tabulated(&samples).is_ok(), "{samples:?}");
+    }
     let e = Spectrum::illuminant("D66").unwrap_err().to_string();
     assert!(e.starts_with("unknown illuminant `D66`; known: D65, D50, A, E, FL2"), "{e}");
     let e = Spectrum::colorchecker("dark skn").unwrap_err().to_string();

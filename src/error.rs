@@ -76,9 +76,23 @@ pub enum Error {
          `apt-get install vulkan-validationlayers`"
     )]
     NoValidationLayer,
-    /// The device cannot do what the scene asks (image size, sample count).
+    /// The device cannot do what the scene asks (a sample count, a buffer's size).
     #[error("{0}")]
     Unsupported(String),
+    /// The image is wider or taller than the device's largest 2D image.
+    #[error(
+        "image {width}x{height} is larger than {device}'s limit of {max} pixels per side (maxImageDimension2D)"
+    )]
+    ImageTooLarge {
+        /// The image's width, pixels.
+        width: u32,
+        /// The image's height, pixels.
+        height: u32,
+        /// The device's `maxImageDimension2D`.
+        max: u32,
+        /// The device's name.
+        device: String,
+    },
     /// The device ran out of memory.
     #[error(
         "out of device memory allocating {what} ({} MiB) on {device}: a smaller --size or \

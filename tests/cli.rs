@@ -1059,3 +1059,14 @@ fn a_spectrum_entirely_outside_the_visible_range_is_refused() {
         &["scene.toml:6:26", "lights[0].intensity.spectrum", "100..=300 nm, all outside the 360–830 nm"],
     );
 }
+
+#[test]
+fn an_image_too_large_for_the_device_names_the_scene_line_and_key() {
+    let limit = ["larger than", "16384 pixels per side", "maxImageDimension2D"];
+    let dir = with_scene("msg-wide", &format!("[image]\nwidth = 100000\n{OBJECT}"));
+    fails(&dir, &["scene.toml"], &[&["scene.toml:2:9: image.width: image 100000x600"][..], &limit].concat());
+    let dir = with_scene("msg-tall", &format!("[image]\nwidth = 10\nheight = 20000\n{OBJECT}"));
+    fails(&dir, &["scene.toml"], &[&["scene.toml:3:10: image.height: image 10x20000"][..], &limit].concat());
+    // The flag, where it gives the size, over the file's.
+    fails(&dir, &["scene.toml", "--size", "20000x10"], &[&["--size: image 20000x10"][..], &limit].concat());
+}

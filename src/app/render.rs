@@ -270,7 +270,9 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     let mut renderer = renderer.expect("made unless --cpu")?;
     let batch = job::load::is_batch(&job);
     if !batch {
-        renderer.check_image(&job.scene.image, job.pixel_format()).map_err(|e| size_context(e, args))?;
+        renderer
+            .check_image(&job.scene.image, job.pixel_format())
+            .map_err(|e| size_context(job.size_context(e), args))?;
     }
     let options = run_options(args)?;
     let mut progress = Progress::new(args.run.quiet || !batch);

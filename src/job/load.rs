@@ -251,8 +251,68 @@ pub fn load(source: &JobSource) -> Result<Job> {
         ))
         .into());
     }
+    let size_origin = if source.size.is_some() {
+        SizeOrigin::Flag
+    } else if input.own_size {
+        let image = raw.image.unwrap_or_default();
+        let at = |given: Option<u32>, key: &str| {
+            given.and_then(|_| locate(&input.text, &KeyPath::root("image").key(key)))
+        };
+        SizeOrigin::Scene {
+            file: input.file.clone(),
+            width: at(image.width, "width"),
+            height: at(image.height, "height"),
+        }
+    } else {
+        SizeOrigin::Default
+    };
     // Checked (swept values, templates, collisions) by `run`, before anything renders.
-    Ok(Job { scene, views, sweeps, outputs, mesh_name: input.name })
+    Ok(Job { scene, views, sweeps, outputs, mesh_name: input.name, size_origin })
+}
+
+/// Where a job's image size was given, so that a size the device refuses is named where it
+/// was written, as every other bad value of a scene is.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub enum SizeOrigin {
+    /// Nowhere: the default size of a mesh's scene, or a library caller's own.
+    #[default]
+    Default,
+    /// The command line's `--size` ([`JobSource::size`]).
+    Flag,
+    /// The scene's `[image]` table: its file (`None` for the demo) and the line and column of
+    /// `width` and `height` where they are written.
+    Scene {
+        /// The scene file.
+        file: Option<PathBuf>,
+        /// 1-based (line, column) of `width`, where written.
+        width: Option<(usize, usize)>,
+        /// 1-based (line, column) of `height`, where written.
+        height: Option<(usize, usize)>,
+    },
+}
+
+impl Job {
+    /// `e` named where the size came from when it is the device refusing the image's size
+    /// ([`Error::ImageTooLarge`]): `scene.toml:2:9: image.width: ...`, or `--size: ...`.
+    pub fn size_context(&self, e: Error) -> Error {
+        let Error::ImageTooLarge { width, max, .. } = e else { return e };
+        let error = InputError::new(e.to_string());
+        match &self.size_origin {
+            SizeOrigin::Default => e,
+            SizeOrigin::Flag => error.key("--size").into(),
+            SizeOrigin::Scene { file, width: width_at, height: height_at } => {
+                let (key, at) = if width > max { ("width", width_at) } else { ("height", height_at) };
+                let mut error = error.key(format!("image.{key}"));
+                if let Some(file) = file {
+                    error = error.in_file(file);
+                }
+                if let Some(&(line, column)) = at.as_ref() {
+                    error = error.at(line, Some(column));
+                }
+                error.into()
+            }
+        }
+    }
 }
 
 /// The scene of an input (a scene file, a mesh, a built-in mesh; `None`: the demo) at `size`,

@@ -41,6 +41,8 @@ pub struct Job {
     pub outputs: Outputs,
     /// `{mesh}` in templates: the input's file name without extension.
     pub mesh_name: String,
+    /// Where the image size was given, for an error about it ([`Job::size_context`]).
+    pub size_origin: load::SizeOrigin,
 }
 
 /// One camera of a job.

@@ -22,7 +22,7 @@ fn job(views: usize, sweeps: &[(&str, &[&str])], path: Option<&str>) -> Job {
         (0..views).map(|i| View { name: format!("v{i}"), camera: scene.camera, size: None }).collect();
     let sweeps = sweeps.iter().map(|(k, v)| sweep(&scene, k, v)).collect();
     let outputs = Outputs { path: path.map(|p| Template::parse(p).unwrap()), ..Outputs::default() };
-    Job { scene, views, sweeps, outputs, mesh_name: "demo".into() }
+    Job { scene, views, sweeps, outputs, mesh_name: "demo".into(), size_origin: Default::default() }
 }
 
 #[test]

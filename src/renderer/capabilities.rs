@@ -10,10 +10,12 @@ use crate::vulkan::adapter::AdapterInfo;
 pub fn check_image(device: &AdapterInfo, image: &ImageSettings, format: ColorFormat) -> Result<()> {
     let max = device.max_image_side();
     if image.width > max || image.height > max {
-        return Err(Error::Unsupported(format!(
-            "image {}x{} is larger than {}'s limit of {max} pixels per side (maxImageDimension2D)",
-            image.width, image.height, device.name
-        )));
+        return Err(Error::ImageTooLarge {
+            width: image.width,
+            height: image.height,
+            max,
+            device: device.name.clone(),
+        });
     }
     if !device.supports_samples(image.samples) {
         return Err(Error::Unsupported(format!(

@@ -118,10 +118,7 @@ mod tests {
     #[test]
     fn control_characters_are_escaped_and_unicode_kept() {
         let text = "f 1 2 \u{1b}]0;pwned\u{7}3\r\n\t\u{7f}\u{9b}2J \u{202e}txt.exe";
-        assert_eq!(
-            line(text),
-            "f 1 2 \\u{1b}]0;pwned\\u{7}3\\r\\n\\t\\u{7f}\\u{9b}2J \\u{202e}txt.exe"
-        );
+        assert_eq!(line(text), "f 1 2 \\u{1b}]0;pwned\\u{7}3\\r\\n\\t\\u{7f}\\u{9b}2J \\u{202e}txt.exe");
         let unicode = "matériau « 金 » — naïve ✓ λ=550 nm";
         assert_eq!(line(unicode), unicode);
         assert!(matches!(escape_controls(unicode), Cow::Borrowed(_)));
@@ -136,7 +133,8 @@ mod tests {
         assert_eq!(cut, format!("unknown illuminant `{head}…{tail}` (1000000 characters); known: A, D65"));
         // Unquoted stretches, double quotes, and a value with spaces in it.
         let word = format!("materials.{name}.shininess: must be >= 0");
-        let (head, tail) = (format!("materials.{}", "X".repeat(139)), format!("{}.shininess", "X".repeat(40)));
+        let (head, tail) =
+            (format!("materials.{}", "X".repeat(139)), format!("{}.shininess", "X".repeat(40)));
         assert_eq!(line(&word), format!("{head}…{tail} (1000020 characters): must be >= 0"));
         let spaced = "a ".repeat(100_000);
         let cut = line(&format!("\"{spaced}\""));

@@ -990,7 +990,11 @@ fn echoed_input_cannot_drive_the_terminal_and_long_values_are_cut() {
          direction = [0, 0, -1]\nintensity = {{ illuminant = \"{name}\" }}\n{OBJECT}"
     );
     let dir = with_scene("msg-long-name", &text);
-    fails(&dir, &["scene.toml"], &["scene.toml:6:28", "unknown illuminant `XXX", "(1048576 characters)", "known: D65"]);
+    fails(
+        &dir,
+        &["scene.toml"],
+        &["scene.toml:6:28", "unknown illuminant `XXX", "(1048576 characters)", "known: D65"],
+    );
     let o = vkshade(&["render", "scene.toml", "-o", "out.png"], &dir);
     assert!(stderr(&o).len() < 600, "{} bytes", stderr(&o).len());
 }
@@ -1025,7 +1029,11 @@ fn utf16_text_inputs_name_their_encoding() {
 fn an_eye_too_far_for_f32_names_the_key_that_put_it_there() {
     let dir = common::scratch("msg-far-eye");
     let too_far = "too far for f32 arithmetic (at most 1e19)";
-    fails(&dir, &["sphere", "--eye", "0,0,1e30"], &["--eye: the eye is 1.0e30 units from the target", too_far]);
+    fails(
+        &dir,
+        &["sphere", "--eye", "0,0,1e30"],
+        &["--eye: the eye is 1.0e30 units from the target", too_far],
+    );
     fails(&dir, &["sphere", "--distance", "1e30"], &["--distance: puts the eye", too_far]);
     fails(&dir, &["sphere", "--view", "top", "--distance", "1e30"], &["--distance: puts the eye", too_far]);
     let dir = with_scene("msg-far-eye", &format!("[camera]\nazimuth = 10\ndistance = 1e25\n{OBJECT}"));
@@ -1043,7 +1051,11 @@ fn a_swept_value_is_one_value_not_a_toml_document() {
         // The newline is a space in the one-line message.
         &["--sweep: `5 bogus = 1` is more than one value", "a swept value is one TOML value"],
     );
-    fails(&dir, &["sphere", "--sweep", "materials.default.shininess=1,[2]\n[x]\ny = 3"], &["is more than one value"]);
+    fails(
+        &dir,
+        &["sphere", "--sweep", "materials.default.shininess=1,[2]\n[x]\ny = 3"],
+        &["is more than one value"],
+    );
 }
 
 #[test]

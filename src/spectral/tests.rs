@@ -251,7 +251,8 @@ fn bad_input_says_what_is_wrong() {
         "its samples lie in 900..=1000 nm, all outside the 360–830 nm that colour is computed over: \
          give samples within 360–830 nm"
     );
-    for samples in [[[300.0, 1.0], [360.0, 1.0]], [[830.0, 1.0], [900.0, 1.0]], [[300.0, 1.0], [900.0, 1.0]]] {
+    for samples in [[[300.0, 1.0], [360.0, 1.0]], [[830.0, 1.0], [900.0, 1.0]], [[300.0, 1.0], [900.0, 1.0]]]
+    {
         assert!(Spectrum::tabulated(&samples).is_ok(), "{samples:?}");
     }
     let e = Spectrum::illuminant("D66").unwrap_err().to_string();

@@ -76,9 +76,23 @@ pub enum Error {
          `apt-get install vulkan-validationlayers`"
     )]
     NoValidationLayer,
-    /// The device cannot do what the scene asks (image size, sample count).
+    /// The device cannot do what the scene asks (a sample count, a buffer's size).
     #[error("{0}")]
     Unsupported(String),
+    /// The image is wider or taller than the device's largest 2D image.
+    #[error(
+        "image {width}x{height} is larger than {device}'s limit of {max} pixels per side (maxImageDimension2D)"
+    )]
+    ImageTooLarge {
+        /// The image's width, pixels.
+        width: u32,
+        /// The image's height, pixels.
+        height: u32,
+        /// The device's `maxImageDimension2D`.
+        max: u32,
+        /// The device's name.
+        device: String,
+    },
     /// The device ran out of memory.
     #[error(
         "out of device memory allocating {what} ({} MiB) on {device}: a smaller --size or \
@@ -184,23 +198,27 @@ impl InputError {
 }
 
 impl fmt::Display for InputError {
+    /// `file:line:column: key: message` on one line, made safe for a terminal
+    /// ([`crate::terminal::line`]): the file, key and message may all echo user text.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        use std::fmt::Write;
+        let mut text = String::new();
         if let Some(file) = &self.file {
-            write!(f, "{}", file.display())?;
+            write!(text, "{}", file.display())?;
             if let Some(line) = self.line {
-                write!(f, ":{line}")?;
+                write!(text, ":{line}")?;
                 if let Some(column) = self.column {
-                    write!(f, ":{column}")?;
+                    write!(text, ":{column}")?;
                 }
             }
-            f.write_str(": ")?;
+            text.push_str(": ");
         }
         if let Some(key) = &self.key {
-            write!(f, "{key}: ")?;
+            write!(text, "{key}: ")?;
         }
         // One line, whatever the source said.
-        let message = self.message.replace('\n', " ");
-        f.write_str(message.trim())
+        text.push_str(self.message.replace('\n', " ").trim());
+        f.write_str(&crate::terminal::line(&text))
     }
 }
 

@@ -967,3 +967,118 @@ fn check_compares_the_passes_too() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("unknown pass `normals`"), "{}", stderr(&o));
 }
+
+// Issue 21, item 6: messages
+
+#[test]
+fn echoed_input_cannot_drive_the_terminal_and_long_values_are_cut() {
+    // A terminal escape (set the window's title) in an OBJ token, and in a warning.
+    let dir = common::scratch("msg-escapes");
+    std::fs::write(dir.join("title.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 \u{1b}]0;pwned\u{7}3\n").unwrap();
+    fails(&dir, &["title.obj"], &["title.obj:4:7", "`\\u{1b}]0;pwned\\u{7}3`"]);
+    let o = vkshade(&["render", "title.obj", "-o", "out.png"], &dir);
+    assert!(!stderr(&o).contains(['\u{1b}', '\u{7}']), "{:?}", stderr(&o));
+    std::fs::write(dir.join("warn.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl \u{1b}[2J\r\nf 1 2 3\n").unwrap();
+    let o = vkshade(&["render", "warn.obj", "-o", "warn.png", "--size", "8x8"], &dir);
+    let err = stderr(&o);
+    assert!(o.status.success() && err.contains("\\u{1b}[2J"), "{err}");
+    assert!(!err.contains(['\u{1b}', '\r']), "{err:?}");
+    // A 1 MB illuminant name: the line keeps its start, its end and its length.
+    let name = "X".repeat(1 << 20);
+    let text = format!(
+        "[shading]\ncolor_model = \"spectral\"\n[[lights]]\nkind = \"directional\"\n\
+         direction = [0, 0, -1]\nintensity = {{ illuminant = \"{name}\" }}\n{OBJECT}"
+    );
+    let dir = with_scene("msg-long-name", &text);
+    fails(
+        &dir,
+        &["scene.toml"],
+        &["scene.toml:6:28", "unknown illuminant `XXX", "(1048576 characters)", "known: D65"],
+    );
+    let o = vkshade(&["render", "scene.toml", "-o", "out.png"], &dir);
+    assert!(stderr(&o).len() < 600, "{} bytes", stderr(&o).len());
+}
+
+#[test]
+fn utf16_text_inputs_name_their_encoding() {
+    let dir = common::scratch("msg-utf16");
+    let utf16 = |text: &str, bom: bool, big: bool| -> Vec<u8> {
+        let mark = if bom { "\u{feff}" } else { "" };
+        let units = format!("{mark}{text}").encode_utf16().collect::<Vec<_>>();
+        units.into_iter().flat_map(|u| if big { u.to_be_bytes() } else { u.to_le_bytes() }).collect()
+    };
+    let obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+    for (name, bytes, encoding) in [
+        ("le.obj", utf16(obj, true, false), "UTF-16LE"),
+        ("be.obj", utf16(obj, true, true), "UTF-16BE"),
+        ("bare.obj", utf16(obj, false, false), "UTF-16LE"),
+        ("scene.toml", utf16(&format!("[image]\nwidth = 8\n{OBJECT}"), true, false), "UTF-16LE"),
+        ("cube.ply", utf16("ply\nformat ascii 1.0\nend_header\n", true, false), "UTF-16LE"),
+    ] {
+        std::fs::write(dir.join(name), bytes).unwrap();
+        fails(&dir, &[name], &[&format!("{name}: cannot read: {encoding} text: save it as UTF-8")]);
+    }
+    std::fs::write(dir.join("m.obj"), format!("mtllib m.mtl\nusemtl red\n{obj}")).unwrap();
+    std::fs::write(dir.join("m.mtl"), utf16("newmtl red\nKd 1 0 0\n", true, false)).unwrap();
+    fails(&dir, &["m.obj"], &["m.mtl: cannot read: UTF-16LE text: save it as UTF-8"]);
+    std::fs::write(dir.join("views.json"), utf16("{\"frames\": []}", false, false)).unwrap();
+    fails(&dir, &["sphere", "--views-file", "views.json"], &["views.json: cannot read: UTF-16LE text"]);
+}
+
+#[test]
+fn an_eye_too_far_for_f32_names_the_key_that_put_it_there() {
+    let dir = common::scratch("msg-far-eye");
+    let too_far = "too far for f32 arithmetic (at most 1e19)";
+    fails(
+        &dir,
+        &["sphere", "--eye", "0,0,1e30"],
+        &["--eye: the eye is 1.0e30 units from the target", too_far],
+    );
+    fails(&dir, &["sphere", "--distance", "1e30"], &["--distance: puts the eye", too_far]);
+    fails(&dir, &["sphere", "--view", "top", "--distance", "1e30"], &["--distance: puts the eye", too_far]);
+    let dir = with_scene("msg-far-eye", &format!("[camera]\nazimuth = 10\ndistance = 1e25\n{OBJECT}"));
+    fails(&dir, &["scene.toml"], &["scene.toml:3:12", "camera.distance", too_far]);
+    let dir = with_scene("msg-far-eye", &format!("[camera]\neye = [0, 0, 1e30]\n{OBJECT}"));
+    fails(&dir, &["scene.toml"], &["scene.toml:2:7", "camera.eye", too_far]);
+}
+
+#[test]
+fn a_swept_value_is_one_value_not_a_toml_document() {
+    let dir = common::scratch("msg-sweep");
+    fails(
+        &dir,
+        &["sphere", "--sweep", "materials.default.shininess=5\nbogus = 1"],
+        // The newline is a space in the one-line message.
+        &["--sweep: `5 bogus = 1` is more than one value", "a swept value is one TOML value"],
+    );
+    fails(
+        &dir,
+        &["sphere", "--sweep", "materials.default.shininess=1,[2]\n[x]\ny = 3"],
+        &["is more than one value"],
+    );
+}
+
+#[test]
+fn a_spectrum_entirely_outside_the_visible_range_is_refused() {
+    let text = format!(
+        "[shading]\ncolor_model = \"spectral\"\n[[lights]]\nkind = \"directional\"\n\
+         direction = [0, 0, -1]\nintensity = {{ spectrum = [[100, 1], [300, 1]] }}\n{OBJECT}"
+    );
+    let dir = with_scene("msg-uv-spectrum", &text);
+    fails(
+        &dir,
+        &["scene.toml"],
+        &["scene.toml:6:26", "lights[0].intensity.spectrum", "100..=300 nm, all outside the 360–830 nm"],
+    );
+}
+
+#[test]
+fn an_image_too_large_for_the_device_names_the_scene_line_and_key() {
+    let limit = ["larger than", "16384 pixels per side", "maxImageDimension2D"];
+    let dir = with_scene("msg-wide", &format!("[image]\nwidth = 100000\n{OBJECT}"));
+    fails(&dir, &["scene.toml"], &[&["scene.toml:2:9: image.width: image 100000x600"][..], &limit].concat());
+    let dir = with_scene("msg-tall", &format!("[image]\nwidth = 10\nheight = 20000\n{OBJECT}"));
+    fails(&dir, &["scene.toml"], &[&["scene.toml:3:10: image.height: image 10x20000"][..], &limit].concat());
+    // The flag, where it gives the size, over the file's.
+    fails(&dir, &["scene.toml", "--size", "20000x10"], &[&["--size: image 20000x10"][..], &limit].concat());
+}

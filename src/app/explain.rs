@@ -53,7 +53,7 @@ fn metamers(args: &ExplainArgs, output: &std::path::Path, start: Instant) -> Res
         None => vkshade::metamers::scene(args.size),
     };
     for w in &scene.warnings {
-        eprintln!("warning: {w}");
+        vkshade::terminal::warn(w);
     }
     let (sheet, device) = if args.cpu {
         let cpu = |s: &_, o: &RenderOptions| Ok(vkshade::reference::render(s, o));
@@ -69,7 +69,7 @@ fn metamers(args: &ExplainArgs, output: &std::path::Path, start: Instant) -> Res
     vkshade::output::save(&Pixels::Rgba8(sheet), output)?;
     eprintln!(
         "wrote {}: {w}x{h}, {} illuminants × {} colour models of {}x{} panels, {device}, {:.2} s",
-        output.display(),
+        vkshade::terminal::line(&output.display().to_string()),
         vkshade::metamers::ILLUMINANTS.len(),
         vkshade::metamers::MODELS.len(),
         scene.image.width,
@@ -95,7 +95,7 @@ pub fn run(args: &ExplainArgs) -> Result<()> {
     let size = args.size.unwrap_or(PANEL);
     let scene = vkshade::job::load::scene(args.input.as_deref(), Some(size))?;
     for w in &scene.warnings {
-        eprintln!("warning: {w}");
+        vkshade::terminal::warn(w);
     }
     let sweep = match &args.sweep {
         Some(text) => Some(Sweep::parse(text, &scene).map_err(|m| InputError::new(m).key("--sweep"))?),
@@ -122,7 +122,7 @@ pub fn run(args: &ExplainArgs) -> Result<()> {
     let groups = sweep.map_or(1, |s| s.values().len());
     eprintln!(
         "wrote {}: {w}x{h}, {} rows × {} columns of {}x{} panels, {device}, {:.2} s",
-        output.display(),
+        vkshade::terminal::line(&output.display().to_string()),
         explain::ROWS.len(),
         groups * explain::MODES.len(),
         size.0,

@@ -245,12 +245,12 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     let renderer = renderer.map(|r| r.join().expect("making a renderer does not panic"));
     let mut job = loaded?;
     for w in &job.scene.warnings {
-        eprintln!("warning: {w}");
+        vkshade::terminal::warn(w);
     }
     if !job::load::is_batch(&job) {
         if let Some(why) = vkshade::scene::in_view::nothing_in_view(&job.scene) {
             let w = format!("the image will be all background: {}", why.describe());
-            eprintln!("warning: {w}");
+            vkshade::terminal::warn(&w);
             job.scene.warnings.push(w);
         }
     }
@@ -279,17 +279,19 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     let mut renderer = renderer.expect("made unless --cpu")?;
     let batch = job::load::is_batch(&job);
     if !batch {
-        renderer.check_image(&job.scene.image, job.pixel_format()).map_err(|e| size_context(e, args))?;
+        renderer
+            .check_image(&job.scene.image, job.pixel_format())
+            .map_err(|e| size_context(job.size_context(e), args))?;
     }
     let options = run_options(args)?;
     let mut progress = Progress::new(args.run.quiet || !batch);
     let summary = job::run(&mut renderer, &job, &options, &mut |event| {
         // One frame's failure is the run's error, printed once by main.
         if let (Event::Failed { frame, error }, true) = (&event, batch) {
-            eprintln!("error: frame {frame}: {error}");
+            eprintln!("error: frame {frame}: {}", vkshade::terminal::line(&error.to_string()));
         }
         if let Event::Note(note) = &event {
-            eprintln!("note: {note}");
+            eprintln!("note: {}", vkshade::terminal::line(note));
         }
         progress.event(&event);
     })?;
@@ -319,7 +321,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     } else if let Some(path) = job.path_for(&job.frame(0)) {
         // The frame's own scene: a views file's one view may have a size of its own.
         let scene = job.scene_for(&job.frame(0), &mut Default::default()).map_err(InputError::new)?;
-        eprintln!("{}", wrote_line(&path, &scene, &device, seconds));
+        eprintln!("{}", vkshade::terminal::line(&wrote_line(&path, &scene, &device, seconds)));
     }
     Ok(())
 }
@@ -507,7 +509,8 @@ fn render_cpu(job: &Job, start: Instant) -> Result<()> {
     let path = job.path_for(&frame).expect("render always has an output path");
     let files = job.files_for(&frame);
     job::run::write_files(&files, rendered.color.view(), &|p| rendered.pass(p).cloned(), scene.image.color)?;
-    eprintln!("{}", wrote_line(&path, &scene, "the CPU reference", start.elapsed().as_secs_f64()));
+    let seconds = start.elapsed().as_secs_f64();
+    eprintln!("{}", vkshade::terminal::line(&wrote_line(&path, &scene, "the CPU reference", seconds)));
     Ok(())
 }
 

@@ -23,7 +23,15 @@ fn job(views: usize, sweeps: &[(&str, &[&str])], path: Option<&str>) -> Job {
         .collect();
     let sweeps = sweeps.iter().map(|(k, v)| sweep(&scene, k, v)).collect();
     let outputs = Outputs { path: path.map(|p| Template::parse(p).unwrap()), ..Outputs::default() };
-    Job { scene, views, sweeps, outputs, mesh_name: "demo".into(), inputs: Vec::new() }
+    Job {
+        scene,
+        views,
+        sweeps,
+        outputs,
+        mesh_name: "demo".into(),
+        inputs: Vec::new(),
+        size_origin: Default::default(),
+    }
 }
 
 #[test]

@@ -37,6 +37,7 @@ pub(super) fn load_library(obj: &Path, line: Option<usize>, mtllib: &str) -> Res
                 continue;
             }
         };
+        crate::input::check_utf8(&bytes).map_err(|e| InputError::cannot_read(&mtl_path, &e))?;
         library.files.push(mtl_path.clone());
         let mut warnings = Vec::new();
         let materials =

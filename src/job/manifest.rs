@@ -1,7 +1,7 @@
 //! The manifest: one JSON line per finished frame, appended as frames finish (JSON Lines). A line
 //! is written only after every file of its frame is in place, so a line says "complete"; a run
 //! that is killed leaves at worst a torn last line, which readers skip. `--resume` skips the
-//! frames whose line is there and whose files exist.
+//! frames whose line is there and still this job's (`run::resumed_frames`).
 
 use std::collections::BTreeMap;
 use std::fs::File;
@@ -32,13 +32,6 @@ pub struct ManifestLine {
     pub encode_ms: f64,
     /// Every file of the frame is written.
     pub complete: bool,
-}
-
-impl ManifestLine {
-    /// Whether the frame is done: recorded complete, and every file still there.
-    pub fn is_done(&self, base: &Path) -> bool {
-        self.complete && self.files.iter().all(|f| base.join(f).is_file())
-    }
 }
 
 /// The lines of the manifest at `path` that parse; a missing file has none. A manifest that is
@@ -125,9 +118,6 @@ mod tests {
         std::fs::write(&path, text).unwrap();
         let lines = read(&path).unwrap();
         assert_eq!(lines, vec![line(0, &["a.png"]), line(1, &["b.png"])]);
-        std::fs::write(dir.join("a.png"), b"x").unwrap();
-        assert!(lines[0].is_done(&dir));
-        assert!(!lines[1].is_done(&dir), "its file is missing");
         assert!(read(&dir.join("none.jsonl")).unwrap().is_empty());
         std::fs::remove_dir_all(&dir).unwrap();
     }

@@ -487,7 +487,7 @@ fn first_equal<K: Eq + Hash>(
 ) {
     let source_of = |j: usize| source(corners[j] as usize);
     if corners.len() > max_linear_valence {
-        let mut first_of: HashMap<([u32; 3], K), u32> = HashMap::with_capacity(corners.len());
+        let mut first_of: HashMap<([u32; 3], K), u32> = HashMap::new();
         for (j, first) in firsts.iter_mut().enumerate() {
             *first = *first_of.entry((super::weld::bits(normals[j]), source_of(j))).or_insert(j as u32);
         }
@@ -502,22 +502,66 @@ fn first_equal<K: Eq + Hash>(
 
 /// The vertices of a mesh made position by position, and which of them each corner is: its
 /// position's first vertex (which the caller keeps) and, per corner, a rank among that
-/// position's vertices (one byte; the few corners past [`RANK_ELSEWHERE`] keep their vertex in
-/// a map). The indices, 4 bytes a corner, are made at the end ([`Self::finish`]), once the
-/// caller has freed its tables: at 4 M triangles, 48 MB fewer at the peak than indices written
-/// as the vertices are made.
+/// position's vertices ([`Ranks`]). The indices, 4 bytes a corner, are made at the end
+/// ([`Self::finish`]), once the caller has freed its tables: at 4 M triangles, 48 MB fewer at
+/// the peak than indices written as the vertices are made.
 struct VertexBuilder {
     positions: Vec<Vec3>,
     normals: Vec<Vec3>,
-    /// Per corner, its vertex minus its position's first vertex, or [`RANK_ELSEWHERE`].
-    rank: Vec<u8>,
-    /// The vertex of each corner whose rank is [`RANK_ELSEWHERE`].
-    elsewhere: HashMap<u32, u32>,
+    ranks: Ranks,
 }
 
-/// The rank of a corner whose vertex is kept in [`VertexBuilder::elsewhere`]: the 256th and
-/// later vertices at one position (ranks from 255; a cone's tip split at every face, say).
+/// Per corner, its vertex minus its position's first vertex: one byte a corner, the few
+/// corners from [`RANK_ELSEWHERE`] on keeping theirs in a map; four bytes a corner once more
+/// than one corner in [`CORNERS_PER_ELSEWHERE`] ranks that far (positions of hundreds of
+/// thousands of vertices: there the map would cost more than the words, in bytes and in time).
+enum Ranks {
+    Bytes { rank: Vec<u8>, elsewhere: HashMap<u32, u32> },
+    Words(Vec<u32>),
+}
+
+/// The rank of a corner whose rank is kept in [`Ranks::Bytes`]' map: the 256th and later
+/// vertices at one position (ranks from 255; a cone's tip split at every face, say).
 const RANK_ELSEWHERE: u8 = u8::MAX;
+
+/// [`Ranks`] turns to words where more than one corner in this many has its rank in the map:
+/// a map entry takes 10 to 20 bytes, so that at this share the map costs about a byte a corner.
+const CORNERS_PER_ELSEWHERE: usize = 16;
+
+impl Ranks {
+    fn set(&mut self, corner: u32, rank: u32) {
+        match self {
+            Ranks::Bytes { rank: bytes, elsewhere } => {
+                bytes[corner as usize] = match u8::try_from(rank) {
+                    Ok(r) if r < RANK_ELSEWHERE => r,
+                    _ => {
+                        elsewhere.insert(corner, rank);
+                        RANK_ELSEWHERE
+                    }
+                };
+                if elsewhere.len() > bytes.len() / CORNERS_PER_ELSEWHERE {
+                    *self = Ranks::Words(self.words());
+                }
+            }
+            Ranks::Words(words) => words[corner as usize] = rank,
+        }
+    }
+
+    /// Every corner's rank, four bytes each.
+    fn words(&self) -> Vec<u32> {
+        match self {
+            Ranks::Bytes { rank, elsewhere } => rank
+                .iter()
+                .enumerate()
+                .map(|(c, &r)| match r {
+                    RANK_ELSEWHERE => elsewhere[&(c as u32)],
+                    r => u32::from(r),
+                })
+                .collect(),
+            Ranks::Words(words) => words.clone(),
+        }
+    }
+}
 
 impl VertexBuilder {
     /// Room for the vertices of `positions` positions and the ranks of `corners` corners.
@@ -525,8 +569,7 @@ impl VertexBuilder {
         VertexBuilder {
             positions: Vec::with_capacity(positions),
             normals: Vec::with_capacity(positions),
-            rank: vec![0; corners],
-            elsewhere: HashMap::new(),
+            ranks: Ranks::Bytes { rank: vec![0; corners], elsewhere: HashMap::new() },
         }
     }
 
@@ -553,13 +596,7 @@ impl VertexBuilder {
                 ranks[first]
             };
             ranks.push(rank);
-            self.rank[c as usize] = match u8::try_from(rank) {
-                Ok(r) if r < RANK_ELSEWHERE => r,
-                _ => {
-                    self.elsewhere.insert(c, first_vertex + rank);
-                    RANK_ELSEWHERE
-                }
-            };
+            self.ranks.set(c, rank);
         }
         first_vertex
     }
@@ -567,18 +604,27 @@ impl VertexBuilder {
     /// The vertices with their indices: corner `c` (at position `p = triangles[c / 3][c % 3]`)
     /// indexes `first_vertex[p]` (what [`Self::add`] returned for `p`) plus its rank.
     fn finish(self, triangles: &[[u32; 3]], first_vertex: &[u32]) -> Vertices {
-        let VertexBuilder { positions, normals, rank, elsewhere } = self;
+        let VertexBuilder { positions, normals, ranks } = self;
         let corner_positions = triangles.as_flattened();
-        let indices = corner_positions
-            .par_iter()
-            .zip(&rank)
-            .enumerate()
-            .with_min_len(CORNERS_PER_TASK)
-            .map(|(c, (&p, &r))| match r {
-                RANK_ELSEWHERE => elsewhere[&(c as u32)],
-                r => first_vertex[p as usize] + u32::from(r),
-            })
-            .collect();
+        let vertex = |p: u32, rank: u32| first_vertex[p as usize] + rank;
+        let indices = match &ranks {
+            Ranks::Bytes { rank, elsewhere } => corner_positions
+                .par_iter()
+                .zip(rank)
+                .enumerate()
+                .with_min_len(CORNERS_PER_TASK)
+                .map(|(c, (&p, &r))| match r {
+                    RANK_ELSEWHERE => vertex(p, elsewhere[&(c as u32)]),
+                    r => vertex(p, u32::from(r)),
+                })
+                .collect(),
+            Ranks::Words(words) => corner_positions
+                .par_iter()
+                .zip(words)
+                .with_min_len(CORNERS_PER_TASK)
+                .map(|(&p, &r)| vertex(p, r))
+                .collect(),
+        };
         Vertices { positions, normals, indices }
     }
 }

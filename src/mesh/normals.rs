@@ -33,11 +33,15 @@
 //! exact path's sum where it can prove which faces pass — all of them for a plane (a
 //! fan-triangulated polygon, a disc) or a gently curved cap, few faces near the corner's
 //! normal, or groups of normals well apart (+Z and −Z) — and otherwise a trilinear
-//! interpolation of exact sums at grid directions around its normal, about a quarter of the
+//! interpolation of sums at grid directions around its normal, about a quarter of the
 //! crease's chord apart (close where many normals spread, as at a cone's tip; a blend where a
-//! dense group of normals lies about the crease angle away). The work there is bounded per
-//! corner, so the whole costs O(corners log corners) at any valence (the log: sorts into
-//! triangle order); a 100,000-corner polygon takes milliseconds, where it took 20 s.
+//! dense group of normals lies about the crease angle away). Each face is hashed into a cell
+//! of that grid once; past that the work is on cells and grid nodes, bounded per corner and
+//! not growing with the corners a position carries, so the whole is linear in the corners at
+//! any valence and whatever the structure: a 100,000-corner polygon takes milliseconds, where
+//! it took 20 s, and a 4-million-gon on 256 positions 2 s, where it took 25. Step 4 at such
+//! positions keeps each corner's rank among its position's vertices in four bytes
+//! ([`Ranks`]) rather than in a map.
 
 use std::collections::HashMap;
 use std::hash::Hash;
@@ -736,6 +740,54 @@ mod tests {
         assert_eq!(mesh.triangle_count(), 12946);
         let smooth = super::super::obj::load_obj(path.as_ref(), 180.0).unwrap().mesh;
         assert_eq!(smooth.positions.len(), file_positions);
+    }
+
+    #[test]
+    fn a_fan_and_a_mesh_on_few_positions_get_their_faces_normals() {
+        // Normalising sums of thousands of equal area normals is within a few ulp.
+        const TOLERANCE: f32 = 1e-5;
+        // A flat fan of 10,000 triangles about one centre: +Z everywhere, a vertex a position.
+        let rim = (0..=10_000).map(|i| {
+            let phi = std::f32::consts::TAU * i as f32 / 10_000.0;
+            Vec3::new(phi.cos(), phi.sin(), 1.0)
+        });
+        let positions: Vec<Vec3> = std::iter::once(Vec3::Z).chain(rim).collect();
+        let fan: Vec<[u32; 3]> = (1..=10_000).map(|i| [0, i, i + 1]).collect();
+        let v = smooth_normals(&positions, &fan, 30.0);
+        assert_eq!(v.positions.len(), positions.len());
+        assert!(v.normals.iter().all(|n| n.abs_diff_eq(Vec3::Z, TOLERANCE)), "not +Z");
+        // A regular tetrahedron's four faces, 2,500 times each in a shuffled order and starting
+        // at any corner, on its 4 positions. Below the 109° between faces each corner takes its
+        // face's normal, −(the opposite position) / √3; at 180° the mean of three, along its
+        // position.
+        let positions =
+            [Vec3::ONE, Vec3::new(1.0, -1.0, -1.0), Vec3::new(-1.0, 1.0, -1.0), Vec3::new(-1.0, -1.0, 1.0)];
+        let faces = [[1, 3, 2], [0, 2, 3], [0, 3, 1], [0, 1, 2]];
+        let triangles: Vec<[u32; 3]> = (0..10_000u32)
+            .map(|i| {
+                let t = i * 7919 % 10_000; // a permutation: 7919 is prime
+                let [a, b, c] = faces[(t % 4) as usize];
+                [[a, b, c], [b, c, a], [c, a, b]][(t / 4 % 3) as usize]
+            })
+            .collect();
+        for (k, [a, b, c]) in faces.iter().map(|f| f.map(|p| positions[p as usize])).enumerate() {
+            assert_eq!(face_normal(a, b, c), -4.0 * positions[k], "face {k} faces inwards");
+        }
+        let sharp = smooth_normals(&positions, &triangles, 60.0);
+        assert_eq!(sharp.positions.len(), 12, "a vertex per face and position");
+        let smooth = smooth_normals(&positions, &triangles, 180.0);
+        assert_eq!(smooth.positions.len(), 4);
+        for (t, corners) in triangles.iter().zip(sharp.indices.chunks(3).zip(smooth.indices.chunks(3))) {
+            let opposite = (0..4).find(|p| !t.contains(p)).unwrap();
+            for k in 0..3 {
+                let own = -positions[opposite as usize] / 3f32.sqrt();
+                let (n_sharp, n_smooth) =
+                    (sharp.normals[corners.0[k] as usize], smooth.normals[corners.1[k] as usize]);
+                assert!(n_sharp.abs_diff_eq(own, TOLERANCE), "{n_sharp} is not {own}");
+                let along = positions[t[k] as usize] / 3f32.sqrt();
+                assert!(n_smooth.abs_diff_eq(along, TOLERANCE), "{n_smooth} is not {along}");
+            }
+        }
     }
 
     #[test]

@@ -204,9 +204,9 @@ pub fn run_with(args: &BenchArgs, exe: &Path) -> Result<()> {
     for (what, time) in files::file_writes(w, h, runs, &scratch)? {
         println!("  {what:<38}{}", ms(time));
     }
-    println!("computed normals (crease 60°, one position of very high valence):");
+    println!("computed normals (crease 60°, positions of very high valence; the grid is ordinary):");
     for (what, time) in normals::normals_times(runs)? {
-        println!("  {what:<38}{}", ms(time));
+        println!("  {what:<44}{}", ms(time));
     }
     let _ = std::fs::remove_dir_all(&scratch);
     Ok(())

@@ -136,16 +136,7 @@ fn fails_with_env(dir: &Path, args: &[&str], needles: &[&str], env: &[(&str, &st
         cmd.env(k, v);
     }
     let o = cmd.output().unwrap();
-    let err = stderr(&o);
-    // 1 for a failed run, 2 for a malformed command line.
-    assert!(matches!(o.status.code(), Some(1 | 2)), "vkshade {all:?} must fail: {err}");
-    assert!(!err.contains("panicked"), "panic: {err}");
-    let lines: Vec<&str> = err.lines().filter(|l| !l.starts_with("warning:")).collect();
-    assert_eq!(lines.len(), 1, "one line: {err}");
-    assert!(lines[0].starts_with("error: "), "{err}");
-    for n in needles {
-        assert!(lines[0].contains(n), "`{n}` missing from: {}", lines[0]);
-    }
+    common::assert_one_error(&o, &format!("vkshade {all:?}"), true, needles);
     assert_eq!(std::fs::read(&out).unwrap(), b"precious", "the existing output is untouched");
     let leftovers: Vec<PathBuf> = std::fs::read_dir(dir)
         .unwrap()

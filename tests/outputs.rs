@@ -55,16 +55,7 @@ fn ok(dir: &Path, args: &[&str]) -> String {
 /// leave every file under `dir` as it was.
 fn refused(dir: &Path, args: &[&str], needles: &[&str]) -> String {
     let before = snapshot(dir);
-    let o = run(dir, args);
-    let err = stderr(&o);
-    assert_eq!(o.status.code(), Some(1), "vkshade {args:?} must fail: {err}");
-    assert!(!err.contains("panicked"), "{err}");
-    let lines: Vec<&str> = err.lines().filter(|l| !l.starts_with("warning:")).collect();
-    assert_eq!(lines.len(), 1, "one line: {err}");
-    assert!(lines[0].starts_with("error: "), "{err}");
-    for n in needles {
-        assert!(lines[0].contains(n), "`{n}` missing from: {}", lines[0]);
-    }
+    let err = common::assert_one_error(&run(dir, args), &format!("vkshade {args:?}"), false, needles);
     assert_eq!(snapshot(dir), before, "{args:?} changed files: {err}");
     err
 }

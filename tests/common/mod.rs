@@ -113,3 +113,20 @@ pub fn vkshade_command(args: &[&str], dir: &Path) -> Command {
 pub fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
+
+/// Asserts that a run `what` failed as bad input must: exit status 1 (2 for a malformed
+/// command line, where `usage` allows it), no panic, and one `error: ` line (warnings aside)
+/// holding every needle; its stderr.
+pub fn assert_one_error(o: &Output, what: &str, usage: bool, needles: &[&str]) -> String {
+    let err = stderr(o);
+    let code = o.status.code();
+    assert!(code == Some(1) || usage && code == Some(2), "{what} must fail: {err}");
+    assert!(!err.contains("panicked"), "panic: {err}");
+    let lines: Vec<&str> = err.lines().filter(|l| !l.starts_with("warning:")).collect();
+    assert_eq!(lines.len(), 1, "one line: {err}");
+    assert!(lines[0].starts_with("error: "), "{err}");
+    for n in needles {
+        assert!(lines[0].contains(n), "`{n}` missing from: {}", lines[0]);
+    }
+    err
+}

@@ -92,7 +92,7 @@ const SNIFF_BYTES: usize = 256;
 
 /// `UTF-16LE`, `UTF-16BE`, `UTF-32LE` or `UTF-32BE` where `bytes` start with that encoding's
 /// byte-order mark, or, without one, where three in four characters of the first
-/// [`SNIFF_BYTES`] are ASCII with NUL bytes beside them (UTF-8 text has no NUL bytes, and
+/// `SNIFF_BYTES` are ASCII with NUL bytes beside them (UTF-8 text has no NUL bytes, and
 /// vkshade's text formats are mostly ASCII). `None` for anything else, binary files included.
 pub fn wide_encoding(bytes: &[u8]) -> Option<&'static str> {
     const BOMS: [(&[u8], &str); 4] = [

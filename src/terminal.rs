@@ -1,7 +1,7 @@
 //! Text on its way to a terminal. A message echoes what a user gave it (an OBJ token, a TOML
 //! key, a material name, a command-line value), and that text may carry terminal escape
 //! sequences (`ESC ] 0 ; title BEL` sets the window's title) or be a megabyte long. Every
-//! error line and every warning vkshade prints passes through [`line`], which writes control
+//! error line and every warning vkshade prints passes through [`fn@line`], which writes control
 //! characters as visible escapes and cuts over-long echoed values; [`InputError`]'s `Display`
 //! does the same, so that a library caller gets the same safe line.
 //!
@@ -35,7 +35,7 @@ pub fn line(text: &str) -> String {
     format!("{head}… ({count} characters)")
 }
 
-/// Prints `warning: MESSAGE` on stderr, made safe by [`line`]: the one way vkshade warns.
+/// Prints `warning: MESSAGE` on stderr, made safe by [`fn@line`]: the one way vkshade warns.
 pub fn warn(message: &str) {
     eprintln!("warning: {}", line(message));
 }

@@ -6,7 +6,7 @@
 //!   it or inside the working directory, symbolic links resolved; an absolute path or a `..`
 //!   that leaves both is refused, naming the key. A scene file is often someone else's: the
 //!   user writes elsewhere by naming the path on the command line (`--sheet`, ...), which is
-//!   the user's own choice, or with [`Outputs::anywhere`] (`--output-anywhere`).
+//!   the user's own choice, or with [`super::Outputs::anywhere`] (`--output-anywhere`).
 //! - **No two outputs are one file**, and **no output is a file the job reads** (the scene
 //!   file, the views file, the meshes and their MTL files): paths are compared after
 //!   resolving `.`, `..` and symbolic links, an existing file by its device and inode (so a

@@ -41,7 +41,7 @@
 //! any valence and whatever the structure: a 100,000-corner polygon takes milliseconds, where
 //! it took 20 s, and a 4-million-gon on 256 positions 2 s, where it took 25. Step 4 at such
 //! positions keeps each corner's rank among its position's vertices in four bytes
-//! ([`Ranks`]) rather than in a map.
+//! (`Ranks`) rather than in a map.
 
 use std::collections::HashMap;
 use std::hash::Hash;

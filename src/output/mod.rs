@@ -2,7 +2,7 @@
 //! atomically — the bytes go to a temporary file in the same directory, which is then renamed
 //! over the target, so a failed render never leaves a broken file or destroys an existing one;
 //! a FIFO, a character device or `-` (standard output) is written into, never replaced
-//! ([`file`]).
+//! ([`mod@file`]).
 
 pub mod exr;
 pub mod file;
@@ -167,7 +167,7 @@ pub fn dimensions(path: &Path) -> Option<(u32, u32)> {
     }
 }
 
-/// Encodes `pixels` for `path` (PNG for 8-bit pixels, EXR for float) and writes it ([`write`]).
+/// Encodes `pixels` for `path` (PNG for 8-bit pixels, EXR for float) and writes it ([`fn@write`]).
 pub fn save(pixels: &Pixels, path: &Path) -> Result<()> {
     save_view(pixels.view(), path)
 }
@@ -201,7 +201,7 @@ pub fn encode(pixels: PixelView, path: &Path) -> Result<Vec<u8>> {
 }
 
 /// Writes an output: a regular file atomically ([`write_atomic`]), a FIFO, a character device
-/// or `-` in place ([`file`]).
+/// or `-` in place ([`mod@file`]).
 pub fn write(path: &Path, bytes: &[u8]) -> Result<()> {
     let mut out = OutputFile::create(path)?;
     out.file().write_all(bytes).map_err(|e| Error::io(path, e))?;

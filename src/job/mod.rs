@@ -11,7 +11,7 @@ pub mod run;
 pub mod shard;
 pub mod template;
 pub mod transforms;
-pub mod writes;
+mod writes;
 
 use std::path::PathBuf;
 
@@ -49,7 +49,7 @@ pub struct Job {
     pub inputs: Vec<JobInput>,
 }
 
-/// A file a job reads, for the check that it writes over none ([`writes`]).
+/// A file a job reads, for the check that it writes over none ([`Job::check`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct JobInput {
     /// The file.
@@ -106,7 +106,7 @@ pub struct Outputs {
     /// path's stem + `.object_id-preview.png`).
     pub id_preview: bool,
     /// Which outputs a scene file named (the others are the caller's), for messages and for
-    /// the rule that keeps them inside its folder ([`writes`]).
+    /// the rule that keeps them inside its folder ([`Job::check`]).
     pub origins: Vec<(OutputKey, SceneOrigin)>,
     /// Write the scene file's outputs wherever they say, outside its folder too (the
     /// caller's choice: `--output-anywhere`).
@@ -353,8 +353,8 @@ impl Job {
 
     /// Every check that can fail before anything renders: each swept value is valid, sweep
     /// names are distinct, the template names only what exists, and every file the job
-    /// writes is its own ([`writes`]: no two outputs one file, none a file the job reads, a
-    /// scene file's outputs inside its folder, no file name too long).
+    /// writes is its own (`src/job/writes.rs`): no two outputs one file, none a file the job
+    /// reads, a scene file's outputs inside its folder, no file name too long.
     pub fn check(&self) -> Result<()> {
         self.check_with(&mut MeshCache::default(), &Shard::ALL)
     }

@@ -26,7 +26,7 @@ use crate::error::{InputError, Result};
 
 /// Checks every file `job`'s frames of `shard` and its job-wide outputs will write (see the
 /// module docs).
-pub fn check(job: &Job, shard: &Shard) -> Result<()> {
+pub(super) fn check(job: &Job, shard: &Shard) -> Result<()> {
     let mut resolver = Resolver::default();
     let outputs = &job.outputs;
     let mut writes: Vec<Write> = Vec::new();

@@ -5,21 +5,21 @@
 //! command-line driver `glslc` (override the path with `GLSLC`): without the feature, when the
 //! crate cannot start a compiler, or with `VKSHADE_SHADER_COMPILER=glslc`. Either way a shader
 //! error fails the build with the compiler's own `file:line: error` message, and the compiler
-//! used is recorded for `vkshade --version`. The constants of `src/shader_defines.rs` are
+//! used is recorded for `vkshade --version`. The constants of `src/shading/defines.rs` are
 //! passed as `-D` macros so that Rust stays their only source.
 
 use std::path::{Path, PathBuf};
 
 mod defines {
     #![allow(dead_code)]
-    include!("src/shader_defines.rs");
+    include!("src/shading/defines.rs");
 }
 
 fn main() {
     let glsl_dir = Path::new("glsl");
     let out_dir = PathBuf::from(std::env::var_os("OUT_DIR").expect("cargo sets OUT_DIR"));
     println!("cargo:rerun-if-changed=glsl");
-    println!("cargo:rerun-if-changed=src/shader_defines.rs");
+    println!("cargo:rerun-if-changed=src/shading/defines.rs");
     println!("cargo:rerun-if-env-changed=GLSLC");
     println!("cargo:rerun-if-env-changed=VKSHADE_SHADER_COMPILER");
     let compiler = Compiler::pick();

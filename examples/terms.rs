@@ -1,11 +1,11 @@
 //! The lecture's build-up, one term at a time: emissive, + ambient, + diffuse, + specular,
 //! side by side into `terms.png` — the first rows of `vkshade explain`, made by the same code
-//! ([`vkshade::explain`]) from one render of the four term passes.
+//! ([`vkshade::figures::explain`]) from one render of the four term passes.
 //!
 //! `cargo run --release --example terms [MESH.obj]`
 
 use image::{GenericImage, RgbaImage};
-use vkshade::explain::{self, BUILD_UP, ROWS};
+use vkshade::figures::explain::{self, BUILD_UP, ROWS};
 use vkshade::renderer::{Renderer, RendererDesc};
 use vkshade::scene::Scene;
 

@@ -1,9 +1,9 @@
 #extension GL_EXT_control_flow_attributes : require
 
 // The data every pipeline sees: specialisation constants, two uniform blocks, two storage
-// buffers and the push constants. Twin: src/gpu_types.rs (#[repr(C)] structs with the same
+// buffers and the push constants. Twin: src/draw/gpu_types.rs (#[repr(C)] structs with the same
 // fields, in the same order, and `ShaderConstants`).
-// The constants (TERM_*, FLAG_*, LIGHT_*, SPECIALISED_LIGHTS, BINDING_*) come from src/shader_defines.rs via -D.
+// The constants (TERM_*, FLAG_*, LIGHT_*, SPECIALISED_LIGHTS, BINDING_*) come from src/shading/defines.rs via -D.
 //
 // Space: all lighting happens in world space. Clip space is Vulkan's (y down, z in 0..1).
 

@@ -2,7 +2,7 @@
 // The sample pick (second subpass, 4 samples only): the geometry passes are never averaged.
 // Per pixel, the first covered sample in Vulkan's sample order 0, 1, 2, 3 (covered: its ID
 // word is not 0; the attachments are cleared to zeros) gives the position, normal and IDs, its
-// ID word's bits 29-30 becoming the number of covered samples less one (src/attachments.rs,
+// ID word's bits 29-30 becoming the number of covered samples less one (src/frame/attachments.rs,
 // id_word; the mask is that count over the sample count). A pixel no sample of which is
 // covered takes sample 0's cleared zeros.
 // Twin: src/reference/tiles.rs (Raster::pass_texels).

@@ -2,7 +2,7 @@
 //
 //   I = k_e + k_a·I_La + Σ_j f_att,j · f_spot,j · [ k_a·I_a,j + B_j·( k_d·I_d,j·(N·L_j) + k_s·I_s,j·S_j ) ]
 //
-// Twin: src/shading.rs. Same functions, same term names, same order of operations (the CPU
+// Twin: src/shading/mod.rs. Same functions, same term names, same order of operations (the CPU
 // reference is held to this file bit for bit on lavapipe, so an edit here is an edit there).
 // All vectors are in world space; n, v are unit vectors.
 //
@@ -140,7 +140,7 @@ vec3 shade_terms(uint material, uint vertex_color, vec3 c, vec3 p, vec3 n, vec3 
             color = terms.emissive + m.scene_ambient;
         }
     }
-    // The first SPECIALISED_LIGHTS (src/shader_defines.rs) unrolled, each reading its light and
+    // The first SPECIALISED_LIGHTS (src/shading/defines.rs) unrolled, each reading its light and
     // product from a uniform block at a constant offset with its kind known; any further ones
     // from the storage buffers in a plain loop. Either way summed in order, j = 0, 1, 2, ...
     [[unroll]] for (uint j = 0u; j < uint(SPECIALISED_LIGHTS); ++j) {

@@ -43,7 +43,7 @@
 //!   on the CPU (`Environment::products`) and the shaders read products as in RGB; the
 //!   reference can evaluate every wavelength bin instead, to check that
 //!   ([`reference::render_per_wavelength`]).
-//! - **Passes from the same draw** ([`passes`]): a set of passes travels with the render
+//! - **Passes from the same draw** ([`frame::passes`]): a set of passes travels with the render
 //!   options into the render pass (which colour attachments), the target (their images) and
 //!   the readback (their buffers); labels and geometry are never averaged (the first covered
 //!   sample), colour and the terms are resolved.
@@ -63,34 +63,22 @@
 #![deny(unsafe_op_in_unsafe_fn)]
 #![warn(missing_docs)]
 
-pub mod animation;
-pub mod attachments;
 pub mod camera;
-pub mod compare;
-pub mod conformance;
+pub mod check;
 pub(crate) mod draw;
 pub mod error;
-pub mod explain;
-pub(crate) mod fmath;
+pub mod figures;
 pub mod frame;
-pub(crate) mod gpu_types;
 pub mod input;
 pub mod job;
-pub mod light;
-pub mod material;
 pub mod mesh;
-pub mod metamers;
 pub mod output;
-pub mod passes;
 pub mod reference;
 pub mod renderer;
 pub mod scene;
-pub(crate) mod shader_defines;
 pub mod shading;
-pub mod sheet;
 pub mod spectral;
 pub mod terminal;
-pub(crate) mod view;
 pub mod vulkan;
 
 pub use error::{Error, InputError, Result};

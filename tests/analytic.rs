@@ -1,5 +1,5 @@
 //! Analytic tests: the centre pixel of a camera-facing triangle, computed by hand from the
-//! equation (an f64 implementation written here, independent of `src/shading.rs`), against
+//! equation (an f64 implementation written here, independent of `src/shading/mod.rs`), against
 //! the Vulkan output in every interpolation mode, with `color = "linear"`, within 1/255.
 //!
 //! The triangle (tests/data/obj/big_triangle.obj) has its centroid at the origin and normal

@@ -4,8 +4,8 @@
 
 mod common;
 
+use vkshade::frame::passes::Passes;
 use vkshade::frame::{PixelFormat, RenderOptions};
-use vkshade::passes::Passes;
 use vkshade::renderer::{Renderer, RendererDesc};
 use vkshade::vulkan::memory::{Buffer, BufferDesc};
 use vkshade::vulkan::pipeline_cache::CacheLocation;

@@ -8,11 +8,11 @@ mod common;
 use std::sync::Arc;
 
 use glam::Vec3;
+use vkshade::frame::passes::{Pass, Passes};
 use vkshade::frame::{Frame, PixelFormat, Pixels, RenderOptions};
-use vkshade::material::VertexColor;
-use vkshade::passes::{Pass, Passes};
 use vkshade::scene::Scene;
 use vkshade::shading::Interpolation;
+use vkshade::shading::material::VertexColor;
 
 use common::{render, render_with, scratch, with_renderer};
 

@@ -1,14 +1,14 @@
 //! `vkshade explain`: the lecture's build-up of the shading model as one labelled sheet
-//! ([`vkshade::explain`]): faceted, Gouraud and Phong columns, a row per iteration and per
+//! ([`vkshade::figures::explain`]): faceted, Gouraud and Phong columns, a row per iteration and per
 //! term alone, optionally a column group per value of one swept key. `--metamers`: the
-//! spectral demo instead ([`vkshade::metamers`]), two metameric paints under D65, A and F11,
+//! spectral demo instead ([`vkshade::figures::metamers`]), two metameric paints under D65, A and F11,
 //! spectral and RGB.
 
 use std::path::PathBuf;
 use std::time::Instant;
 
 use vkshade::error::{InputError, Result};
-use vkshade::explain::{self, Sweep};
+use vkshade::figures::explain::{self, Sweep};
 use vkshade::frame::{Pixels, RenderOptions};
 use vkshade::renderer::Renderer;
 
@@ -46,22 +46,22 @@ pub struct ExplainArgs {
 /// The panel size of the terms sheet when `--size` is not given.
 const PANEL: (u32, u32) = (256, 256);
 
-/// `vkshade explain --metamers`: the sheet of [`vkshade::metamers`].
+/// `vkshade explain --metamers`: the sheet of [`vkshade::figures::metamers`].
 fn metamers(args: &ExplainArgs, output: &std::path::Path, start: Instant) -> Result<()> {
     let scene = match &args.input {
         Some(_) => vkshade::job::load::scene(args.input.as_deref(), args.size)?,
-        None => vkshade::metamers::scene(args.size),
+        None => vkshade::figures::metamers::scene(args.size),
     };
     for w in &scene.warnings {
         vkshade::terminal::warn(w);
     }
     let (sheet, device) = if args.cpu {
         let cpu = |s: &_, o: &RenderOptions| Ok(vkshade::reference::render(s, o));
-        (vkshade::metamers::sheet(cpu, &scene)?, "the CPU reference".to_string())
+        (vkshade::figures::metamers::sheet(cpu, &scene)?, "the CPU reference".to_string())
     } else {
         let mut renderer = Renderer::new(&args.device.renderer_desc())?;
         renderer.check_image(&scene.image, vkshade::frame::PixelFormat::Rgba8)?;
-        let sheet = vkshade::metamers::sheet(|s: &_, o: &_| renderer.render(s, o), &scene)?;
+        let sheet = vkshade::figures::metamers::sheet(|s: &_, o: &_| renderer.render(s, o), &scene)?;
         fail_on_validation(&renderer)?;
         (sheet, renderer.adapter().name.clone())
     };
@@ -70,8 +70,8 @@ fn metamers(args: &ExplainArgs, output: &std::path::Path, start: Instant) -> Res
     eprintln!(
         "wrote {}: {w}x{h}, {} illuminants × {} colour models of {}x{} panels, {device}, {:.2} s",
         vkshade::terminal::line(&output.display().to_string()),
-        vkshade::metamers::ILLUMINANTS.len(),
-        vkshade::metamers::MODELS.len(),
+        vkshade::figures::metamers::ILLUMINANTS.len(),
+        vkshade::figures::metamers::MODELS.len(),
         scene.image.width,
         scene.image.height,
         start.elapsed().as_secs_f64()

@@ -13,8 +13,8 @@ pub mod signals;
 
 use vkshade::error::{Error, InputError, Result};
 use vkshade::frame::RenderOptions;
+use vkshade::frame::passes::Passes;
 use vkshade::output;
-use vkshade::passes::Passes;
 use vkshade::renderer::{Renderer, RendererDesc};
 use vkshade::scene::DEMO_TOML;
 use vkshade::shading::Interpolation;
@@ -209,7 +209,7 @@ fn devices(args: &DevicesArgs) -> Result<()> {
 }
 
 fn compare(args: &CompareArgs) -> Result<()> {
-    use vkshade::compare::{self as cmp, Masks};
+    use vkshade::check::compare::{self as cmp, Masks};
     use vkshade::frame::{Frame, Pixels};
     let load = |path: &Path| -> Result<image::RgbaImage> {
         let img = image::open(path)
@@ -277,7 +277,7 @@ fn compare(args: &CompareArgs) -> Result<()> {
 }
 
 fn check(args: &CheckArgs) -> Result<()> {
-    use vkshade::conformance;
+    use vkshade::check::conformance;
     let mut scene = vkshade::job::load::scene(args.input.as_deref(), args.size)?;
     for w in &scene.warnings {
         vkshade::terminal::warn(w);

@@ -6,8 +6,8 @@ use std::time::Instant;
 
 use vkshade::camera::{CameraSpec, Intrinsics, ProjectionKind, Up, UpAxis, View};
 use vkshade::error::{Error, InputError, Result};
+use vkshade::frame::passes::Passes;
 use vkshade::job::{self, Event, Job, JobSource, RunOptions, Shard, ViewsSpec};
-use vkshade::passes::Passes;
 use vkshade::renderer::Renderer;
 use vkshade::shading::Interpolation;
 

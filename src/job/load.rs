@@ -12,7 +12,7 @@ use super::transforms;
 use super::{Job, JobInput, OutputKey, Outputs, SceneOrigin, Sweep, Template, View};
 use crate::camera::{CameraSpec, Intrinsics};
 use crate::error::{Error, InputError, Result};
-use crate::passes::Passes;
+use crate::frame::passes::Passes;
 use crate::scene::keys::SceneKey;
 use crate::scene::locate::{KeyPath, line_column, locate};
 use crate::scene::parse::{self, DEFAULT_SIZE, ParseOptions};

@@ -17,9 +17,9 @@ use std::path::PathBuf;
 
 use crate::camera::Camera;
 use crate::error::{InputError, Result};
+use crate::frame::passes::{Pass, Passes};
 use crate::frame::{PixelFormat, RenderOptions};
 use crate::output::OutputKind;
-use crate::passes::{Pass, Passes};
 use crate::scene::Scene;
 use crate::scene::keys::{MeshCache, SceneKey};
 use crate::shading::Interpolation;

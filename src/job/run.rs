@@ -19,17 +19,17 @@ use std::time::Instant;
 use super::manifest::{self, Manifest, ManifestLine};
 use super::transforms::{self, TransformsView};
 use super::{FrameFile, FrameSpec, Job, Shard};
-use crate::animation::ApngWriter;
-use crate::attachments::srgb_encode;
 use crate::camera::Projection;
 use crate::error::{Error, InputError, Result};
+use crate::frame::attachments::srgb_encode;
+use crate::frame::passes::{Pass, PassImage, Passes};
 use crate::frame::{PixelFormat, PixelView};
 use crate::output::OutputKind;
-use crate::passes::{Pass, PassImage, Passes};
+use crate::output::animation::ApngWriter;
+use crate::output::sheet::{ContactSheet, SheetLayout};
 use crate::renderer::{GpuScene, RenderedFrame, Renderer};
 use crate::scene::keys::MeshCache;
 use crate::scene::{ColorEncoding, Scene};
-use crate::sheet::{ContactSheet, SheetLayout};
 use crate::vulkan::shader::Program;
 
 /// How to run a job.

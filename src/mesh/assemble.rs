@@ -94,7 +94,7 @@ pub(crate) fn mesh(
     path: &Path,
     (vertices, colors, normal_source): (Vertices, Option<Vec<Vec3>>, NormalSource),
     groups: Vec<MaterialGroup>,
-    materials: Vec<crate::material::Material>,
+    materials: Vec<crate::shading::material::Material>,
 ) -> Result<Mesh, InputError> {
     let mesh = Mesh {
         name: path.display().to_string(),

@@ -23,7 +23,7 @@ use glam::Vec3;
 
 use crate::error::InputError;
 
-use crate::material::Material;
+use crate::shading::material::Material;
 
 /// A triangle mesh in object space. Counter-clockwise triangles (seen from outside) are front.
 #[derive(Debug, Clone, PartialEq)]
@@ -38,7 +38,7 @@ pub struct Mesh {
     /// PLY `red green blue`): RGB as written, in 0..=1 (PLY bytes divided by 255, alpha
     /// dropped), not decoded from sRGB — the same numbers as an MTL `Kd` or a scene's
     /// `diffuse`, which vkshade uses as linear coefficients. What they replace is the
-    /// material's [`crate::material::VertexColor`]: by default per-vertex `k_d` and `k_a`.
+    /// material's [`crate::shading::material::VertexColor`]: by default per-vertex `k_d` and `k_a`.
     pub colors: Option<Vec<Vec3>>,
     /// Three indices per triangle.
     pub indices: Vec<u32>,

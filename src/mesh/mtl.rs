@@ -1,5 +1,5 @@
 //! Wavefront MTL: the material libraries an OBJ's `mtllib` lines name, parsed here (into
-//! tobj's `Material`, which [`crate::material::Material::from_mtl`] maps) and checked so that
+//! tobj's `Material`, which [`crate::shading::material::Material::from_mtl`] maps) and checked so that
 //! a bad statement is an error naming the MTL file and line. Not by tobj: tobj 4.0 panics on
 //! `Kd 0.5`, a one-value colour the spec allows, and this way no panic is possible.
 

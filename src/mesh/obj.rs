@@ -45,7 +45,7 @@ use super::mtl::load_library;
 use super::normals::{self, CornersByPosition, NO_SMOOTHING_GROUP, Vertices};
 use super::{MaterialGroup, Mesh, NormalSource};
 use crate::error::InputError;
-use crate::material::Material;
+use crate::shading::material::Material;
 
 /// A loaded OBJ, and what was wrong with it that did not stop it loading.
 #[derive(Debug, Clone)]

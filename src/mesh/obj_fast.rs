@@ -22,7 +22,7 @@ use super::mtl::load_library;
 use super::normals::NO_SMOOTHING_GROUP;
 use super::{LoadOptions, Loaded, MaterialGroup};
 use crate::error::InputError;
-use crate::material::Material;
+use crate::shading::material::Material;
 
 /// Loads an OBJ from its text on the happy path; `Ok(None)` where the scan must decide.
 pub(super) fn load(path: &Path, text: &str, options: &LoadOptions) -> Result<Option<Loaded>, InputError> {

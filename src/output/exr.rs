@@ -25,7 +25,7 @@ use ::exr::prelude::{
 };
 
 use crate::error::{Error, Result};
-use crate::passes::{Pass, PassData, PassImage};
+use crate::frame::passes::{Pass, PassData, PassImage};
 
 /// How the file's pixels are stored: ZIP over 16 scan lines (lossless), in increasing Y.
 ///

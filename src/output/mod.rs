@@ -4,11 +4,13 @@
 //! a FIFO, a character device or `-` (standard output) is written into, never replaced
 //! ([`mod@file`]).
 
+pub mod animation;
 pub mod exr;
 pub mod file;
 pub mod npy;
 pub mod palette;
 pub mod png16;
+pub mod sheet;
 pub mod synthetic;
 pub mod temp;
 
@@ -19,10 +21,10 @@ use image::codecs::openexr::OpenExrEncoder;
 use image::codecs::png::{CompressionType, FilterType, PngEncoder};
 use image::{ExtendedColorType, ImageEncoder};
 
-use crate::attachments::srgb_encode;
 use crate::error::{Error, InputError, Result};
+use crate::frame::attachments::srgb_encode;
+use crate::frame::passes::{Pass, PassData, PassImage, Passes};
 use crate::frame::{PixelFormat, PixelView, Pixels};
-use crate::passes::{Pass, PassData, PassImage, Passes};
 use crate::scene::ColorEncoding;
 pub use file::{Destination, OutputFile, STDOUT};
 pub use temp::TempFile;

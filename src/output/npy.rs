@@ -6,7 +6,7 @@
 //! 'shape': (1080, 1920, 3), }` — padded with spaces and ended by `\n` so that the data starts
 //! at a multiple of [`ALIGN`] bytes, as NumPy does so that the data can be memory-mapped.
 
-use crate::passes::{PassData, PassImage};
+use crate::frame::passes::{PassData, PassImage};
 
 /// The magic string and version 1.0.
 const MAGIC: &[u8; 8] = b"\x93NUMPY\x01\x00";
@@ -64,7 +64,7 @@ fn values(image: &PassImage) -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::passes::Pass;
+    use crate::frame::passes::Pass;
 
     /// What a reader of `.npy` needs from a file: dtype, order, shape and where the data starts.
     #[derive(Debug, PartialEq)]

@@ -11,7 +11,7 @@
 
 use image::{Rgba, RgbaImage};
 
-use crate::passes::PassImage;
+use crate::frame::passes::PassImage;
 
 /// `1/φ`, the hue step between consecutive IDs, in turns.
 pub const HUE_STEP: f64 = 0.618_033_988_749_894_9;
@@ -59,7 +59,7 @@ fn hsv_to_rgb(h: f64, s: f64, v: f64) -> [f64; 3] {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::passes::{Pass, PassData};
+    use crate::frame::passes::{Pass, PassData};
 
     #[test]
     fn the_same_id_has_the_same_colour_in_every_image() {

@@ -12,7 +12,7 @@ use std::path::PathBuf;
 use png::{BitDepth, ColorType, Compression, Filter};
 
 use crate::error::{Error, InputError, Result};
-use crate::passes::{Pass, PassData, PassImage};
+use crate::frame::passes::{Pass, PassData, PassImage};
 
 /// How a PNG holds a pass.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -9,7 +9,7 @@
 
 use glam::Vec3;
 
-use crate::passes::{Pass, PassData, PassImage};
+use crate::frame::passes::{Pass, PassData, PassImage};
 
 /// Vulkan's standard sample positions for 4 samples, in the pixel, in sample order.
 const SAMPLES: [(f32, f32); 4] = [(0.375, 0.125), (0.875, 0.375), (0.125, 0.625), (0.625, 0.875)];

@@ -19,7 +19,7 @@
 
 use super::raster::{PostVertex, SetupState};
 use super::stages::{VARYINGS, Varyings};
-use crate::fmath::mad;
+use crate::shading::fmath::mad;
 
 /// `a(x, y) = a0 + dadx·x + dady·y`, with `a0` at the origin of llvmpipe's pixel grid.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -151,7 +151,7 @@ mod tests {
             cull: Cull::None,
             flat: 0,
             varyings: VARYINGS,
-            groups: crate::attachments::PassGroups::NONE,
+            groups: crate::frame::attachments::PassGroups::NONE,
         }
     }
 

@@ -29,7 +29,7 @@
 //! llvmpipe's own output encoders. Measured against lavapipe 22.3.6 on this machine, with and
 //! without FMA (`GALLIUM_OVERRIDE_CPU_CAPS=sse4.1`): identical colour and depth bits in every
 //! scene tried, unclipped and clipped, UNORM, sRGB and float, 1 and 4 samples
-//! (`examples/ref_vs_gpu.rs`). The gates of [`crate::compare`] stay tolerant all the same:
+//! (`examples/ref_vs_gpu.rs`). The gates of [`crate::check::compare`] stay tolerant all the same:
 //! a Mesa upgrade, a shader edit or another CPU (`rsqrtps` differs between vendors) can move
 //! single LSBs. Denormals: llvmpipe runs its shaders and triangle setup with the CPU's FTZ
 //! and DAZ bits set (measured: the vertex stage flushes too, whatever the source comments
@@ -56,15 +56,15 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use rayon::prelude::*;
 
+use crate::draw::view;
 use crate::draw::{Draw, DrawList};
 use crate::frame::{Frame, Pixels, RenderOptions};
-use crate::material::MaterialSpectra;
 use crate::scene::Scene;
+use crate::shading::material::MaterialSpectra;
 use crate::shading::{Environment, Interpolation};
-use crate::view;
 
-use crate::attachments::{ColorFormat, PassGroups};
-use crate::passes::{Attachments, Viewpoint, all_present};
+use crate::frame::attachments::ColorFormat;
+use crate::frame::passes::{Attachments, Viewpoint, all_present};
 use clip::{clip_mask, clip_triangle};
 use profile::Profile;
 use raster::{PostVertex, SetupState, Triangle, Viewport, setup_triangle};
@@ -164,7 +164,7 @@ fn render_in_batches(
     let interpolation = scene.shading.interpolation;
     let list = DrawList::new(scene, interpolation);
     let materials = view::material_products(scene);
-    let groups = PassGroups::for_passes(options.passes);
+    let groups = options.passes.groups();
     let layout = Layout::new(interpolation, groups, view::uses_vertex_colors(scene));
     let spectra: Option<Vec<&MaterialSpectra>> =
         (per_wavelength && scene.ambient_spectrum.is_some()).then(|| {
@@ -291,7 +291,7 @@ fn geometry(
             let corners_here = first..(first + 3 * batch).min(d.count as usize);
             let (vertices, corners) = vertex_stage(list, d, corners_here, u, &state.viewport);
             let assembled = corners.par_chunks_exact(3).flat_map_iter(|t| {
-                let _f = crate::fmath::DenormalsFlushed::new();
+                let _f = crate::shading::fmath::DenormalsFlushed::new();
                 assemble(state, [&vertices[t[0]], &vertices[t[1]], &vertices[t[2]]], draw_index as u32)
             });
             triangles.par_extend(assembled.map(|(t, was_clipped)| {
@@ -340,7 +340,7 @@ fn vertex_stage(
                 let shared = (0..3).all(|i| {
                     t[i].centroid == t[0].centroid && t[i].face_normal == t[0].face_normal && c[i] == c[0]
                 });
-                let _f = crate::fmath::DenormalsFlushed::new();
+                let _f = crate::shading::fmath::DenormalsFlushed::new();
                 let flat = shared.then(|| stages::faceted_flat(u, &d.push, &t[0], c[0]));
                 t.iter().zip(c).map(move |(v, c)| {
                     let mut varyings = flat.unwrap_or_else(|| stages::faceted_flat(u, &d.push, v, c));
@@ -357,7 +357,7 @@ fn vertex_stage(
         _ => stages::phong_vertex,
     };
     let shade = |i: usize| {
-        let _f = crate::fmath::DenormalsFlushed::new();
+        let _f = crate::shading::fmath::DenormalsFlushed::new();
         let color = glam::Vec3::from_array(geometry.color(i));
         ShadedVertex::new(stage(u, &d.push, &geometry.vertices[i], color), viewport)
     };

@@ -14,8 +14,8 @@
 
 use glam::Vec4;
 
-use crate::attachments::ColorFormat;
-use crate::fmath::{mad, rsqrt_approx};
+use crate::frame::attachments::ColorFormat;
+use crate::shading::fmath::{mad, rsqrt_approx};
 
 /// A value in the colour target, one sample.
 #[derive(Debug, Clone, Copy, PartialEq)]

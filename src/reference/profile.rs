@@ -5,7 +5,7 @@
 //! The reference's stages read these fields where the behaviour lives, and nowhere else is a
 //! version looked at: a new Mesa is a new constant here, measured cell by cell against the
 //! conformance suite. Which profile a device gets is decided once, from its
-//! `VkPhysicalDeviceDriverProperties` (`crate::conformance::select`).
+//! `VkPhysicalDeviceDriverProperties` (`crate::check::conformance::select`).
 
 use std::fmt;
 

@@ -16,8 +16,8 @@ use glam::Vec4;
 
 use super::interp::Interpolants;
 use super::stages::Varyings;
-use crate::fmath::mad;
 use crate::shading::Cull;
+use crate::shading::fmath::mad;
 
 /// Sub-pixel bits of the snapped grid (`FIXED_ORDER`; `subPixelPrecisionBits = 8`).
 pub const FIXED_ORDER: u32 = 8;
@@ -172,7 +172,7 @@ pub struct SetupState {
     /// How many varyings the fragment stage reads.
     pub varyings: usize,
     /// The pass attachments the fragment stage writes.
-    pub groups: crate::attachments::PassGroups,
+    pub groups: crate::frame::attachments::PassGroups,
 }
 
 impl SetupState {
@@ -296,7 +296,7 @@ mod tests {
             cull,
             flat: 0,
             varyings: 8,
-            groups: crate::attachments::PassGroups::NONE,
+            groups: crate::frame::attachments::PassGroups::NONE,
         }
     }
 

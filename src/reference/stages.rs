@@ -16,9 +16,9 @@
 
 use glam::{Mat3, Mat4, Vec3, Vec4};
 
-use crate::attachments::PassGroups;
-use crate::gpu_types::{FacetedVertex, ObjectPush, SmoothVertex};
-use crate::material::MaterialSpectra;
+use crate::draw::gpu_types::{FacetedVertex, ObjectPush, SmoothVertex};
+use crate::frame::attachments::PassGroups;
+use crate::shading::material::MaterialSpectra;
 use crate::shading::{
     Environment, Interpolation, MaterialProducts, TermSums, VertexColorUse, normalize, saturate,
 };

@@ -7,9 +7,9 @@ use glam::{Vec3, Vec4};
 use super::*;
 use crate::camera::{Camera, Projection};
 use crate::frame::PixelFormat;
-use crate::material::Material;
 use crate::mesh::{MaterialGroup, Mesh, NormalSource};
 use crate::scene::{ColorEncoding, ImageSettings, LightRig, Object, Transform};
+use crate::shading::material::Material;
 use crate::shading::{Cull, Shading, Terms};
 
 /// A mesh of axis-aligned squares at the given depths (z), each `(x0, y0, x1, y1)`.
@@ -112,8 +112,11 @@ fn rgba8(frame: &Frame) -> &image::RgbaImage {
     frame.color.as_rgba8().expect("8-bit frame")
 }
 
-const OPTIONS: RenderOptions =
-    RenderOptions { format: PixelFormat::Rgba8, read_depth: true, passes: crate::passes::Passes::COLOR };
+const OPTIONS: RenderOptions = RenderOptions {
+    format: PixelFormat::Rgba8,
+    read_depth: true,
+    passes: crate::frame::passes::Passes::COLOR,
+};
 
 #[test]
 fn a_quad_beyond_the_view_covers_every_pixel() {
@@ -242,7 +245,7 @@ fn triangles_fed_in_small_batches_give_the_same_images() {
     let options = RenderOptions {
         format: PixelFormat::Rgba32Float,
         read_depth: false,
-        passes: crate::passes::Passes::all(),
+        passes: crate::frame::passes::Passes::all(),
     };
     for (k, base) in scenes.iter().enumerate() {
         for interpolation in [Interpolation::Faceted, Interpolation::Gouraud, Interpolation::Phong] {

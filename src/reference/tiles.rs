@@ -15,10 +15,10 @@ use super::output::Texel;
 use super::raster::{FIXED_ONE, PixelRect, SAMPLE_POSITIONS_4X, SetupState, Triangle, sample_positions};
 use super::stages::{self, FragmentOut, Uniforms};
 use super::{EDGE_BAND_PX, Mask};
-use crate::attachments::{ColorFormat, DEPTH_CLEAR, id_word, term_word};
 use crate::draw::DrawList;
-use crate::fmath::DenormalsFlushed;
+use crate::frame::attachments::{ColorFormat, DEPTH_CLEAR, id_word, term_word};
 use crate::shading::Interpolation;
+use crate::shading::fmath::DenormalsFlushed;
 
 /// Tile edge in pixels (llvmpipe bins into 64×64 tiles too; here it only splits the work).
 const TILE: i32 = 64;

@@ -1,8 +1,8 @@
 //! What a device can render: image size, sample count and memory, checked before any object is
 //! made, so that a too-large image is a clear error rather than a failed allocation.
 
-use crate::attachments::{ColorFormat, DEPTH_BYTES};
 use crate::error::{Error, Result};
+use crate::frame::attachments::{ColorFormat, DEPTH_BYTES};
 use crate::scene::ImageSettings;
 use crate::vulkan::adapter::AdapterInfo;
 

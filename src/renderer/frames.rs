@@ -15,12 +15,12 @@ use std::sync::{Arc, Mutex};
 use ash::vk;
 
 use super::scene::SceneGeometry;
-use crate::attachments::{ColorFormat, DEPTH_BYTES, PassAttachment};
 use crate::draw::MAX_PARTS;
+use crate::draw::view::ViewData;
 use crate::error::{Error, Result};
+use crate::frame::attachments::{ColorFormat, DEPTH_BYTES, PassAttachment};
+use crate::frame::passes::{Attachments, Pass, PassImage, Passes, Viewpoint, all_present};
 use crate::frame::{Frame, PixelView};
-use crate::passes::{Attachments, Pass, PassImage, Passes, Viewpoint, all_present};
-use crate::view::ViewData;
 use crate::vulkan::commands::CommandBuffer;
 use crate::vulkan::descriptors::{ViewDescriptors, ViewRegions};
 use crate::vulkan::device::Device;
@@ -225,7 +225,7 @@ impl FrameSlot {
     pub fn write_view(&mut self, device: &Arc<Device>, view: &ViewData) -> Result<()> {
         let bytes = view.binding_bytes();
         let regions = ViewRegions::packed(bytes.map(|b| b.len() as u64));
-        view.check_fits(&device.info)?;
+        view.check_fits(device.info.max_storage_buffer_range, &device.info.name)?;
         let fits = self.view.as_ref().is_some_and(|(b, _)| b.size >= regions.total());
         if !fits {
             self.view = None;

@@ -22,15 +22,15 @@ pub mod scene;
 use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
 
-use crate::attachments::{ColorFormat, DEPTH_CLEAR, PassGroups};
 use crate::draw;
+use crate::draw::gpu_types::FacetedVertex;
+use crate::draw::view::ViewData;
 use crate::error::{Error, Result};
+use crate::frame::attachments::{ColorFormat, DEPTH_CLEAR, PassGroups};
+use crate::frame::passes::{Pass, Viewpoint};
 use crate::frame::{Frame, PixelFormat, RenderOptions};
-use crate::gpu_types::FacetedVertex;
-use crate::passes::{Pass, Viewpoint};
 use crate::scene::{ImageSettings, Scene};
 use crate::shading::Interpolation;
-use crate::view::ViewData;
 use crate::vulkan::adapter::{self, AdapterInfo};
 use crate::vulkan::commands::CommandBuffer;
 use crate::vulkan::debug::ValidationLog;
@@ -394,7 +394,7 @@ impl Renderer {
                     rt.image(Role::Depth),
                     depth,
                     ash::vk::ImageAspectFlags::DEPTH,
-                    crate::attachments::DEPTH_BYTES,
+                    crate::frame::attachments::DEPTH_BYTES,
                 );
             }
         })
@@ -408,7 +408,7 @@ impl Renderer {
         let format = ColorFormat::new(options.format, image.color);
         // The unlit baseline draws colour only.
         let groups = match program {
-            Program::Shaded(_) => PassGroups::for_passes(options.passes),
+            Program::Shaded(_) => options.passes.groups(),
             Program::Unlit => PassGroups::NONE,
         };
         let keep_depth = image.samples == 1 && (options.read_depth || groups.coverage_from_depth());
@@ -423,7 +423,7 @@ impl Renderer {
             passes_in_place,
             color_in_place,
         };
-        let constants = crate::view::shader_constants(scene, format.clamps());
+        let constants = crate::draw::view::shader_constants(scene, format.clamps());
         PipelineDesc { program, cull: scene.shading.cull, constants, pass }
     }
 }

@@ -7,9 +7,9 @@ use std::sync::Arc;
 
 use ash::vk;
 
+use crate::draw::gpu_types::VertexColor;
 use crate::draw::{Geometries, Streams, WHITE};
 use crate::error::Result;
-use crate::gpu_types::VertexColor;
 use crate::mesh::Mesh;
 use crate::scene::Scene;
 use crate::shading::Interpolation;

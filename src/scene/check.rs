@@ -75,8 +75,8 @@ pub fn background(c: [f32; 4]) -> Result<Vec4, String> {
 }
 
 /// What a material does with vertex colours.
-pub fn vertex_color(name: &str) -> Result<crate::material::VertexColor, String> {
-    use crate::material::VertexColor;
+pub fn vertex_color(name: &str) -> Result<crate::shading::material::VertexColor, String> {
+    use crate::shading::material::VertexColor;
     VertexColor::from_name(name)
         .ok_or_else(|| format!("unknown vertex_color `{name}` (known: {})", VertexColor::NAMES.join(", ")))
 }

@@ -21,9 +21,9 @@ use super::check;
 use super::color::{self, Color, Role};
 use super::schema::{RawColor, RawCull, RawSpecular, RawViewer, Rgb, Rgba};
 use super::{LightRig, Scene};
-use crate::light::{Attenuation, Intensity, LightKind, SpotCone};
-use crate::material::Coefficient;
 use crate::mesh::{self, Mesh, builtin};
+use crate::shading::light::{Attenuation, Intensity, LightKind, SpotCone};
+use crate::shading::material::Coefficient;
 use crate::shading::{ColorModel, Cull, Interpolation, SpecularModel, Terms, Viewer};
 
 /// A settable value of a scene.
@@ -620,7 +620,7 @@ mod tests {
         mesh.colors = Some(vec![glam::Vec3::ONE; mesh.positions.len()]);
         scene.objects[0].mesh = Arc::new(mesh);
         let gold = scene.materials.iter().position(|m| m.name == "gold").unwrap();
-        scene.materials[gold].vertex_color = crate::material::VertexColor::Ignore;
+        scene.materials[gold].vertex_color = crate::shading::material::VertexColor::Ignore;
         set(&mut scene, "shading.color_model", "\"spectral\"").unwrap();
         let before = scene.objects[0].materials.clone();
         let e = set(&mut scene, "objects[0].material", "\"floor\"").unwrap_err();
@@ -638,7 +638,7 @@ mod tests {
         let mut scene = Scene::demo();
         set(&mut scene, "materials.gold.vertex_color", "\"emissive\"").unwrap();
         let gold = scene.materials.iter().position(|m| m.name == "gold").unwrap();
-        assert_eq!(scene.materials[gold].vertex_color, crate::material::VertexColor::Emissive);
+        assert_eq!(scene.materials[gold].vertex_color, crate::shading::material::VertexColor::Emissive);
         let e = set(&mut scene, "materials.gold.vertex_color", "\"bright\"").unwrap_err();
         assert!(e.contains("unknown vertex_color `bright` (known: diffuse, emissive, ignore)"), "{e}");
         // A spectral scene of a mesh with colours takes "ignore" only, and is left as it was.
@@ -651,7 +651,7 @@ mod tests {
         set(&mut scene, "shading.color_model", "\"spectral\"").unwrap();
         let e = set(&mut scene, &format!("materials.{name}.vertex_color"), "\"diffuse\"").unwrap_err();
         assert!(e.contains("has vertex colours"), "{e}");
-        assert_eq!(scene.materials[used].vertex_color, crate::material::VertexColor::Ignore);
+        assert_eq!(scene.materials[used].vertex_color, crate::shading::material::VertexColor::Ignore);
     }
 
     #[test]

@@ -21,9 +21,9 @@ use glam::{Mat3, Mat4, Vec3, Vec4};
 
 use crate::camera::Camera;
 use crate::error::Result;
-use crate::light::{Light, LightKind, LightSpectra};
-use crate::material::{Material, MaterialSpectra, VertexColor};
 use crate::mesh::Mesh;
+use crate::shading::light::{Light, LightKind, LightSpectra};
+use crate::shading::material::{Material, MaterialSpectra, VertexColor};
 use crate::shading::{ColorModel, Shading};
 use crate::spectral::Spectrum;
 
@@ -96,7 +96,7 @@ impl ImageSettings {
 
     /// The value the colour target is cleared to: the background premultiplied by its alpha,
     /// so that a 4-sample resolve averages premultiplied colours; the frame is then turned
-    /// back to straight alpha ([`crate::attachments::ColorFormat::unpremultiply`]). An opaque
+    /// back to straight alpha ([`crate::frame::attachments::ColorFormat::unpremultiply`]). An opaque
     /// background is cleared to as it is.
     pub fn clear_color(&self) -> Vec4 {
         if self.transparent() {

@@ -16,9 +16,9 @@ use super::sections::{OBJECTS_PER_RUN, Sections};
 use super::{ColorEncoding, ImageSettings, LightRig, Object, Scene, Transform};
 use crate::camera::{Camera, CameraSpec};
 use crate::error::{Error, InputError, Result};
-use crate::light::{Attenuation, Light, LightKind, LightSpectra, SpotCone};
-use crate::material::{Coefficient, Material, MaterialSpectra, Preset};
 use crate::mesh::{self, LoadOptions, Mesh, builtin};
+use crate::shading::light::{Attenuation, Light, LightKind, LightSpectra, SpotCone};
+use crate::shading::material::{Coefficient, Material, MaterialSpectra, Preset};
 use crate::shading::{ColorModel, Cull, Shading, SpecularModel, Terms, Viewer};
 
 /// Image size when a scene gives none.
@@ -707,7 +707,7 @@ mod tests {
 
     #[test]
     fn vertex_color_is_parsed_and_checked() {
-        use crate::material::VertexColor;
+        use crate::shading::material::VertexColor;
         let base = SCENE.replace("elevation = 95\n", "");
         let text = |v: &str| format!("{base}material = \"m\"\n[materials.m]\nvertex_color = \"{v}\"\n");
         let scene = parse_with(&text("emissive"), None, &ParseOptions::default()).unwrap();

@@ -212,7 +212,7 @@ pub struct RawMaterial {
     pub specular: Option<RawColor>,
     /// `shininess`, the specular exponent `n_s`, a finite number `>= 0`: overrides the preset's.
     pub shininess: Option<f32>,
-    /// `"diffuse"`, `"emissive"` or `"ignore"`: [`crate::material::VertexColor`].
+    /// `"diffuse"`, `"emissive"` or `"ignore"`: [`crate::shading::material::VertexColor`].
     pub vertex_color: Option<String>,
 }
 

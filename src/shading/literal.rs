@@ -15,9 +15,9 @@
 use glam::Vec3;
 
 use super::{Environment, TermSums, attenuation, dot, to_light};
-use crate::light::LightSpectra;
-use crate::material::MaterialSpectra;
-use crate::shader_defines::{TERM_AMBIENT, TERM_DIFFUSE, TERM_EMISSIVE, TERM_SPECULAR};
+use crate::shading::defines::{TERM_AMBIENT, TERM_DIFFUSE, TERM_EMISSIVE, TERM_SPECULAR};
+use crate::shading::light::LightSpectra;
+use crate::shading::material::MaterialSpectra;
 use crate::spectral::{self, BINS};
 
 /// Light j's weights, none of which depends on λ.
@@ -101,8 +101,8 @@ mod tests {
     use std::sync::Arc;
 
     use super::*;
-    use crate::light::{Light, LightKind, SpotCone};
-    use crate::material::Material;
+    use crate::shading::light::{Light, LightKind, SpotCone};
+    use crate::shading::material::Material;
     use crate::shading::{VertexColorUse, ZeroTest};
     use crate::spectral::Spectrum;
 
@@ -110,7 +110,7 @@ mod tests {
     fn per_wavelength_and_per_product_agree_to_float_rounding() {
         let spectra = |light: &mut Light, s: LightSpectra| light.spectra = Some(Arc::new(s));
         let mut a = Light::new(LightKind::Point { position: Vec3::new(1.0, 2.0, 3.0) }, Vec3::ONE);
-        a.attenuation = crate::light::Attenuation { a: 1.0, b: 0.2, c: 0.1 };
+        a.attenuation = crate::shading::light::Attenuation { a: 1.0, b: 0.2, c: 0.1 };
         let illuminant = |name: &str, f: f32| Spectrum::illuminant(name).unwrap().scaled(f).unwrap();
         spectra(
             &mut a,

@@ -2,7 +2,7 @@
 
 use ash::vk;
 
-use crate::attachments::{ColorFormat, PassAttachment};
+use crate::frame::attachments::{ColorFormat, PassAttachment};
 use crate::shading::Cull;
 
 /// The colour attachment's Vulkan format.

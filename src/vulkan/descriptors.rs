@@ -9,9 +9,9 @@ use ash::vk;
 use super::device::Device;
 use super::memory::Buffer;
 use super::pipeline::PipelineLayout;
+use crate::draw::gpu_types::MaterialRowBlock;
 use crate::error::{Result, vk_err};
-use crate::gpu_types::MaterialRowBlock;
-use crate::shader_defines::{BINDING_FRAME, BINDING_LIGHT_PRODUCTS, BINDING_LIGHTS, BINDING_MATERIAL_ROW};
+use crate::shading::defines::{BINDING_FRAME, BINDING_LIGHT_PRODUCTS, BINDING_LIGHTS, BINDING_MATERIAL_ROW};
 
 /// A byte range of a buffer.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

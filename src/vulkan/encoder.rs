@@ -18,7 +18,7 @@ use super::pipeline::{Pipeline, PipelineLayout};
 use super::query::TimestampQueries;
 use super::render_pass::{PassClear, RenderPass, Role};
 use super::target::RenderTarget;
-use crate::gpu_types::{MaterialRowBlock, VertexColor};
+use crate::draw::gpu_types::{MaterialRowBlock, VertexColor};
 
 /// Clear values of a render pass: the colour (linear RGBA) and the depth.
 #[derive(Debug, Clone, Copy)]

@@ -291,7 +291,7 @@ pub struct ImageDesc<'a> {
     pub width: u32,
     /// Texels.
     pub height: u32,
-    /// The texel format (an attachment format of [`crate::attachments`]).
+    /// The texel format (an attachment format of [`crate::frame::attachments`]).
     pub format: vk::Format,
     /// Samples per texel, a `VkSampleCountFlagBits` value: 1 or 4.
     pub samples: u32,

@@ -15,8 +15,8 @@ use super::pipeline::{GraphicsState, PipelineLayout, create_graphics};
 use super::pipeline_cache::PipelineCache;
 use super::render_pass::RenderPass;
 use super::shader::{ShaderModule, pick_spirv};
-use crate::attachments::PassAttachment;
 use crate::error::{Result, vk_err};
+use crate::frame::attachments::PassAttachment;
 use crate::shading::Cull;
 
 /// The pick's graphics pipeline for subpass 1 of one render pass.

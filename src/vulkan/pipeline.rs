@@ -10,12 +10,12 @@ use super::device::Device;
 use super::pipeline_cache::PipelineCache;
 use super::render_pass::{RenderPass, RenderPassDesc};
 use super::shader::{Program, ShaderModule};
+use crate::draw::gpu_types::{FacetedVertex, ObjectPush, ShaderConstants, VertexColor};
 use crate::error::{Result, vk_err};
-use crate::gpu_types::{FacetedVertex, ObjectPush, ShaderConstants, VertexColor};
-use crate::shader_defines::{
+use crate::shading::Cull;
+use crate::shading::defines::{
     BINDING_FRAME, BINDING_LIGHT_PRODUCTS, BINDING_LIGHTS, BINDING_MATERIAL_ROW, FLAG_VERTEX_COLORS,
 };
-use crate::shading::Cull;
 
 /// The descriptor set layout and pipeline layout every pipeline shares.
 pub struct PipelineLayout {
@@ -45,7 +45,7 @@ impl PipelineLayout {
     /// attachments 0 and 1; no push constants.
     pub fn pick(device: &Arc<Device>) -> Result<PipelineLayout> {
         let bindings = [0, 1].map(|b| (b, vk::DescriptorType::INPUT_ATTACHMENT));
-        const _: () = assert!(crate::attachments::PassAttachment::GEOMETRY.len() == 2);
+        const _: () = assert!(crate::frame::attachments::PassAttachment::GEOMETRY.len() == 2);
         Self::with(device, &bindings, vk::ShaderStageFlags::FRAGMENT, 0, "pick")
     }
 
@@ -283,7 +283,7 @@ fn vertex_layout(
     (bindings, attributes)
 }
 
-/// Filled triangles, counter-clockwise front (see `camera.rs` for why), culling as asked.
+/// Filled triangles, counter-clockwise front (see `camera/mod.rs` for why), culling as asked.
 fn rasterization_state(cull: Cull) -> vk::PipelineRasterizationStateCreateInfo<'static> {
     vk::PipelineRasterizationStateCreateInfo::default()
         .polygon_mode(vk::PolygonMode::FILL)

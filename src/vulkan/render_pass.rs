@@ -1,5 +1,5 @@
 //! The render passes: colour + D32 depth, plus the pass attachments a set of passes needs
-//! ([`crate::attachments::PassGroups`]); 1 sample, or 4 samples resolved into single-sample
+//! ([`crate::frame::attachments::PassGroups`]); 1 sample, or 4 samples resolved into single-sample
 //! images. With 4 samples and the geometry attachments a second subpass picks one sample of
 //! each (`glsl/pick.frag`), since labels and positions must not be averaged. Whatever is copied
 //! out ends in `TRANSFER_SRC_OPTIMAL`; single-sample colour and pass images read in place by
@@ -11,10 +11,10 @@ use ash::vk;
 
 use super::conv::{map_color_format, map_pass_format};
 use super::device::Device;
-use crate::attachments::{ColorFormat, PassAttachment, PassGroups};
 use crate::error::{Result, vk_err};
+use crate::frame::attachments::{ColorFormat, PassAttachment, PassGroups};
 
-/// The depth format: 32-bit float ([`crate::attachments`]: cleared to `DEPTH_CLEAR`, tested LESS).
+/// The depth format: 32-bit float ([`crate::frame::attachments`]: cleared to `DEPTH_CLEAR`, tested LESS).
 pub const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
 
 /// What the render pass renders into.
@@ -118,7 +118,7 @@ impl RenderPassDesc {
     }
 
     /// Whether `role`'s load op clears it. Which pixels no triangle covers the frame reads from
-    /// the ID words ([`crate::attachments::id_word`]) or, for the terms alone, the depth
+    /// the ID words ([`crate::frame::attachments::id_word`]) or, for the terms alone, the depth
     /// buffer, and gives them the background's values on the host: so the other pass
     /// attachments are not cleared, but for the 4-sample terms (a sample without a triangle
     /// must add zeros to their average). Resolve and pick targets are written in every pixel.
@@ -203,7 +203,7 @@ pub enum PassClear {
     /// Zeros, float and integer alike.
     Zeros,
     /// The colour attachment's clear value, the same bytes (so that lavapipe clears both in
-    /// one go): its alpha's bits are no [`crate::attachments::id_word`] of a drawn pixel.
+    /// one go): its alpha's bits are no [`crate::frame::attachments::id_word`] of a drawn pixel.
     AsColor,
 }
 

@@ -7,8 +7,8 @@ use std::sync::Arc;
 use ash::vk;
 
 use super::device::Device;
-use crate::attachments::PassGroups;
 use crate::error::{Result, vk_err};
+use crate::frame::attachments::PassGroups;
 use crate::shading::Interpolation;
 
 macro_rules! spirv {

@@ -10,8 +10,8 @@ use super::device::Device;
 use super::memory::{Image, ImageDesc};
 use super::pick::PickInputs;
 use super::render_pass::{RenderPass, RenderPassDesc, Role};
-use crate::attachments::PassAttachment;
 use crate::error::{Result, vk_err};
+use crate::frame::attachments::PassAttachment;
 
 /// A target's size and format.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

@@ -6,9 +6,9 @@ use std::path::Path;
 use std::time::Duration;
 
 use vkshade::error::Result;
+use vkshade::frame::passes::{Pass, PassImage};
 use vkshade::frame::{PixelFormat, PixelView};
 use vkshade::output::{self, exr, npy, png16, synthetic};
-use vkshade::passes::{Pass, PassImage};
 
 use super::median;
 

@@ -1,7 +1,7 @@
 //! Holding the Vulkan output to the CPU reference: one scene rendered both ways, compared, and
 //! judged — the core of `vkshade check` and of the conformance suite in `tests/`.
 //!
-//! Two tiers. **Tolerant** (every device): the gates of [`crate::compare`] per interpolation
+//! Two tiers. **Tolerant** (every device): the gates of [`crate::check::compare`] per interpolation
 //! mode, coverage mismatches only inside the edge band, depth within [`DEPTH_TOLERANCE`].
 //! **Exact** (a lavapipe the reference has a [`Profile`] of): additionally every colour
 //! byte or float bit and every depth bit identical, band included — this is what catches a
@@ -12,7 +12,7 @@
 use std::fmt;
 use std::path::Path;
 
-use crate::compare::{self, DEPTH_TOLERANCE, ExactDiff, Masks, Metrics, PassDiff};
+use crate::check::compare::{self, DEPTH_TOLERANCE, ExactDiff, Masks, Metrics, PassDiff};
 use crate::error::Result;
 use crate::frame::{Frame, Pixels, RenderOptions};
 use crate::reference::profile::{LavapipeVersion, PROFILES, Profile};

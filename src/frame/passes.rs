@@ -6,7 +6,7 @@
 //! attachments exist), the target (their images) and the readback (their buffers); the frame
 //! comes back with one [`PassImage`] per pass asked for. How each is made:
 //!
-//! | pass | attachment ([`crate::attachments::PassAttachment`]) | with 4 samples |
+//! | pass | attachment ([`crate::frame::attachments::PassAttachment`]) | with 4 samples |
 //! |---|---|---|
 //! | `color` | the colour target | resolved (averaged) |
 //! | `position` | `RGBA32UI` `PositionId`: the position's float bits, xyz | one sample's (see below) |
@@ -26,7 +26,7 @@
 
 use std::fmt;
 
-use crate::attachments::{DEPTH_CLEAR, id_word, term_word};
+use crate::frame::attachments::{DEPTH_CLEAR, PassGroups, id_word, term_word};
 
 /// One render pass.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -244,6 +244,11 @@ impl Passes {
         self.iter().any(Pass::is_term)
     }
 
+    /// The groups of attachments these passes need.
+    pub fn groups(self) -> PassGroups {
+        PassGroups { geometry: self.needs_geometry(), terms: self.needs_terms() }
+    }
+
     /// Parses a comma-separated list (`color,depth,normal`; `all`: every pass); an empty list
     /// is an error.
     pub fn parse_list(list: &str) -> Result<Passes, String> {
@@ -324,8 +329,8 @@ impl PassImage {
     }
 
     /// The colour pass of float pixels (linear RGBA); `None` for 8-bit pixels.
-    pub fn color(view: crate::frame::PixelView) -> Option<PassImage> {
-        (view.format == crate::frame::PixelFormat::Rgba32Float).then(|| {
+    pub fn color(view: crate::frame::pixels::PixelView) -> Option<PassImage> {
+        (view.format == crate::frame::pixels::PixelFormat::Rgba32Float).then(|| {
             let floats: Vec<f32> = bytemuck::pod_collect_to_vec(view.bytes);
             PassImage::new(Pass::Color, view.width, view.height, PassData::F32(floats))
         })
@@ -392,7 +397,7 @@ impl Viewpoint {
 }
 
 /// The pass attachments' final single-sample values (four 32-bit channels per pixel, as
-/// read back; `crate::attachments::PassAttachment`), from which both renderers make their
+/// read back; `crate::frame::attachments::PassAttachment`), from which both renderers make their
 /// passes — so the derived ones (depth, distance, mask) are computed by the same code.
 pub(crate) struct Attachments<'a> {
     pub width: u32,
@@ -404,10 +409,10 @@ pub(crate) struct Attachments<'a> {
     pub depth: Option<&'a [f32]>,
     /// Which pixels a triangle covers, found from the attachments by the first pass made.
     pub coverage: &'a std::sync::OnceLock<Vec<bool>>,
-    /// The geometry attachments ([`crate::attachments::PassAttachment::GEOMETRY`]): the
+    /// The geometry attachments ([`crate::frame::attachments::PassAttachment::GEOMETRY`]): the
     /// position's bits and the [`id_word`], then the normal's bits and the material ID.
     pub geometry: Option<[&'a [u32]; 2]>,
-    /// The term attachments ([`crate::attachments::PassAttachment::TERMS`]): emissive, ambient,
+    /// The term attachments ([`crate::frame::attachments::PassAttachment::TERMS`]): emissive, ambient,
     /// diffuse and specular packed, four channels per pixel in each ([`term_word`]).
     pub terms: Option<[&'a [f32]; 3]>,
 }

@@ -25,14 +25,14 @@
 use image::RgbaImage;
 
 use crate::error::{InputError, Result};
+use crate::frame::passes::{Pass, Passes};
 use crate::frame::{Frame, PixelFormat, RenderOptions};
 use crate::job::{parse_sweep_arg, value_text};
-use crate::passes::{Pass, Passes};
+use crate::output::sheet::{ContactSheet, SheetLayout};
 use crate::reference::output::{srgb8_encode_table, unorm8};
 use crate::scene::keys::{MeshCache, SceneKey};
 use crate::scene::{ColorEncoding, Scene};
 use crate::shading::Interpolation;
-use crate::sheet::{ContactSheet, SheetLayout};
 
 /// One row of the sheet: the term passes its panels sum.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -279,7 +279,7 @@ mod tests {
         assert_eq!((l.rows, l.columns, l.label_lines), (7, 3, 2));
         let image = sheet(cpu, &scene, None, (40, 30)).unwrap();
         let cell = 30 + 2 * l.line_height();
-        let gap = crate::sheet::GAP;
+        let gap = crate::output::sheet::GAP;
         assert_eq!(image.dimensions(), (3 * 40 + 4 * gap, 7 * cell + 8 * gap));
         assert_eq!(ROWS.iter().filter(|r| r.label.contains("alone")).count(), 3);
         assert_eq!(labels(&ROWS[3], Interpolation::Gouraud, None), ["Gouraud", "+ specular (= the image)"]);
@@ -287,7 +287,7 @@ mod tests {
         for index in 0..21 {
             let (x, y) = l.panel_origin(index);
             let strip = image::imageops::crop_imm(&image, x, y + 30, 40, 2 * l.line_height()).to_image();
-            assert!(strip.pixels().any(|p| *p == crate::sheet::TEXT), "panel {index} is labelled");
+            assert!(strip.pixels().any(|p| *p == crate::output::sheet::TEXT), "panel {index} is labelled");
         }
     }
 
@@ -301,7 +301,7 @@ mod tests {
         let l = layout(sweep.values().len(), true, (40, 30));
         assert_eq!((l.rows, l.columns, l.label_lines), (7, 6, 3));
         let image = sheet(cpu, &scene, Some(&sweep), (40, 30)).unwrap();
-        assert_eq!(image.width(), 6 * 40 + 7 * crate::sheet::GAP);
+        assert_eq!(image.width(), 6 * 40 + 7 * crate::output::sheet::GAP);
         // The specular alone differs between n_s = 5 and 80; the diffuse alone does not.
         let phong = |group: usize, row: usize| panel(&image, l, row, group * 3 + 2);
         assert_ne!(phong(0, 6), phong(1, 6));

@@ -17,12 +17,17 @@
 //! product of two spectra into linear sRGB instead ([`crate::spectral::product_rgb`]); nothing
 //! else changes, since the rest of the equation is scalar weights that do not depend on λ. The
 //! equation evaluated literally per wavelength, for the reference to check that by, is
-//! [`Environment::shade_terms_per_wavelength`] (`shading/literal.rs`).
+//! [`Environment::shade_terms_per_wavelength`] (`literal.rs` beside this file).
 //!
 //! A vertex colour `c` replaces coefficients per point ([`VertexColorUse`]): `k_d` and `k_a`
 //! (its material's row then holds the products with `k_d = k_a = 1`, the intensities
 //! themselves, and the colour multiplies them here: `c·I_d,j` is the `k_d·I_d,j` of a material
 //! with `k_d = c`, to the bit), or `k_e`.
+
+pub(crate) mod defines;
+pub(crate) mod fmath;
+pub mod light;
+pub mod material;
 
 mod literal;
 
@@ -30,17 +35,16 @@ use std::sync::Arc;
 
 use glam::Vec3;
 
-use crate::fmath;
-use crate::light::{Attenuation, Light, LightKind};
-use crate::material::{Material, MaterialSpectra};
-use crate::shader_defines::{
+use crate::shading::defines::{
     FLAG_SPECULAR_PHONG, FLAG_TWO_SIDED, FLAG_VIEWER_INFINITE, TERM_AMBIENT, TERM_DIFFUSE, TERM_EMISSIVE,
     TERM_SPECULAR, VERTEX_COLOR_DIFFUSE, VERTEX_COLOR_EMISSIVE, VERTEX_COLOR_NONE,
 };
+use crate::shading::light::{Attenuation, Light, LightKind};
+use crate::shading::material::{Material, MaterialSpectra};
 use crate::spectral::{self, Spectrum};
 
 /// How the driver's `pow` tests for a zero base ([`Environment::pow_zero_test`]).
-pub use crate::fmath::ZeroTest;
+pub use crate::shading::fmath::ZeroTest;
 
 /// How the model is evaluated: which terms, which specular, which viewer.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -235,7 +239,7 @@ impl Shading {
 }
 
 /// What a draw's vertex colour `c` replaces (GLSL: `vertex_color`, a `VERTEX_COLOR_*`): a
-/// material's [`crate::material::VertexColor`] where its mesh has colours, else nothing.
+/// material's [`crate::shading::material::VertexColor`] where its mesh has colours, else nothing.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum VertexColorUse {
     /// No colour: the material's coefficients.
@@ -631,7 +635,7 @@ pub fn saturate(color: Vec3) -> Vec3 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::light::{Attenuation, SpotCone};
+    use crate::shading::light::{Attenuation, SpotCone};
 
     fn material() -> Material {
         Material {
@@ -641,7 +645,7 @@ mod tests {
             diffuse: Vec3::new(0.5, 0.6, 0.7),
             specular: Vec3::splat(0.3),
             shininess: 10.0,
-            vertex_color: crate::material::VertexColor::Diffuse,
+            vertex_color: crate::shading::material::VertexColor::Diffuse,
             spectra: None,
         }
     }

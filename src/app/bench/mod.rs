@@ -23,8 +23,8 @@ use std::time::{Duration, Instant};
 
 use vkshade::error::{Error, Result};
 use vkshade::frame::RenderOptions;
+use vkshade::frame::passes::{Pass, Passes};
 use vkshade::output;
-use vkshade::passes::{Pass, Passes};
 use vkshade::renderer::{Renderer, RendererDesc};
 use vkshade::scene::Scene;
 use vkshade::shading::{ColorModel, Interpolation};
@@ -268,8 +268,8 @@ fn interleaved(
 /// RGB colour (at load, once per value). Sixteen coloured lights and a coloured material, so
 /// that no product is a constant's.
 fn spectral_costs(scene: &Scene, runs: usize) {
-    use vkshade::light::{Light, LightKind};
-    use vkshade::material::Material;
+    use vkshade::shading::light::{Light, LightKind};
+    use vkshade::shading::material::Material;
     use vkshade::shading::{Environment, ZeroTest};
     const LIGHTS: usize = 16;
     let colour = |i: usize| glam::Vec3::new(0.2 + 0.05 * i as f32, 0.7 - 0.03 * i as f32, 0.4);

@@ -6,9 +6,9 @@
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat3, Mat4, Vec3};
 
-use crate::light::{Light, LightKind};
-use crate::material::Material;
-use crate::shader_defines::{FLAG_CLAMP, LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT, SPECIALISED_LIGHTS};
+use crate::shading::defines::{FLAG_CLAMP, LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT, SPECIALISED_LIGHTS};
+use crate::shading::light::{Light, LightKind};
+use crate::shading::material::Material;
 use crate::shading::{LightProduct, MaterialProducts, VertexColorUse};
 
 /// The `Frame` uniform block.

@@ -6,14 +6,14 @@
 //! typical scene — then the Vulkan path writes it into a frame slot's view buffer and the CPU
 //! reference reads the same numbers.
 
-use crate::attachments::ColorFormat;
-use crate::draw::{Draw, Geometries, draws, has_vertex_diffuse_rows, vertex_color_uses};
-use crate::gpu_types::{
+use crate::draw::gpu_types::{
     FrameUniforms, GpuLight, GpuLightProduct, GpuMaterial, MaterialRowBlock, ShaderConstants,
 };
-use crate::material::Material;
+use crate::draw::{Draw, Geometries, draws, has_vertex_diffuse_rows, vertex_color_uses};
+use crate::frame::attachments::ColorFormat;
 use crate::scene::Scene;
-use crate::shader_defines::FLAG_VERTEX_COLORS;
+use crate::shading::defines::FLAG_VERTEX_COLORS;
+use crate::shading::material::Material;
 use crate::shading::{Environment, MaterialProducts, VertexColorUse};
 
 /// The per-view values of one frame, as the shaders read them.
@@ -62,9 +62,10 @@ impl ViewData {
 
     /// An error unless every storage binding fits the device's `maxStorageBufferRange`: the
     /// light products grow as materials × lights (48 bytes each), which is where a scene with
-    /// many of both meets the limit (128 MiB on many GPUs).
-    pub fn check_fits(&self, device: &crate::vulkan::adapter::AdapterInfo) -> crate::error::Result<()> {
-        let limit = u64::from(device.max_storage_buffer_range);
+    /// many of both meets the limit (128 MiB on many GPUs). `device` names the device in the
+    /// error.
+    pub fn check_fits(&self, max_storage_buffer_range: u32, device: &str) -> crate::error::Result<()> {
+        let limit = u64::from(max_storage_buffer_range);
         let [_, lights, _, products] = self.binding_bytes().map(|b| b.len() as u64);
         if lights.max(products) <= limit {
             return Ok(());
@@ -75,8 +76,8 @@ impl ViewData {
             "the scene's {rows} material row(s) × {per_row} light(s) need {} MiB of light products \
              ({} bytes each), more than {}'s maxStorageBufferRange of {} MiB: use fewer lights or materials",
             products.max(lights) >> 20,
-            size_of::<crate::gpu_types::GpuLightProduct>(),
-            device.name,
+            size_of::<crate::draw::gpu_types::GpuLightProduct>(),
+            device,
             limit >> 20
         )))
     }
@@ -162,7 +163,7 @@ pub fn environment(scene: &Scene) -> Environment<'_> {
         eye: scene.camera.eye(),
         view_back: scene.camera.backward(),
         // The driver's, not the scene's: the reference sets its profile's.
-        pow_zero_test: crate::fmath::ZeroTest::default(),
+        pow_zero_test: crate::shading::fmath::ZeroTest::default(),
     }
 }
 

@@ -13,15 +13,18 @@
 //! row of a draw whose colours replace `k_d` and `k_a` is its material's with `k_d = k_a = 1`
 //! ([`material_row`]).
 
+pub(crate) mod gpu_types;
+pub(crate) mod view;
+
 use std::sync::Arc;
 
 use glam::Vec3;
 use rayon::prelude::*;
 
-use crate::gpu_types::{FacetedVertex, ObjectPush, SmoothVertex, VertexColor};
-use crate::material::{Material, VertexColor as MaterialVertexColor};
+use crate::draw::gpu_types::{FacetedVertex, ObjectPush, SmoothVertex, VertexColor};
 use crate::mesh::Mesh;
 use crate::scene::Scene;
+use crate::shading::material::{Material, VertexColor as MaterialVertexColor};
 use crate::shading::{Interpolation, VertexColorUse};
 
 /// The colour of a vertex of a mesh without colours, in a scene where some mesh has them.

@@ -2,7 +2,7 @@
 //! reference: the colour format an output needs, and the depth buffer (32-bit float, cleared
 //! to [`DEPTH_CLEAR`], tested LESS, with writes).
 
-use crate::frame::PixelFormat;
+use crate::frame::pixels::PixelFormat;
 use crate::scene::ColorEncoding;
 
 /// The value the depth buffer is cleared to: the far plane (Vulkan's z runs 0..1).
@@ -117,7 +117,7 @@ impl ColorFormat {
     }
 }
 
-/// The attachments of the render passes ([`crate::passes`]) beyond colour and depth, each at
+/// The attachments of the render passes ([`crate::frame::passes`]) beyond colour and depth, each at
 /// the fragment output location of the same number (`glsl/passes.glsl` is the twin).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum PassAttachment {
@@ -196,11 +196,6 @@ pub struct PassGroups {
 impl PassGroups {
     /// Colour and depth only.
     pub const NONE: PassGroups = PassGroups { geometry: false, terms: false };
-
-    /// The groups `passes` need.
-    pub fn for_passes(passes: crate::passes::Passes) -> PassGroups {
-        PassGroups { geometry: passes.needs_geometry(), terms: passes.needs_terms() }
-    }
 
     /// The attachments, in location order.
     pub fn attachments(self) -> Vec<PassAttachment> {

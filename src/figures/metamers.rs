@@ -19,14 +19,14 @@ use image::RgbaImage;
 
 use crate::error::{InputError, Result};
 use crate::frame::{Frame, RenderOptions};
-use crate::light::Intensity;
+use crate::output::sheet::{ContactSheet, SheetLayout};
 use crate::scene::Scene;
 use crate::shading::ColorModel;
-use crate::sheet::{ContactSheet, SheetLayout};
+use crate::shading::light::Intensity;
 use crate::spectral::{self, Spectrum};
 
 /// The demo's scene: the two paints as patches side by side, under a D65 light and ambient.
-pub const SCENE_TOML: &str = include_str!("../examples/metamers.toml");
+pub const SCENE_TOML: &str = include_str!("../../examples/metamers.toml");
 
 /// The columns, left to right, by the names [`Spectrum::illuminant`] takes.
 pub const ILLUMINANTS: [&str; 3] = ["D65", "A", "F11"];
@@ -207,7 +207,7 @@ mod tests {
         let scene = scene(Some((96, 60)));
         let cpu = |s: &Scene, o: &RenderOptions| Ok(crate::reference::render(s, o));
         let sheet = sheet(cpu, &scene).unwrap();
-        assert_eq!(sheet.dimensions().0, 3 * 96 + 4 * crate::sheet::GAP);
+        assert_eq!(sheet.dimensions().0, 3 * 96 + 4 * crate::output::sheet::GAP);
         for (name, differ) in [("D65", false), ("A", true), ("F11", true)] {
             let lit = relit(&scene, &Spectrum::illuminant(name).unwrap());
             let mut rgb = lit.clone();

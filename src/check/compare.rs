@@ -13,8 +13,8 @@ use std::fmt;
 
 use image::{Rgba, RgbaImage};
 
+use crate::frame::passes::{Pass, PassData, PassImage};
 use crate::frame::{Frame, Pixels};
-use crate::passes::{Pass, PassData, PassImage};
 use crate::reference::{Mask, Rendered};
 use crate::shading::Interpolation;
 

@@ -43,7 +43,7 @@
 //!   on the CPU (`Environment::products`) and the shaders read products as in RGB; the
 //!   reference can evaluate every wavelength bin instead, to check that
 //!   ([`reference::render_per_wavelength`]).
-//! - **Passes from the same draw** ([`frame::passes`]): a set of passes travels with the render
+//! - **Passes from the same draw** (`frame::passes`): a set of passes travels with the render
 //!   options into the render pass (which colour attachments), the target (their images) and
 //!   the readback (their buffers); labels and geometry are never averaged (the first covered
 //!   sample), colour and the terms are resolved.
@@ -69,7 +69,7 @@ pub(crate) mod draw;
 pub mod error;
 pub mod figures;
 pub mod frame;
-pub mod input;
+pub(crate) mod input;
 pub mod job;
 pub mod mesh;
 pub mod output;

@@ -898,8 +898,8 @@ fn the_cpu_reference_writes_the_same_pass_files_byte_for_byte() {
     let (gpu, cpu) =
         (std::fs::read(dir.join("gpu.exr")).unwrap(), std::fs::read(dir.join("cpu.exr")).unwrap());
     assert_eq!(exr_channels(&dir.join("gpu.exr")), exr_channels(&dir.join("cpu.exr")));
-    let tier = common::with_renderer(|r| vkshade::check::conformance::Tier::for_device(r.adapter()));
-    if tier == vkshade::check::conformance::Tier::Exact {
+    let tier = common::with_renderer(|r| vkshade::check::Tier::for_device(r.adapter()));
+    if tier == vkshade::check::Tier::Exact {
         assert!(gpu == cpu, "lavapipe 22.3 and the reference agree on every pass, 4 samples included");
     } else {
         eprintln!(
@@ -939,7 +939,7 @@ fn a_term_png_is_encoded_like_the_colour() {
     let linear: Vec<f32> = data.chunks_exact(4).map(|b| f32::from_le_bytes(b.try_into().unwrap())).collect();
     // The demo scene is sRGB: each byte is the exact sRGB curve of the clamped linear value.
     for (byte, &v) in png.as_raw().iter().zip(&linear) {
-        let want = (vkshade::frame::attachments::srgb_encode(v.clamp(0.0, 1.0)) * 255.0).round() as i32;
+        let want = (vkshade::spectral::srgb_encode(v.clamp(0.0, 1.0)) * 255.0).round() as i32;
         assert!((*byte as i32 - want).abs() <= 1, "{byte} for {v} (want {want})");
     }
     assert!(linear.iter().any(|&v| v > 0.05 && v < 0.5), "a lit, unclamped range to test on");

@@ -1,7 +1,7 @@
 //! The conformance suite: a matrix of scenes, every cell rendered on the Vulkan device
 //! (validation on) and by the CPU reference, in all three interpolation modes, and judged by
-//! `vkshade::check::conformance::check` — the tolerant gates everywhere, bit-exactness on a lavapipe
-//! the reference has a profile of (`vkshade::check::conformance::select`, which says on stderr which
+//! `vkshade::check::check` — the tolerant gates everywhere, bit-exactness on a lavapipe
+//! the reference has a profile of (`vkshade::check::select`, which says on stderr which
 //! tier ran and why). A failing cell writes `<cell>-expected.png`, `-actual.png` and
 //! `-diff.png` under `target/tmp/conformance/`, and every group writes a report there, one line
 //! per cell with its measurements (`.ci/plant-bugs` reads them).
@@ -14,7 +14,7 @@ use std::sync::Arc;
 
 use glam::Vec3;
 use vkshade::camera::Pose;
-use vkshade::check::conformance;
+use vkshade::check as conformance;
 use vkshade::frame::{PixelFormat, RenderOptions};
 use vkshade::mesh::{MaterialGroup, Mesh, NormalSource};
 use vkshade::scene::{ColorEncoding, Object, Scene, Transform};
@@ -130,7 +130,7 @@ fn meshes() {
     // The same with 4 samples and every pass: the parts in the first subpass, then the pick.
     let mut c = cell("bunnies-drawn-in-parts-msaa4-passes", toml_scene(bunnies));
     c.scene.image.samples = 4;
-    c.options.passes = vkshade::frame::passes::Passes::all();
+    c.options.passes = vkshade::frame::Passes::all();
     cells.push(c);
     run("meshes", cells);
 }
@@ -481,7 +481,7 @@ fn spectral() {
     s.image.color = ColorEncoding::Srgb;
     cells.push(cell("msaa4-srgb", s));
     let mut c = cell("passes", lights());
-    c.options.passes = vkshade::frame::passes::Passes::all();
+    c.options.passes = vkshade::frame::Passes::all();
     cells.push(c);
     let mut demo = Scene::demo_sized(Some((160, 90)));
     demo.set_color_model(vkshade::shading::ColorModel::Spectral).unwrap();
@@ -501,7 +501,7 @@ fn the_demo_scene() {
 fn passes() {
     let all = |name: &str, scene: Scene| {
         let mut c = cell(name, scene);
-        c.options.passes = vkshade::frame::passes::Passes::all();
+        c.options.passes = vkshade::frame::Passes::all();
         c
     };
     let base = || {
@@ -535,10 +535,10 @@ fn passes() {
     cells.push(all("orthographic", s));
     // Only some passes: one group of attachments without the other.
     let mut c = cell("geometry-only", base());
-    c.options.passes = vkshade::frame::passes::Passes::parse_list("depth,object_id").unwrap();
+    c.options.passes = vkshade::frame::Passes::parse_list("depth,object_id").unwrap();
     cells.push(c);
     let mut c = cell("terms-only", base());
-    c.options.passes = vkshade::frame::passes::Passes::parse_list("diffuse,specular").unwrap();
+    c.options.passes = vkshade::frame::Passes::parse_list("diffuse,specular").unwrap();
     cells.push(c);
     run("passes", cells);
 }
@@ -581,7 +581,7 @@ fn vertex_colors() {
     for (name, use_) in [("diffuse-passes", VertexColor::Diffuse), ("emissive-passes", VertexColor::Emissive)]
     {
         let mut c = cell(name, using(lit(), use_));
-        c.options.passes = vkshade::frame::passes::Passes::all();
+        c.options.passes = vkshade::frame::Passes::all();
         cells.push(c);
     }
     let mut s = using(lit(), VertexColor::Emissive);

@@ -7,7 +7,7 @@ use std::path::Path;
 
 use common::{stderr, vkshade};
 use vkshade::figures::explain::{self, MODES, ROWS};
-use vkshade::output::sheet::GAP;
+use vkshade::output::SHEET_GAP as GAP;
 
 /// The size of a sheet of `groups` column groups of `panel`-sized panels.
 fn sheet_size(groups: usize, swept: bool, panel: (u32, u32)) -> (u32, u32) {
@@ -93,7 +93,7 @@ fn a_jpg_output_is_a_one_line_error_naming_it_and_writes_nothing() {
 fn the_metamers_sheet_has_a_column_per_illuminant_and_a_row_per_colour_model() {
     let dir = common::scratch("explain-metamers");
     let sheet = explain_ok(&["--metamers", "--size", "96x60"], &dir, "m.png");
-    let layout = vkshade::output::sheet::SheetLayout::for_frames(6, 3, 96, 60, 2);
+    let layout = vkshade::output::SheetLayout::for_frames(6, 3, 96, 60, 2);
     let cell = 60 + 2 * layout.line_height();
     assert_eq!(sheet.dimensions(), (3 * 96 + 4 * GAP, 2 * cell + 3 * GAP));
     // Under A (the middle column) the two patches differ in the spectral row, not in the RGB one.

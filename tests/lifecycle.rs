@@ -4,12 +4,12 @@
 
 mod common;
 
-use vkshade::frame::passes::Passes;
+use vkshade::frame::Passes;
 use vkshade::frame::{PixelFormat, RenderOptions};
 use vkshade::renderer::{Renderer, RendererDesc};
-use vkshade::vulkan::memory::{Buffer, BufferDesc};
-use vkshade::vulkan::pipeline_cache::CacheLocation;
-use vkshade::vulkan::shader::Program;
+use vkshade::vulkan::CacheLocation;
+use vkshade::vulkan::Program;
+use vkshade::vulkan::{Buffer, BufferDesc};
 
 fn small_scene() -> vkshade::scene::Scene {
     common::scene("[image]\nwidth = 32\nheight = 24\nsamples = 4\n[[objects]]\nmesh = \"sphere\"\n")
@@ -228,7 +228,7 @@ fn the_validation_layer_reports_an_object_left_at_device_destruction() {
     let log = r.validation_log().unwrap();
     let info = ash::vk::FenceCreateInfo::default();
     // SAFETY: a plain object creation on a live device; leaking it is the point.
-    let _fence = unsafe { r.device().raw().create_fence(&info, None) }.unwrap();
+    let _fence = unsafe { vkshade::vulkan::ash_device(r.device()).create_fence(&info, None) }.unwrap();
     drop(r);
     let messages = log.messages();
     assert!(messages.iter().any(|m| m.contains("VkFence")), "no leak report: {messages:?}");

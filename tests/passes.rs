@@ -12,8 +12,8 @@ mod common;
 
 use glam::Vec3;
 use vkshade::camera::{Camera, Projection};
-use vkshade::frame::passes::{Pass, Passes};
 use vkshade::frame::{Frame, PixelFormat, RenderOptions};
+use vkshade::frame::{Pass, Passes};
 use vkshade::reference::raster::SAMPLE_POSITIONS_4X;
 use vkshade::scene::{Object, Scene, Transform};
 use vkshade::shading::Interpolation;

@@ -7,8 +7,8 @@
 mod common;
 
 use glam::{Vec2, Vec3};
-use vkshade::frame::passes::{Pass, Passes};
 use vkshade::frame::{Frame, PixelFormat, Pixels, RenderOptions};
+use vkshade::frame::{Pass, Passes};
 use vkshade::scene::Scene;
 use vkshade::shading::{ColorModel, Interpolation, SpecularModel, Terms, Viewer};
 use vkshade::spectral::{self, Spectrum};

@@ -8,8 +8,8 @@ mod common;
 use std::sync::Arc;
 
 use glam::Vec3;
-use vkshade::frame::passes::{Pass, Passes};
 use vkshade::frame::{Frame, PixelFormat, Pixels, RenderOptions};
+use vkshade::frame::{Pass, Passes};
 use vkshade::scene::Scene;
 use vkshade::shading::Interpolation;
 use vkshade::shading::material::VertexColor;

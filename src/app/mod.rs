@@ -12,14 +12,14 @@ mod render;
 pub mod signals;
 
 use vkshade::error::{Error, InputError, Result};
+use vkshade::frame::Passes;
 use vkshade::frame::RenderOptions;
-use vkshade::frame::passes::Passes;
 use vkshade::output;
 use vkshade::renderer::{Renderer, RendererDesc};
 use vkshade::scene::DEMO_TOML;
 use vkshade::shading::Interpolation;
-use vkshade::vulkan::adapter::{self, AdapterInfo};
-use vkshade::vulkan::instance::{Instance, InstanceDesc};
+use vkshade::vulkan::{self, AdapterInfo};
+use vkshade::vulkan::{Instance, InstanceDesc};
 
 /// `vkshade --version`: the version and the GLSL compiler the shaders were built with.
 const LONG_VERSION: &str =
@@ -200,7 +200,7 @@ fn devices(args: &DevicesArgs) -> Result<()> {
         loader: desc.loader,
     })?;
     let adapters = AdapterInfo::enumerate(&instance)?;
-    let chosen = adapter::select(&adapters, desc.device.as_deref()).ok().map(|a| a.index);
+    let chosen = vulkan::select_adapter(&adapters, desc.device.as_deref()).ok().map(|a| a.index);
     for a in &adapters {
         let mark = if Some(a.index) == chosen { '*' } else { ' ' };
         println!("{mark} {a}");
@@ -209,7 +209,7 @@ fn devices(args: &DevicesArgs) -> Result<()> {
 }
 
 fn compare(args: &CompareArgs) -> Result<()> {
-    use vkshade::check::compare::{self as cmp, Masks};
+    use vkshade::check::{self as cmp, Masks};
     use vkshade::frame::{Frame, Pixels};
     let load = |path: &Path| -> Result<image::RgbaImage> {
         let img = image::open(path)
@@ -277,7 +277,7 @@ fn compare(args: &CompareArgs) -> Result<()> {
 }
 
 fn check(args: &CheckArgs) -> Result<()> {
-    use vkshade::check::conformance;
+    use vkshade::check as conformance;
     let mut scene = vkshade::job::load::scene(args.input.as_deref(), args.size)?;
     for w in &scene.warnings {
         vkshade::terminal::warn(w);

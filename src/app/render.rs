@@ -6,7 +6,7 @@ use std::time::Instant;
 
 use vkshade::camera::{CameraSpec, Intrinsics, ProjectionKind, Up, UpAxis, View};
 use vkshade::error::{Error, InputError, Result};
-use vkshade::frame::passes::Passes;
+use vkshade::frame::Passes;
 use vkshade::job::{self, Event, Job, JobSource, RunOptions, Shard, ViewsSpec};
 use vkshade::renderer::Renderer;
 use vkshade::shading::Interpolation;
@@ -228,7 +228,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     // error reported, whatever the device does.
     let source = source(args);
     let renderer = (!args.cpu).then(|| {
-        vkshade::vulkan::instance::keep_drivers_loaded();
+        vkshade::vulkan::keep_drivers_loaded();
         let desc = args.device.renderer_desc();
         let stand_in = source.as_ref().ok().and_then(|source| stand_in(args, source));
         let overrides = (args.mode, args.samples.clone());

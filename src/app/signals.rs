@@ -30,7 +30,7 @@ pub fn install() {
             match CANCEL.get() {
                 Some(cancel) if seen == 1 => cancel.store(true, Ordering::SeqCst),
                 _ => {
-                    vkshade::output::temp::remove_live();
+                    vkshade::output::remove_temp_files();
                     std::process::exit(EXIT_SIGNALLED);
                 }
             }

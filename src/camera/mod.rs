@@ -6,22 +6,22 @@
 //!
 //! Camera space is OpenGL's here: x right, y up, looking down −z (so z is *back*). OpenCV's
 //! axes (x right, y down, z forward) appear only where a user gives or asks for them, in
-//! [`opencv`].
+//! `opencv`.
 //!
-//! - [`opencv`]: intrinsics K, extrinsics [R|t], the pinhole projection.
-//! - [`views`]: up axes, named views and orbits around a bounding sphere.
-//! - [`spec`]: [`CameraSpec`], the camera as a user describes it, resolved against a scene.
-//! - [`mod@print`]: a camera as a `[camera]` TOML block, and as K and [R|t].
+//! - `opencv`: intrinsics K, extrinsics [R|t], the pinhole projection.
+//! - `views`: up axes, named views and orbits around a bounding sphere.
+//! - `spec`: [`CameraSpec`], the camera as a user describes it, resolved against a scene.
+//! - `mod@print`: a camera as a `[camera]` TOML block, and as K and [R|t].
 
-pub mod opencv;
-pub mod print;
-pub mod spec;
-pub mod views;
+pub(crate) mod opencv;
+pub(crate) mod print;
+pub(crate) mod spec;
+pub(crate) mod views;
 
 use glam::{Mat3, Mat4, Vec3, Vec4};
 
 pub use opencv::Intrinsics;
-pub use spec::{CameraSpec, ProjectionKind, Up};
+pub use spec::{CameraSpec, DEFAULT_FOV_Y, ProjectionKind, Up};
 pub use views::{Orbit, UpAxis, View};
 
 /// How the camera maps view space to clip space.

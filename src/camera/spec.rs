@@ -50,7 +50,7 @@ pub struct CameraSpec {
     /// chosen by `intrinsics` instead.
     pub projection: Option<ProjectionKind>,
     /// `eye`, world space (look-at); default: the auto-framing's, from
-    /// [`views::FRAMING_DIRECTION`] at the framing distance.
+    /// `views::FRAMING_DIRECTION` at the framing distance.
     pub eye: Option<[f32; 3]>,
     /// `target`, world space (look-at); default: the bounding sphere's centre.
     pub target: Option<[f32; 3]>,

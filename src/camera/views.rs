@@ -115,7 +115,7 @@ impl UpAxis {
 
 impl Frame {
     /// The world direction with coordinates `v` = (right, up, front) in this frame.
-    pub fn to_world(&self, v: Vec3) -> Vec3 {
+    pub fn to_world(self, v: Vec3) -> Vec3 {
         v.x * self.right + v.y * self.up + v.z * self.front
     }
 }
@@ -158,7 +158,7 @@ pub enum View {
     Top,
     /// `"bottom"`: elevation −90, from −up; the image's up is +front.
     Bottom,
-    /// `"iso"`: from `right + up + front` (azimuth 45, elevation [`ISO_ELEVATION_DEGREES`]).
+    /// `"iso"`: from `right + up + front` (azimuth 45, elevation `ISO_ELEVATION_DEGREES`).
     Iso,
 }
 

@@ -281,7 +281,7 @@ pub struct PassDiff {
     /// Values (channels) that are not bit-identical, anywhere.
     pub values: usize,
     /// Pixels the reference covered, outside the edge band, that differ beyond the tolerant
-    /// tier's bound for the pass ([`pass_tolerance`]).
+    /// tier's bound for the pass (`pass_tolerance`).
     pub beyond_tolerance: usize,
     /// Pixels the reference covered outside the edge band.
     pub compared: usize,
@@ -290,7 +290,7 @@ pub struct PassDiff {
 }
 
 impl PassDiff {
-    /// Whether the tolerant gate holds: at most [`PASS_OUTLIERS`] of the compared pixels beyond
+    /// Whether the tolerant gate holds: at most `PASS_OUTLIERS` of the compared pixels beyond
     /// the bound (a depth-test tie between two surfaces can flip a label or a position).
     pub fn within_tolerance(&self) -> bool {
         self.beyond_tolerance as f64 <= PASS_OUTLIERS * self.compared as f64

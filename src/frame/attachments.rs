@@ -19,6 +19,7 @@ pub mod id_word {
     /// The object ID's bits.
     pub const OBJECT: u32 = (1 << 29) - 1;
     /// The largest object ID the word holds.
+    #[cfg(test)]
     pub const MAX_OBJECT_ID: u32 = OBJECT;
 
     /// The word of a pixel drawn by object `object_id` with `covered` samples (1..=4).

@@ -1,12 +1,12 @@
 //! What a render produces, whichever renderer made it: colour (and optionally depth) pixels,
 //! owned ([`Frame`], [`Pixels`]) or borrowed in place ([`PixelView`]).
 
-pub mod attachments;
-pub mod passes;
-pub mod pixels;
+pub(crate) mod attachments;
+pub(crate) mod passes;
+pub(crate) mod pixels;
 
-use crate::frame::passes::{Pass, PassImage, Passes};
-pub use crate::frame::pixels::{PixelFormat, PixelView, Pixels};
+pub use passes::{Pass, PassData, PassImage, PassType, Passes, Viewpoint};
+pub use pixels::{PixelFormat, PixelView, Pixels};
 
 /// How to render, beyond what the scene says.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -1,21 +1,24 @@
 //! Triangle meshes: positions, unit vertex normals, counter-clockwise triangles, and ranges
 //! of triangles that share a material.
 //!
-//! Loaded from Wavefront OBJ + MTL ([`obj`]), PLY ([`ply`]) or STL ([`stl`]) by [`load`], or
+//! Loaded from Wavefront OBJ + MTL (`obj`), PLY (`ply`) or STL (`stl`) by [`load`], or
 //! built in ([`builtin`]); normals come from the file where it has them, otherwise they are
-//! computed ([`normals`]), optionally after merging equal positions ([`weld`]).
+//! computed (`normals`), optionally after merging equal positions (`weld`).
 
 mod assemble;
-pub mod builtin;
+pub(crate) mod builtin;
 #[cfg(test)]
 mod fuzz;
 mod mtl;
-pub mod normals;
-pub mod obj;
+pub(crate) mod normals;
+pub(crate) mod obj;
 mod obj_fast;
-pub mod ply;
-pub mod stl;
-pub mod weld;
+pub(crate) mod ply;
+pub(crate) mod stl;
+pub(crate) mod weld;
+
+pub use builtin::{BUILTIN_NAMES, builtin};
+pub use normals::smooth_normals;
 
 use std::path::{Path, PathBuf};
 
@@ -71,7 +74,7 @@ pub enum NormalSource {
         /// The crease angle they were computed with, degrees.
         crease_angle_degrees: f32,
     },
-    /// Computed as [`NormalSource::Computed`], after merging equal positions ([`weld`]): an STL,
+    /// Computed as [`NormalSource::Computed`], after merging equal positions (`weld`): an STL,
     /// or a mesh loaded with [`LoadOptions::weld`].
     Welded {
         /// The crease angle they were computed with, degrees.
@@ -141,7 +144,7 @@ impl Mesh {
 pub struct LoadOptions {
     /// For computed normals: faces meeting at more than this share no normal.
     pub crease_angle_degrees: f32,
-    /// Merge equal positions before computing normals ([`weld`]), so that a surface the file
+    /// Merge equal positions before computing normals (`weld`), so that a surface the file
     /// stores as separate patches (the teapot's seams) is smooth across them. STL is always
     /// welded. No effect where the file's normals are used.
     pub weld: bool,

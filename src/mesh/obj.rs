@@ -66,7 +66,8 @@ pub fn load(path: &Path, options: &super::LoadOptions) -> Result<super::Loaded, 
 
 /// Loads the OBJ at `path` with its `mtllib` materials; where the file has no normals for every
 /// corner, normals are computed with `crease_angle_degrees` ([`normals::smooth_normals`]).
-pub fn load_obj(path: &Path, crease_angle_degrees: f32) -> Result<LoadedObj, InputError> {
+#[cfg(test)]
+pub(crate) fn load_obj(path: &Path, crease_angle_degrees: f32) -> Result<LoadedObj, InputError> {
     load_with(path, &super::LoadOptions::crease(crease_angle_degrees))
 }
 

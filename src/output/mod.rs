@@ -2,17 +2,17 @@
 //! atomically — the bytes go to a temporary file in the same directory, which is then renamed
 //! over the target, so a failed render never leaves a broken file or destroys an existing one;
 //! a FIFO, a character device or `-` (standard output) is written into, never replaced
-//! ([`mod@file`]).
+//! (`mod@file`).
 
-pub mod animation;
-pub mod exr;
-pub mod file;
-pub mod npy;
-pub mod palette;
-pub mod png16;
-pub mod sheet;
-pub mod synthetic;
-pub mod temp;
+pub(crate) mod animation;
+pub(crate) mod exr;
+pub(crate) mod file;
+pub(crate) mod npy;
+pub(crate) mod palette;
+pub(crate) mod png16;
+pub(crate) mod sheet;
+pub(crate) mod synthetic;
+pub(crate) mod temp;
 
 use std::io::Write;
 use std::path::Path;
@@ -26,18 +26,24 @@ use crate::frame::attachments::srgb_encode;
 use crate::frame::passes::{Pass, PassData, PassImage, Passes};
 use crate::frame::{PixelFormat, PixelView, Pixels};
 use crate::scene::ColorEncoding;
+pub use animation::ApngWriter;
+pub use exr::encode_layers as encode_exr;
 pub use file::{Destination, OutputFile, STDOUT};
-pub use temp::TempFile;
+pub use npy::encode_npy;
+pub use png16::encode_png16;
+pub use sheet::{ContactSheet, GAP as SHEET_GAP, SheetLayout};
+pub use synthetic::synthetic_passes;
+pub use temp::{TempFile, remove_live as remove_temp_files};
 
 /// The kinds of file vkshade writes, by extension.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum OutputKind {
     /// `.png`: colour 8-bit RGBA; the terms 8-bit RGB (clamped); normals, IDs and the mask
-    /// 16-bit ([`png16`]); metric passes not at all.
+    /// 16-bit (`png16`); metric passes not at all.
     Png,
-    /// `.exr`: 32-bit float, linear and unclamped; several passes as named layers ([`exr`]).
+    /// `.exr`: 32-bit float, linear and unclamped; several passes as named layers (`exr`).
     Exr,
-    /// `.npy`: one pass as a NumPy array, float32 (IDs uint32), H×W or H×W×C ([`npy`]).
+    /// `.npy`: one pass as a NumPy array, float32 (IDs uint32), H×W or H×W×C (`npy`).
     Npy,
 }
 
@@ -203,7 +209,7 @@ pub fn encode(pixels: PixelView, path: &Path) -> Result<Vec<u8>> {
 }
 
 /// Writes an output: a regular file atomically ([`write_atomic`]), a FIFO, a character device
-/// or `-` in place ([`mod@file`]).
+/// or `-` in place (`mod@file`).
 pub fn write(path: &Path, bytes: &[u8]) -> Result<()> {
     let mut out = OutputFile::create(path)?;
     out.file().write_all(bytes).map_err(|e| Error::io(path, e))?;
@@ -211,7 +217,7 @@ pub fn write(path: &Path, bytes: &[u8]) -> Result<()> {
 }
 
 /// Writes `bytes` to `path` through a temporary file in the same directory and a rename
-/// ([`temp`]: short temporary names, removed on failure and on signals; the mode of an existing
+/// (`temp`: short temporary names, removed on failure and on signals; the mode of an existing
 /// file kept; symbolic links written through); a `path` that is not a regular file is refused.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     let mut temp = TempFile::create(path)?;

@@ -101,7 +101,7 @@ pub struct ContactSheet {
 
 impl ContactSheet {
     /// An empty sheet; fails on an empty grid, zero-sized panels, too many label lines or a
-    /// sheet over [`MAX_SHEET_PIXELS`].
+    /// sheet over `MAX_SHEET_PIXELS`.
     pub fn new(layout: SheetLayout) -> Result<Self> {
         let SheetLayout { columns, rows, panel_width, panel_height, label_lines } = layout;
         if columns == 0 || rows == 0 || panel_width == 0 || panel_height == 0 {

@@ -1,23 +1,23 @@
 //! The Vulkan renderer, split by how long things live:
 //!
 //! - **device** ([`Renderer`]): instance, device, the pipeline layout, render passes, pipelines
-//!   and their cache ([`pipelines`]), the command buffer for uploads, the pool of frame slots;
-//! - **scene** ([`GpuScene`], [`scene`]): the geometry of a scene's meshes, uploaded once;
+//!   and their cache (`pipelines`), the command buffer for uploads, the pool of frame slots;
+//! - **scene** ([`GpuScene`], `scene`): the geometry of a scene's meshes, uploaded once;
 //! - **view** (`view::ViewData`): camera, lights, materials and draws of one frame,
 //!   built from a [`Scene`] on the CPU and written into a frame slot — so one prepared scene
 //!   draws any number of cameras, light rigs and material values without re-uploading a mesh;
-//! - **frame** ([`frames`]): a slot per frame in flight (command buffer, fence, target,
+//! - **frame** (`frames`): a slot per frame in flight (command buffer, fence, target,
 //!   readback and view buffers). [`Renderer::submit`] returns at once with a
 //!   [`SubmittedFrame`]; the CPU can record the next frame, or encode the last one, while the
 //!   GPU renders.
 //!
 //! [`Renderer::render`] and [`Renderer::draw`] do it all for one image and wait.
-//! [`capabilities`] says what a device can render before anything is made.
+//! `capabilities` says what a device can render before anything is made.
 
-pub mod capabilities;
-pub mod frames;
-pub mod pipelines;
-pub mod scene;
+pub(crate) mod capabilities;
+pub(crate) mod frames;
+pub(crate) mod pipelines;
+pub(crate) mod scene;
 
 use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
@@ -66,7 +66,7 @@ pub struct RendererDesc {
     /// A Vulkan loader library to use instead of the system's.
     pub loader: Option<PathBuf>,
     /// Fill vertex and index buffers through a staging buffer even where the device lets the
-    /// CPU write them in place ([`crate::vulkan::memory::writes_in_place`]): the path of a
+    /// CPU write them in place (`crate::vulkan::memory::writes_in_place`): the path of a
     /// discrete GPU without resizable BAR, for testing it anywhere.
     pub staged_uploads: bool,
     /// Copy the colour and pass images into readback buffers even where the host could read

@@ -96,7 +96,7 @@ impl ImageSettings {
 
     /// The value the colour target is cleared to: the background premultiplied by its alpha,
     /// so that a 4-sample resolve averages premultiplied colours; the frame is then turned
-    /// back to straight alpha ([`crate::frame::attachments::ColorFormat::unpremultiply`]). An opaque
+    /// back to straight alpha (`crate::frame::attachments::ColorFormat::unpremultiply`). An opaque
     /// background is cleared to as it is.
     pub fn clear_color(&self) -> Vec4 {
         if self.transparent() {

@@ -18,7 +18,7 @@ pub const BLACKBODY_KELVIN: RangeInclusive<f32> = 1000.0..=40000.0;
 /// with (ITS-90).
 const PLANCK_C2: f64 = 1.4388e-2;
 
-/// A spectrum on the grid ([`grid`]): one value per bin, 360–830 nm at 1 nm. A reflectance
+/// A spectrum on the grid (`grid`): one value per bin, 360–830 nm at 1 nm. A reflectance
 /// (unitless, `k_e` aside every coefficient) or a light (`I_La`, `I_a,j`, `I_d,j`, `I_s,j`, and
 /// `k_e`), in the module's units: a constant 1 lighting a white diffuser gives Y = 1.
 ///
@@ -140,7 +140,7 @@ impl Spectrum {
     }
 
     /// A smooth reflectance whose colour under D65 is the linear sRGB `rgb` (Jakob and Hanika
-    /// 2019, [`upsample`]): `s·S(c₀t² + c₁t + c₂)` fitted to `rgb / s`, with `s = max(1, max
+    /// 2019, `upsample`): `s·S(c₀t² + c₁t + c₂)` fitted to `rgb / s`, with `s = max(1, max
     /// component)`, so `[2, 2, 2]` works; black is zero and a grey is that constant exactly.
     pub fn reflectance_from_rgb(rgb: Vec3) -> Result<Spectrum, SpectrumError> {
         if !rgb.to_array().iter().all(|c| c.is_finite() && *c >= 0.0) {

@@ -149,7 +149,7 @@ impl AdapterInfo {
     }
 
     /// Whether a frame's draws are recorded in parts with a timestamp written between them
-    /// ([`crate::vulkan::query::TimestampQueries`]): on lavapipe, where writing a timestamp at
+    /// (`crate::vulkan::query::TimestampQueries`): on lavapipe, where writing a timestamp at
     /// any stage but the top of the pipe flushes what was binned so far to the rasterizer
     /// threads (`handle_write_timestamp2` in `lvp_execute.c`, 22.3 and later), which then
     /// rasterize it while the queue thread shades and bins the next part. Elsewhere a frame

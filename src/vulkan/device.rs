@@ -90,9 +90,8 @@ impl Device {
         Ok(device)
     }
 
-    /// The `ash` device, for calls vkshade does not wrap. Objects made with it are the
-    /// caller's to destroy before the last `Arc<Device>` goes.
-    pub fn raw(&self) -> &ash::Device {
+    /// The `ash` device (outside the crate: [`crate::vulkan::ash_device`]).
+    pub(crate) fn raw(&self) -> &ash::Device {
         &self.raw
     }
 

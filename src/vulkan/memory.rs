@@ -16,7 +16,7 @@ pub enum MemoryUse {
     /// Read by the GPU only; filled through a staging buffer.
     GpuOnly,
     /// Read by the GPU, written once by the CPU through its mapping: device-local memory
-    /// that is also host-visible ([`writes_in_place`] says whether the device has it).
+    /// that is also host-visible (`writes_in_place` says whether the device has it).
     GpuMapped,
     /// Written by the CPU, read by the GPU (staging, uniforms).
     Upload,
@@ -50,7 +50,7 @@ impl<'a> BufferDesc<'a> {
     }
 
     /// A device-local, host-visible buffer of `usage`, written in place through
-    /// [`Buffer::mapped_mut`]; only where [`writes_in_place`].
+    /// [`Buffer::mapped_mut`]; only where `writes_in_place`.
     pub fn gpu_mapped(name: &'a str, size: u64, usage: vk::BufferUsageFlags) -> Self {
         BufferDesc { name, size, usage, memory: MemoryUse::GpuMapped }
     }
@@ -291,7 +291,7 @@ pub struct ImageDesc<'a> {
     pub width: u32,
     /// Texels.
     pub height: u32,
-    /// The texel format (an attachment format of [`crate::frame::attachments`]).
+    /// The texel format (an attachment format of `crate::frame::attachments`).
     pub format: vk::Format,
     /// Samples per texel, a `VkSampleCountFlagBits` value: 1 or 4.
     pub samples: u32,

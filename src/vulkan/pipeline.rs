@@ -127,7 +127,7 @@ impl PipelineDesc {
 /// A graphics pipeline.
 pub struct Pipeline {
     pub(crate) raw: vk::Pipeline,
-    /// What it was built from; [`crate::renderer::pipelines::Pipelines`] keys its cache on it.
+    /// What it was built from; `crate::renderer::pipelines::Pipelines` keys its cache on it.
     pub desc: PipelineDesc,
     device: Arc<Device>,
 }

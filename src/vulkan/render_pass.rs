@@ -142,7 +142,7 @@ impl RenderPassDesc {
     }
 
     /// Whether the colour attachment is cleared by a clear command at the start of the first
-    /// subpass ([`super::encoder::Encoder::render_pass`]) rather than by its load op: where
+    /// subpass (`super::encoder::Encoder::render_pass`) rather than by its load op: where
     /// pass attachments are cleared to zeros (4 samples). lavapipe clears the attachments a
     /// render pass clears in one go, binned per tile and in parallel, only where they share one
     /// clear value; otherwise one by one, on one thread, before anything is drawn (at 1920x1080

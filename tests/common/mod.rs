@@ -10,7 +10,7 @@ use std::process::{Command, Output};
 use vkshade::frame::{Frame, RenderOptions};
 use vkshade::renderer::{Renderer, RendererDesc};
 use vkshade::scene::Scene;
-use vkshade::vulkan::pipeline_cache::CacheLocation;
+use vkshade::vulkan::CacheLocation;
 
 /// The device the tests run on: `VKSHADE_TEST_DEVICE`, default lavapipe.
 pub fn test_device() -> String {

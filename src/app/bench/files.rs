@@ -1,21 +1,21 @@
 //! The file-writing section of `vkshade bench`: every pass of a made-up frame
-//! ([`output::synthetic::synthetic_passes`]) encoded and written atomically in each of the
+//! ([`output::synthetic_passes`]) encoded and written atomically in each of the
 //! forms a render can ask for, so the cost of the files is known apart from rendering.
 
 use std::path::Path;
 use std::time::Duration;
 
 use vkshade::error::Result;
-use vkshade::frame::passes::{Pass, PassImage};
+use vkshade::frame::{Pass, PassImage};
 use vkshade::frame::{PixelFormat, PixelView};
-use vkshade::output::{self, exr, npy, png16, synthetic};
+use vkshade::output;
 
 use super::median;
 
 /// Median time (over `runs`) of each way of writing a `width`×`height` frame's passes into
 /// `scratch`, labelled with what was written and its size on disk.
 pub fn file_writes(width: u32, height: u32, runs: usize, scratch: &Path) -> Result<Vec<(String, Duration)>> {
-    let passes = synthetic::synthetic_passes(width, height);
+    let passes = output::synthetic_passes(width, height);
     let png16_passes: Vec<&PassImage> = passes
         .iter()
         .filter(|p| matches!(p.pass, Pass::Normal | Pass::ObjectId | Pass::MaterialId | Pass::Mask))
@@ -29,18 +29,18 @@ pub fn file_writes(width: u32, height: u32, runs: usize, scratch: &Path) -> Resu
     let color_name = "color.png".to_string();
 
     let exr_time =
-        median(runs, || output::write_atomic(&scratch.join(&exr_name), &exr::encode_layers(&passes)?))?;
+        median(runs, || output::write_atomic(&scratch.join(&exr_name), &output::encode_exr(&passes)?))?;
     let npy_time = median(runs, || {
         passes
             .iter()
             .zip(&npy_names)
-            .try_for_each(|(p, name)| output::write_atomic(&scratch.join(name), &npy::encode_npy(p)))
+            .try_for_each(|(p, name)| output::write_atomic(&scratch.join(name), &output::encode_npy(p)))
     })?;
     let png16_time = median(runs, || {
         png16_passes
             .iter()
             .zip(&png16_names)
-            .try_for_each(|(p, name)| output::write_atomic(&scratch.join(name), &png16::encode_png16(p)?))
+            .try_for_each(|(p, name)| output::write_atomic(&scratch.join(name), &output::encode_png16(p)?))
     })?;
     let png8_time = median(runs, || {
         let view = PixelView::new(width, height, PixelFormat::Rgba8, &color8);

@@ -23,13 +23,13 @@ use std::time::{Duration, Instant};
 
 use vkshade::error::{Error, Result};
 use vkshade::frame::RenderOptions;
-use vkshade::frame::passes::{Pass, Passes};
+use vkshade::frame::{Pass, Passes};
 use vkshade::output;
 use vkshade::renderer::{Renderer, RendererDesc};
 use vkshade::scene::Scene;
 use vkshade::shading::{ColorModel, Interpolation};
-use vkshade::vulkan::pipeline_cache::CacheLocation;
-use vkshade::vulkan::shader::Program;
+use vkshade::vulkan::CacheLocation;
+use vkshade::vulkan::Program;
 
 /// The bench's mesh: the bunny the README's numbers are measured on, where the repository
 /// this binary was built from still has it, else a built-in mesh, so that the bench runs

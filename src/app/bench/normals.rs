@@ -23,7 +23,7 @@ use std::time::Duration;
 
 use glam::Vec3;
 use vkshade::error::Result;
-use vkshade::mesh::normals::smooth_normals;
+use vkshade::mesh::smooth_normals;
 
 use super::median;
 

@@ -82,7 +82,7 @@ fn lists_devices_and_prints_the_demo_scene() {
     let text = String::from_utf8_lossy(&o.stdout);
     assert!(vkshade::scene::parse::parse(&text, None).is_ok());
     // The annotated scene of the README, comments and all, is what `demo-scene` prints.
-    let readme = include_str!("../README.md");
+    let readme = include_str!("../docs/scene-files.md");
     let marker = "(`vkshade demo-scene`):\n\n```toml\n";
     let start = readme.find(marker).expect("the README shows the demo") + marker.len();
     let block = &readme[start..start + readme[start..].find("```\n").unwrap()];

@@ -83,7 +83,6 @@ pub mod vulkan;
 
 pub use error::{Error, InputError, Result};
 
-/// The README's Rust examples, compiled as doc tests so they cannot drift.
+/// The book's Rust examples (README.md and docs/), compiled as doc tests so they cannot drift.
 #[cfg(doctest)]
-#[doc = include_str!("../README.md")]
-pub struct ReadmeDoctests;
+mod book;

@@ -81,12 +81,12 @@ fn lists_devices_and_prints_the_demo_scene() {
     let o = vkshade(&["demo-scene"], &dir);
     let text = String::from_utf8_lossy(&o.stdout);
     assert!(vkshade::scene::parse::parse(&text, None).is_ok());
-    // The annotated scene of the README, comments and all, is what `demo-scene` prints.
+    // The annotated scene of docs/scene-files.md, comments and all, is what `demo-scene` prints.
     let readme = include_str!("../docs/scene-files.md");
     let marker = "(`vkshade demo-scene`):\n\n```toml\n";
-    let start = readme.find(marker).expect("the README shows the demo") + marker.len();
+    let start = readme.find(marker).expect("docs/scene-files.md shows the demo") + marker.len();
     let block = &readme[start..start + readme[start..].find("```\n").unwrap()];
-    assert!(text.ends_with(block), "README's demo block differs from `vkshade demo-scene`");
+    assert!(text.ends_with(block), "docs/scene-files.md's demo block differs from `vkshade demo-scene`");
     assert!(block.contains("# default 800"), "the printed scene carries its defaults");
 }
 

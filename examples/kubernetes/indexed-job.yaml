@@ -1,5 +1,5 @@
 # One vkshade job, a turntable of the bunny, rendered by the 8 pods of a Kubernetes Indexed Job
-# (README, "On a cluster"):
+# (docs/jobs.md, "On a cluster"):
 #
 #   kubectl apply -f examples/kubernetes/indexed-job.yaml
 #   kubectl wait --for=condition=complete --timeout=1h job/vkshade-turntable

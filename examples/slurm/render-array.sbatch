@@ -3,8 +3,8 @@
 #SBATCH --ntasks=1
 #SBATCH --cpus-per-task=2
 #
-# One vkshade job, a turntable of the bunny, rendered by the tasks of a job array (README,
-# "On a cluster"):
+# One vkshade job, a turntable of the bunny, rendered by the tasks of a job array
+# (docs/jobs.md, "On a cluster"):
 #
 #   jobid=$(sbatch --parsable --array=0-7 examples/slurm/render-array.sbatch)
 #   sbatch --dependency=afterok:$jobid --kill-on-invalid-dep=yes examples/slurm/render-array.sbatch \

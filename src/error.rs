@@ -1,7 +1,10 @@
 //! The one error type of the library, and the one-line messages a user acts on.
 //!
-//! Bad input (a scene key, an OBJ line, a CLI flag) is an [`InputError`] naming where it came
-//! from. A Vulkan failure names the call that failed. Bugs panic; inputs never do.
+//! Bad input (a scene key, an OBJ line, a value the caller passed) is an [`InputError`] naming
+//! where it came from. What the device cannot do is a variant carrying the numbers (the size
+//! asked for, the device's limit), so that a caller can say which of its own settings to change:
+//! the library names no command-line flag, the binary adds them (`src/app/errors.rs`). A Vulkan
+//! failure names the call that failed. Bugs panic; inputs never do.
 
 use std::fmt;
 use std::path::PathBuf;
@@ -62,10 +65,10 @@ pub enum Error {
         /// compatible driver.
         detail: String,
     },
-    /// `--device` matched nothing.
+    /// The device selector (an index or part of a name) matched no device.
     #[error("no Vulkan device matches `{selector}`; available: {available}")]
     DeviceNotFound {
-        /// The `--device` value as given (an index or part of a name).
+        /// The selector as given (an index or part of a name).
         selector: String,
         /// The devices there are, comma-separated, for the user to choose from.
         available: String,
@@ -76,7 +79,8 @@ pub enum Error {
          `apt-get install vulkan-validationlayers`"
     )]
     NoValidationLayer,
-    /// The device cannot do what the scene asks (a sample count, a buffer's size).
+    /// A failure the callers outside the typed variants still describe in words (a frame of a
+    /// job that failed, read-back depth with samples): to be replaced by variants of their own.
     #[error("{0}")]
     Unsupported(String),
     /// The image is wider or taller than the device's largest 2D image.
@@ -94,11 +98,7 @@ pub enum Error {
         device: String,
     },
     /// The device ran out of memory.
-    #[error(
-        "out of device memory allocating {what} ({} MiB) on {device}: a smaller --size or \
-         --samples 1 needs less; --cpu renders with the CPU reference, in host memory",
-        bytes / (1 << 20)
-    )]
+    #[error("out of device memory allocating {what} ({} MiB) on {device}", bytes / (1 << 20))]
     OutOfDeviceMemory {
         /// The allocation that failed, in words (its debug name, or "an 8000x8000 render
         /// target with 4 samples").
@@ -108,6 +108,80 @@ pub enum Error {
         /// The device's name.
         device: String,
     },
+    /// The device cannot render this many samples per pixel.
+    #[error("{device} cannot render {samples} samples per pixel (it renders {})", list(supported))]
+    SampleCountUnsupported {
+        /// The samples per pixel asked for.
+        samples: u32,
+        /// The device's name.
+        device: String,
+        /// The sample counts the device can render (colour and depth both), ascending.
+        supported: Vec<u32>,
+    },
+    /// A storage buffer of the scene is larger than the device's `maxStorageBufferRange`: the
+    /// light products grow as material rows × lights.
+    #[error(
+        "the scene's {rows} material row(s) × {lights} light(s) need {} MiB of light products \
+         ({product_bytes} bytes each), more than {device}'s maxStorageBufferRange of {} MiB: use \
+         fewer lights or materials",
+        bytes >> 20,
+        limit >> 20
+    )]
+    LightProductsTooLarge {
+        /// Material rows (materials, or materials × objects with vertex colours).
+        rows: usize,
+        /// Lights per row.
+        lights: usize,
+        /// Bytes of the largest storage binding (the light products, or the lights).
+        bytes: u64,
+        /// Bytes of one light product.
+        product_bytes: usize,
+        /// The device's `maxStorageBufferRange`, bytes.
+        limit: u64,
+        /// The device's name.
+        device: String,
+    },
+    /// Depth read back from a multisampled frame: the depth buffer is not resolved.
+    #[error(
+        "read_depth reads the D32 depth buffer, which is not resolved with {samples} samples: \
+         render with samples = 1, or ask for the `depth` pass (RenderOptions::passes)"
+    )]
+    DepthNotResolved {
+        /// The frame's samples per pixel (more than 1).
+        samples: u32,
+    },
+    /// The physical device has no queue family that can draw.
+    #[error("{device} has no graphics queue")]
+    NoGraphicsQueue {
+        /// The device's name.
+        device: String,
+    },
+    /// gpu-allocator could not be set up on the device.
+    #[error("memory allocator: {source}")]
+    AllocatorCreation {
+        /// What gpu-allocator said.
+        #[source]
+        source: gpu_allocator::AllocationError,
+    },
+    /// An allocation failed for a reason other than running out of memory (that is
+    /// [`Error::OutOfDeviceMemory`]).
+    #[error("allocating {what}: {source}")]
+    Allocation {
+        /// The allocation's debug name.
+        what: String,
+        /// What gpu-allocator said.
+        #[source]
+        source: gpu_allocator::AllocationError,
+    },
+    /// Validation was on and the layer reported messages (each printed as it came).
+    #[error("the validation layer reported {messages} message(s) (printed above)")]
+    ValidationMessages {
+        /// How many messages the layer reported.
+        messages: usize,
+    },
+    /// A swept scene key of the explain sheet, or one of its values, is wrong.
+    #[error("{0}")]
+    Sweep(#[from] crate::figures::explain::SweepError),
     /// A Vulkan call failed.
     #[error("{call} failed: {result}")]
     Vulkan {
@@ -135,10 +209,37 @@ fn why_no_directory(e: &std::io::Error) -> String {
     }
 }
 
+/// `1, 4`: a list of numbers in words.
+fn list(values: &[u32]) -> String {
+    values.iter().map(u32::to_string).collect::<Vec<_>>().join(", ")
+}
+
 /// Maps a failed Vulkan call to [`Error::Vulkan`]: `.map_err(vk_err("vkCreateImage"))`.
 pub fn vk_err(call: &'static str) -> impl Fn(vk::Result) -> Error {
     move |result| Error::Vulkan { call, result }
 }
+
+/// A name that is none of the known ones (a pass, a view): `unknown pass `x` (known: a, b)`.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct UnknownName {
+    /// What kind of name (`pass`, `view`).
+    pub what: &'static str,
+    /// The name as given.
+    pub name: String,
+    /// The word introducing the list (`known`, `views`).
+    pub known_as: &'static str,
+    /// The names there are.
+    pub known: Vec<&'static str>,
+}
+
+impl fmt::Display for UnknownName {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let UnknownName { what, name, known_as, known } = self;
+        write!(f, "unknown {what} `{name}` ({known_as}: {})", known.join(", "))
+    }
+}
+
+impl std::error::Error for UnknownName {}
 
 /// Bad input, with where it came from: `file:line:column: key: message`.
 #[derive(Debug, Clone, PartialEq)]
@@ -149,7 +250,7 @@ pub struct InputError {
     pub line: Option<usize>,
     /// 1-based column, where known.
     pub column: Option<usize>,
-    /// The key or flag (`lights[2].cutoff`, `--size`), where there is one.
+    /// The key (`lights[2].cutoff`), or the flag where the binary names one (`--size`).
     pub key: Option<String>,
     /// What is wrong, in words.
     pub message: String,

@@ -21,7 +21,7 @@ fn main() {
     };
     app::signals::install();
     if let Err(e) = app::run(cli) {
-        eprintln!("error: {}", vkshade::terminal::line(&e.to_string()));
+        eprintln!("error: {}", vkshade::terminal::line(&app::errors::line(&e)));
         std::process::exit(1);
     }
 }

@@ -98,7 +98,9 @@ pub fn run(args: &ExplainArgs) -> Result<()> {
         vkshade::terminal::warn(w);
     }
     let sweep = match &args.sweep {
-        Some(text) => Some(Sweep::parse(text, &scene).map_err(|m| InputError::new(m).key("--sweep"))?),
+        Some(text) => {
+            Some(Sweep::parse(text, &scene).map_err(|e| InputError::new(e.to_string()).key("--sweep"))?)
+        }
         None => None,
     };
     let sweep = sweep.as_ref();

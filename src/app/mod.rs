@@ -6,14 +6,16 @@ use std::path::{Path, PathBuf};
 use clap::{Parser, Subcommand, ValueEnum};
 
 mod bench;
+pub mod errors;
 mod explain;
 mod progress;
 mod render;
 pub mod signals;
 
+use errors::{AppError, ArgError, Difference};
 use vkshade::error::{Error, InputError, Result};
 use vkshade::frame::RenderOptions;
-use vkshade::frame::passes::Passes;
+use vkshade::frame::passes::{Passes, PassesError};
 use vkshade::output;
 use vkshade::renderer::{Renderer, RendererDesc};
 use vkshade::scene::DEMO_TOML;
@@ -112,7 +114,7 @@ pub struct CheckArgs {
 }
 
 /// `--passes`: a comma-separated list of pass names, or `all`.
-pub fn parse_passes(s: &str) -> std::result::Result<Passes, String> {
+pub fn parse_passes(s: &str) -> std::result::Result<Passes, PassesError> {
     Passes::parse_list(s)
 }
 
@@ -135,20 +137,19 @@ pub struct DevicesArgs {
 }
 
 /// Parses `R,G,B,A` (0..255 each).
-pub fn parse_rgba(s: &str) -> std::result::Result<[u8; 4], String> {
+pub fn parse_rgba(s: &str) -> std::result::Result<[u8; 4], ArgError> {
     let parts: Vec<&str> = s.split(',').collect();
     let values: Vec<u8> = parts.iter().filter_map(|p| p.trim().parse().ok()).collect();
-    <[u8; 4]>::try_from(values).map_err(|_| format!("`{s}` is not R,G,B,A with each in 0..255"))
+    <[u8; 4]>::try_from(values).map_err(|_| ArgError::NotRgba { text: s.to_string() })
 }
 
 /// Parses `WIDTHxHEIGHT`.
-pub fn parse_size(s: &str) -> std::result::Result<(u32, u32), String> {
-    let (w, h) =
-        s.split_once(['x', 'X']).ok_or_else(|| format!("`{s}` is not WIDTHxHEIGHT (e.g. 1920x1080)"))?;
-    let parse = |v: &str, what: &str| match v.trim().parse::<u32>() {
-        Ok(0) => Err(format!("{what} must be at least 1")),
+pub fn parse_size(s: &str) -> std::result::Result<(u32, u32), ArgError> {
+    let (w, h) = s.split_once(['x', 'X']).ok_or_else(|| ArgError::NotSize { text: s.to_string() })?;
+    let parse = |v: &str, side: &'static str| match v.trim().parse::<u32>() {
+        Ok(0) => Err(ArgError::ZeroSide { side }),
         Ok(n) => Ok(n),
-        Err(_) => Err(format!("{what} `{v}` is not a whole number")),
+        Err(_) => Err(ArgError::SideNotWhole { side, text: v.to_string() }),
     };
     Ok((parse(w, "width")?, parse(h, "height")?))
 }
@@ -164,11 +165,11 @@ impl DeviceArgs {
     }
 }
 
-/// Runs the command line; the error is printed by `main`.
-pub fn run(cli: Cli) -> Result<()> {
+/// Runs the command line; the error is printed by `main` ([`errors::line`]).
+pub fn run(cli: Cli) -> errors::Result<()> {
     match cli.command {
-        Command::Render(args) => render::run(&args),
-        Command::Devices(args) => devices(&args),
+        Command::Render(args) => Ok(render::run(&args)?),
+        Command::Devices(args) => Ok(devices(&args)?),
         Command::DemoScene => {
             print!("{DEMO_TOML}");
             Ok(())
@@ -176,7 +177,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Compare(args) => compare(&args),
         Command::Check(args) => check(&args),
         Command::Bench(args) => bench::run(&args),
-        Command::Explain(args) => explain::run(&args),
+        Command::Explain(args) => Ok(explain::run(&args)?),
     }
 }
 
@@ -185,9 +186,7 @@ pub fn fail_on_validation(renderer: &Renderer) -> Result<()> {
     let Some(log) = renderer.validation_log() else { return Ok(()) };
     let n = log.messages().len();
     if n > 0 {
-        return Err(Error::Unsupported(format!(
-            "the validation layer reported {n} message(s) (printed above)"
-        )));
+        return Err(Error::ValidationMessages { messages: n });
     }
     Ok(())
 }
@@ -208,7 +207,7 @@ fn devices(args: &DevicesArgs) -> Result<()> {
     Ok(())
 }
 
-fn compare(args: &CompareArgs) -> Result<()> {
+fn compare(args: &CompareArgs) -> errors::Result<()> {
     use vkshade::check::compare::{self as cmp, Masks};
     use vkshade::frame::{Frame, Pixels};
     let load = |path: &Path| -> Result<image::RgbaImage> {
@@ -259,9 +258,9 @@ fn compare(args: &CompareArgs) -> Result<()> {
     };
     let exact = cmp::exact_diff(&expected, &actual);
     let verdict = match metrics.check(&gate) {
-        Err(e) => Err(e),
+        Err(e) => Err(Difference::Gate(e)),
         Ok(()) if args.gate == GateArg::Exact && exact.pixels > 0 => {
-            Err(format!("{} pixels differ", exact.pixels))
+            Err(Difference::NotExact { pixels: exact.pixels })
         }
         Ok(()) => Ok(()),
     };
@@ -270,13 +269,11 @@ fn compare(args: &CompareArgs) -> Result<()> {
             println!("PASS ({:?} gate)", args.gate);
             Ok(())
         }
-        Err(e) => Err(Error::Unsupported(
-            format!("images differ beyond the {:?} gate: {e}", args.gate).to_lowercase(),
-        )),
+        Err(why) => Err(AppError::ImagesDiffer { gate: format!("{:?}", args.gate).to_lowercase(), why }),
     }
 }
 
-fn check(args: &CheckArgs) -> Result<()> {
+fn check(args: &CheckArgs) -> errors::Result<()> {
     use vkshade::check::conformance;
     let mut scene = vkshade::job::load::scene(args.input.as_deref(), args.size)?;
     for w in &scene.warnings {
@@ -313,10 +310,6 @@ fn check(args: &CheckArgs) -> Result<()> {
     if failed.is_empty() {
         Ok(())
     } else {
-        Err(Error::Unsupported(format!(
-            "{} failed the conformance gates (see {})",
-            failed.join(", "),
-            args.out.display()
-        )))
+        Err(AppError::ConformanceFailed { modes: failed, out: args.out.clone() })
     }
 }

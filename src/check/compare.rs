@@ -100,28 +100,80 @@ pub fn gate(interpolation: Interpolation) -> Gate {
 
 impl Metrics {
     /// Whether the metrics pass `gate`; the error names every bound that failed.
-    pub fn check(&self, gate: &Gate) -> Result<(), String> {
+    pub fn check(&self, gate: &Gate) -> Result<(), GateFailures> {
         let mut failures = Vec::new();
         if self.coverage_mismatch_outside_band > gate.max_coverage_outside_band {
-            failures.push(format!(
-                "{} coverage mismatches outside the edge band (allowed {})",
-                self.coverage_mismatch_outside_band, gate.max_coverage_outside_band
-            ));
+            failures.push(Bound::CoverageOutsideBand {
+                got: self.coverage_mismatch_outside_band,
+                allowed: gate.max_coverage_outside_band,
+            });
         }
         if self.max_lsb > gate.max_lsb {
-            failures.push(format!("max |Δ| {} LSB (allowed {})", self.max_lsb, gate.max_lsb));
+            failures.push(Bound::MaxLsb { got: self.max_lsb, allowed: gate.max_lsb });
         }
         if self.at_least[2] > gate.max_fraction_at_3 {
-            failures.push(format!(
-                "{:.2e} of channels ≥ 3 LSB (allowed {:.0e})",
-                self.at_least[2], gate.max_fraction_at_3
-            ));
+            failures.push(Bound::FractionAt3 { got: self.at_least[2], allowed: gate.max_fraction_at_3 });
         }
         if self.mean_lsb > gate.max_mean_lsb {
-            failures.push(format!("mean |Δ| {:.4} LSB (allowed {})", self.mean_lsb, gate.max_mean_lsb));
+            failures.push(Bound::MeanLsb { got: self.mean_lsb, allowed: gate.max_mean_lsb });
         }
-        if failures.is_empty() { Ok(()) } else { Err(failures.join("; ")) }
+        if failures.is_empty() { Ok(()) } else { Err(GateFailures(failures)) }
     }
+}
+
+/// The bounds of a [`Gate`] that [`Metrics`] failed, at least one; shown `; `-separated.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GateFailures(pub Vec<Bound>);
+
+impl fmt::Display for GateFailures {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for (i, bound) in self.0.iter().enumerate() {
+            if i > 0 {
+                f.write_str("; ")?;
+            }
+            write!(f, "{bound}")?;
+        }
+        Ok(())
+    }
+}
+
+impl std::error::Error for GateFailures {}
+
+/// One bound of a [`Gate`] that failed, with the value and what the gate allows.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum Bound {
+    /// [`Gate::max_coverage_outside_band`].
+    #[error("{got} coverage mismatches outside the edge band (allowed {allowed})")]
+    CoverageOutsideBand {
+        /// Mismatches found.
+        got: usize,
+        /// Mismatches allowed.
+        allowed: usize,
+    },
+    /// [`Gate::max_lsb`].
+    #[error("max |Δ| {got} LSB (allowed {allowed})")]
+    MaxLsb {
+        /// The largest difference, 8-bit steps.
+        got: f64,
+        /// The largest allowed.
+        allowed: f64,
+    },
+    /// [`Gate::max_fraction_at_3`].
+    #[error("{got:.2e} of channels ≥ 3 LSB (allowed {allowed:.0e})")]
+    FractionAt3 {
+        /// The fraction of channels 3 steps or more off.
+        got: f64,
+        /// The largest fraction allowed.
+        allowed: f64,
+    },
+    /// [`Gate::max_mean_lsb`].
+    #[error("mean |Δ| {got:.4} LSB (allowed {allowed})")]
+    MeanLsb {
+        /// The mean difference, 8-bit steps.
+        got: f64,
+        /// The largest mean allowed.
+        allowed: f64,
+    },
 }
 
 impl fmt::Display for Metrics {
@@ -457,7 +509,7 @@ mod tests {
         assert_eq!(m.max_lsb, 3.0);
         assert_eq!(m.at_least, [2.0 / 6.0, 1.0 / 6.0, 1.0 / 6.0]);
         assert!((m.mean_lsb - 4.0 / 6.0).abs() < 1e-12);
-        let err = m.check(&PHONG).unwrap_err();
+        let err = m.check(&PHONG).unwrap_err().to_string();
         assert!(err.contains("coverage") && err.contains("≥ 3") && err.contains("mean"), "{err}");
         let heat = heat_map(&e, &a, &masks);
         assert_eq!(heat.get_pixel(0, 0).0, heat::COVERAGE_IN_BAND);

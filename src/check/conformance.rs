@@ -167,7 +167,7 @@ pub fn check(
     let max_depth_difference = compare::max_depth_difference(&expected.frame, &actual, &masks);
     let mut failures = Vec::new();
     if let Err(e) = metrics.check(&compare::gate(scene.shading.interpolation)) {
-        failures.push(e);
+        failures.push(e.to_string());
     }
     if let Some(dz) = max_depth_difference.filter(|&dz| dz > DEPTH_TOLERANCE) {
         failures.push(format!("max |Δdepth| {dz:.2e} (allowed {DEPTH_TOLERANCE:.0e})"));

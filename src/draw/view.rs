@@ -72,14 +72,14 @@ impl ViewData {
         }
         let rows = self.materials.len();
         let per_row = self.light_products.len().checked_div(rows).unwrap_or(0);
-        Err(crate::error::Error::Unsupported(format!(
-            "the scene's {rows} material row(s) × {per_row} light(s) need {} MiB of light products \
-             ({} bytes each), more than {}'s maxStorageBufferRange of {} MiB: use fewer lights or materials",
-            products.max(lights) >> 20,
-            size_of::<crate::draw::gpu_types::GpuLightProduct>(),
-            device,
-            limit >> 20
-        )))
+        Err(crate::error::Error::LightProductsTooLarge {
+            rows,
+            lights: per_row,
+            bytes: products.max(lights),
+            product_bytes: size_of::<crate::draw::gpu_types::GpuLightProduct>(),
+            limit,
+            device: device.to_string(),
+        })
     }
 
     /// The bytes of the four bindings — frame, lights, material rows, light products. A storage

@@ -24,7 +24,7 @@
 
 use image::RgbaImage;
 
-use crate::error::{InputError, Result};
+use crate::error::Result;
 use crate::frame::passes::{Pass, Passes};
 use crate::frame::{Frame, PixelFormat, RenderOptions};
 use crate::job::{parse_sweep_arg, value_text};
@@ -74,6 +74,25 @@ pub fn render_options() -> RenderOptions {
     RenderOptions { format: PixelFormat::Rgba32Float, read_depth: false, passes }
 }
 
+/// Why a sweep of the explain sheet cannot be made.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SweepError {
+    /// `KEY=V1,V2,...` is malformed or names no scene key (the scene reader's words).
+    #[error("{0}")]
+    Key(String),
+    /// The interpolation mode is swept: it is the sheet's columns already.
+    #[error("the interpolation mode is the sheet's columns already: sweep another key")]
+    Interpolation,
+    /// A value the key refuses.
+    #[error("{label}: {message}")]
+    Value {
+        /// `KEY=V`, the value as the sheet labels it.
+        label: String,
+        /// Why the key refuses it.
+        message: String,
+    },
+}
+
 /// One swept scene key and its values: the sheet's column groups.
 #[derive(Debug, Clone)]
 pub struct Sweep {
@@ -85,11 +104,11 @@ impl Sweep {
     /// Parses `KEY=V1,V2,...` (as `vkshade render --sweep` does) against `scene`, and checks
     /// every value by setting it, so a bad key or value fails before anything is rendered.
     /// The interpolation mode cannot be swept: it is the sheet's columns already.
-    pub fn parse(text: &str, scene: &Scene) -> std::result::Result<Sweep, String> {
-        let (path, values) = parse_sweep_arg(text)?;
-        let key = SceneKey::parse(&path, scene)?;
+    pub fn parse(text: &str, scene: &Scene) -> std::result::Result<Sweep, SweepError> {
+        let (path, values) = parse_sweep_arg(text).map_err(SweepError::Key)?;
+        let key = SceneKey::parse(&path, scene).map_err(SweepError::Key)?;
         if path == "shading.interpolation" {
-            return Err("the interpolation mode is the sheet's columns already: sweep another key".into());
+            return Err(SweepError::Interpolation);
         }
         let sweep = Sweep { key, values };
         sweep.scenes(scene)?;
@@ -122,7 +141,7 @@ impl Sweep {
     }
 
     /// `scene` with each value set, in order.
-    fn scenes(&self, scene: &Scene) -> std::result::Result<Vec<Scene>, String> {
+    fn scenes(&self, scene: &Scene) -> std::result::Result<Vec<Scene>, SweepError> {
         let mut meshes = MeshCache::default();
         self.values
             .iter()
@@ -130,7 +149,7 @@ impl Sweep {
                 let mut s = scene.clone();
                 self.key
                     .set(&mut s, value, &mut meshes)
-                    .map_err(|e| format!("{}: {e}", self.label_of(value)))?;
+                    .map_err(|e| SweepError::Value { label: self.label_of(value), message: e.to_string() })?;
                 Ok(s)
             })
             .collect()
@@ -173,7 +192,7 @@ where
     F: FnMut(&Scene, &RenderOptions) -> Result<Frame>,
 {
     let scenes = match sweep {
-        Some(sweep) => sweep.scenes(scene).map_err(|e| InputError::new(e).key("--sweep"))?,
+        Some(sweep) => sweep.scenes(scene)?,
         None => vec![scene.clone()],
     };
     let layout = layout(scenes.len(), sweep.is_some(), panel);
@@ -317,7 +336,7 @@ mod tests {
             ("shading.interpolation=phong", "columns already"),
             ("materials.m.shininess", "KEY=VALUE"),
         ] {
-            let e = Sweep::parse(text, &scene).unwrap_err();
+            let e = Sweep::parse(text, &scene).unwrap_err().to_string();
             assert!(e.contains(says), "{text}: {e}");
         }
     }

@@ -24,6 +24,7 @@
 //! centre, so that sample's values are those of the triangle that covers it, evaluated at the
 //! centre.
 
+use crate::error::UnknownName;
 use std::fmt;
 
 use crate::frame::attachments::{DEPTH_CLEAR, PassGroups, id_word, term_word};
@@ -179,14 +180,33 @@ impl fmt::Display for Pass {
 }
 
 impl std::str::FromStr for Pass {
-    type Err = String;
+    type Err = UnknownName;
 
-    fn from_str(s: &str) -> Result<Pass, String> {
-        Pass::ALL.into_iter().find(|p| p.name() == s).ok_or_else(|| {
-            let known: Vec<&str> = Pass::ALL.iter().map(|p| p.name()).collect();
-            format!("unknown pass `{s}` (known: {})", known.join(", "))
+    fn from_str(s: &str) -> Result<Pass, UnknownName> {
+        Pass::ALL.into_iter().find(|p| p.name() == s).ok_or_else(|| UnknownName {
+            what: "pass",
+            name: s.to_string(),
+            known_as: "known",
+            known: Pass::ALL.iter().map(|p| p.name()).collect(),
         })
     }
+}
+
+/// A list of passes that names no set.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum PassesError {
+    /// A name that is no pass.
+    #[error("{0}")]
+    Unknown(#[from] UnknownName),
+    /// A pass named twice.
+    #[error("pass `{name}` is listed twice")]
+    Twice {
+        /// The pass's name.
+        name: String,
+    },
+    /// No name at all.
+    #[error("no pass named")]
+    Empty,
 }
 
 /// A set of passes.
@@ -251,12 +271,18 @@ impl Passes {
 
     /// Parses a comma-separated list (`color,depth,normal`; `all`: every pass); an empty list
     /// is an error.
-    pub fn parse_list(list: &str) -> Result<Passes, String> {
-        Self::from_names(list.split(',').map(str::trim))
+    pub fn parse_list(list: &str) -> Result<Passes, PassesError> {
+        Self::named(list.split(',').map(str::trim))
+    }
+
+    /// [`Passes::named`], its error in words: for the scene file's reader, which still carries
+    /// messages as text.
+    pub fn from_names<'a>(names: impl IntoIterator<Item = &'a str>) -> Result<Passes, String> {
+        Self::named(names).map_err(|e| e.to_string())
     }
 
     /// The set of the passes named; unknown and repeated names are errors.
-    pub fn from_names<'a>(names: impl IntoIterator<Item = &'a str>) -> Result<Passes, String> {
+    pub fn named<'a>(names: impl IntoIterator<Item = &'a str>) -> Result<Passes, PassesError> {
         let mut set = Passes::NONE;
         for name in names {
             if name == "all" {
@@ -265,12 +291,12 @@ impl Passes {
             }
             let pass: Pass = name.parse()?;
             if set.contains(pass) {
-                return Err(format!("pass `{name}` is listed twice"));
+                return Err(PassesError::Twice { name: name.to_string() });
             }
             set = set.with(pass);
         }
         if set.is_empty() {
-            return Err("no pass named".to_string());
+            return Err(PassesError::Empty);
         }
         Ok(set)
     }
@@ -528,8 +554,10 @@ mod tests {
         assert_eq!(set.iter().collect::<Vec<_>>(), [Pass::Color, Pass::Depth, Pass::ObjectId]);
         assert_eq!(set.names(), "color,depth,object_id");
         assert!(set.needs_geometry() && !set.needs_terms());
-        assert!(Passes::parse_list("color,colour").unwrap_err().contains("unknown pass `colour`"));
-        assert!(Passes::parse_list("depth,depth").unwrap_err().contains("twice"));
+        assert!(
+            Passes::parse_list("color,colour").unwrap_err().to_string().contains("unknown pass `colour`")
+        );
+        assert_eq!(Passes::parse_list("depth,depth"), Err(PassesError::Twice { name: "depth".into() }));
         assert!(Passes::parse_list("").is_err());
         assert_eq!(Passes::parse_list("all"), Ok(Passes::all()));
         assert_eq!(Passes::all().len(), 12);

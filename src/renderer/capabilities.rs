@@ -6,6 +6,9 @@ use crate::frame::attachments::{ColorFormat, DEPTH_BYTES};
 use crate::scene::ImageSettings;
 use crate::vulkan::adapter::AdapterInfo;
 
+/// The sample counts Vulkan names (`VkSampleCountFlagBits`).
+const SAMPLE_COUNTS: [u32; 7] = [1, 2, 4, 8, 16, 32, 64];
+
 /// Checks that `device` can render `image` into `format`.
 pub fn check_image(device: &AdapterInfo, image: &ImageSettings, format: ColorFormat) -> Result<()> {
     let max = device.max_image_side();
@@ -18,10 +21,11 @@ pub fn check_image(device: &AdapterInfo, image: &ImageSettings, format: ColorFor
         });
     }
     if !device.supports_samples(image.samples) {
-        return Err(Error::Unsupported(format!(
-            "{} cannot render {} samples per pixel",
-            device.name, image.samples
-        )));
+        return Err(Error::SampleCountUnsupported {
+            samples: image.samples,
+            device: device.name.clone(),
+            supported: SAMPLE_COUNTS.into_iter().filter(|&n| device.supports_samples(n)).collect(),
+        });
     }
     let bytes = frame_bytes(image, format);
     if device.device_local_bytes > 0 && bytes > device.device_local_bytes {

@@ -37,7 +37,7 @@ impl Device {
     pub fn new(instance: &Arc<Instance>, adapter: &AdapterInfo) -> Result<Arc<Device>> {
         let queue_family = adapter
             .graphics_queue_family
-            .ok_or_else(|| Error::Unsupported(format!("{} has no graphics queue", adapter.name)))?;
+            .ok_or_else(|| Error::NoGraphicsQueue { device: adapter.name.clone() })?;
         let priorities = [1.0];
         let queues = [vk::DeviceQueueCreateInfo::default()
             .queue_family_index(queue_family)
@@ -67,7 +67,7 @@ impl Device {
             Err(e) => {
                 // SAFETY: nothing has been created on the device yet.
                 unsafe { raw.destroy_device(None) };
-                return Err(Error::Unsupported(format!("memory allocator: {e}")));
+                return Err(Error::AllocatorCreation { source: e });
             }
         };
         let debug_utils =

@@ -486,7 +486,7 @@ fn allocate(
             bytes: requirements.size,
             device: device.info.name.clone(),
         },
-        e => Error::Unsupported(format!("allocating {name}: {e}")),
+        source => Error::Allocation { what: name.to_string(), source },
     })
 }
 

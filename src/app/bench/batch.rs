@@ -19,7 +19,8 @@ use std::path::Path;
 use std::process::Stdio;
 use std::time::{Duration, Instant};
 
-use vkshade::error::{Error, Result};
+use super::super::errors::{BenchError, Result};
+use vkshade::error::Error;
 use vkshade::frame::RenderOptions;
 use vkshade::job::load::OrbitSpec;
 use vkshade::job::{self, JobSource, RunOptions, ViewsSpec};
@@ -118,7 +119,7 @@ impl Batch<'_> {
                 for _ in 0..STEADY_DRAWS {
                     walls.push(cost(|| renderer.draw(gpu, scene, &options).map(drop))?.wall);
                 }
-                Ok(())
+                Ok::<(), Error>(())
             })?;
             let frame = Cost { wall: median_of(walls), cpu: all.cpu.map(|c| c / STEADY_DRAWS as u32) };
             let mut library_parts = LibraryParts::default();
@@ -177,10 +178,7 @@ impl Batch<'_> {
         drop(renderer);
         let total = start.elapsed();
         if summary.written != self.views {
-            return Err(Error::Unsupported(format!(
-                "the benchmark's job wrote {} of {} frames",
-                summary.written, self.views
-            )));
+            return Err(BenchError::JobFramesMissing { written: summary.written, views: self.views }.into());
         }
         self.check_files(&dir)?;
         Ok(LibraryParts { setup, load, frames: total - setup - load })
@@ -211,11 +209,8 @@ impl Batch<'_> {
         }
         let status = cmd.stderr(Stdio::null()).status().map_err(|e| Error::io(self.exe, e))?;
         if !status.success() {
-            return Err(Error::Unsupported(format!(
-                "`{} render ... --orbit {}` failed during the benchmark",
-                self.exe.display(),
-                self.views
-            )));
+            let args = format!(" ... --orbit {}", self.views);
+            return Err(BenchError::RenderFailed { exe: self.exe.to_path_buf(), args }.into());
         }
         Ok(())
     }
@@ -236,11 +231,9 @@ impl Batch<'_> {
             .filter(|e| e.path().extension().is_some_and(|x| x == "png"))
             .count();
         if pngs != self.views {
-            return Err(Error::Unsupported(format!(
-                "the benchmark's batch wrote {pngs} PNG files into {}, not {}",
-                dir.display(),
-                self.views
-            )));
+            return Err(
+                BenchError::BatchFilesMissing { pngs, dir: dir.to_path_buf(), views: self.views }.into()
+            );
         }
         Ok(())
     }
@@ -297,7 +290,7 @@ fn template(dir: &Path) -> String {
 }
 
 /// What `f` cost.
-fn cost(f: impl FnOnce() -> Result<()>) -> Result<Cost> {
+fn cost<E>(f: impl FnOnce() -> std::result::Result<(), E>) -> std::result::Result<Cost, E> {
     let (start, cpu) = (Instant::now(), cpu_time());
     f()?;
     let wall = start.elapsed();

@@ -21,6 +21,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Duration, Instant};
 
+use super::errors::{self, BenchError};
 use vkshade::error::{Error, Result};
 use vkshade::frame::RenderOptions;
 use vkshade::frame::passes::{Pass, Passes};
@@ -79,13 +80,13 @@ pub struct BenchArgs {
 }
 
 /// Runs the benchmark with this executable as the `vkshade` for the whole-command timing.
-pub fn run(args: &BenchArgs) -> Result<()> {
+pub fn run(args: &BenchArgs) -> errors::Result<()> {
     let exe = std::env::current_exe().map_err(|e| Error::io("current executable", e))?;
     run_with(args, &exe)
 }
 
 /// Runs the benchmark, timing `exe render ...` for the whole command.
-pub fn run_with(args: &BenchArgs, exe: &Path) -> Result<()> {
+pub fn run_with(args: &BenchArgs, exe: &Path) -> errors::Result<()> {
     let runs = args.runs.max(1);
     let desc = RendererDesc { pipeline_cache: CacheLocation::Off, ..args.device.renderer_desc() };
     if args.soak {
@@ -96,65 +97,152 @@ pub fn run_with(args: &BenchArgs, exe: &Path) -> Result<()> {
         };
         return soak::run(&soak, &desc, &Scene::from_mesh(&args.mesh, args.size.0, args.size.1)?);
     }
-
     let scratch = std::env::temp_dir().join(format!("vkshade-bench-{}", std::process::id()));
     std::fs::create_dir_all(&scratch).map_err(|e| Error::io(&scratch, e))?;
-    let (w, h) = args.size;
-    let setup = median(runs, || Renderer::new(&desc).map(drop))?;
-    let load = median(runs, || Scene::from_mesh(&args.mesh, w, h).map(drop))?;
-    let mut scene = Scene::from_mesh(&args.mesh, w, h)?;
-    let mut renderer = Renderer::new(&desc)?;
-    println!(
-        "vkshade bench: {} ({} triangles) at {w}x{h}, {} runs per stage, median; device: {}",
-        args.mesh,
-        scene.triangle_count(),
-        runs,
-        renderer.adapter().name
-    );
-    println!("setup (instance + device)        {}", ms(setup));
-    // Throughput over the file's bytes (a built-in mesh has none).
-    let bytes = std::fs::metadata(&args.mesh).map_or(0, |m| m.len());
-    let throughput = if bytes > 0 {
-        format!("  ({:.1} MB, {:.0} MB/s)", bytes as f64 / 1e6, bytes as f64 / 1e6 / load.as_secs_f64())
-    } else {
-        String::new()
-    };
-    println!("mesh load (parse + normals)      {}{throughput}", ms(load));
-
-    let options = RenderOptions::default();
+    let bench = Bench { args, exe, desc, scratch, runs };
+    let (mut renderer, mut scene) = bench.setup_and_load()?;
     let modes: Vec<Interpolation> =
         if args.mode.is_empty() { Interpolation::ALL.to_vec() } else { args.mode.clone() };
     // A job renders in the scene's own mode: the batch compares with that mode's frame.
     let job_mode = scene.shading.interpolation;
     for mode in modes {
         scene.shading.interpolation = mode;
+        bench.mode_times(&mut renderer, &scene)?.print(mode);
+    }
+    spectral_costs(&scene, runs);
+    if args.batch_views > 0 {
+        scene.shading.interpolation = job_mode;
+        bench.batch(&mut renderer, &scene)?;
+    }
+    bench.files_and_normals()?;
+    let _ = std::fs::remove_dir_all(&bench.scratch);
+    Ok(())
+}
+
+/// What every stage of one benchmark run shares.
+struct Bench<'a> {
+    args: &'a BenchArgs,
+    /// The `vkshade` the whole command and the batch's processes run.
+    exe: &'a Path,
+    /// The renderer's settings (no pipeline cache, unless a stage times one).
+    desc: RendererDesc,
+    /// Where the stages write their files; removed at the end.
+    scratch: PathBuf,
+    /// Repetitions of each timed stage, at least 1.
+    runs: usize,
+}
+
+/// One mode's medians ([`Bench::mode_times`]).
+struct ModeTimes {
+    /// Pipeline creation with an empty pipeline cache, and with the one it filled.
+    pipeline: (Duration, Duration),
+    upload: Duration,
+    /// Bytes on the device, and those of them the mesh's own memory drawn in place.
+    uploaded_bytes: (u64, u64),
+    frames: FrameTimes,
+    pass_images: Duration,
+    reference: Duration,
+    encode: Duration,
+    whole: Duration,
+}
+
+impl Bench<'_> {
+    /// Times the setup and the mesh load, prints them under the header, and returns a renderer
+    /// and the scene for the other stages.
+    fn setup_and_load(&self) -> Result<(Renderer, Scene)> {
+        let (runs, (w, h), mesh) = (self.runs, self.args.size, &self.args.mesh);
+        let setup = median(runs, || Renderer::new(&self.desc).map(drop))?;
+        let load = median(runs, || Scene::from_mesh(mesh, w, h).map(drop))?;
+        let scene = Scene::from_mesh(mesh, w, h)?;
+        let renderer = Renderer::new(&self.desc)?;
+        println!(
+            "vkshade bench: {mesh} ({} triangles) at {w}x{h}, {runs} runs per stage, median; device: {}",
+            scene.triangle_count(),
+            renderer.adapter().name
+        );
+        println!("setup (instance + device)        {}", ms(setup));
+        // Throughput over the file's bytes (a built-in mesh has none).
+        let bytes = std::fs::metadata(mesh).map_or(0, |m| m.len());
+        let throughput = if bytes > 0 {
+            format!("  ({:.1} MB, {:.0} MB/s)", bytes as f64 / 1e6, bytes as f64 / 1e6 / load.as_secs_f64())
+        } else {
+            String::new()
+        };
+        println!("mesh load (parse + normals)      {}{throughput}", ms(load));
+        Ok((renderer, scene))
+    }
+
+    /// Every stage of `scene` in its mode.
+    fn mode_times(&self, renderer: &mut Renderer, scene: &Scene) -> errors::Result<ModeTimes> {
+        let (runs, options) = (self.runs, RenderOptions::default());
+        let mode = scene.shading.interpolation;
         let mut spectral = scene.clone();
         spectral.set_color_model(ColorModel::Spectral).map_err(vkshade::InputError::new)?;
-        let upload = median(runs, || renderer.prepare(&scene).map(drop))?;
-        let gpu = renderer.prepare(&scene)?;
-        let (cold, warm) = pipeline_times(&desc, &scene, &options, &scratch.join(format!("{mode:?}")), runs)?;
-        let frames = interleaved(runs, &mut renderer, &gpu, &scene, &spectral, &options)?;
-        let frame = frames.color;
+        let upload = median(runs, || renderer.prepare(scene).map(drop))?;
+        let gpu = renderer.prepare(scene)?;
+        let pipeline =
+            pipeline_times(&self.desc, scene, &options, &self.scratch.join(format!("{mode:?}")), runs)?;
+        let frames = interleaved(runs, renderer, &gpu, scene, &spectral, &options)?;
         let pass_images =
-            median_of((0..runs).map(|_| pass_images(&mut renderer, &gpu, &scene)).collect::<Result<_>>()?);
+            median_of((0..runs).map(|_| pass_images(renderer, &gpu, scene)).collect::<Result<_>>()?);
         let reference = median(runs, || {
-            vkshade::reference::render(&scene, &options);
-            Ok(())
+            vkshade::reference::render(scene, &options);
+            Ok::<(), Error>(())
         })?;
-        let pixels = renderer.draw(&gpu, &scene, &options)?.color;
-        let png = scratch.join("frame.png");
+        let pixels = renderer.draw(&gpu, scene, &options)?.color;
+        let png = self.scratch.join("frame.png");
         let encode = median(runs, || output::encode(pixels.view(), &png).map(drop))?;
-        let whole = median(runs, || whole_command(exe, args, mode, &scratch))?;
+        let whole = median(runs, || whole_command(self.exe, self.args, mode, &self.scratch))?;
+        let uploaded_bytes = (gpu.bytes(), gpu.in_place_bytes());
+        Ok(ModeTimes { pipeline, upload, uploaded_bytes, frames, pass_images, reference, encode, whole })
+    }
+
+    /// The batch section: the orbit by one job and by one process per view.
+    fn batch(&self, renderer: &mut Renderer, scene: &Scene) -> errors::Result<()> {
+        let batch = batch::Batch {
+            exe: self.exe,
+            mesh: &self.args.mesh,
+            size: self.args.size,
+            views: self.args.batch_views,
+            desc: &self.desc,
+            device: self.args.device.device.as_deref(),
+            scratch: &self.scratch,
+        };
+        let gpu = renderer.prepare(scene)?;
+        let times = batch.measure(self.runs, renderer, &gpu, scene)?;
+        batch::print_table(&times, &batch, self.runs);
+        Ok(())
+    }
+
+    /// The file writes of a made-up frame's passes, and the computed normals.
+    fn files_and_normals(&self) -> Result<()> {
+        let (w, h) = self.args.size;
+        println!("file writes (synthetic passes, encode + atomic write):");
+        for (what, time) in files::file_writes(w, h, self.runs, &self.scratch)? {
+            println!("  {what:<38}{}", ms(time));
+        }
+        println!("computed normals (crease 60°, positions of very high valence; the grid is ordinary):");
+        for (what, time) in normals::normals_times(self.runs)? {
+            println!("  {what:<44}{}", ms(time));
+        }
+        Ok(())
+    }
+}
+
+impl ModeTimes {
+    /// The mode's lines of the table.
+    fn print(&self, mode: Interpolation) {
+        let (frames, frame) = (&self.frames, self.frames.color);
         let name = format!("{mode:?}").to_lowercase();
         println!("{name}:");
-        println!("  pipeline, cold cache           {}", ms(cold));
-        println!("  pipeline, warm cache           {}", ms(warm));
+        println!("  pipeline, cold cache           {}", ms(self.pipeline.0));
+        println!("  pipeline, warm cache           {}", ms(self.pipeline.1));
         let mb = |bytes: u64| bytes as f64 / 1e6;
         println!(
             "  upload                         {}  ({:.1} MB, {:.1} MB of it the mesh's own memory, drawn in place)",
-            ms(upload),
-            mb(gpu.bytes()),
-            mb(gpu.in_place_bytes())
+            ms(self.upload),
+            mb(self.uploaded_bytes.0),
+            mb(self.uploaded_bytes.1)
         );
         match frames.unlit {
             Some(c) => println!(
@@ -175,41 +263,15 @@ pub fn run_with(args: &BenchArgs, exe: &Path) -> Result<()> {
             ms(frames.spectral),
             frames.spectral.as_secs_f64() / frame.as_secs_f64()
         );
-        println!("  pass images from the readback  {}", ms(pass_images));
+        println!("  pass images from the readback  {}", ms(self.pass_images));
         println!(
             "  CPU reference frame            {}   ratio to the device's frame {:.2}",
-            ms(reference),
-            reference.as_secs_f64() / frame.as_secs_f64()
+            ms(self.reference),
+            self.reference.as_secs_f64() / frame.as_secs_f64()
         );
-        println!("  PNG encode                     {}", ms(encode));
-        println!("  whole `vkshade render`         {}", ms(whole));
+        println!("  PNG encode                     {}", ms(self.encode));
+        println!("  whole `vkshade render`         {}", ms(self.whole));
     }
-    spectral_costs(&scene, runs);
-    if args.batch_views > 0 {
-        let batch = batch::Batch {
-            exe,
-            mesh: &args.mesh,
-            size: args.size,
-            views: args.batch_views,
-            desc: &desc,
-            device: args.device.device.as_deref(),
-            scratch: &scratch,
-        };
-        scene.shading.interpolation = job_mode;
-        let gpu = renderer.prepare(&scene)?;
-        let times = batch.measure(runs, &mut renderer, &gpu, &scene)?;
-        batch::print_table(&times, &batch, runs);
-    }
-    println!("file writes (synthetic passes, encode + atomic write):");
-    for (what, time) in files::file_writes(w, h, runs, &scratch)? {
-        println!("  {what:<38}{}", ms(time));
-    }
-    println!("computed normals (crease 60°, positions of very high valence; the grid is ordinary):");
-    for (what, time) in normals::normals_times(runs)? {
-        println!("  {what:<44}{}", ms(time));
-    }
-    let _ = std::fs::remove_dir_all(&scratch);
-    Ok(())
 }
 
 /// Median steady-state frame times (submit, render, read back, wait: no copy out of the
@@ -298,7 +360,7 @@ fn spectral_costs(scene: &Scene, runs: usize) {
             for _ in 0..reps {
                 std::hint::black_box(e.products(std::hint::black_box(m)));
             }
-            Ok(())
+            Ok::<(), Error>(())
         })
         .expect("timing cannot fail");
         time / (reps * LIGHTS as u32)
@@ -310,7 +372,7 @@ fn spectral_costs(scene: &Scene, runs: usize) {
         for &c in &colours {
             std::hint::black_box(vkshade::spectral::Spectrum::reflectance_from_rgb(c).expect("a colour"));
         }
-        Ok(())
+        Ok::<(), Error>(())
     })
     .expect("timing cannot fail")
         / colours.len() as u32;
@@ -366,13 +428,13 @@ fn pipeline_times(
     Ok((cold, warm))
 }
 
-fn whole_command(exe: &Path, args: &BenchArgs, mode: Interpolation, scratch: &Path) -> Result<()> {
+fn whole_command(exe: &Path, args: &BenchArgs, mode: Interpolation, scratch: &Path) -> errors::Result<()> {
     let out: PathBuf = scratch.join("whole.png");
     let mut cmd = render_command(exe, &args.mesh, args.size, args.device.device.as_deref());
     cmd.arg("-o").arg(&out).arg("--mode").arg(mode.name());
     let status = cmd.stderr(std::process::Stdio::null()).status().map_err(|e| Error::io(exe, e))?;
     if !status.success() {
-        return Err(Error::Unsupported(format!("`{} render` failed during the benchmark", exe.display())));
+        return Err(BenchError::RenderFailed { exe: exe.to_path_buf(), args: String::new() }.into());
     }
     Ok(())
 }
@@ -389,7 +451,10 @@ fn render_command(exe: &Path, mesh: &str, (w, h): (u32, u32), device: Option<&st
     cmd
 }
 
-fn median(runs: usize, mut f: impl FnMut() -> Result<()>) -> Result<Duration> {
+fn median<E>(
+    runs: usize,
+    mut f: impl FnMut() -> std::result::Result<(), E>,
+) -> std::result::Result<Duration, E> {
     let mut times = Vec::with_capacity(runs);
     for _ in 0..runs {
         let start = Instant::now();

@@ -43,7 +43,7 @@ pub fn normals_times(runs: usize) -> Result<Vec<(String, Duration)>> {
     let time = |positions: &[Vec3], triangles: &[[u32; 3]]| {
         median(runs, || {
             std::hint::black_box(smooth_normals(positions, triangles, CREASE_DEGREES));
-            Ok(())
+            Ok::<(), vkshade::Error>(())
         })
     };
     let hostile = Hostile::new(CORNERS);

@@ -15,7 +15,8 @@
 //! lifetime 100 to 1000, none after 700); heaptrack over 300 lifetimes finds 46 KiB of heap
 //! never freed in all, every byte of it allocated inside `libvulkan_lvp.so`.
 
-use vkshade::error::{Error, Result};
+use super::super::errors::{BenchError, Result};
+use vkshade::error::Error;
 use vkshade::frame::RenderOptions;
 use vkshade::renderer::{Renderer, RendererDesc};
 use vkshade::scene::Scene;
@@ -84,26 +85,23 @@ pub fn run(soak: &Soak, desc: &RendererDesc, scene: &Scene) -> Result<()> {
         phase("frames", soak.frames, || {
             let frame = renderer.draw(&gpu, scene, &options)?;
             if frame != first {
-                return Err(Error::Unsupported("soak: a frame differs from the first".into()));
+                return Err(BenchError::SoakFrameDiffers.into());
             }
             Ok(())
         })?
     };
     let lifetimes = phase("lifetimes", soak.lifetimes, || {
         let mut renderer = Renderer::new(desc)?;
-        renderer.render(scene, &options).map(drop)
+        renderer.render(scene, &options)?;
+        Ok(())
     })?;
-    let over: Vec<String> = [("frames", &frames), ("lifetimes", &lifetimes)]
+    let grew: Vec<(&'static str, i64)> = [("frames", &frames), ("lifetimes", &lifetimes)]
         .iter()
         .filter(|(_, g)| g.kib() > soak.max_growth_kib as i64)
-        .map(|(name, g)| format!("{name}: {} KiB", g.kib()))
+        .map(|(name, g)| (*name, g.kib()))
         .collect();
-    if !over.is_empty() {
-        return Err(Error::Unsupported(format!(
-            "soak: the resident set (less JIT code) grew past {} KiB after the warm-up ({})",
-            soak.max_growth_kib,
-            over.join(", ")
-        )));
+    if !grew.is_empty() {
+        return Err(BenchError::SoakGrew { max_kib: soak.max_growth_kib, grew }.into());
     }
     println!(
         "soak: the resident set (less JIT code) is flat within {} KiB in both phases",
@@ -166,7 +164,7 @@ fn resident() -> Result<Resident> {
         }
     }
     if total == 0 {
-        return Err(Error::Unsupported("/proc/self/smaps: no Rss lines".into()));
+        return Err(BenchError::NoResidentSet.into());
     }
     Ok(Resident { total, jit_code })
 }

@@ -260,10 +260,12 @@ impl Camera {
                     return Err(("up", "up is parallel to the viewing direction (target - eye)".into()));
                 }
             }
-            Pose::WorldToCamera(m) => opencv::check_world_to_camera(m).map_err(|m| ("world_to_camera", m))?,
+            Pose::WorldToCamera(m) => {
+                opencv::check_world_to_camera(m).map_err(|e| ("world_to_camera", e.to_string()))?
+            }
             Pose::CameraToWorld { .. } => {
                 let m = self.world_to_camera_opencv();
-                opencv::check_world_to_camera(m).map_err(|m| ("camera_to_world", m))?;
+                opencv::check_world_to_camera(m).map_err(|e| ("camera_to_world", e.to_string()))?;
             }
         }
         if !self.near.is_finite() || self.near <= 0.0 {

@@ -93,9 +93,9 @@ pub fn split([r0, r1, r2]: [[f32; 4]; 3]) -> (Mat3, Vec3) {
 
 /// Checks that `[R|t]` is finite and R a rotation: orthonormal within
 /// [`ORTHONORMAL_TOLERANCE`] and not a reflection.
-pub fn check_world_to_camera(m: [[f32; 4]; 3]) -> Result<(), String> {
+pub fn check_world_to_camera(m: [[f32; 4]; 3]) -> Result<(), PoseError> {
     if m.iter().flatten().any(|v| !v.is_finite()) {
-        return Err(format!("entries must be finite numbers (got {m:?})"));
+        return Err(PoseError::NotFinite { m });
     }
     let r = m.map(|row| row.map(f64::from));
     let mut worst: f64 = 0.0;
@@ -106,16 +106,39 @@ pub fn check_world_to_camera(m: [[f32; 4]; 3]) -> Result<(), String> {
         }
     }
     if worst > ORTHONORMAL_TOLERANCE {
-        return Err(format!(
-            "the rotation (first three columns) is not orthonormal: max |RᵀR − I| = {worst:.1e}, \
-             over the {ORTHONORMAL_TOLERANCE:e} allowed"
-        ));
+        return Err(PoseError::NotOrthonormal { worst });
     }
     let det = r[0][0] * (r[1][1] * r[2][2] - r[1][2] * r[2][1])
         - r[0][1] * (r[1][0] * r[2][2] - r[1][2] * r[2][0])
         + r[0][2] * (r[1][0] * r[2][1] - r[1][1] * r[2][0]);
     if det < 0.0 {
-        return Err(format!("the rotation is a reflection (det R = {det:.4}); a camera rotation has det +1"));
+        return Err(PoseError::Reflection { det });
     }
     Ok(())
+}
+
+/// Why a `[R|t]` is no camera pose ([`check_world_to_camera`]).
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum PoseError {
+    /// An entry is infinite or NaN.
+    #[error("entries must be finite numbers (got {m:?})")]
+    NotFinite {
+        /// The matrix, row by row.
+        m: [[f32; 4]; 3],
+    },
+    /// R is not orthonormal within [`ORTHONORMAL_TOLERANCE`].
+    #[error(
+        "the rotation (first three columns) is not orthonormal: max |RᵀR − I| = {worst:.1e}, \
+         over the {ORTHONORMAL_TOLERANCE:e} allowed"
+    )]
+    NotOrthonormal {
+        /// The largest entry of `|RᵀR − I|`.
+        worst: f64,
+    },
+    /// R mirrors.
+    #[error("the rotation is a reflection (det R = {det:.4}); a camera rotation has det +1")]
+    Reflection {
+        /// `det R` (negative).
+        det: f64,
+    },
 }

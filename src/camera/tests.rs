@@ -296,13 +296,13 @@ fn rotations_are_checked() {
     check_world_to_camera(nearly).unwrap();
     let mut sheared = good;
     sheared[0][1] += 1e-3;
-    assert!(check_world_to_camera(sheared).unwrap_err().contains("not orthonormal"));
+    assert!(check_world_to_camera(sheared).unwrap_err().to_string().contains("not orthonormal"));
     let mut mirrored = good;
     mirrored[2] = mirrored[2].map(|v| -v);
-    assert!(check_world_to_camera(mirrored).unwrap_err().contains("reflection"));
+    assert!(check_world_to_camera(mirrored).unwrap_err().to_string().contains("reflection"));
     let mut nan = good;
     nan[1][3] = f32::NAN;
-    assert!(check_world_to_camera(nan).unwrap_err().contains("finite"));
+    assert!(check_world_to_camera(nan).unwrap_err().to_string().contains("finite"));
 }
 
 #[test]

@@ -167,7 +167,7 @@ impl View {
     pub const ALL: [View; 7] =
         [View::Front, View::Back, View::Left, View::Right, View::Top, View::Bottom, View::Iso];
 
-    /// The name a scene's `view` key and `--view` use (`"front"`).
+    /// The name a scene's `view` key uses (`"front"`).
     pub fn name(self) -> &'static str {
         match self {
             View::Front => "front",

@@ -106,7 +106,7 @@ pub(crate) fn mesh(
         materials,
         normal_source,
     };
-    mesh.check().map_err(|m| InputError::new(m).in_file(path))?;
+    mesh.check().map_err(|e| InputError::new(e.to_string()).in_file(path))?;
     Ok(mesh)
 }
 

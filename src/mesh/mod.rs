@@ -98,42 +98,102 @@ impl Mesh {
     }
 
     /// Checks the invariants every renderer relies on; the message says what is broken.
-    pub fn check(&self) -> Result<(), String> {
+    pub fn check(&self) -> Result<(), MeshError> {
+        let positions = self.positions.len();
         if self.indices.is_empty() {
-            return Err("the mesh has no triangles".into());
+            return Err(MeshError::NoTriangles);
         }
         if self.indices.len() % 3 != 0 {
-            return Err(format!("{} indices is not a whole number of triangles", self.indices.len()));
+            return Err(MeshError::PartialTriangle { indices: self.indices.len() });
         }
-        if self.normals.len() != self.positions.len() {
-            return Err(format!("{} normals for {} positions", self.normals.len(), self.positions.len()));
+        if self.normals.len() != positions {
+            return Err(MeshError::Normals { normals: self.normals.len(), positions });
         }
         if let Some(colors) = &self.colors {
-            if colors.len() != self.positions.len() {
-                return Err(format!("{} colours for {} positions", colors.len(), self.positions.len()));
+            if colors.len() != positions {
+                return Err(MeshError::Colors { colors: colors.len(), positions });
             }
         }
         if let Some(i) = self.positions.iter().position(|p| !p.is_finite()) {
-            return Err(format!("vertex {} has a non-finite position {}", i + 1, self.positions[i]));
+            return Err(MeshError::NonFinitePosition { vertex: i + 1, position: self.positions[i] });
         }
-        if let Some(&i) = self.indices.iter().find(|&&i| i as usize >= self.positions.len()) {
-            return Err(format!("index {i} is out of range ({} vertices)", self.positions.len()));
+        if let Some(&index) = self.indices.iter().find(|&&i| i as usize >= positions) {
+            return Err(MeshError::IndexOutOfRange { index, vertices: positions });
         }
         let mut next = 0;
         for g in &self.groups {
             if g.first != next || g.count % 3 != 0 {
-                return Err(format!("material groups do not tile the triangles at index {next}"));
+                return Err(MeshError::GroupsDoNotTile { at: next });
             }
             if g.material.is_some_and(|m| m >= self.materials.len()) {
-                return Err("a material group names a missing material".into());
+                return Err(MeshError::MissingMaterial);
             }
             next += g.count;
         }
         if next as usize != self.indices.len() {
-            return Err("material groups do not cover every triangle".into());
+            return Err(MeshError::GroupsDoNotCover);
         }
         Ok(())
     }
+}
+
+/// A broken invariant of a [`Mesh`] ([`Mesh::check`]).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum MeshError {
+    /// No index at all.
+    #[error("the mesh has no triangles")]
+    NoTriangles,
+    /// An index count that is not a multiple of 3.
+    #[error("{indices} indices is not a whole number of triangles")]
+    PartialTriangle {
+        /// The number of indices.
+        indices: usize,
+    },
+    /// Not one normal per position.
+    #[error("{normals} normals for {positions} positions")]
+    Normals {
+        /// Normals there are.
+        normals: usize,
+        /// Positions there are.
+        positions: usize,
+    },
+    /// Vertex colours, but not one per position.
+    #[error("{colors} colours for {positions} positions")]
+    Colors {
+        /// Colours there are.
+        colors: usize,
+        /// Positions there are.
+        positions: usize,
+    },
+    /// A position with an infinite or NaN coordinate.
+    #[error("vertex {vertex} has a non-finite position {position}")]
+    NonFinitePosition {
+        /// The vertex, 1-based.
+        vertex: usize,
+        /// Its position.
+        position: Vec3,
+    },
+    /// An index past the last vertex.
+    #[error("index {index} is out of range ({vertices} vertices)")]
+    IndexOutOfRange {
+        /// The index.
+        index: u32,
+        /// The vertices there are.
+        vertices: usize,
+    },
+    /// A material group that does not start where the one before ended, or holds part of a
+    /// triangle.
+    #[error("material groups do not tile the triangles at index {at}")]
+    GroupsDoNotTile {
+        /// The index where the next group should start.
+        at: u32,
+    },
+    /// A material group whose material index is past the materials.
+    #[error("a material group names a missing material")]
+    MissingMaterial,
+    /// Triangles after the last material group.
+    #[error("material groups do not cover every triangle")]
+    GroupsDoNotCover,
 }
 
 /// How a mesh file is turned into a [`Mesh`].

@@ -58,7 +58,7 @@ pub(super) fn load_library(obj: &Path, line: Option<usize>, mtllib: &str) -> Res
 /// Each value vkshade cannot shade with — a colour that is not finite and
 /// non-negative, a shininess that is not finite and `>= 0` — left out (so the default grey
 /// plastic's value is used, as for a field the file omits) with a warning `(line, message)`,
-/// as the scene's own checks would refuse it (`--strict` makes warnings errors).
+/// as the scene's own checks would refuse it (a caller may treat warnings as errors).
 fn parse_mtl_checked(
     text: &str,
     warnings: &mut Vec<(usize, String)>,
@@ -76,7 +76,7 @@ fn parse_mtl_checked(
         match keyword {
             // Not `Tf`: tobj keeps it as unparsed text, and vkshade does not use it.
             "Ka" | "Kd" | "Ks" | "Ke" => {
-                check_numbers(&values, keyword, line).map_err(fail)?;
+                check_numbers(&values, keyword, line).map_err(|e| fail(e.to_string()))?;
                 let rgb = match values[..] {
                     [v] => [number(v); 3],
                     [r, g, b, ..] => [number(r), number(g), number(b)],
@@ -100,7 +100,7 @@ fn parse_mtl_checked(
                 } else {
                     &values[..]
                 };
-                check_numbers(values, keyword, line).map_err(fail)?;
+                check_numbers(values, keyword, line).map_err(|e| fail(e.to_string()))?;
                 let Some(&v) = values.first() else {
                     return Err(fail(format!("{keyword} needs a number")));
                 };
@@ -134,16 +134,37 @@ fn parse_mtl_checked(
 }
 
 /// Checks that the values of an MTL statement are numbers tobj accepts.
-fn check_numbers(values: &[&str], keyword: &str, line: &str) -> Result<(), String> {
+fn check_numbers(values: &[&str], keyword: &str, line: &str) -> Result<(), NumberError> {
     if let Some(&form @ ("spectral" | "xyz")) = values.first() {
-        return Err(format!("`{keyword} {form}` is not supported; give `{keyword} r g b`"));
+        return Err(NumberError::Form { keyword: keyword.to_string(), form: form.to_string() });
     }
     let is_number =
         |v: &&str| if keyword == "illum" { v.parse::<u8>().is_ok() } else { v.parse::<f32>().is_ok() };
     match values.iter().find(|v| !is_number(v)) {
-        Some(bad) => Err(format!("cannot parse `{bad}` as a number in `{}`", line.trim())),
+        Some(bad) => Err(NumberError::NotANumber { value: bad.to_string(), line: line.trim().to_string() }),
         None => Ok(()),
     }
+}
+
+/// Why the values of an MTL statement are not numbers tobj accepts.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+enum NumberError {
+    /// A colour as a spectrum or in XYZ, which vkshade does not read.
+    #[error("`{keyword} {form}` is not supported; give `{keyword} r g b`")]
+    Form {
+        /// The statement's keyword (`Kd`).
+        keyword: String,
+        /// `spectral` or `xyz`.
+        form: String,
+    },
+    /// A value that does not parse.
+    #[error("cannot parse `{value}` as a number in `{line}`")]
+    NotANumber {
+        /// The value.
+        value: String,
+        /// The statement, trimmed.
+        line: String,
+    },
 }
 
 #[cfg(test)]

@@ -117,7 +117,7 @@ fn load_with(path: &Path, options: &super::LoadOptions) -> Result<LoadedObj, Inp
         materials: tobj_materials.iter().map(Material::from_mtl).collect(),
         normal_source,
     };
-    mesh.check().map_err(|m| in_file(InputError::new(m)))?;
+    mesh.check().map_err(|e| in_file(InputError::new(e.to_string())))?;
     Ok(LoadedObj { mesh, warnings, files })
 }
 
@@ -198,7 +198,7 @@ impl<'a> Scan<'a> {
         let mut corners = 0;
         let (mut first, mut previous) = ((0, 0), (0, 0));
         for word in words {
-            let corner = self.corner(word).map_err(|m| (Some(column(line, word)), m))?;
+            let corner = self.corner(word).map_err(|e| (Some(column(line, word)), e.to_string()))?;
             if corners >= 2 {
                 self.triangles.push([first.0, previous.0, corner.0]);
                 self.triangle_normals.push([first.1, previous.1, corner.1]);
@@ -219,19 +219,19 @@ impl<'a> Scan<'a> {
     }
 
     /// One face corner, `v`, `v/vt`, `v//vn` or `v/vt/vn`: its position and normal index.
-    fn corner(&self, word: &str) -> Result<(u32, u32), String> {
+    fn corner(&self, word: &str) -> Result<(u32, u32), CornerError> {
         let mut parts = word.split('/');
         let (v, vt, vn) = (parts.next(), parts.next(), parts.next());
         if parts.any(|p| !p.is_empty()) {
-            return Err(format!("cannot parse face vertex `{word}`"));
+            return Err(CornerError::Unparsable { word: word.to_string() });
         }
         let position = match v {
             Some(v) if !v.is_empty() => resolve(v, self.position_count, "face index", "vertices")?,
-            _ => return Err(format!("face vertex `{word}` has no position index")),
+            _ => return Err(CornerError::NoPosition { word: word.to_string() }),
         };
         if let Some(vt) = vt.filter(|vt| !vt.is_empty()) {
             // Unused, but tobj rejects an index that does not parse.
-            vt.parse::<i64>().map_err(|_| format!("cannot parse face texture index `{vt}`"))?;
+            vt.parse::<i64>().map_err(|_| CornerError::TextureIndex { text: vt.to_string() })?;
         }
         let normal = match vn {
             Some(vn) if !vn.is_empty() => resolve(vn, self.normal_count, "face normal index", "normals")?,
@@ -242,13 +242,61 @@ impl<'a> Scan<'a> {
 }
 
 /// A 1-based (or, negative, relative) OBJ index into the `defined` elements above it.
-fn resolve(text: &str, defined: usize, what: &str, elements: &str) -> Result<u32, String> {
-    let index: i64 = text.parse().map_err(|_| format!("cannot parse {what} `{text}`"))?;
+fn resolve(
+    text: &str,
+    defined: usize,
+    what: &'static str,
+    elements: &'static str,
+) -> Result<u32, CornerError> {
+    let index: i64 = text.parse().map_err(|_| CornerError::Index { what, text: text.to_string() })?;
     let resolved = if index > 0 { index - 1 } else { defined as i64 + index };
     if resolved < 0 || resolved >= defined as i64 {
-        return Err(format!("{what} {index} is out of range ({defined} {elements} so far)"));
+        return Err(CornerError::IndexOutOfRange { what, index, defined, elements });
     }
     Ok(resolved as u32)
+}
+
+/// What is wrong with one face corner (`v/vt/vn`); the caller adds the line and column.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+enum CornerError {
+    /// More than three `/`-separated parts.
+    #[error("cannot parse face vertex `{word}`")]
+    Unparsable {
+        /// The corner as written.
+        word: String,
+    },
+    /// No `v` part.
+    #[error("face vertex `{word}` has no position index")]
+    NoPosition {
+        /// The corner as written.
+        word: String,
+    },
+    /// A `vt` part that is no integer.
+    #[error("cannot parse face texture index `{text}`")]
+    TextureIndex {
+        /// The `vt` part.
+        text: String,
+    },
+    /// A `v` or `vn` part that is no integer.
+    #[error("cannot parse {what} `{text}`")]
+    Index {
+        /// `face index` or `face normal index`.
+        what: &'static str,
+        /// The part as written.
+        text: String,
+    },
+    /// An index to no element defined above it.
+    #[error("{what} {index} is out of range ({defined} {elements} so far)")]
+    IndexOutOfRange {
+        /// `face index` or `face normal index`.
+        what: &'static str,
+        /// The index as written (negative: relative).
+        index: i64,
+        /// The elements defined above the face.
+        defined: usize,
+        /// `vertices` or `normals`.
+        elements: &'static str,
+    },
 }
 
 /// The argument of `usemtl` / `mtllib` the way tobj takes it: after the first space, trimmed.

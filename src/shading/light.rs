@@ -112,21 +112,21 @@ impl Attenuation {
     pub const NONE: Attenuation = Attenuation { a: 1.0, b: 0.0, c: 0.0 };
 
     /// Checks that `a + b·d + c·d²` is positive for every distance `d >= 0`, so `f_att` is
-    /// finite and positive everywhere. Returns a description of the failure.
-    pub fn check(&self) -> Result<(), String> {
+    /// finite and positive everywhere; the error says where it is not.
+    pub fn check(&self) -> Result<(), AttenuationError> {
         let Attenuation { a, b, c } = *self;
         if ![a, b, c].iter().all(|k| k.is_finite()) {
-            return Err("attenuation coefficients must be finite".into());
+            return Err(AttenuationError::NotFinite);
         }
         if a <= 0.0 {
-            return Err(format!("a + b·d + c·d² is {a} at d = 0; `a` must be positive"));
+            return Err(AttenuationError::AtZero { a });
         }
         if c < 0.0 {
-            return Err("c < 0 makes a + b·d + c·d² negative at large distances".into());
+            return Err(AttenuationError::NegativeC);
         }
         if c == 0.0 {
             if b < 0.0 {
-                return Err(format!("a + b·d is zero at d = {}", a / -b));
+                return Err(AttenuationError::LinearZero { d: a / -b });
             }
             return Ok(());
         }
@@ -135,10 +135,48 @@ impl Attenuation {
             let d = -b / (2.0 * c);
             let min = a + b * d + c * d * d;
             if min <= 0.0 {
-                return Err(format!("a + b·d + c·d² is {min} at d = {d}"));
+                return Err(AttenuationError::Minimum { min, d });
             }
         }
         Ok(())
+    }
+}
+
+/// Why `a + b·d + c·d²` is not positive for every distance ([`Attenuation::check`]).
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum AttenuationError {
+    /// A coefficient is infinite or NaN.
+    #[error("attenuation coefficients must be finite")]
+    NotFinite,
+    /// `a <= 0`: the value at `d = 0`.
+    #[error("a + b·d + c·d² is {a} at d = 0; `a` must be positive")]
+    AtZero {
+        /// The constant coefficient.
+        a: f32,
+    },
+    /// `c < 0`: negative far away.
+    #[error("c < 0 makes a + b·d + c·d² negative at large distances")]
+    NegativeC,
+    /// `c = 0, b < 0`: the line reaches zero.
+    #[error("a + b·d is zero at d = {d}")]
+    LinearZero {
+        /// Where.
+        d: f32,
+    },
+    /// `c > 0`: the parabola's minimum is not positive.
+    #[error("a + b·d + c·d² is {min} at d = {d}")]
+    Minimum {
+        /// The minimum.
+        min: f32,
+        /// Where it is.
+        d: f32,
+    },
+}
+
+/// The message, for the scene reader's helpers that still carry their errors as text.
+impl From<AttenuationError> for String {
+    fn from(e: AttenuationError) -> String {
+        e.to_string()
     }
 }
 

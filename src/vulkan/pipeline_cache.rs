@@ -84,18 +84,18 @@ impl PipelineCache {
 
     /// Writes the cache to its file (atomically) if it grew. A failure to write is only
     /// reported: the cache is an optimisation.
-    pub fn save(&mut self) -> std::result::Result<(), String> {
+    pub fn save(&mut self) -> Result<()> {
         let Some(file) = &self.file else { return Ok(()) };
         // SAFETY: the cache is alive.
         let data = unsafe { self.device.raw.get_pipeline_cache_data(self.raw) }
-            .map_err(|e| format!("vkGetPipelineCacheData failed: {e}"))?;
+            .map_err(vk_err("vkGetPipelineCacheData"))?;
         if data.len() <= self.saved_len {
             return Ok(());
         }
         if let Some(dir) = file.parent() {
-            std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+            std::fs::create_dir_all(dir).map_err(|e| crate::error::Error::io(dir, e))?;
         }
-        crate::output::write_atomic(file, &wrap_file(&data, self.key)).map_err(|e| e.to_string())?;
+        crate::output::write_atomic(file, &wrap_file(&data, self.key))?;
         self.saved_len = data.len();
         Ok(())
     }

@@ -248,25 +248,26 @@ impl Body<'_> {
         }
     }
 
-    fn value(&mut self, ty: Scalar) -> Result<f64, String> {
+    fn value(&mut self, ty: Scalar) -> Result<f64, BodyError> {
         match self {
             Body::Ascii { tokens } => {
-                let token = tokens.next().ok_or("the file ends early")?;
+                let token = tokens.next().ok_or(BodyError::EndsEarly)?;
                 let parsed = if ty.is_integer() {
                     token.parse::<i64>().ok().map(|v| v as f64)
                 } else {
                     token.parse::<f64>().ok()
                 };
-                let v = parsed.ok_or_else(|| format!("cannot parse `{token}` as {ty:?}"))?;
+                let token_error = |kind| BodyError::Value { token: token.to_string(), ty, kind };
+                let v = parsed.ok_or_else(|| token_error(ValueFault::Unparsable))?;
                 if ty.is_integer() && !in_range(ty, v) {
-                    return Err(format!("{token} is out of range for {ty:?}"));
+                    return Err(token_error(ValueFault::OutOfRange));
                 }
                 Ok(v)
             }
             Body::Binary { bytes, at, big_endian, .. } => {
                 let size = ty.size();
                 let Some(raw) = bytes.get(*at..*at + size) else {
-                    return Err(format!("the file ends early (at byte {})", bytes.len()));
+                    return Err(BodyError::EndsAt { bytes: bytes.len() });
                 };
                 *at += size;
                 Ok(binary::decoder(ty, *big_endian)(raw).expect("a slice of the value's size"))
@@ -275,25 +276,83 @@ impl Body<'_> {
     }
 
     /// Skips one value of type `ty` without decoding it (binary) or parsing it (ASCII).
-    fn skip_value(&mut self, ty: Scalar) -> Result<(), String> {
+    fn skip_value(&mut self, ty: Scalar) -> Result<(), BodyError> {
         match self {
-            Body::Ascii { tokens } => tokens.next().map(drop).ok_or_else(|| "the file ends early".into()),
+            Body::Ascii { tokens } => tokens.next().map(drop).ok_or(BodyError::EndsEarly),
             Body::Binary { bytes, at, .. } if *at + ty.size() <= bytes.len() => {
                 *at += ty.size();
                 Ok(())
             }
-            Body::Binary { bytes, .. } => Err(format!("the file ends early (at byte {})", bytes.len())),
+            Body::Binary { bytes, .. } => Err(BodyError::EndsAt { bytes: bytes.len() }),
         }
     }
 
     /// A list's length: a non-negative whole number.
-    fn count(&mut self, ty: Scalar) -> Result<usize, String> {
+    fn count(&mut self, ty: Scalar) -> Result<usize, BodyError> {
         let n = self.value(ty)?;
         if n < 0.0 {
-            return Err(format!("a list has a negative length ({n})"));
+            return Err(BodyError::NegativeLength { n });
         }
         Ok(n as usize)
     }
+}
+
+/// What is wrong with a value of the body; [`Body::fail`] adds the element and the place.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+enum BodyError {
+    /// An ASCII body ends before the header's last value.
+    #[error("the file ends early")]
+    EndsEarly,
+    /// A binary body ends before the header's last value.
+    #[error("the file ends early (at byte {bytes})")]
+    EndsAt {
+        /// The file's length.
+        bytes: usize,
+    },
+    /// An ASCII token that is no value of its type.
+    #[error("{}", match kind {
+        ValueFault::Unparsable => format!("cannot parse `{token}` as {ty:?}"),
+        ValueFault::OutOfRange => format!("{token} is out of range for {ty:?}"),
+    })]
+    Value {
+        /// The token as written.
+        token: String,
+        /// The property's type.
+        ty: Scalar,
+        /// Why it is no value of `ty`.
+        kind: ValueFault,
+    },
+    /// A list length below zero.
+    #[error("a list has a negative length ({n})")]
+    NegativeLength {
+        /// The length as read.
+        n: f64,
+    },
+    /// A list longer than the bytes (or tokens) left.
+    #[error("a list of {n} {items} runs past the end of the file")]
+    ListPastEnd {
+        /// The list's length.
+        n: usize,
+        /// `values`, or `indices` for a face.
+        items: &'static str,
+    },
+    /// A face's vertex index outside the vertex element.
+    #[error("vertex index {index} is out of range ({vertices} vertices)")]
+    VertexIndex {
+        /// The index as read.
+        index: f64,
+        /// The vertices there are.
+        vertices: usize,
+    },
+}
+
+/// Why an ASCII token is no value of its type.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum ValueFault {
+    /// Not a number of that kind at all.
+    Unparsable,
+    /// An integer outside the type's range.
+    OutOfRange,
 }
 
 fn in_range(ty: Scalar, v: f64) -> bool {
@@ -436,10 +495,10 @@ fn read_vertices(body: &mut Body, element: &Element, ply: &mut Ply) -> Result<()
     Ok(())
 }
 
-fn skip_list(body: &mut Body, count: Scalar, item: Scalar) -> Result<(), String> {
+fn skip_list(body: &mut Body, count: Scalar, item: Scalar) -> Result<(), BodyError> {
     let n = body.count(count)?;
     if n > body.room(item.size()) {
-        return Err(format!("a list of {n} values runs past the end of the file"));
+        return Err(BodyError::ListPastEnd { n, items: "values" });
     }
     (0..n).try_for_each(|_| body.skip_value(item))
 }
@@ -495,16 +554,16 @@ fn read_polygon(
     item: Scalar,
     vertices: usize,
     corners: &mut Vec<u32>,
-) -> Result<(), String> {
+) -> Result<(), BodyError> {
     corners.clear();
     let n = body.count(count)?;
     if n > body.room(item.size()) {
-        return Err(format!("a list of {n} indices runs past the end of the file"));
+        return Err(BodyError::ListPastEnd { n, items: "indices" });
     }
     for _ in 0..n {
         let i = body.value(item)?;
         if !(0.0..vertices as f64).contains(&i) {
-            return Err(format!("vertex index {i} is out of range ({vertices} vertices)"));
+            return Err(BodyError::VertexIndex { index: i, vertices });
         }
         corners.push(i as u32);
     }

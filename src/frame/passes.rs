@@ -455,7 +455,6 @@ impl Attachments<'_> {
     /// The image of `pass` (not colour), or `None` if its attachment was not rendered.
     pub fn pass(&self, pass: Pass) -> Option<PassImage> {
         let n = self.width as usize * self.height as usize;
-        let term = |pass: Pass| Pass::TERMS.iter().position(|&t| t == pass);
         let rendered = match pass {
             Pass::Color => false,
             Pass::Emissive | Pass::Ambient | Pass::Diffuse | Pass::Specular => self.terms.is_some(),
@@ -464,17 +463,8 @@ impl Attachments<'_> {
         if !rendered {
             return None;
         }
-        // Where no triangle is — an ID word that says so (`id_word`: cleared with the colour's
-        // clear value with 1 sample, zeros with 4), else the depth buffer's clear value (terms
-        // alone, 1 sample) — a value is the background's: the device clears no pass attachment
-        // but these and the 4-sample terms.
-        let ids = || self.geometry.map(|[g, _]| g.iter().skip(3).step_by(4).map(|&w| id_word::decode(w)));
-        let covered = self.coverage.get_or_init(|| match (ids(), self.samples, self.depth) {
-            (Some(ids), _, _) => ids.map(|id| id.is_some()).collect(),
-            (None, 1, Some(depth)) => depth.iter().map(|&z| z < DEPTH_CLEAR).collect(),
-            (None, 1, None) => panic!("single-sample terms need the depth buffer for their coverage"),
-            (None, _, _) => vec![true; n], // 4-sample terms alone: cleared and resolved
-        });
+        let ids = || self.ids();
+        let covered = self.covered();
         let covered = |i: usize| covered[i];
         // The xyz of the covered pixels' float bits, 0 elsewhere; `+ 0.0` turns −0 into +0.
         let xyz = |words: &[u32]| -> Vec<f32> {
@@ -515,17 +505,7 @@ impl Attachments<'_> {
                 PassData::F32(ids()?.map(fraction).collect())
             }
             Pass::Emissive | Pass::Ambient | Pass::Diffuse | Pass::Specular => {
-                // `+ 0.0` makes −0 +0: a sum's sign of zero depends on an order of operations
-                // that the shader compiler may change, and a contribution of −0 means nothing.
-                let (k, terms) = (term(pass)?, self.terms?);
-                let words = [0, 1, 2].map(|c| term_word(k, c));
-                let mut out = vec![0.0; 3 * n];
-                for (i, o) in out.chunks_exact_mut(3).enumerate().filter(|&(i, _)| covered(i)) {
-                    for (o, &(a, c)) in o.iter_mut().zip(&words) {
-                        *o = terms[a][4 * i + c] + 0.0;
-                    }
-                }
-                PassData::F32(out)
+                PassData::F32(self.term(pass)?)
             }
         };
         debug_assert!(match &data {
@@ -533,6 +513,44 @@ impl Attachments<'_> {
             PassData::U32(v) => v.len() == n,
         });
         Some(PassImage::new(pass, self.width, self.height, data))
+    }
+
+    /// The object and sample-coverage IDs of each pixel (`id_word`), if the geometry was
+    /// rendered.
+    fn ids(&self) -> Option<impl Iterator<Item = Option<(u32, u32)>> + '_> {
+        self.geometry.map(|[g, _]| g.iter().skip(3).step_by(4).map(|&w| id_word::decode(w)))
+    }
+
+    /// Whether a triangle covers each pixel, found once. Where no triangle is — an ID word
+    /// that says so (`id_word`: cleared with the colour's clear value with 1 sample, zeros with
+    /// 4), else the depth buffer's clear value (terms alone, 1 sample) — a value is the
+    /// background's: the device clears no pass attachment but these and the 4-sample terms.
+    fn covered(&self) -> &[bool] {
+        let n = self.width as usize * self.height as usize;
+        self.coverage.get_or_init(|| match (self.ids(), self.samples, self.depth) {
+            (Some(ids), _, _) => ids.map(|id| id.is_some()).collect(),
+            (None, 1, Some(depth)) => depth.iter().map(|&z| z < DEPTH_CLEAR).collect(),
+            (None, 1, None) => panic!("single-sample terms need the depth buffer for their coverage"),
+            (None, _, _) => vec![true; n], // 4-sample terms alone: cleared and resolved
+        })
+    }
+
+    /// The RGB of term pass `pass` at the covered pixels, 0 elsewhere, if the terms were
+    /// rendered.
+    fn term(&self, pass: Pass) -> Option<Vec<f32>> {
+        let n = self.width as usize * self.height as usize;
+        let k = Pass::TERMS.iter().position(|&t| t == pass)?;
+        let (terms, covered) = (self.terms?, self.covered());
+        let words = [0, 1, 2].map(|c| term_word(k, c));
+        // `+ 0.0` makes −0 +0: a sum's sign of zero depends on an order of operations that the
+        // shader compiler may change, and a contribution of −0 means nothing.
+        let mut out = vec![0.0; 3 * n];
+        for (i, o) in out.chunks_exact_mut(3).enumerate().filter(|&(i, _)| covered[i]) {
+            for (o, &(a, c)) in o.iter_mut().zip(&words) {
+                *o = terms[a][4 * i + c] + 0.0;
+            }
+        }
+        Some(out)
     }
 
     /// The images of every pass of `passes` but colour.

@@ -26,31 +26,8 @@ use crate::shading::material::Material;
 
 /// Loads an OBJ from its text on the happy path; `Ok(None)` where the scan must decide.
 pub(super) fn load(path: &Path, text: &str, options: &LoadOptions) -> Result<Option<Loaded>, InputError> {
-    let mut filter = Filter::new(text);
-    // tobj's `merging` and `reordering` features (off here) add fields, hence the update.
-    #[allow(clippy::needless_update)]
-    let tobj_options = tobj::LoadOptions {
-        single_index: true,
-        triangulate: false,
-        ignore_points: true,
-        ignore_lines: true,
-        ..Default::default()
-    };
-    // `mtllib` lines never reach tobj, so it never calls the loader.
-    let no_materials = |_: &Path| Err(tobj::LoadError::MaterialParseError);
-    // In release builds tobj's index arithmetic wraps and its bounds checks reject the result;
-    // with overflow checks (debug builds) a `vn` index of 0 panics inside tobj. Caught here so
-    // that the scan names the line; the panic hook is left alone, so a debug build prints it.
-    let parsed = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        tobj::load_obj_buf(&mut filter, &tobj_options, no_materials)
-    }));
-    let Ok(Ok((models, _))) = parsed else { return Ok(None) };
-    let notes = filter.notes;
-    if notes.problem || models.len() != 1 {
-        return Ok(None);
-    }
+    let Some((models, notes)) = tobj_parse(text) else { return Ok(None) };
     let mesh = &models[0].mesh;
-    let vertex_count = mesh.positions.len() / 3;
     let arities: Vec<u32> = if mesh.face_arities.is_empty() {
         vec![3; mesh.indices.len() / 3]
     } else {
@@ -59,27 +36,9 @@ pub(super) fn load(path: &Path, text: &str, options: &LoadOptions) -> Result<Opt
     if arities.is_empty() || arities.len() != notes.faces || arities.iter().any(|&n| n < 3) {
         return Ok(None); // No faces, or one of 1 or 2 corners, which tobj drops.
     }
-    let at = |flat: &[f32], i: usize| Vec3::from_slice(&flat[3 * i..3 * i + 3]);
-    let positions: Vec<Vec3> = (0..vertex_count).map(|i| at(&mesh.positions, i)).collect();
-    if positions.iter().any(|p| !p.is_finite()) {
+    let Some(VertexArrays { positions, normals, colors }) = vertex_arrays(mesh, &notes, text) else {
         return Ok(None);
-    }
-    let normals: Option<Vec<Vec3>> = match mesh.normals.len() / 3 {
-        0 => None,
-        // Without `vn` lines the filter adds one, which only a bad face index can reach.
-        n if n == vertex_count && notes.normals > 0 => Some((0..n).map(|i| at(&mesh.normals, i)).collect()),
-        _ => return Ok(None),
     };
-    let colors: Option<Vec<Vec3>> = match mesh.vertex_color.len() / 3 {
-        0 => None,
-        n if n == vertex_count && colours_on_every_vertex_line(text) => {
-            Some((0..n).map(|i| at(&mesh.vertex_color, i)).collect())
-        }
-        _ => return Ok(None),
-    };
-    if colors.as_ref().is_some_and(|c| c.iter().any(|c| !c.is_finite() || c.min_element() < 0.0)) {
-        return Ok(None);
-    }
     let (triangles, face_of_triangle) = fan(&mesh.indices, &arities);
     // tobj's copy is read out: free it before the normals are computed (peak memory).
     drop(models);
@@ -109,6 +68,67 @@ pub(super) fn load(path: &Path, text: &str, options: &LoadOptions) -> Result<Opt
     let groups = groups(&face_of_triangle, &material_of_face);
     let mesh = assemble::mesh(path, vertices, groups, materials.iter().map(Material::from_mtl).collect())?;
     Ok(Some(Loaded { mesh, warnings, files }))
+}
+
+/// tobj's parse of `text` through the [`Filter`], with what the filter noted: `None` where
+/// tobj fails (or panics), the filter saw a problem, or the file is not one model.
+fn tobj_parse(text: &str) -> Option<(Vec<tobj::Model>, Notes)> {
+    let mut filter = Filter::new(text);
+    // tobj's `merging` and `reordering` features (off here) add fields, hence the update.
+    #[allow(clippy::needless_update)]
+    let tobj_options = tobj::LoadOptions {
+        single_index: true,
+        triangulate: false,
+        ignore_points: true,
+        ignore_lines: true,
+        ..Default::default()
+    };
+    // `mtllib` lines never reach tobj, so it never calls the loader.
+    let no_materials = |_: &Path| Err(tobj::LoadError::MaterialParseError);
+    // In release builds tobj's index arithmetic wraps and its bounds checks reject the result;
+    // with overflow checks (debug builds) a `vn` index of 0 panics inside tobj. Caught here so
+    // that the scan names the line; the panic hook is left alone, so a debug build prints it.
+    let parsed = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        tobj::load_obj_buf(&mut filter, &tobj_options, no_materials)
+    }));
+    let Ok(Ok((models, _))) = parsed else { return None };
+    let notes = filter.notes;
+    (!notes.problem && models.len() == 1).then_some((models, notes))
+}
+
+/// The per-vertex arrays of tobj's mesh.
+struct VertexArrays {
+    positions: Vec<Vec3>,
+    normals: Option<Vec<Vec3>>,
+    colors: Option<Vec<Vec3>>,
+}
+
+/// The per-vertex arrays of `mesh`, where the fast path can take them as they are: finite
+/// positions, one normal per vertex from `vn` lines, non-negative colours on every `v` line.
+fn vertex_arrays(mesh: &tobj::Mesh, notes: &Notes, text: &str) -> Option<VertexArrays> {
+    let vertex_count = mesh.positions.len() / 3;
+    let at = |flat: &[f32], i: usize| Vec3::from_slice(&flat[3 * i..3 * i + 3]);
+    let positions: Vec<Vec3> = (0..vertex_count).map(|i| at(&mesh.positions, i)).collect();
+    if positions.iter().any(|p| !p.is_finite()) {
+        return None;
+    }
+    let normals: Option<Vec<Vec3>> = match mesh.normals.len() / 3 {
+        0 => None,
+        // Without `vn` lines the filter adds one, which only a bad face index can reach.
+        n if n == vertex_count && notes.normals > 0 => Some((0..n).map(|i| at(&mesh.normals, i)).collect()),
+        _ => return None,
+    };
+    let colors: Option<Vec<Vec3>> = match mesh.vertex_color.len() / 3 {
+        0 => None,
+        n if n == vertex_count && colours_on_every_vertex_line(text) => {
+            Some((0..n).map(|i| at(&mesh.vertex_color, i)).collect())
+        }
+        _ => return None,
+    };
+    if colors.as_ref().is_some_and(|c| c.iter().any(|c| !c.is_finite() || c.min_element() < 0.0)) {
+        return None;
+    }
+    Some(VertexArrays { positions, normals, colors })
 }
 
 /// Polygons fanned from their first corner (as tobj's `triangulate` does), and the face of

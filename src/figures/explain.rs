@@ -101,7 +101,7 @@ pub struct Sweep {
 }
 
 impl Sweep {
-    /// Parses `KEY=V1,V2,...` (as `vkshade render --sweep` does) against `scene`, and checks
+    /// Parses `KEY=V1,V2,...` (a scene key and its values, as a job's sweep) against `scene`, and checks
     /// every value by setting it, so a bad key or value fails before anything is rendered.
     /// The interpolation mode cannot be swept: it is the sheet's columns already.
     pub fn parse(text: &str, scene: &Scene) -> std::result::Result<Sweep, SweepError> {

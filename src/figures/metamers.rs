@@ -10,7 +10,7 @@
 //! [`relit`] gives each light and `I_La` the column's illuminant at the luminance the scene
 //! gave it, and [`Scene::set_color_model`] makes the RGB row. Each panel's second label is the
 //! CIEDE2000 difference of the pixels at the centres of the first two objects, as displayed
-//! (linear sRGB to CIELAB, D65 white). `vkshade explain --metamers` writes the sheet.
+//! (linear sRGB to CIELAB, D65 white). The binary's `explain` command writes the sheet.
 
 use std::sync::Arc;
 

@@ -10,7 +10,7 @@ use crate::error::{Error, Result};
 /// What vkshade needs to know about a physical device.
 #[derive(Debug, Clone)]
 pub struct AdapterInfo {
-    /// Position in the loader's list; what `--device N` selects.
+    /// Position in the loader's list; what a numeric device selector selects.
     pub index: usize,
     /// `deviceName`.
     pub name: String,

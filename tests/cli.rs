@@ -503,7 +503,8 @@ fn no_vulkan_driver() {
 #[test]
 fn unknown_device_selector() {
     let dir = common::scratch("bad-device");
-    fails(&dir, &["sphere", "--device", "voodoo"], &["voodoo", "llvmpipe"]);
+    // The library names no flag; the binary adds the ones that choose the device.
+    fails(&dir, &["sphere", "--device", "voodoo"], &["voodoo", "llvmpipe", "(--device, or VKSHADE_DEVICE)"]);
 }
 
 #[test]
@@ -585,6 +586,8 @@ fn compare_passes_equal_images_and_fails_different_ones() {
     let o = vkshade(&["compare", "phong.png", "gouraud.png", "--diff", "heat.png"], &dir);
     assert_eq!(o.status.code(), Some(1));
     assert!(stderr(&o).contains("images differ beyond the phong gate"), "{}", stderr(&o));
+    // Only the gate's name is lower-cased, not the bounds (`|Δ|`, `LSB`).
+    assert!(stderr(&o).contains(" LSB (allowed ") && !stderr(&o).contains("lsb"), "{}", stderr(&o));
     assert!(String::from_utf8_lossy(&o.stdout).contains("max "), "metrics are printed");
     assert_eq!(image::open(dir.join("heat.png")).unwrap().to_rgba8().dimensions(), (40, 30));
     render_ok(&["sphere", "--size", "20x30"], &dir, "small.png");

@@ -20,8 +20,9 @@ fn main() {
         }
     };
     app::signals::install();
+    let flags = app::errors::Flags::of(&cli.command);
     if let Err(e) = app::run(cli) {
-        eprintln!("error: {}", vkshade::terminal::line(&app::errors::line(&e)));
+        eprintln!("error: {}", vkshade::terminal::line(&app::errors::line(&e, flags)));
         std::process::exit(1);
     }
 }

@@ -8,6 +8,7 @@
 
 use std::path::PathBuf;
 
+use super::Command;
 use vkshade::check::compare::GateFailures;
 use vkshade::error::{Error, InputError};
 
@@ -140,24 +141,63 @@ pub enum BenchError {
     NoResidentSet,
 }
 
-/// The user's one line for `e` (without `error: `): the library's words, and the flag that
-/// changes what it refused where the library's text names only the setting.
-pub fn line(e: &AppError) -> String {
+/// The flags of the command being run that change what the device is asked for, so that
+/// [`line`] names only flags the user can pass to it.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Flags {
+    /// `--size`.
+    pub size: bool,
+    /// `--samples`.
+    pub samples: bool,
+    /// `--cpu`.
+    pub cpu: bool,
+    /// `--device`.
+    pub device: bool,
+}
+
+impl Flags {
+    /// The flags of `command`.
+    pub fn of(command: &Command) -> Flags {
+        let all = Flags { size: true, samples: true, cpu: true, device: true };
+        match command {
+            Command::Render(_) => all,
+            Command::Explain(_) => Flags { samples: false, ..all },
+            Command::Check(_) | Command::Bench(_) => Flags { size: true, device: true, ..Flags::default() },
+            Command::Devices(_) => Flags { device: true, ..Flags::default() },
+            Command::Compare(_) | Command::DemoScene => Flags::default(),
+        }
+    }
+}
+
+/// The user's one line for `e` (without `error: `): the library's words, and the flags of
+/// the command that change what it refused, where the library's text names only the setting.
+pub fn line(e: &AppError, flags: Flags) -> String {
     match e {
-        AppError::Library(e) => library_line(e),
+        AppError::Library(e) => library_line(e, flags),
         e => e.to_string(),
     }
 }
 
-fn library_line(e: &Error) -> String {
+fn library_line(e: &Error, flags: Flags) -> String {
     match e {
-        Error::OutOfDeviceMemory { .. } => format!(
-            "{e}: a smaller --size or --samples 1 needs less; --cpu renders with the CPU \
-             reference, in host memory"
-        ),
-        Error::ImageTooLarge { .. } => format!("{e}: a smaller --size fits"),
-        Error::SampleCountUnsupported { .. } => format!("{e}: --samples 1 renders on every device"),
-        Error::DeviceNotFound { .. } => format!("{e} (--device, or VKSHADE_DEVICE)"),
+        Error::OutOfDeviceMemory { .. } => {
+            let smaller = [(flags.size, "a smaller --size"), (flags.samples, "--samples 1")];
+            let smaller: Vec<&str> = smaller.iter().filter(|(given, _)| *given).map(|(_, f)| *f).collect();
+            let mut hints = Vec::new();
+            if !smaller.is_empty() {
+                hints.push(format!("{} needs less", smaller.join(" or ")));
+            }
+            if flags.cpu {
+                hints.push("--cpu renders with the CPU reference, in host memory".to_string());
+            }
+            if hints.is_empty() { e.to_string() } else { format!("{e}: {}", hints.join("; ")) }
+        }
+        Error::ImageTooLarge { .. } if flags.size => format!("{e}: a smaller --size fits"),
+        Error::SampleCountUnsupported { .. } if flags.samples => {
+            format!("{e}: --samples 1 renders on every device")
+        }
+        Error::DeviceNotFound { .. } if flags.device => format!("{e} (--device, or VKSHADE_DEVICE)"),
+        Error::DeviceNotFound { .. } => format!("{e} (VKSHADE_DEVICE)"),
         Error::Sweep(e) => InputError::new(e.to_string()).key("--sweep").to_string(),
         e => e.to_string(),
     }
@@ -167,20 +207,37 @@ fn library_line(e: &Error) -> String {
 mod tests {
     use super::*;
 
+    const RENDER: Flags = Flags { size: true, samples: true, cpu: true, device: true };
+
+    fn oom() -> Error {
+        Error::OutOfDeviceMemory { what: "a target".into(), bytes: 3 << 20, device: "gpu".into() }
+    }
+
     #[test]
     fn the_binary_names_the_flag_the_library_does_not() {
-        let oom = Error::OutOfDeviceMemory { what: "a target".into(), bytes: 3 << 20, device: "gpu".into() };
-        assert!(!oom.to_string().contains("--"), "{oom}");
-        let text = line(&oom.into());
-        assert!(
-            text.starts_with("out of device memory allocating a target (3 MiB) on gpu: a smaller --size")
+        assert!(!oom().to_string().contains("--"), "{}", oom());
+        assert_eq!(
+            line(&oom().into(), RENDER),
+            "out of device memory allocating a target (3 MiB) on gpu: a smaller --size or --samples 1 \
+             needs less; --cpu renders with the CPU reference, in host memory"
         );
-        assert!(text.contains("--samples 1") && text.contains("--cpu"), "{text}");
         let samples =
             Error::SampleCountUnsupported { samples: 8, device: "gpu".into(), supported: vec![1, 4] };
         assert_eq!(
-            line(&samples.into()),
+            line(&samples.into(), RENDER),
             "gpu cannot render 8 samples per pixel (it renders 1, 4): --samples 1 renders on every device"
         );
+    }
+
+    #[test]
+    fn only_the_flags_the_command_has_are_named() {
+        let check = Flags { size: true, device: true, ..Flags::default() };
+        assert_eq!(
+            line(&oom().into(), check),
+            "out of device memory allocating a target (3 MiB) on gpu: a smaller --size needs less"
+        );
+        let missing = || Error::DeviceNotFound { selector: "x".into(), available: "0 = gpu".into() };
+        assert!(line(&missing().into(), check).ends_with("(--device, or VKSHADE_DEVICE)"));
+        assert!(line(&missing().into(), Flags::default()).ends_with("; available: 0 = gpu (VKSHADE_DEVICE)"));
     }
 }

@@ -128,7 +128,7 @@ pub enum Error {
         limit >> 20
     )]
     LightProductsTooLarge {
-        /// Material rows (materials, or materials × objects with vertex colours).
+        /// Material rows: each material, and again each where vertex colours replace `k_d`.
         rows: usize,
         /// Lights per row.
         lights: usize,
@@ -219,7 +219,7 @@ pub fn vk_err(call: &'static str) -> impl Fn(vk::Result) -> Error {
     move |result| Error::Vulkan { call, result }
 }
 
-/// A name that is none of the known ones (a pass, a view): `unknown pass `x` (known: a, b)`.
+/// A name that is none of the known ones (a pass): ``unknown pass `x` (known: a, b)``.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct UnknownName {
     /// What kind of name (`pass`, `view`).

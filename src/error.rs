@@ -219,7 +219,8 @@ pub fn vk_err(call: &'static str) -> impl Fn(vk::Result) -> Error {
     move |result| Error::Vulkan { call, result }
 }
 
-/// A name that is none of the known ones (a pass): ``unknown pass `x` (known: a, b)``.
+/// A name that is none of the known ones (a pass, a view, an up axis):
+/// ``unknown pass `x` (known: a, b)``.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct UnknownName {
     /// What kind of name (`pass`, `view`).

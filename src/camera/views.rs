@@ -40,6 +40,7 @@ use glam::Vec3;
 use serde::{Deserialize, Deserializer, de};
 
 use super::Projection;
+use crate::error::UnknownName;
 
 /// The field of view the default framing assumes, degrees.
 pub const FRAMING_FOV_Y: f32 = 30.0;
@@ -111,6 +112,16 @@ impl UpAxis {
         };
         Frame { right, up, front }
     }
+
+    /// The axis named `s` (`+y`).
+    pub fn named(s: &str) -> Result<UpAxis, UnknownName> {
+        UpAxis::ALL.into_iter().find(|a| a.name() == s).ok_or_else(|| UnknownName {
+            what: "up axis",
+            name: s.to_string(),
+            known_as: "axes",
+            known: UpAxis::ALL.iter().map(|a| a.name()).collect(),
+        })
+    }
 }
 
 impl Frame {
@@ -126,14 +137,13 @@ impl fmt::Display for UpAxis {
     }
 }
 
+/// [`UpAxis::named`], its error in words: the binary's argument parser and the scene reader
+/// still carry messages as text.
 impl FromStr for UpAxis {
     type Err = String;
 
     fn from_str(s: &str) -> Result<Self, String> {
-        UpAxis::ALL.into_iter().find(|a| a.name() == s).ok_or_else(|| {
-            let known: Vec<&str> = UpAxis::ALL.iter().map(|a| a.name()).collect();
-            format!("unknown up axis `{s}` (axes: {})", known.join(", "))
-        })
+        UpAxis::named(s).map_err(|e| e.to_string())
     }
 }
 
@@ -201,6 +211,16 @@ impl View {
             _ => self.orbit().pose(frame),
         }
     }
+
+    /// The view named `s` (`front`).
+    pub fn named(s: &str) -> Result<View, UnknownName> {
+        View::ALL.into_iter().find(|v| v.name() == s).ok_or_else(|| UnknownName {
+            what: "view",
+            name: s.to_string(),
+            known_as: "views",
+            known: View::ALL.iter().map(|v| v.name()).collect(),
+        })
+    }
 }
 
 impl fmt::Display for View {
@@ -209,14 +229,12 @@ impl fmt::Display for View {
     }
 }
 
+/// [`View::named`], its error in words: the job reader still carries messages as text.
 impl FromStr for View {
     type Err = String;
 
     fn from_str(s: &str) -> Result<Self, String> {
-        View::ALL.into_iter().find(|v| v.name() == s).ok_or_else(|| {
-            let known: Vec<&str> = View::ALL.iter().map(|v| v.name()).collect();
-            format!("unknown view `{s}` (views: {})", known.join(", "))
-        })
+        View::named(s).map_err(|e| e.to_string())
     }
 }
 

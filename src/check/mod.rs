@@ -7,7 +7,7 @@ pub(crate) mod compare;
 pub(crate) mod conformance;
 
 pub use compare::{
-    DEPTH_TOLERANCE, ExactDiff, FACETED, GOURAUD, Gate, Masks, Metrics, PHONG, PassDiff, compare, exact_diff,
-    gate, heat_map, max_depth_difference, pass_diffs,
+    DEPTH_TOLERANCE, ExactDiff, FACETED, GOURAUD, Gate, GateFailures, Masks, Metrics, PHONG, PassDiff,
+    compare, exact_diff, gate, heat_map, max_depth_difference, pass_diffs,
 };
 pub use conformance::{Check, Selection, Tier, check, select};

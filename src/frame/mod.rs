@@ -5,7 +5,7 @@ pub(crate) mod attachments;
 pub(crate) mod passes;
 pub(crate) mod pixels;
 
-pub use passes::{Pass, PassData, PassImage, PassType, Passes, Viewpoint};
+pub use passes::{Pass, PassData, PassImage, PassType, Passes, PassesError, Viewpoint};
 pub use pixels::{PixelFormat, PixelView, Pixels};
 
 /// How to render, beyond what the scene says.

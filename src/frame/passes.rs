@@ -24,6 +24,7 @@
 //! centre, so that sample's values are those of the triangle that covers it, evaluated at the
 //! centre.
 
+use crate::error::UnknownName;
 use std::fmt;
 
 use crate::frame::attachments::{DEPTH_CLEAR, PassGroups, id_word, term_word};
@@ -179,14 +180,33 @@ impl fmt::Display for Pass {
 }
 
 impl std::str::FromStr for Pass {
-    type Err = String;
+    type Err = UnknownName;
 
-    fn from_str(s: &str) -> Result<Pass, String> {
-        Pass::ALL.into_iter().find(|p| p.name() == s).ok_or_else(|| {
-            let known: Vec<&str> = Pass::ALL.iter().map(|p| p.name()).collect();
-            format!("unknown pass `{s}` (known: {})", known.join(", "))
+    fn from_str(s: &str) -> Result<Pass, UnknownName> {
+        Pass::ALL.into_iter().find(|p| p.name() == s).ok_or_else(|| UnknownName {
+            what: "pass",
+            name: s.to_string(),
+            known_as: "known",
+            known: Pass::ALL.iter().map(|p| p.name()).collect(),
         })
     }
+}
+
+/// A list of passes that names no set.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum PassesError {
+    /// A name that is no pass.
+    #[error("{0}")]
+    Unknown(#[from] UnknownName),
+    /// A pass named twice.
+    #[error("pass `{name}` is listed twice")]
+    Twice {
+        /// The pass's name.
+        name: String,
+    },
+    /// No name at all.
+    #[error("no pass named")]
+    Empty,
 }
 
 /// A set of passes.
@@ -251,12 +271,18 @@ impl Passes {
 
     /// Parses a comma-separated list (`color,depth,normal`; `all`: every pass); an empty list
     /// is an error.
-    pub fn parse_list(list: &str) -> Result<Passes, String> {
-        Self::from_names(list.split(',').map(str::trim))
+    pub fn parse_list(list: &str) -> Result<Passes, PassesError> {
+        Self::named(list.split(',').map(str::trim))
+    }
+
+    /// [`Passes::named`], its error in words: for the scene file's reader, which still carries
+    /// messages as text.
+    pub fn from_names<'a>(names: impl IntoIterator<Item = &'a str>) -> Result<Passes, String> {
+        Self::named(names).map_err(|e| e.to_string())
     }
 
     /// The set of the passes named; unknown and repeated names are errors.
-    pub fn from_names<'a>(names: impl IntoIterator<Item = &'a str>) -> Result<Passes, String> {
+    pub fn named<'a>(names: impl IntoIterator<Item = &'a str>) -> Result<Passes, PassesError> {
         let mut set = Passes::NONE;
         for name in names {
             if name == "all" {
@@ -265,12 +291,12 @@ impl Passes {
             }
             let pass: Pass = name.parse()?;
             if set.contains(pass) {
-                return Err(format!("pass `{name}` is listed twice"));
+                return Err(PassesError::Twice { name: name.to_string() });
             }
             set = set.with(pass);
         }
         if set.is_empty() {
-            return Err("no pass named".to_string());
+            return Err(PassesError::Empty);
         }
         Ok(set)
     }
@@ -429,7 +455,6 @@ impl Attachments<'_> {
     /// The image of `pass` (not colour), or `None` if its attachment was not rendered.
     pub fn pass(&self, pass: Pass) -> Option<PassImage> {
         let n = self.width as usize * self.height as usize;
-        let term = |pass: Pass| Pass::TERMS.iter().position(|&t| t == pass);
         let rendered = match pass {
             Pass::Color => false,
             Pass::Emissive | Pass::Ambient | Pass::Diffuse | Pass::Specular => self.terms.is_some(),
@@ -438,17 +463,8 @@ impl Attachments<'_> {
         if !rendered {
             return None;
         }
-        // Where no triangle is — an ID word that says so (`id_word`: cleared with the colour's
-        // clear value with 1 sample, zeros with 4), else the depth buffer's clear value (terms
-        // alone, 1 sample) — a value is the background's: the device clears no pass attachment
-        // but these and the 4-sample terms.
-        let ids = || self.geometry.map(|[g, _]| g.iter().skip(3).step_by(4).map(|&w| id_word::decode(w)));
-        let covered = self.coverage.get_or_init(|| match (ids(), self.samples, self.depth) {
-            (Some(ids), _, _) => ids.map(|id| id.is_some()).collect(),
-            (None, 1, Some(depth)) => depth.iter().map(|&z| z < DEPTH_CLEAR).collect(),
-            (None, 1, None) => panic!("single-sample terms need the depth buffer for their coverage"),
-            (None, _, _) => vec![true; n], // 4-sample terms alone: cleared and resolved
-        });
+        let ids = || self.ids();
+        let covered = self.covered();
         let covered = |i: usize| covered[i];
         // The xyz of the covered pixels' float bits, 0 elsewhere; `+ 0.0` turns −0 into +0.
         let xyz = |words: &[u32]| -> Vec<f32> {
@@ -489,17 +505,7 @@ impl Attachments<'_> {
                 PassData::F32(ids()?.map(fraction).collect())
             }
             Pass::Emissive | Pass::Ambient | Pass::Diffuse | Pass::Specular => {
-                // `+ 0.0` makes −0 +0: a sum's sign of zero depends on an order of operations
-                // that the shader compiler may change, and a contribution of −0 means nothing.
-                let (k, terms) = (term(pass)?, self.terms?);
-                let words = [0, 1, 2].map(|c| term_word(k, c));
-                let mut out = vec![0.0; 3 * n];
-                for (i, o) in out.chunks_exact_mut(3).enumerate().filter(|&(i, _)| covered(i)) {
-                    for (o, &(a, c)) in o.iter_mut().zip(&words) {
-                        *o = terms[a][4 * i + c] + 0.0;
-                    }
-                }
-                PassData::F32(out)
+                PassData::F32(self.term(pass)?)
             }
         };
         debug_assert!(match &data {
@@ -507,6 +513,44 @@ impl Attachments<'_> {
             PassData::U32(v) => v.len() == n,
         });
         Some(PassImage::new(pass, self.width, self.height, data))
+    }
+
+    /// The object and sample-coverage IDs of each pixel (`id_word`), if the geometry was
+    /// rendered.
+    fn ids(&self) -> Option<impl Iterator<Item = Option<(u32, u32)>> + '_> {
+        self.geometry.map(|[g, _]| g.iter().skip(3).step_by(4).map(|&w| id_word::decode(w)))
+    }
+
+    /// Whether a triangle covers each pixel, found once. Where no triangle is — an ID word
+    /// that says so (`id_word`: cleared with the colour's clear value with 1 sample, zeros with
+    /// 4), else the depth buffer's clear value (terms alone, 1 sample) — a value is the
+    /// background's: the device clears no pass attachment but these and the 4-sample terms.
+    fn covered(&self) -> &[bool] {
+        let n = self.width as usize * self.height as usize;
+        self.coverage.get_or_init(|| match (self.ids(), self.samples, self.depth) {
+            (Some(ids), _, _) => ids.map(|id| id.is_some()).collect(),
+            (None, 1, Some(depth)) => depth.iter().map(|&z| z < DEPTH_CLEAR).collect(),
+            (None, 1, None) => panic!("single-sample terms need the depth buffer for their coverage"),
+            (None, _, _) => vec![true; n], // 4-sample terms alone: cleared and resolved
+        })
+    }
+
+    /// The RGB of term pass `pass` at the covered pixels, 0 elsewhere, if the terms were
+    /// rendered.
+    fn term(&self, pass: Pass) -> Option<Vec<f32>> {
+        let n = self.width as usize * self.height as usize;
+        let k = Pass::TERMS.iter().position(|&t| t == pass)?;
+        let (terms, covered) = (self.terms?, self.covered());
+        let words = [0, 1, 2].map(|c| term_word(k, c));
+        // `+ 0.0` makes −0 +0: a sum's sign of zero depends on an order of operations that the
+        // shader compiler may change, and a contribution of −0 means nothing.
+        let mut out = vec![0.0; 3 * n];
+        for (i, o) in out.chunks_exact_mut(3).enumerate().filter(|&(i, _)| covered[i]) {
+            for (o, &(a, c)) in o.iter_mut().zip(&words) {
+                *o = terms[a][4 * i + c] + 0.0;
+            }
+        }
+        Some(out)
     }
 
     /// The images of every pass of `passes` but colour.
@@ -528,8 +572,10 @@ mod tests {
         assert_eq!(set.iter().collect::<Vec<_>>(), [Pass::Color, Pass::Depth, Pass::ObjectId]);
         assert_eq!(set.names(), "color,depth,object_id");
         assert!(set.needs_geometry() && !set.needs_terms());
-        assert!(Passes::parse_list("color,colour").unwrap_err().contains("unknown pass `colour`"));
-        assert!(Passes::parse_list("depth,depth").unwrap_err().contains("twice"));
+        assert!(
+            Passes::parse_list("color,colour").unwrap_err().to_string().contains("unknown pass `colour`")
+        );
+        assert_eq!(Passes::parse_list("depth,depth"), Err(PassesError::Twice { name: "depth".into() }));
         assert!(Passes::parse_list("").is_err());
         assert_eq!(Passes::parse_list("all"), Ok(Passes::all()));
         assert_eq!(Passes::all().len(), 12);

@@ -99,6 +99,21 @@ pub struct Camera {
 
 impl Camera {
     /// A camera at `eye` looking at `target`, `up` towards the top of the image.
+    ///
+    /// ```
+    /// use glam::{Vec3, Vec4};
+    /// use vkshade::camera::{Camera, Projection};
+    ///
+    /// let projection = Projection::Perspective { fov_y_degrees: 45.0 };
+    /// let camera = Camera::look_at(projection, Vec3::new(0.0, 0.0, 4.0), Vec3::ZERO, Vec3::Y, 0.1, 100.0);
+    /// // The target lands in the middle of the image, in Vulkan's clip space (z in 0..1).
+    /// let clip = camera.view_proj(640, 480) * Vec4::new(0.0, 0.0, 0.0, 1.0);
+    /// let ndc = clip.truncate() / clip.w;
+    /// assert!(ndc.x.abs() < 1e-6 && ndc.y.abs() < 1e-6 && (0.0..1.0).contains(&ndc.z));
+    /// // And as OpenCV would have it: K from the field of view, [R|t] world to camera.
+    /// let k = camera.intrinsics(640, 480).unwrap();
+    /// assert!((k.cx - 320.0).abs() <= 0.5 && (k.cy - 240.0).abs() <= 0.5);
+    /// ```
     pub fn look_at(projection: Projection, eye: Vec3, target: Vec3, up: Vec3, near: f32, far: f32) -> Camera {
         Camera { projection, pose: Pose::LookAt { eye, target, up }, near, far }
     }

@@ -151,6 +151,22 @@ impl std::fmt::Display for Check {
 /// Renders `scene` on `renderer` and with the reference (as `selection.profile`), and judges
 /// the difference at `selection.tier`. Depth is compared too for single-sample scenes, and
 /// every pass of `options.passes`.
+///
+/// ```no_run
+/// use vkshade::frame::RenderOptions;
+/// use vkshade::renderer::{Renderer, RendererDesc};
+/// use vkshade::scene::Scene;
+///
+/// # fn main() -> vkshade::Result<()> {
+/// let mut renderer = Renderer::new(&RendererDesc::default())?;
+/// let selection = vkshade::check::select(renderer.adapter()); // exact on a known lavapipe
+/// let scene = Scene::demo();
+/// let check = vkshade::check::check(&mut renderer, &scene, &RenderOptions::default(), &selection)?;
+/// println!("{:?} tier: max {} LSB", selection.tier, check.metrics.max_lsb);
+/// assert!(check.passed(), "{:?}", check.failures);
+/// # Ok(())
+/// # }
+/// ```
 pub fn check(
     renderer: &mut Renderer,
     scene: &Scene,

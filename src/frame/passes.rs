@@ -265,12 +265,21 @@ impl Passes {
     }
 
     /// The groups of attachments these passes need.
-    pub fn groups(self) -> PassGroups {
+    pub(crate) fn groups(self) -> PassGroups {
         PassGroups { geometry: self.needs_geometry(), terms: self.needs_terms() }
     }
 
     /// Parses a comma-separated list (`color,depth,normal`; `all`: every pass); an empty list
     /// is an error.
+    ///
+    /// ```
+    /// use vkshade::frame::{Pass, Passes};
+    ///
+    /// let passes = Passes::parse_list("color, depth, object_id").unwrap();
+    /// assert!(passes.contains(Pass::Depth) && !passes.contains(Pass::Normal));
+    /// assert_eq!(passes, [Pass::Color, Pass::Depth, Pass::ObjectId].into_iter().collect());
+    /// assert!(Passes::parse_list("colour").is_err()); // the error lists the names there are
+    /// ```
     pub fn parse_list(list: &str) -> Result<Passes, PassesError> {
         Self::named(list.split(',').map(str::trim))
     }

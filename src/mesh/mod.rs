@@ -243,6 +243,19 @@ fn format_of(path: &Path) -> Option<&'static str> {
 
 /// Loads the mesh file at `path`, its format chosen by the extension: `.ply`, `.stl`, and
 /// anything else as OBJ.
+///
+/// ```
+/// use vkshade::mesh::{self, LoadOptions};
+///
+/// # fn main() -> Result<(), vkshade::InputError> {
+/// let loaded = mesh::load("tests/data/meshes/suzanne.obj".as_ref(), &LoadOptions::crease(30.0))?;
+/// let mesh = &loaded.mesh;
+/// assert_eq!(mesh.indices.len() % 3, 0);
+/// assert_eq!(mesh.positions.len(), mesh.normals.len());
+/// println!("{}: {} triangles, normals {:?}", mesh.name, mesh.indices.len() / 3, mesh.normal_source);
+/// # Ok(())
+/// # }
+/// ```
 pub fn load(path: &Path, options: &LoadOptions) -> Result<Loaded, InputError> {
     let loaded = match format_of(path) {
         Some("ply") => ply::load_ply(path, options),

@@ -176,6 +176,19 @@ pub fn dimensions(path: &Path) -> Option<(u32, u32)> {
 }
 
 /// Encodes `pixels` for `path` (PNG for 8-bit pixels, EXR for float) and writes it ([`fn@write`]).
+///
+/// ```
+/// use vkshade::frame::Pixels;
+///
+/// # fn main() -> vkshade::Result<()> {
+/// let gray = image::RgbaImage::from_pixel(64, 48, image::Rgba([128, 128, 128, 255]));
+/// let path = std::env::temp_dir().join("vkshade-doc-save.png");
+/// vkshade::output::save(&Pixels::Rgba8(gray), &path)?; // replaced atomically
+/// assert_eq!(vkshade::output::dimensions(&path), Some((64, 48)));
+/// # std::fs::remove_file(&path).ok();
+/// # Ok(())
+/// # }
+/// ```
 pub fn save(pixels: &Pixels, path: &Path) -> Result<()> {
     save_view(pixels.view(), path)
 }

@@ -76,6 +76,9 @@ pub enum Error {
          `apt-get install vulkan-validationlayers`"
     )]
     NoValidationLayer,
+    /// A job failed as a whole (its frames, a cancel, a resume without a manifest).
+    #[error("{0}")]
+    Job(#[from] crate::job::JobError),
     /// The device cannot do what the scene asks (a sample count, a buffer's size).
     #[error("{0}")]
     Unsupported(String),

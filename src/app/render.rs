@@ -7,7 +7,7 @@ use std::time::Instant;
 use vkshade::camera::{CameraSpec, Intrinsics, ProjectionKind, Up, UpAxis, View};
 use vkshade::error::{Error, InputError, Result};
 use vkshade::frame::passes::Passes;
-use vkshade::job::{self, Event, Job, JobSource, RunOptions, Shard, ViewsSpec};
+use vkshade::job::{self, CallerNames, Event, Job, JobError, JobSource, Note, RunOptions, Shard, ViewsSpec};
 use vkshade::renderer::Renderer;
 use vkshade::shading::Interpolation;
 
@@ -240,7 +240,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
             Ok(renderer)
         })
     });
-    let loaded = source.and_then(|source| job::load(&source));
+    let loaded = source.and_then(|source| job::load(&source).map_err(|e| camera_flag(e, &source)));
     // Joined before anything returns: a process must not exit with a thread inside the driver.
     let renderer = renderer.map(|r| r.join().expect("making a renderer does not panic"));
     let mut job = loaded?;
@@ -281,7 +281,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     if !batch {
         renderer
             .check_image(&job.scene.image, job.pixel_format())
-            .map_err(|e| size_context(job.size_context(e), args))?;
+            .map_err(|e| flag_context(job.size_context(e), args))?;
     }
     let options = run_options(args)?;
     let mut progress = Progress::new(args.run.quiet || !batch);
@@ -291,10 +291,11 @@ pub fn run(args: &RenderArgs) -> Result<()> {
             eprintln!("error: frame {frame}: {}", vkshade::terminal::line(&error.to_string()));
         }
         if let Event::Note(note) = &event {
-            eprintln!("note: {}", vkshade::terminal::line(note));
+            eprintln!("note: {}", vkshade::terminal::line(&note_text(note)));
         }
         progress.event(&event);
-    })?;
+    })
+    .map_err(|e| flag_context(e, args))?;
     progress.finish();
     fail_on_validation(&renderer)?;
     let device = renderer.adapter().name.clone();
@@ -302,7 +303,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     let cancelled = summary.cancelled;
     if let (false, Some((_, why))) = (batch, summary.failed.first()) {
         // One image: its error is the command's, without "frame 0".
-        return Err(Error::Unsupported(why.clone()));
+        return Err(JobError::ImageFailed { why: why.clone() }.into());
     }
     let summary = summary.into_result();
     if cancelled && !failed {
@@ -320,7 +321,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         );
     } else if let Some(path) = job.path_for(&job.frame(0)) {
         // The frame's own scene: a views file's one view may have a size of its own.
-        let scene = job.scene_for(&job.frame(0), &mut Default::default()).map_err(InputError::new)?;
+        let scene = job.scene_for(&job.frame(0), &mut Default::default())?;
         eprintln!("{}", vkshade::terminal::line(&wrote_line(&path, &scene, &device, seconds)));
     }
     Ok(())
@@ -427,7 +428,7 @@ fn source(args: &RenderArgs) -> Result<JobSource> {
     let sweeps = args
         .sweeps
         .iter()
-        .map(|s| job::parse_sweep_arg(s).map_err(|m| InputError::new(m).key("--sweep").into()))
+        .map(|s| job::parse_sweep_arg(s).map_err(|m| InputError::new(m.to_string()).key("--sweep").into()))
         .collect::<Result<Vec<_>>>()?;
     Ok(JobSource {
         input: args.input.clone(),
@@ -444,6 +445,7 @@ fn source(args: &RenderArgs) -> Result<JobSource> {
         id_preview: args.id_preview,
         default_path: Some("vkshade.png".into()),
         output_anywhere: args.output_anywhere,
+        names: FLAG_NAMES,
     })
 }
 
@@ -451,15 +453,17 @@ fn source(args: &RenderArgs) -> Result<JobSource> {
 fn run_options(args: &RenderArgs) -> Result<RunOptions> {
     let shard = match args.run.shard {
         Some(s) => s,
-        None => match Shard::from_env(|k| std::env::var(k).ok()).map_err(InputError::new)? {
-            Some((shard, from)) => {
-                if !args.run.quiet {
-                    eprintln!("vkshade: shard {shard} from the {from}");
+        None => {
+            match Shard::from_env(|k| std::env::var(k).ok()).map_err(|e| InputError::new(e.to_string()))? {
+                Some((shard, from)) => {
+                    if !args.run.quiet {
+                        eprintln!("vkshade: shard {shard} from the {from}");
+                    }
+                    shard
                 }
-                shard
+                None => Shard::ALL,
             }
-            None => Shard::ALL,
-        },
+        }
     };
     // The first SIGINT or SIGTERM stops the job between frames; a second ends it at once.
     let cancel = super::signals::cancel();
@@ -503,7 +507,7 @@ fn render_cpu(job: &Job, start: Instant) -> Result<()> {
     job.check()?;
     job::run::make_output_dirs(job, &[0])?;
     let frame = job.frame(0);
-    let scene = job.scene_for(&frame, &mut Default::default()).map_err(InputError::new)?;
+    let scene = job.scene_for(&frame, &mut Default::default())?;
     check_host_memory(&scene, job.render_options().passes.len())?;
     let rendered = vkshade::reference::render(&scene, &job.render_options());
     let path = job.path_for(&frame).expect("render always has an output path");
@@ -556,10 +560,58 @@ fn available_memory() -> Option<u64> {
     Some(kib * 1024)
 }
 
-/// Names where an unsupported size came from.
-fn size_context(e: Error, args: &RenderArgs) -> Error {
+/// How the job's messages name what the flags give over the scene file.
+const FLAG_NAMES: CallerNames = CallerNames {
+    views: "--orbit/--views/--views-file",
+    views_file: "--views-file",
+    sweep: "--sweep",
+    path: "--output",
+    manifest: "--manifest",
+    transforms: "--transforms",
+    sheet: "--sheet",
+    animation: "--animation",
+    write_anywhere: "give the path on the command line, or --output-anywhere",
+};
+
+/// A library error named by the flag that caused it: a size the device refuses by `--size`,
+/// a resume without a manifest by `--resume`.
+fn flag_context(e: Error, args: &RenderArgs) -> Error {
     match (&e, args.size) {
-        (Error::Unsupported(m), Some(_)) => InputError::new(m.clone()).key("--size").into(),
+        (Error::ImageTooLarge { .. } | Error::Unsupported(_), Some(_)) => {
+            InputError::new(e.to_string()).key("--size").into()
+        }
+        (Error::Job(JobError::ResumeWithoutManifest), _) => {
+            InputError::new("--resume needs a manifest: set [output] manifest or --manifest").into()
+        }
         _ => e,
+    }
+}
+
+/// An error in a camera key the flags gave (no file, a `camera.KEY` key) named by its flag.
+fn camera_flag(e: Error, source: &JobSource) -> Error {
+    match e {
+        Error::Input(mut e) if e.file.is_none() && source.camera.is_some() => {
+            if let Some(key) = e.key.as_deref().and_then(|k| k.strip_prefix("camera.")) {
+                let key = key.split('.').next().unwrap_or(key);
+                e.key = Some(match key {
+                    "height" => "--ortho-height".to_string(),
+                    "projection" => "--ortho".to_string(),
+                    key => format!("--{}", key.replace('_', "-")),
+                });
+            }
+            Error::Input(e)
+        }
+        e => e,
+    }
+}
+
+/// A run's note in the binary's words: how to resume names `--resume`.
+fn note_text(note: &Note) -> String {
+    match note {
+        Note::ShardedRunSkipsCollectors => "the contact sheet and the animation need every frame: a sharded run \
+                                            skips them (run the whole job with --resume afterwards to make them \
+                                            from the shards' files)"
+            .to_string(),
+        note => note.to_string(),
     }
 }

@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
+use super::error::{OutputPathError, RangeError, ViewsError};
 use super::transforms;
 use super::{Job, JobInput, OutputKey, Outputs, SceneOrigin, Sweep, Template, View};
 use crate::camera::{CameraSpec, Intrinsics};
@@ -55,6 +56,62 @@ pub struct JobSource {
     /// Let the scene file's `[output]` write outside its folder (`--output-anywhere`,
     /// [`Outputs::anywhere`]).
     pub output_anywhere: bool,
+    /// How messages name what this source gives over the scene file.
+    pub names: CallerNames,
+}
+
+/// How a caller names, in messages, what it gives over a scene file: the binary's flags
+/// (`--sweep`), or by default a library caller's plain words (`sweep`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct CallerNames {
+    /// [`JobSource::views`].
+    pub views: &'static str,
+    /// [`JobSource::views`]' file, as an input the job must not write over.
+    pub views_file: &'static str,
+    /// [`JobSource::sweeps`].
+    pub sweep: &'static str,
+    /// [`JobSource::path`].
+    pub path: &'static str,
+    /// [`JobSource::manifest`].
+    pub manifest: &'static str,
+    /// [`JobSource::transforms`].
+    pub transforms: &'static str,
+    /// [`JobSource::sheet`].
+    pub sheet: &'static str,
+    /// [`JobSource::animation`].
+    pub animation: &'static str,
+    /// What to do to write a scene file's output outside its folder, completing "to write
+    /// there, ...".
+    pub write_anywhere: &'static str,
+}
+
+impl Default for CallerNames {
+    fn default() -> Self {
+        CallerNames {
+            views: "views",
+            views_file: "the views file",
+            sweep: "sweep",
+            path: "output path",
+            manifest: "manifest",
+            transforms: "transforms",
+            sheet: "sheet",
+            animation: "animation",
+            write_anywhere: "give the path in the job source, or let it write anywhere",
+        }
+    }
+}
+
+impl CallerNames {
+    /// The name of output `key` when the caller gives it.
+    pub fn output(&self, key: OutputKey) -> &'static str {
+        match key {
+            OutputKey::Path => self.path,
+            OutputKey::Manifest => self.manifest,
+            OutputKey::Transforms => self.transforms,
+            OutputKey::Sheet => self.sheet,
+            OutputKey::Animation => self.animation,
+        }
+    }
 }
 
 /// `[views]`: exactly one of its keys.
@@ -146,10 +203,11 @@ struct Input {
 
 /// Loads the job `source` describes.
 pub fn load(source: &JobSource) -> Result<Job> {
+    let names = source.names;
     let input = read_input(source.input.as_deref(), source.size)?;
     let file = input.file.as_deref();
-    let fail = |path: &KeyPath, message: String| -> Error {
-        let mut e = InputError::new(message).key(path.to_string());
+    let fail = |path: &KeyPath, message: &dyn std::fmt::Display| -> Error {
+        let mut e = InputError::new(message.to_string()).key(path.to_string());
         if let Some(f) = file {
             e = e.in_file(f);
         }
@@ -170,7 +228,7 @@ pub fn load(source: &JobSource) -> Result<Job> {
         Error::from(err)
     })?;
     let options = ParseOptions { base: Some(&input.base), size: source.size, camera: source.camera.as_ref() };
-    let scene = parse::parse_with(&input.text, file, &options).map_err(|e| flag_context(e, source))?;
+    let scene = parse::parse_with(&input.text, file, &options)?;
     let file_camera = raw.camera.clone().unwrap_or_default();
     let camera = source.camera.as_ref().map_or(file_camera.clone(), |c| c.over(&file_camera));
     // A transforms.json's own image size gives way only to one the user chose.
@@ -178,9 +236,9 @@ pub fn load(source: &JobSource) -> Result<Job> {
     let sized = source.size.is_some() || (input.own_size && image_sized);
     let views = match (&source.views, &raw.views) {
         (Some(v), _) => views(&scene, &camera, v, Path::new(""), sized)
-            .map_err(|m| InputError::new(m).key("--orbit/--views/--views-file"))?,
+            .map_err(|m| InputError::new(m.to_string()).key(names.views))?,
         (None, Some(v)) => {
-            views(&scene, &camera, v, &input.base, sized).map_err(|m| fail(&KeyPath::root("views"), m))?
+            views(&scene, &camera, v, &input.base, sized).map_err(|m| fail(&KeyPath::root("views"), &m))?
         }
         (None, None) => {
             vec![View { name: "camera".into(), camera: scene.camera, size: None, file_path: None }]
@@ -193,44 +251,47 @@ pub fn load(source: &JobSource) -> Result<Job> {
             (Some(f), Some((line, _))) => format!("{}:{line}: sweep[{i}]", f.display()),
             _ => format!("sweep[{i}]"),
         };
-        let key = SceneKey::parse(&s.key, &scene).map_err(|m| fail(&at.key("key"), m))?;
+        let key = SceneKey::parse(&s.key, &scene).map_err(|m| fail(&at.key("key"), &m))?;
         let values = match (&s.values, &s.range) {
             (Some(v), None) => v.clone(),
-            (None, Some(r)) => range(r).map_err(|m| fail(&at.key("range"), m))?,
+            (None, Some(r)) => range(r).map_err(|m| fail(&at.key("range"), &m))?,
             _ => {
                 return Err(fail(
                     &at,
-                    "a sweep gives `values` or `range = { from, to, count }`, one of them".into(),
+                    &"a sweep gives `values` or `range = { from, to, count }`, one of them",
                 ));
             }
         };
         sweeps.push(Sweep { key, values, origin });
     }
     for (key, values) in &source.sweeps {
-        let key = SceneKey::parse(key, &scene).map_err(|m| InputError::new(m).key("--sweep"))?;
-        sweeps.push(Sweep { key, values: values.clone(), origin: "--sweep".into() });
+        let key =
+            SceneKey::parse(key, &scene).map_err(|m| InputError::new(m.to_string()).key(names.sweep))?;
+        sweeps.push(Sweep { key, values: values.clone(), origin: names.sweep.into() });
     }
     let out = raw.output.unwrap_or_default();
     let from_file = |p: &Option<PathBuf>| p.as_ref().map(|p| input.base.join(p));
     let from_flags = |p: &Option<PathBuf>| p.clone();
     let fps = out.fps.unwrap_or(DEFAULT_ANIMATION_FPS);
     if !(fps.is_finite() && fps > 0.0 && fps <= 1000.0) {
-        return Err(fail(&KeyPath::root("output").key("fps"), format!("must be in (0, 1000] (got {fps})")));
+        return Err(fail(&KeyPath::root("output").key("fps"), &format!("must be in (0, 1000] (got {fps})")));
     }
     let path = match (&source.path, &out.path) {
-        (Some(p), _) => Some(template_at(Path::new(""), p).map_err(|m| InputError::new(m).key("--output"))?),
+        (Some(p), _) => {
+            Some(template_at(Path::new(""), p).map_err(|m| InputError::new(m.to_string()).key(names.path))?)
+        }
         (None, Some(p)) => {
-            Some(template_at(&input.base, p).map_err(|m| fail(&KeyPath::root("output").key("path"), m))?)
+            Some(template_at(&input.base, p).map_err(|m| fail(&KeyPath::root("output").key("path"), &m))?)
         }
         (None, None) => match &source.default_path {
-            Some(p) => Some(template_at(Path::new(""), p).map_err(InputError::new)?),
+            Some(p) => Some(template_at(Path::new(""), p).map_err(|m| InputError::new(m.to_string()))?),
             None => None,
         },
     };
     let passes = match (&source.passes, &out.passes) {
         (Some(p), _) => *p,
         (None, Some(names)) => Passes::from_names(names.iter().map(String::as_str))
-            .map_err(|m| fail(&KeyPath::root("output").key("passes"), m))?,
+            .map_err(|m| fail(&KeyPath::root("output").key("passes"), &m))?,
         (None, None) => Passes::COLOR,
     };
     // The outputs the scene file names (those the command line does not give).
@@ -256,7 +317,7 @@ pub fn load(source: &JobSource) -> Result<Job> {
         file.map(|f| JobInput { path: f.to_path_buf(), what: "the scene file".into() }).into_iter().collect();
     match (&source.views, &raw.views) {
         (Some(ViewsSpec { file: Some(f), .. }), _) => {
-            inputs.push(JobInput { path: f.clone(), what: "--views-file".into() })
+            inputs.push(JobInput { path: f.clone(), what: names.views_file.into() })
         }
         (None, Some(ViewsSpec { file: Some(f), .. })) => {
             inputs.push(JobInput { path: input.base.join(f), what: "the views file ([views] file)".into() })
@@ -274,6 +335,7 @@ pub fn load(source: &JobSource) -> Result<Job> {
         sheet: from_flags(&source.sheet).or_else(|| from_file(&out.sheet)),
         animation: from_flags(&source.animation).or_else(|| from_file(&out.animation)),
         animation_delay_ms: (1000.0 / fps).round().clamp(1.0, 65535.0) as u16,
+        names: source.names,
     };
     // Views × each sweep's values, without overflow.
     let frames = sweeps.iter().try_fold(views.len(), |n, s| n.checked_mul(s.values.len()));
@@ -289,7 +351,7 @@ pub fn load(source: &JobSource) -> Result<Job> {
         .into());
     }
     let size_origin = if source.size.is_some() {
-        SizeOrigin::Flag
+        SizeOrigin::Caller
     } else if input.own_size {
         let image = raw.image.unwrap_or_default();
         let at = |given: Option<u32>, key: &str| {
@@ -311,11 +373,11 @@ pub fn load(source: &JobSource) -> Result<Job> {
 /// was written, as every other bad value of a scene is.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub enum SizeOrigin {
-    /// Nowhere: the default size of a mesh's scene, or a library caller's own.
+    /// Nowhere: the default size of a mesh's scene.
     #[default]
     Default,
-    /// The command line's `--size` ([`JobSource::size`]).
-    Flag,
+    /// The caller's ([`JobSource::size`]), which the caller names.
+    Caller,
     /// The scene's `[image]` table: its file (`None` for the demo) and the line and column of
     /// `width` and `height` where they are written.
     Scene {
@@ -330,13 +392,13 @@ pub enum SizeOrigin {
 
 impl Job {
     /// `e` named where the size came from when it is the device refusing the image's size
-    /// ([`Error::ImageTooLarge`]): `scene.toml:2:9: image.width: ...`, or `--size: ...`.
+    /// ([`Error::ImageTooLarge`]): `scene.toml:2:9: image.width: ...`. A size the caller gave
+    /// ([`SizeOrigin::Caller`]) is left for the caller to name.
     pub fn size_context(&self, e: Error) -> Error {
         let Error::ImageTooLarge { width, max, .. } = e else { return e };
         let error = InputError::new(e.to_string());
         match &self.size_origin {
-            SizeOrigin::Default => e,
-            SizeOrigin::Flag => error.key("--size").into(),
+            SizeOrigin::Default | SizeOrigin::Caller => e,
             SizeOrigin::Scene { file, width: width_at, height: height_at } => {
                 let (key, at) = if width > max { ("width", width_at) } else { ("height", height_at) };
                 let mut error = error.key(format!("image.{key}"));
@@ -406,24 +468,6 @@ fn read_input(input: Option<&str>, size: Option<(u32, u32)>) -> Result<Input> {
     }
 }
 
-/// An error about a command-line override (no file, a `camera.KEY` key) named by its flag.
-fn flag_context(e: Error, source: &JobSource) -> Error {
-    match e {
-        Error::Input(mut e) if e.file.is_none() && source.camera.is_some() => {
-            if let Some(key) = e.key.as_deref().and_then(|k| k.strip_prefix("camera.")) {
-                let key = key.split('.').next().unwrap_or(key);
-                e.key = Some(match key {
-                    "height" => "--ortho-height".to_string(),
-                    "projection" => "--ortho".to_string(),
-                    key => format!("--{}", key.replace('_', "-")),
-                });
-            }
-            Error::Input(e)
-        }
-        e => e,
-    }
-}
-
 /// The views of `spec`, each camera laid over `camera` (the scene's, with the flags').
 fn views(
     scene: &Scene,
@@ -431,22 +475,24 @@ fn views(
     spec: &ViewsSpec,
     base: &Path,
     sized: bool,
-) -> std::result::Result<Vec<View>, String> {
+) -> std::result::Result<Vec<View>, ViewsError> {
     let given = [spec.orbit.is_some(), spec.named.is_some(), spec.file.is_some(), spec.cameras.is_some()];
     if given.iter().filter(|&&g| g).count() != 1 {
-        return Err("give exactly one of orbit, named, file, cameras".into());
+        return Err(ViewsError::NotOneKind);
     }
     let (w, h) = (scene.image.width, scene.image.height);
     let bounds = scene.bounding_sphere();
     let resolve = |name: String, spec: CameraSpec, size: Option<(u32, u32)>| {
         let (vw, vh) = size.unwrap_or((w, h));
-        let camera =
-            spec.over(camera).resolve(bounds, vw, vh).map_err(|(key, m)| format!("{name}: {key}: {m}"))?;
-        Ok::<View, String>(View { name, camera, size, file_path: None })
+        let camera = spec
+            .over(camera)
+            .resolve(bounds, vw, vh)
+            .map_err(|(key, message)| ViewsError::Camera { view: name.clone(), key, message })?;
+        Ok::<View, ViewsError>(View { name, camera, size, file_path: None })
     };
     if let Some(orbit) = spec.orbit {
         if orbit.count == 0 || orbit.count > MAX_FRAMES {
-            return Err(format!("orbit.count must be in 1..={MAX_FRAMES} (got {})", orbit.count));
+            return Err(ViewsError::OrbitCount { count: orbit.count });
         }
         let start = orbit.start.unwrap_or(0.0);
         return (0..orbit.count)
@@ -464,19 +510,19 @@ fn views(
     }
     if let Some(names) = &spec.named {
         if names.is_empty() {
-            return Err("named is empty".into());
+            return Err(ViewsError::Empty { list: "named" });
         }
         return names
             .iter()
             .map(|n| {
-                let view = n.parse().map_err(|e: String| format!("named: {e}"))?;
+                let view = n.parse().map_err(|message: String| ViewsError::UnknownName { message })?;
                 resolve(n.clone(), CameraSpec { view: Some(view), ..CameraSpec::default() }, None)
             })
             .collect();
     }
     if let Some(cameras) = &spec.cameras {
         if cameras.is_empty() {
-            return Err("cameras is empty".into());
+            return Err(ViewsError::Empty { list: "cameras" });
         }
         return cameras
             .iter()
@@ -485,7 +531,8 @@ fn views(
             .collect();
     }
     let file = base.join(spec.file.as_ref().expect("one of the four"));
-    let read = transforms::read(&file, sized.then_some((w, h))).map_err(|e| e.to_string())?;
+    let read = transforms::read(&file, sized.then_some((w, h)))
+        .map_err(|e| ViewsError::File { message: e.to_string() })?;
     for warning in &read.warnings {
         crate::terminal::warn(warning);
     }
@@ -518,12 +565,12 @@ fn views(
 pub const MAX_FRAMES: usize = 1_000_000;
 
 /// The values of `range`: `count` evenly spaced from `from` to `to`, both included.
-fn range(r: &RawRange) -> std::result::Result<Vec<toml::Value>, String> {
+fn range(r: &RawRange) -> std::result::Result<Vec<toml::Value>, RangeError> {
     if r.count == 0 || r.count > MAX_FRAMES {
-        return Err(format!("count must be in 1..={MAX_FRAMES} (got {})", r.count));
+        return Err(RangeError::Count { count: r.count });
     }
     if !(r.from.is_finite() && r.to.is_finite()) {
-        return Err("from and to must be finite".into());
+        return Err(RangeError::NotFinite);
     }
     let step = if r.count > 1 { (r.to - r.from) / (r.count - 1) as f64 } else { 0.0 };
     Ok((0..r.count)
@@ -534,8 +581,9 @@ fn range(r: &RawRange) -> std::result::Result<Vec<toml::Value>, String> {
 }
 
 /// The template `text`, relative to `dir` (whose braces are escaped) unless it is absolute.
-fn template_at(dir: &Path, text: &str) -> std::result::Result<Template, String> {
-    let template = |t: &str| Template::parse(t).map_err(|e| format!("`{text}`: {e}"));
+fn template_at(dir: &Path, text: &str) -> std::result::Result<Template, OutputPathError> {
+    let template =
+        |t: &str| Template::parse(t).map_err(|source| OutputPathError { text: text.to_string(), source });
     if Path::new(text).is_absolute() || dir.as_os_str().is_empty() {
         return template(text);
     }

@@ -5,6 +5,7 @@
 //! flight, and files encoded on worker threads; sharded over processes, each renders the frames
 //! `k` with `k mod N` its index ([`Shard`]).
 
+mod error;
 pub mod load;
 pub mod manifest;
 pub mod run;
@@ -24,8 +25,9 @@ use crate::scene::Scene;
 use crate::scene::keys::{MeshCache, SceneKey};
 use crate::shading::Interpolation;
 
-pub use load::{JobSource, ViewsSpec, load};
-pub use run::{Event, RunOptions, Summary, run};
+pub use error::{JobError, OutputPathError, RangeError, SweepArgError, SweepError, ViewsError};
+pub use load::{CallerNames, JobSource, ViewsSpec, load};
+pub use run::{Event, Note, RunOptions, Summary, run};
 pub use shard::Shard;
 pub use template::{Template, TemplateValue};
 
@@ -109,8 +111,10 @@ pub struct Outputs {
     /// the rule that keeps them inside its folder ([`Job::check`]).
     pub origins: Vec<(OutputKey, SceneOrigin)>,
     /// Write the scene file's outputs wherever they say, outside its folder too (the
-    /// caller's choice: `--output-anywhere`).
+    /// caller's choice).
     pub anywhere: bool,
+    /// How the caller names the outputs it gives, for messages.
+    pub names: CallerNames,
 }
 
 /// One of a job's outputs, as [`Outputs`] holds them.
@@ -129,17 +133,6 @@ pub enum OutputKey {
 }
 
 impl OutputKey {
-    /// The command-line flag that names it.
-    pub fn flag(self) -> &'static str {
-        match self {
-            OutputKey::Path => "--output",
-            OutputKey::Manifest => "--manifest",
-            OutputKey::Transforms => "--transforms",
-            OutputKey::Sheet => "--sheet",
-            OutputKey::Animation => "--animation",
-        }
-    }
-
     /// Its key in a scene file's `[output]`.
     pub fn scene_key(self) -> &'static str {
         match self {
@@ -169,7 +162,8 @@ impl Outputs {
         self.origins.iter().find(|(k, _)| *k == key).map(|(_, o)| o)
     }
 
-    /// Who named `key`, for messages: `--sheet`, or `scene.toml:12: [output] sheet`.
+    /// Who named `key`, for messages: the caller's name for it (`--sheet` in the binary), or
+    /// `scene.toml:12: [output] sheet`.
     pub fn label(&self, key: OutputKey) -> String {
         match self.scene_origin(key) {
             Some(SceneOrigin { file, line: Some(line), .. }) => {
@@ -178,7 +172,7 @@ impl Outputs {
             Some(SceneOrigin { file, line: None, .. }) => {
                 format!("{}: [output] {}", file.display(), key.scene_key())
             }
-            None => key.flag().to_string(),
+            None => self.names.output(key).to_string(),
         }
     }
 }
@@ -234,7 +228,11 @@ impl Job {
     }
 
     /// The scene of `frame`: the view's camera and image size, then each sweep's value.
-    pub fn scene_for(&self, frame: &FrameSpec, meshes: &mut MeshCache) -> std::result::Result<Scene, String> {
+    pub fn scene_for(
+        &self,
+        frame: &FrameSpec,
+        meshes: &mut MeshCache,
+    ) -> std::result::Result<Scene, SweepError> {
         let mut scene = self.scene.clone();
         let view = &self.views[frame.view];
         if let Some((w, h)) = view.size {
@@ -243,7 +241,7 @@ impl Job {
         scene.set_camera(view.camera);
         for (sweep, &v) in self.sweeps.iter().zip(&frame.values) {
             let value = &sweep.values[v];
-            sweep.key.set(&mut scene, value, meshes).map_err(|e| sweep.describe(v, &e))?;
+            sweep.key.set(&mut scene, value, meshes).map_err(|e| sweep.error(v, e))?;
         }
         Ok(scene)
     }
@@ -382,10 +380,7 @@ impl Job {
             }
             for (v, value) in sweep.values.iter().enumerate() {
                 let mut scene = self.scene.clone();
-                sweep
-                    .key
-                    .set(&mut scene, value, meshes)
-                    .map_err(|e| InputError::new(sweep.describe(v, &e)))?;
+                sweep.key.set(&mut scene, value, meshes).map_err(|e| sweep.error(v, e))?;
             }
         }
         if let Some(template) = &self.outputs.path {
@@ -445,9 +440,10 @@ impl Job {
 }
 
 impl Sweep {
-    /// `message` about value `v`, with where the sweep came from.
-    fn describe(&self, v: usize, message: &str) -> String {
-        format!("{}: values[{v}] = {}: {}: {message}", self.origin, self.values[v], self.key)
+    /// Value `v` cannot be set, because of `source`.
+    fn error(&self, v: usize, source: crate::scene::error::KeyError) -> SweepError {
+        let (origin, key) = (self.origin.clone(), self.key.to_string());
+        SweepError { origin, index: v, value: self.values[v].clone(), key, source: Box::new(source) }
     }
 }
 
@@ -487,8 +483,9 @@ pub fn value_text(value: &toml::Value) -> String {
 /// `"x"`, `{ illuminant = "A" }`), and a bare word as a string (`phong`). Commas inside brackets
 /// and braces belong to the value. An item that is more TOML than one value (`5\nbogus = 1`)
 /// is an error, not its first value.
-pub fn parse_sweep_arg(text: &str) -> std::result::Result<(String, Vec<toml::Value>), String> {
-    let (key, list) = text.split_once('=').ok_or_else(|| format!("`{text}` is not KEY=VALUE,VALUE,..."))?;
+pub fn parse_sweep_arg(text: &str) -> std::result::Result<(String, Vec<toml::Value>), SweepArgError> {
+    let (key, list) =
+        text.split_once('=').ok_or_else(|| SweepArgError::NotKeyValues { text: text.to_string() })?;
     let (mut items, mut current, mut depth) = (Vec::new(), String::new(), 0i32);
     for c in list.chars() {
         match c {
@@ -505,20 +502,17 @@ pub fn parse_sweep_arg(text: &str) -> std::result::Result<(String, Vec<toml::Val
     }
     items.push(current);
     if depth != 0 {
-        return Err(format!("`{text}`: unbalanced brackets"));
+        return Err(SweepArgError::Unbalanced { text: text.to_string() });
     }
     let mut values = Vec::new();
     for item in items.iter().map(|i| i.trim()) {
         if item.is_empty() {
-            return Err(format!("`{text}`: an empty value"));
+            return Err(SweepArgError::EmptyValue { text: text.to_string() });
         }
         let parsed = match toml::from_str::<toml::Table>(&format!("v = {item}")) {
             // A value, then more TOML after a newline (`5\nbogus = 1`): not one value.
             Ok(table) if table.len() > 1 || !table.contains_key("v") => {
-                return Err(format!(
-                    "`{item}` is more than one value: a swept value is one TOML value (10, [1, 0, 0], \
-                     \"x\", {{ illuminant = \"A\" }}) or a bare word"
-                ));
+                return Err(SweepArgError::MoreThanOneValue { item: item.to_string() });
             }
             Ok(mut table) => table.remove("v"),
             Err(_) => None,

@@ -18,7 +18,7 @@ use std::time::Instant;
 
 use super::manifest::{self, Manifest, ManifestLine};
 use super::transforms::{self, TransformsView};
-use super::{FrameFile, FrameSpec, Job, Shard};
+use super::{FrameFile, FrameSpec, Job, JobError, Shard};
 use crate::camera::Projection;
 use crate::error::{Error, InputError, Result};
 use crate::frame::attachments::srgb_encode;
@@ -97,7 +97,27 @@ pub enum Event<'a> {
         error: &'a Error,
     },
     /// Something the user should know that is not a failure (a sheet not made, say).
-    Note(&'a str),
+    Note(&'a Note),
+}
+
+/// Something a run tells its caller that is not a failure.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum Note {
+    /// Frames a resumed run found recorded as done but renders again, and why, in a line.
+    #[error("{0}")]
+    Stale(String),
+    /// A sharded run makes no sheet or animation.
+    #[error(
+        "the contact sheet and the animation need every frame: a sharded run skips them \
+         (resume the whole job afterwards to make them from the shards' files)"
+    )]
+    ShardedRunSkipsCollectors,
+    /// Frames of different sizes make no animation.
+    #[error("the frames differ in size: no animation")]
+    SizesDiffer,
+    /// Frames failed or were not rendered, so the animation was dropped.
+    #[error("frames are missing: the animation was not written")]
+    AnimationIncomplete,
 }
 
 /// How a run went.
@@ -117,18 +137,11 @@ impl Summary {
     /// An error if any frame failed or the run was cancelled.
     pub fn into_result(self) -> Result<Summary> {
         if let Some((frame, why)) = self.failed.first() {
-            let more = if self.failed.len() > 1 {
-                format!(" (and {} more)", self.failed.len() - 1)
-            } else {
-                String::new()
-            };
-            return Err(Error::Unsupported(format!("frame {frame} failed: {why}{more}")));
+            let (frame, why, more) = (*frame, why.clone(), self.failed.len() - 1);
+            return Err(JobError::FramesFailed { frame, why, more }.into());
         }
         if self.cancelled {
-            return Err(Error::Unsupported(format!(
-                "cancelled after {} frame(s); --resume goes on",
-                self.written
-            )));
+            return Err(JobError::Cancelled { written: self.written }.into());
         }
         Ok(self)
     }
@@ -170,7 +183,7 @@ pub fn run(
     let done = if options.resume {
         let (done, stale) = finished_frames(job, manifest_path.as_deref(), &listed, &mut meshes)?;
         if let Some(note) = stale.note() {
-            on_event(Event::Note(&note));
+            on_event(Event::Note(&Note::Stale(note)));
         }
         done
     } else {
@@ -311,7 +324,7 @@ impl Render<'_> {
     /// Builds frame `k`'s scene and submits it.
     fn submit(&mut self, k: usize) -> Result<Pending> {
         let frame = self.job.frame(k);
-        let scene = self.job.scene_for(&frame, &mut self.meshes).map_err(InputError::new)?;
+        let scene = self.job.scene_for(&frame, &mut self.meshes)?;
         let program = Program::Shaded(scene.shading.interpolation);
         let gpu = match self.scenes.iter().position(|g| g.can_draw(&scene, program)) {
             Some(i) => &self.scenes[i],
@@ -354,9 +367,7 @@ impl Render<'_> {
             complete: true,
         };
         let work = Work::Encode { rendered, encoding: p.scene.image.color, files, line };
-        self.work
-            .send(work)
-            .map_err(|_| Done::Failed(index, Error::Unsupported("the encoders stopped".into())))
+        self.work.send(work).map_err(|_| Done::Failed(index, JobError::EncodersStopped.into()))
     }
 }
 
@@ -563,7 +574,7 @@ fn finished_frames(
     meshes: &mut MeshCache,
 ) -> Result<(Vec<ManifestLine>, Stale)> {
     let Some(path) = path else {
-        return Err(InputError::new("--resume needs a manifest: set [output] manifest or --manifest").into());
+        return Err(JobError::ResumeWithoutManifest.into());
     };
     let mut files = vec![path.to_path_buf()];
     if let (Some(dir), Some(stem)) = (path.parent(), path.file_stem()) {
@@ -656,10 +667,7 @@ fn collectors(
     let mut c = Collectors { sheet: None, animation: None };
     let wanted = job.outputs.sheet.is_some() || job.outputs.animation.is_some();
     if wanted && !options.shard.is_all() {
-        on_event(Event::Note(
-            "the contact sheet and the animation need every frame: a sharded run skips them \
-             (run the whole job with --resume afterwards to make them from the shards' files)",
-        ));
+        on_event(Event::Note(&Note::ShardedRunSkipsCollectors));
         return Ok((c, None));
     }
     let (w, h) = (job.scene.image.width, job.scene.image.height);
@@ -685,7 +693,7 @@ fn collectors(
     let mut thread = None;
     if let Some(path) = &job.outputs.animation {
         if job.views.iter().any(|v| v.size.is_some_and(|s| s != (w, h))) {
-            on_event(Event::Note("the frames differ in size: no animation"));
+            on_event(Event::Note(&Note::SizesDiffer));
         } else {
             let writer =
                 ApngWriter::create(path, w, h, job.frame_count() as u32, job.outputs.animation_delay_ms)?;
@@ -733,9 +741,7 @@ fn finish_collectors(
         let result = thread.join().expect("the animation thread does not panic");
         match result {
             Ok(()) => {}
-            Err(_) if incomplete => {
-                on_event(Event::Note("frames are missing: the animation was not written"))
-            }
+            Err(_) if incomplete => on_event(Event::Note(&Note::AnimationIncomplete)),
             Err(e) => return Err(e),
         }
     }
@@ -765,7 +771,7 @@ fn transforms_views(job: &Job, meshes: &mut MeshCache) -> Result<Vec<TransformsV
     let mut views = Vec::new();
     for k in 0..job.frame_count() {
         let frame = job.frame(k);
-        let scene = job.scene_for(&frame, meshes).map_err(InputError::new)?;
+        let scene = job.scene_for(&frame, meshes)?;
         let (w, h) = (scene.image.width, scene.image.height);
         let k_camera = scene.camera.intrinsics(w, h).ok_or_else(|| {
             InputError::new("transforms.json holds pinhole cameras: an orthographic camera has none")

@@ -30,24 +30,21 @@ impl Shard {
     pub const ALL: Shard = Shard { index: 0, count: 1 };
 
     /// Shard `index` of `count`, checked.
-    pub fn new(index: usize, count: usize) -> Result<Shard, String> {
+    pub fn new(index: usize, count: usize) -> Result<Shard, ShardError> {
         if count == 0 {
-            return Err("the shard count must be at least 1".into());
+            return Err(ShardError::NoShards);
         }
         if index >= count {
-            return Err(format!(
-                "shard index {index} is out of range: shards are 0 to {} of {count}",
-                count - 1
-            ));
+            return Err(ShardError::OutOfRange { index, count });
         }
         Ok(Shard { index, count })
     }
 
     /// Parses `I/N`.
-    pub fn parse(text: &str) -> Result<Shard, String> {
-        let (i, n) = text.split_once('/').ok_or_else(|| format!("`{text}` is not I/N (e.g. 0/4)"))?;
-        let number =
-            |s: &str| s.trim().parse::<usize>().map_err(|_| format!("`{text}` is not I/N (e.g. 0/4)"));
+    pub fn parse(text: &str) -> Result<Shard, ShardError> {
+        let not_i_n = || ShardError::NotIndexOfCount { text: text.to_string() };
+        let (i, n) = text.split_once('/').ok_or_else(not_i_n)?;
+        let number = |s: &str| s.trim().parse::<usize>().map_err(|_| not_i_n());
         Shard::new(number(i)?, number(n)?)
     }
 
@@ -67,19 +64,19 @@ impl Shard {
     /// Indexed Job pod (`JOB_COMPLETION_INDEX` of `VKSHADE_SHARDS`, which the manifest must
     /// set: Kubernetes does not pass the completion count). `None` when neither is there. The
     /// error names the variable.
-    pub fn from_env(var: impl Fn(&str) -> Option<String>) -> Result<Option<(Shard, &'static str)>, String> {
-        let number = |name: &str| -> Result<Option<usize>, String> {
+    pub fn from_env(
+        var: impl Fn(&str) -> Option<String>,
+    ) -> Result<Option<(Shard, &'static str)>, ShardError> {
+        let number = |name: &'static str| -> Result<Option<usize>, ShardError> {
             match var(name).filter(|v| !v.is_empty()) {
                 None => Ok(None),
-                Some(v) => {
-                    v.trim().parse().map(Some).map_err(|_| format!("{name}={v} is not a whole number"))
+                Some(value) => {
+                    value.trim().parse().map(Some).map_err(|_| ShardError::NotANumber { name, value })
                 }
             }
         };
         if let Some(id) = number("SLURM_ARRAY_TASK_ID")? {
-            let need = |name: &str| {
-                number(name)?.ok_or_else(|| format!("{name} is not set, but SLURM_ARRAY_TASK_ID is"))
-            };
+            let need = |name: &'static str| number(name)?.ok_or(ShardError::SlurmUnset { name });
             let (min, max, count) = (
                 need("SLURM_ARRAY_TASK_MIN")?,
                 need("SLURM_ARRAY_TASK_MAX")?,
@@ -87,25 +84,15 @@ impl Shard {
             );
             let step = number("SLURM_ARRAY_TASK_STEP")?.unwrap_or(1);
             if step != 1 || max < min || max - min + 1 != count {
-                return Err(format!(
-                    "the Slurm array {min}-{max} has {count} task(s) with step {step}: vkshade shards a job as \
-                     frame k -> task k mod N, which needs a dense array such as --array=0-{}",
-                    count.max(1) - 1
-                ));
+                return Err(ShardError::SparseArray { min, max, count, step });
             }
-            let shard = Shard::new(
-                id.checked_sub(min).ok_or("SLURM_ARRAY_TASK_ID is below SLURM_ARRAY_TASK_MIN")?,
-                count,
-            )
-            .map_err(|e| format!("SLURM_ARRAY_TASK_ID: {e}"))?;
+            let index = id.checked_sub(min).ok_or(ShardError::BelowMin)?;
+            let shard = Shard::new(index, count).map_err(|e| e.in_variable("SLURM_ARRAY_TASK_ID"))?;
             return Ok(Some((shard, "Slurm array")));
         }
         if let Some(index) = number("JOB_COMPLETION_INDEX")? {
-            let count = number("VKSHADE_SHARDS")?.ok_or(
-                "JOB_COMPLETION_INDEX is set (a Kubernetes Indexed Job) but VKSHADE_SHARDS is not: \
-                 set it to the Job's completions in the pod's env",
-            )?;
-            let shard = Shard::new(index, count).map_err(|e| format!("JOB_COMPLETION_INDEX: {e}"))?;
+            let count = number("VKSHADE_SHARDS")?.ok_or(ShardError::NoShardCount)?;
+            let shard = Shard::new(index, count).map_err(|e| e.in_variable("JOB_COMPLETION_INDEX"))?;
             return Ok(Some((shard, "Kubernetes Indexed Job")));
         }
         Ok(None)
@@ -126,6 +113,81 @@ impl Shard {
     }
 }
 
+/// What is wrong with a shard, as given or as a batch system's environment describes it.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum ShardError {
+    /// A count of zero shards.
+    #[error("the shard count must be at least 1")]
+    NoShards,
+    /// An index not below the count.
+    #[error("shard index {index} is out of range: shards are 0 to {} of {count}", count - 1)]
+    OutOfRange {
+        /// The index given.
+        index: usize,
+        /// The count given (at least 1).
+        count: usize,
+    },
+    /// Text that is not `I/N`.
+    #[error("`{text}` is not I/N (e.g. 0/4)")]
+    NotIndexOfCount {
+        /// The text as given.
+        text: String,
+    },
+    /// An environment variable that is not a whole number.
+    #[error("{name}={value} is not a whole number")]
+    NotANumber {
+        /// The variable.
+        name: &'static str,
+        /// Its value.
+        value: String,
+    },
+    /// A Slurm array variable missing beside `SLURM_ARRAY_TASK_ID`.
+    #[error("{name} is not set, but SLURM_ARRAY_TASK_ID is")]
+    SlurmUnset {
+        /// The missing variable.
+        name: &'static str,
+    },
+    /// A Slurm array with a step or gaps.
+    #[error(
+        "the Slurm array {min}-{max} has {count} task(s) with step {step}: vkshade shards a job as \
+         frame k -> task k mod N, which needs a dense array such as --array=0-{}",
+        count.max(&1) - 1
+    )]
+    SparseArray {
+        /// `SLURM_ARRAY_TASK_MIN`.
+        min: usize,
+        /// `SLURM_ARRAY_TASK_MAX`.
+        max: usize,
+        /// `SLURM_ARRAY_TASK_COUNT`.
+        count: usize,
+        /// `SLURM_ARRAY_TASK_STEP`.
+        step: usize,
+    },
+    /// A Slurm task below the array's first.
+    #[error("SLURM_ARRAY_TASK_ID is below SLURM_ARRAY_TASK_MIN")]
+    BelowMin,
+    /// A Kubernetes Indexed Job without `VKSHADE_SHARDS`.
+    #[error(
+        "JOB_COMPLETION_INDEX is set (a Kubernetes Indexed Job) but VKSHADE_SHARDS is not: \
+         set it to the Job's completions in the pod's env"
+    )]
+    NoShardCount,
+    /// A shard out of range, as an environment variable gave it.
+    #[error("{variable}: {source}")]
+    Variable {
+        /// The variable that gave the index.
+        variable: &'static str,
+        /// What is wrong.
+        source: Box<ShardError>,
+    },
+}
+
+impl ShardError {
+    fn in_variable(self, variable: &'static str) -> ShardError {
+        ShardError::Variable { variable, source: Box::new(self) }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use std::collections::HashMap;
@@ -143,7 +205,7 @@ mod tests {
     fn parses_and_owns_frames_modulo_the_count() {
         let s = Shard::parse("1/3").unwrap();
         assert_eq!((0..7).filter(|&k| s.owns(k)).collect::<Vec<_>>(), [1, 4]);
-        assert!(Shard::parse("3/3").unwrap_err().contains("out of range"));
+        assert!(Shard::parse("3/3").unwrap_err().to_string().contains("out of range"));
         assert!(Shard::parse("0/0").is_err());
         assert!(Shard::parse("1-3").is_err());
         assert_eq!(Shard::ALL.file_name(Path::new("out/m.jsonl")), Path::new("out/m.jsonl"));
@@ -169,9 +231,15 @@ mod tests {
             Some((Shard { index: 2, count: 4 }, "Slurm array"))
         );
         assert_eq!(slurm("0", "0", "3", "4", Some("1")).unwrap().unwrap().0, Shard { index: 0, count: 4 });
-        assert!(slurm("2", "0", "8", "5", Some("2")).unwrap_err().contains("dense array"), "--array=0-9:2");
-        assert!(slurm("3", "1", "5", "3", None).unwrap_err().contains("dense array"), "--array=1,3,5");
-        assert!(slurm("x", "0", "1", "2", None).unwrap_err().contains("SLURM_ARRAY_TASK_ID=x"));
+        assert!(
+            slurm("2", "0", "8", "5", Some("2")).unwrap_err().to_string().contains("dense array"),
+            "--array=0-9:2"
+        );
+        assert!(
+            slurm("3", "1", "5", "3", None).unwrap_err().to_string().contains("dense array"),
+            "--array=1,3,5"
+        );
+        assert!(slurm("x", "0", "1", "2", None).unwrap_err().to_string().contains("SLURM_ARRAY_TASK_ID=x"));
     }
 
     #[test]
@@ -179,10 +247,13 @@ mod tests {
         let k8s = Shard::from_env(env(&[("JOB_COMPLETION_INDEX", "2"), ("VKSHADE_SHARDS", "8")])).unwrap();
         assert_eq!(k8s, Some((Shard { index: 2, count: 8 }, "Kubernetes Indexed Job")));
         assert!(
-            Shard::from_env(env(&[("JOB_COMPLETION_INDEX", "2")])).unwrap_err().contains("VKSHADE_SHARDS")
+            Shard::from_env(env(&[("JOB_COMPLETION_INDEX", "2")]))
+                .unwrap_err()
+                .to_string()
+                .contains("VKSHADE_SHARDS")
         );
         let over = Shard::from_env(env(&[("JOB_COMPLETION_INDEX", "8"), ("VKSHADE_SHARDS", "8")]));
-        assert!(over.unwrap_err().contains("out of range"));
+        assert!(over.unwrap_err().to_string().contains("out of range"));
         assert_eq!(Shard::from_env(env(&[])).unwrap(), None);
     }
 }

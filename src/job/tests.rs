@@ -99,9 +99,9 @@ fn command_line_sweeps_parse_numbers_words_and_vectors() {
     assert_eq!(values, [value("\"faceted\""), value("\"phong\"")]);
     let (_, values) = parse_sweep_arg("lights[0].intensity=[1, 0.5, 0],0.25").unwrap();
     assert_eq!(values, [value("[1, 0.5, 0]"), value("0.25")]);
-    assert!(parse_sweep_arg("materials.x.shininess").unwrap_err().contains("KEY=VALUE"));
-    assert!(parse_sweep_arg("k=1,,2").unwrap_err().contains("an empty value"));
-    assert!(parse_sweep_arg("k=[1,2").unwrap_err().contains("unbalanced"));
+    assert!(parse_sweep_arg("materials.x.shininess").unwrap_err().to_string().contains("KEY=VALUE"));
+    assert!(parse_sweep_arg("k=1,,2").unwrap_err().to_string().contains("an empty value"));
+    assert!(parse_sweep_arg("k=[1,2").unwrap_err().to_string().contains("unbalanced"));
     assert_eq!(value_text(&value("[0.8, 0.2, 0.2]")), "0.8, 0.2, 0.2");
     assert_eq!(value_text(&value("{ illuminant = \"A\", scale = 0.8 }")), "illuminant=A scale=0.8");
     assert_eq!(template_value(&value("[1, 0.5]")), TemplateValue::Str("1_0.5".into()));

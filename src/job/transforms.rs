@@ -146,7 +146,7 @@ fn read_frame(
         None => return Err((key("file_path"), "missing: every frame names its image".into())),
     };
     let matrix = frame.get("transform_matrix").ok_or_else(|| (key("transform_matrix"), "missing".into()))?;
-    let camera_to_world = rigid_matrix(matrix).map_err(|m| (key("transform_matrix"), m))?;
+    let camera_to_world = rigid_matrix(matrix).map_err(|m| (key("transform_matrix"), m.to_string()))?;
     let (fx, fy, cx, cy, width, height) = intrinsics(&lens, top, size).map_err(|(k, m)| (key(k), m))?;
     let fov_y_degrees = lens.fov_y.or(top.fov_y);
     let path = |key: &str| frame.get(key).and_then(|v| v.as_str()).map(str::to_string);
@@ -292,29 +292,51 @@ fn intrinsics(
     Ok((fx, fy, cx - HALF_PIXEL, cy - HALF_PIXEL, width, height))
 }
 
+/// What is wrong with a `transform_matrix`.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+enum MatrixError {
+    /// Not 4 rows of 4 numbers: `what` says what it is instead.
+    #[error("must be 4 rows of 4 numbers ({what})")]
+    Shape { what: String },
+    /// An element that is no finite number.
+    #[error("[{row}][{column}] is {value}, not a number")]
+    NotANumber { row: usize, column: usize, value: Value },
+    /// A last row other than `[0, 0, 0, 1]`.
+    #[error("the last row must be [0, 0, 0, 1] (got {last:?})")]
+    LastRow { last: [f64; 4] },
+    /// A 3×3 part that is not orthonormal.
+    #[error(
+        "not a rotation and a translation: the 3×3 part is {deviation:.1e} from orthonormal \
+         (at most {RIGID_TOLERANCE:.0e}; a scale is not allowed)"
+    )]
+    NotRigid { deviation: f64 },
+    /// A 3×3 part that mirrors.
+    #[error("the 3×3 part is a reflection (determinant −1), not a rotation")]
+    Reflection,
+}
+
 /// A 4×4 camera-to-world matrix that is a rotation and a translation, last row exact.
-fn rigid_matrix(value: &Value) -> Result<[[f64; 4]; 4], String> {
-    let shape = "must be 4 rows of 4 numbers";
-    let rows = value.as_array().ok_or_else(|| format!("{shape} (got {value})"))?;
+fn rigid_matrix(value: &Value) -> Result<[[f64; 4]; 4], MatrixError> {
+    let shape = |what: String| MatrixError::Shape { what };
+    let rows = value.as_array().ok_or_else(|| shape(format!("got {value}")))?;
     if rows.len() != 4 {
-        return Err(format!("{shape} (got {} rows)", rows.len()));
+        return Err(shape(format!("got {} rows", rows.len())));
     }
     let mut m = [[0.0; 4]; 4];
     for (r, row) in rows.iter().enumerate() {
-        let row = row
-            .as_array()
-            .filter(|row| row.len() == 4)
-            .ok_or_else(|| format!("{shape} (row {r} is {row})"))?;
+        let row =
+            row.as_array().filter(|row| row.len() == 4).ok_or_else(|| shape(format!("row {r} is {row}")))?;
         for (c, v) in row.iter().enumerate() {
-            m[r][c] = v
-                .as_f64()
-                .filter(|x| x.is_finite())
-                .ok_or_else(|| format!("[{r}][{c}] is {v}, not a number"))?;
+            m[r][c] = v.as_f64().filter(|x| x.is_finite()).ok_or_else(|| MatrixError::NotANumber {
+                row: r,
+                column: c,
+                value: v.clone(),
+            })?;
         }
     }
     let last = m[3];
     if (0..4).any(|c| (last[c] - f64::from(u8::from(c == 3))).abs() > RIGID_TOLERANCE) {
-        return Err(format!("the last row must be [0, 0, 0, 1] (got {last:?})"));
+        return Err(MatrixError::LastRow { last });
     }
     m[3] = [0.0, 0.0, 0.0, 1.0];
     let mut deviation: f64 = 0.0;
@@ -325,16 +347,13 @@ fn rigid_matrix(value: &Value) -> Result<[[f64; 4]; 4], String> {
         }
     }
     if deviation > RIGID_TOLERANCE {
-        return Err(format!(
-            "not a rotation and a translation: the 3×3 part is {deviation:.1e} from orthonormal \
-             (at most {RIGID_TOLERANCE:.0e}; a scale is not allowed)"
-        ));
+        return Err(MatrixError::NotRigid { deviation });
     }
     let det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
         - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
         + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
     if det < 0.0 {
-        return Err("the 3×3 part is a reflection (determinant −1), not a rotation".into());
+        return Err(MatrixError::Reflection);
     }
     Ok(m)
 }

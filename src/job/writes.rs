@@ -62,9 +62,17 @@ pub(super) fn check(job: &Job, shard: &Shard) -> Result<()> {
         crate::output::Destination::of(&write.path)?;
         let resolved = resolver.resolve(&write.path);
         if let Some(origin) = outputs.scene_origin(write.owner.key()).filter(|_| !outputs.anywhere) {
-            resolver.check_inside(&write.path, &resolved, origin).map_err(|why| {
-                InputError::new(format!("{}: {why}", write.owner.describe(job, &write.path)))
-            })?;
+            if let Some(folder) = resolver.outside(&resolved, origin) {
+                return Err(InputError::new(format!(
+                    "{}: `{}` is outside the scene file's folder `{}` and the working directory: a scene \
+                     file writes only inside them (to write there, {})",
+                    write.owner.describe(job, &write.path),
+                    write.path.display(),
+                    folder.display(),
+                    outputs.names.write_anywhere
+                ))
+                .into());
+            }
         }
         let id = resolver.id(&write.path, resolved);
         if let Some(&first) = ids.get(&id) {
@@ -217,26 +225,13 @@ impl Resolver {
         FileId::Path(resolved)
     }
 
-    /// Whether `resolved` (what `path` resolves to) stays inside the scene file's folder or
-    /// the working directory; why not in words.
-    fn check_inside(
-        &mut self,
-        path: &Path,
-        resolved: &Path,
-        origin: &SceneOrigin,
-    ) -> std::result::Result<(), String> {
+    /// The scene file's folder, if `resolved` (what an output's path resolves to) is neither
+    /// inside it nor inside the working directory.
+    fn outside(&mut self, resolved: &Path, origin: &SceneOrigin) -> Option<PathBuf> {
         let folder =
             self.resolve(&origin.folder.join("x")).parent().map(Path::to_path_buf).unwrap_or_default();
         let cwd = self.cwd.get_or_insert_with(|| std::fs::canonicalize(".").unwrap_or_default()).clone();
-        if resolved.starts_with(&folder) || resolved.starts_with(&cwd) {
-            return Ok(());
-        }
-        Err(format!(
-            "`{}` is outside the scene file's folder `{}` and the working directory: a scene file writes \
-             only inside them (to write there, give the path on the command line, or --output-anywhere)",
-            path.display(),
-            folder.display()
-        ))
+        (!resolved.starts_with(&folder) && !resolved.starts_with(&cwd)).then_some(folder)
     }
 }
 

@@ -63,8 +63,8 @@ pub enum InnerKey {
 }
 
 impl ColorError {
-    fn at(inner: Vec<InnerKey>, message: impl Into<String>) -> ColorError {
-        ColorError { inner, message: message.into() }
+    fn at(inner: Vec<InnerKey>, message: impl std::fmt::Display) -> ColorError {
+        ColorError { inner, message: message.to_string() }
     }
 
     /// `message`, with the inner keys in front where there are any (`spectrum[2]: ...`): for
@@ -108,10 +108,10 @@ pub fn resolve(raw: &RawColor, role: Role, model: ColorModel) -> Result<Color, C
 }
 
 /// The checked RGB `rgb` as a `role` value of a scene in `model` (upsampled in a spectral one).
-pub fn from_rgb(rgb: Vec3, role: Role, model: ColorModel) -> Result<Color, String> {
+pub fn from_rgb(rgb: Vec3, role: Role, model: ColorModel) -> Result<Color, spectral::SpectrumError> {
     let spectrum = match model {
         ColorModel::Rgb => None,
-        ColorModel::Spectral => Some(upsample(rgb, role).map_err(|e| e.to_string())?),
+        ColorModel::Spectral => Some(upsample(rgb, role)?),
     };
     Ok(Color { rgb, spectrum })
 }

@@ -19,6 +19,7 @@ use serde::de::DeserializeOwned;
 
 use super::check;
 use super::color::{self, Color, Role};
+use super::error::KeyError;
 use super::schema::{RawColor, RawCull, RawSpecular, RawViewer, Rgb, Rgba};
 use super::{LightRig, Scene};
 use crate::mesh::{self, Mesh, builtin};
@@ -156,7 +157,7 @@ fn index(s: &Segment) -> Option<usize> {
 
 impl SceneKey {
     /// The key at `path` in `scene`, or what is wrong with the path.
-    pub fn parse(path: &str, scene: &Scene) -> Result<SceneKey, String> {
+    pub fn parse(path: &str, scene: &Scene) -> Result<SceneKey, KeyError> {
         let segments = segments(path)?;
         let target = match segments.as_slice() {
             [a, b] if key(a) == Some("image") && key(b) == Some("background") => Target::Background,
@@ -164,44 +165,33 @@ impl SceneKey {
             [a, b] if key(a) == Some("ambient") && key(b) == Some("intensity") => Target::Ambient,
             [a, b] if key(a) == Some("shading") => Target::Shading(field("shading", SHADING, key(b))?),
             [a, name, f] if key(a) == Some("materials") => {
-                let name = key(name).ok_or("a material is named: materials.NAME.KEY")?;
+                let name = key(name).ok_or(KeyError::MaterialUnnamed)?;
                 if !scene.materials.iter().any(|m| m.name == name) {
-                    let mut names: Vec<&str> = scene.materials.iter().map(|m| m.name.as_str()).collect();
-                    names.dedup();
-                    return Err(format!("the scene has no material `{name}` (it has: {})", names.join(", ")));
+                    let mut has: Vec<String> = scene.materials.iter().map(|m| m.name.clone()).collect();
+                    has.dedup();
+                    return Err(KeyError::NoMaterial { name: name.to_string(), has });
                 }
                 Target::Material(name.to_string(), field("materials.NAME", MATERIAL, key(f))?)
             }
             [a, i, f] if key(a) == Some("lights") && index(i).is_some() => {
                 let i = index(i).expect("matched");
                 if scene.light_rig == LightRig::Camera {
-                    return Err("the scene names no [[lights]]: its default rig follows the camera".into());
+                    return Err(KeyError::NoLights);
                 }
                 if i >= scene.lights.len() {
-                    return Err(format!(
-                        "the scene has {} light(s): lights[0] to lights[{}]",
-                        scene.lights.len(),
-                        scene.lights.len().saturating_sub(1)
-                    ));
+                    return Err(KeyError::LightIndex { count: scene.lights.len() });
                 }
                 Target::Light(i, field("lights[i]", LIGHT, key(f))?)
             }
             [a, i, f] if key(a) == Some("objects") && index(i).is_some() => {
                 let i = index(i).expect("matched");
                 if i >= scene.objects.len() {
-                    return Err(format!(
-                        "the scene has {} object(s): objects[0] to objects[{}]",
-                        scene.objects.len(),
-                        scene.objects.len() - 1
-                    ));
+                    return Err(KeyError::ObjectIndex { count: scene.objects.len() });
                 }
                 Target::Object(i, field("objects[i]", OBJECT, key(f))?)
             }
             _ => {
-                return Err(format!(
-                    "`{path}` is not a value a sweep can set (image.background, image.samples, \
-                     ambient.intensity, shading.KEY, materials.NAME.KEY, lights[i].KEY, objects[i].KEY)"
-                ));
+                return Err(KeyError::NotSettable { path: path.to_string() });
             }
         };
         Ok(SceneKey { path: path.to_string(), target })
@@ -224,7 +214,12 @@ impl SceneKey {
     }
 
     /// Sets it to `value` in `scene`, checked as the scene file's parser checks it.
-    pub fn set(&self, scene: &mut Scene, value: &toml::Value, meshes: &mut MeshCache) -> Result<(), String> {
+    pub fn set(
+        &self,
+        scene: &mut Scene,
+        value: &toml::Value,
+        meshes: &mut MeshCache,
+    ) -> Result<(), KeyError> {
         match &self.target {
             Target::Background => scene.image.background = check::background(decode::<Rgba>(value)?.0)?,
             Target::Samples => scene.image.samples = check::samples(decode(value)?)?,
@@ -268,20 +263,20 @@ impl fmt::Display for SceneKey {
 
 /// `materials.NAME.vertex_color`, refused (and the scene left as it was) where a spectral
 /// scene would then use a mesh's vertex colours.
-fn set_vertex_color(scene: &mut Scene, name: &str, value: &toml::Value) -> Result<(), String> {
+fn set_vertex_color(scene: &mut Scene, name: &str, value: &toml::Value) -> Result<(), KeyError> {
     let use_ = check::vertex_color(&decode::<String>(value)?)?;
     let before: Vec<_> = scene.materials.iter().map(|m| m.vertex_color).collect();
     scene.materials.iter_mut().filter(|m| m.name == name).for_each(|m| m.vertex_color = use_);
     if let Err((_, why)) = scene.check_spectral() {
         scene.materials.iter_mut().zip(before).for_each(|(m, v)| m.vertex_color = v);
-        return Err(why);
+        return Err(KeyError::VertexColors { message: why });
     }
     Ok(())
 }
 
-fn set_shading(scene: &mut Scene, key: ShadingKey, value: &toml::Value) -> Result<(), String> {
+fn set_shading(scene: &mut Scene, key: ShadingKey, value: &toml::Value) -> Result<(), KeyError> {
     if key == ShadingKey::ColorModel {
-        return scene.set_color_model(decode::<ColorModel>(value)?);
+        return Ok(scene.set_color_model(decode::<ColorModel>(value)?)?);
     }
     let s = &mut scene.shading;
     match key {
@@ -310,7 +305,7 @@ fn set_shading(scene: &mut Scene, key: ShadingKey, value: &toml::Value) -> Resul
             let mut terms = Terms::NONE;
             for name in decode::<Vec<String>>(value)? {
                 if !terms.enable(&name) {
-                    return Err(format!("unknown term `{name}` (known: {})", Terms::NAMES.join(", ")));
+                    return Err(KeyError::UnknownTerm { name });
                 }
             }
             s.terms = terms;
@@ -319,7 +314,7 @@ fn set_shading(scene: &mut Scene, key: ShadingKey, value: &toml::Value) -> Resul
     Ok(())
 }
 
-fn set_light(scene: &mut Scene, i: usize, key: LightKey, value: &toml::Value) -> Result<(), String> {
+fn set_light(scene: &mut Scene, i: usize, key: LightKey, value: &toml::Value) -> Result<(), KeyError> {
     let intensity = match key {
         LightKey::Intensity | LightKey::Ambient | LightKey::Diffuse | LightKey::Specular => {
             Some(color_value(scene, value, Role::Emission)?)
@@ -333,7 +328,7 @@ fn set_light(scene: &mut Scene, i: usize, key: LightKey, value: &toml::Value) ->
         LightKind::Spot { .. } => "spot",
     };
     let inapplicable =
-        || format!("a {kind} light has no {}", LIGHT.iter().find(|(_, k)| *k == key).expect("known").0);
+        || KeyError::Inapplicable { kind, key: LIGHT.iter().find(|(_, k)| *k == key).expect("known").0 };
     match key {
         LightKey::Intensity => {
             let c = intensity.expect("a colour");
@@ -355,7 +350,7 @@ fn set_light(scene: &mut Scene, i: usize, key: LightKey, value: &toml::Value) ->
         LightKey::Attenuation => {
             let [a, b, c] = decode::<[f32; 3]>(value)?;
             let att = Attenuation { a, b, c };
-            att.check()?;
+            att.check().map_err(|message| KeyError::Attenuation { message })?;
             light.attenuation = att;
         }
         LightKey::Position => {
@@ -390,7 +385,7 @@ fn set_object(
     key: ObjectKey,
     value: &toml::Value,
     meshes: &mut MeshCache,
-) -> Result<(), String> {
+) -> Result<(), KeyError> {
     match key {
         ObjectKey::Translate => scene.objects[i].transform.translate = check::point(decode(value)?)?,
         ObjectKey::Rotate => scene.objects[i].transform.rotate_degrees = check::point(decode(value)?)?,
@@ -401,13 +396,13 @@ fn set_object(
                 .materials
                 .iter()
                 .position(|m| m.name == name)
-                .ok_or_else(|| format!("the scene has no material `{name}`"))?;
+                .ok_or_else(|| KeyError::UnknownMaterial { name: name.clone() })?;
             let object = &mut scene.objects[i];
             let before =
                 std::mem::replace(&mut object.materials, vec![index; object.mesh.groups.len()].into());
             if let Err((_, why)) = scene.check_spectral() {
                 scene.objects[i].materials = before;
-                return Err(why);
+                return Err(KeyError::VertexColors { message: why });
             }
         }
         ObjectKey::CreaseAngle => {
@@ -421,16 +416,17 @@ fn set_object(
 
 impl MeshCache {
     /// `mesh` with its normals computed at `crease` degrees.
-    fn reload(&mut self, mesh: &Mesh, crease: f32) -> Result<Arc<Mesh>, String> {
+    fn reload(&mut self, mesh: &Mesh, crease: f32) -> Result<Arc<Mesh>, KeyError> {
         if builtin::builtin(&mesh.name).is_some() {
-            return Err(format!("`{}` is a built-in mesh, whose normals are fixed", mesh.name));
+            return Err(KeyError::BuiltinMesh { name: mesh.name.clone() });
         }
         let options = mesh.normal_source.reload_options(crease);
         let key = (mesh.name.clone(), crease.to_bits(), options.weld);
         if let Some(m) = self.meshes.get(&key) {
             return Ok(m.clone());
         }
-        let loaded = mesh::load(Path::new(&mesh.name), &options).map_err(|e| e.to_string())?;
+        let loaded = mesh::load(Path::new(&mesh.name), &options)
+            .map_err(|e| KeyError::Reload { message: e.to_string() })?;
         let loaded = Arc::new(loaded.mesh);
         self.meshes.insert(key, loaded.clone());
         Ok(loaded)
@@ -438,28 +434,36 @@ impl MeshCache {
 }
 
 /// `value` as a colour of `role` in `scene`'s colour model.
-fn color_value(scene: &Scene, value: &toml::Value, role: Role) -> Result<Color, String> {
-    color::resolve(&decode::<RawColor>(value)?, role, scene.shading.color_model).map_err(|e| e.describe())
+fn color_value(scene: &Scene, value: &toml::Value, role: Role) -> Result<Color, KeyError> {
+    color::resolve(&decode::<RawColor>(value)?, role, scene.shading.color_model).map_err(KeyError::Color)
 }
 
 /// The field called `name` of a table, or an error listing the known ones.
-fn field<T: Copy>(table: &str, known: &[(&str, T)], name: Option<&str>) -> Result<T, String> {
+fn field<T: Copy>(
+    table: &'static str,
+    known: &[(&'static str, T)],
+    name: Option<&str>,
+) -> Result<T, KeyError> {
     let found = name.and_then(|n| known.iter().find(|(k, _)| *k == n).map(|(_, v)| *v));
-    found.ok_or_else(|| {
-        let names: Vec<&str> = known.iter().map(|(n, _)| *n).collect();
-        format!("`{table}` has no key `{}` (known: {})", name.unwrap_or("?"), names.join(", "))
+    found.ok_or_else(|| KeyError::UnknownField {
+        table,
+        name: name.map(str::to_string),
+        known: known.iter().map(|(n, _)| *n).collect(),
     })
 }
 
 /// `value` as a `T`, or what it should have been.
-fn decode<T: DeserializeOwned>(value: &toml::Value) -> Result<T, String> {
-    value.clone().try_into().map_err(|e: toml::de::Error| e.message().trim().to_string())
+fn decode<T: DeserializeOwned>(value: &toml::Value) -> Result<T, KeyError> {
+    value
+        .clone()
+        .try_into()
+        .map_err(|e: toml::de::Error| KeyError::Type { message: e.message().trim().to_string() })
 }
 
 /// `materials.gold.shininess` → keys; `lights[2].cutoff` → key, index, key; `materials."a.b".x`
 /// for names with dots.
-fn segments(path: &str) -> Result<Vec<Segment>, String> {
-    let bad = |why: &str| format!("`{path}` is not a key path ({why})");
+fn segments(path: &str) -> Result<Vec<Segment>, KeyError> {
+    let bad = |why: &'static str| KeyError::NotAKeyPath { path: path.to_string(), why };
     let mut out = Vec::new();
     let mut rest = path;
     while !rest.is_empty() {
@@ -502,8 +506,13 @@ mod tests {
         toml::from_str::<toml::Table>(&format!("v = {text}")).unwrap()["v"].clone()
     }
 
-    fn set(scene: &mut Scene, path: &str, v: &str) -> Result<(), String> {
+    fn set(scene: &mut Scene, path: &str, v: &str) -> Result<(), KeyError> {
         SceneKey::parse(path, scene)?.set(scene, &value(v), &mut MeshCache::default())
+    }
+
+    /// What setting `path` to `v` fails with, in words.
+    fn fails(scene: &mut Scene, path: &str, v: &str) -> String {
+        set(scene, path, v).unwrap_err().to_string()
     }
 
     #[test]
@@ -541,7 +550,7 @@ mod tests {
         let mut scene = Scene::from_mesh("sphere", 8, 8).unwrap();
         set(&mut scene, "materials.default.shininess", "100").unwrap();
         assert_eq!(scene.materials[0].shininess, 100.0);
-        let err = set(&mut scene, "lights[0].intensity", "1").unwrap_err();
+        let err = fails(&mut scene, "lights[0].intensity", "1");
         assert!(err.contains("default rig follows the camera"), "{err}");
     }
 
@@ -564,7 +573,7 @@ mod tests {
             ("materials..x", "1", "an empty key"),
         ];
         for (path, v, needle) in cases {
-            let err = set(&mut scene, path, v).unwrap_err();
+            let err = fails(&mut scene, path, v);
             assert!(err.contains(needle), "{path} = {v}: {err}");
         }
     }
@@ -587,7 +596,7 @@ mod tests {
     fn a_spectral_scene_sweeps_spectra_and_upsampled_rgb() {
         use crate::spectral::Spectrum;
         let mut scene = Scene::demo();
-        let e = set(&mut scene, "lights[0].intensity", "{ illuminant = \"A\" }").unwrap_err();
+        let e = fails(&mut scene, "lights[0].intensity", "{ illuminant = \"A\" }");
         assert!(e.contains("needs `[shading] color_model = \"spectral\"`"), "{e}");
         set(&mut scene, "shading.color_model", "\"spectral\"").unwrap();
         assert!(scene.materials.iter().all(|m| m.spectra.is_some()) && scene.ambient_spectrum.is_some());
@@ -603,9 +612,9 @@ mod tests {
         );
         set(&mut scene, "ambient.intensity", "{ blackbody = 3000 }").unwrap();
         assert_eq!(scene.ambient_spectrum.as_deref(), Some(&Spectrum::blackbody(3000.0).unwrap()));
-        let e = set(&mut scene, "materials.gold.diffuse", "{ illuminant = \"A\" }").unwrap_err();
+        let e = fails(&mut scene, "materials.gold.diffuse", "{ illuminant = \"A\" }");
         assert!(e.starts_with("illuminant: `illuminant` describes a light"), "{e}");
-        let e = set(&mut scene, "lights[1].ambient", "{ spectrum = [[400, 1], [390, 1]] }").unwrap_err();
+        let e = fails(&mut scene, "lights[1].ambient", "{ spectrum = [[400, 1], [390, 1]] }");
         assert!(e.starts_with("spectrum[1]: sample 1: wavelength 390 nm does not increase"), "{e}");
         // Back to RGB: each value keeps its colour, and loses its spectrum.
         set(&mut scene, "shading.color_model", "\"rgb\"").unwrap();
@@ -623,12 +632,12 @@ mod tests {
         scene.materials[gold].vertex_color = crate::shading::material::VertexColor::Ignore;
         set(&mut scene, "shading.color_model", "\"spectral\"").unwrap();
         let before = scene.objects[0].materials.clone();
-        let e = set(&mut scene, "objects[0].material", "\"floor\"").unwrap_err();
+        let e = fails(&mut scene, "objects[0].material", "\"floor\"");
         assert!(e.contains("has vertex colours"), "{e}");
         assert_eq!(scene.objects[0].materials, before, "left as it was");
         set(&mut scene, "shading.color_model", "\"rgb\"").unwrap();
         set(&mut scene, "objects[0].material", "\"floor\"").unwrap();
-        let e = set(&mut scene, "shading.color_model", "\"spectral\"").unwrap_err();
+        let e = fails(&mut scene, "shading.color_model", "\"spectral\"");
         assert!(e.contains("has vertex colours"), "{e}");
         assert!(scene.shading.color_model == ColorModel::Rgb && scene.materials[gold].spectra.is_none());
     }
@@ -639,7 +648,7 @@ mod tests {
         set(&mut scene, "materials.gold.vertex_color", "\"emissive\"").unwrap();
         let gold = scene.materials.iter().position(|m| m.name == "gold").unwrap();
         assert_eq!(scene.materials[gold].vertex_color, crate::shading::material::VertexColor::Emissive);
-        let e = set(&mut scene, "materials.gold.vertex_color", "\"bright\"").unwrap_err();
+        let e = fails(&mut scene, "materials.gold.vertex_color", "\"bright\"");
         assert!(e.contains("unknown vertex_color `bright` (known: diffuse, emissive, ignore)"), "{e}");
         // A spectral scene of a mesh with colours takes "ignore" only, and is left as it was.
         let mut mesh = (*scene.objects[0].mesh).clone();
@@ -649,7 +658,7 @@ mod tests {
         let name = scene.materials[used].name.clone();
         set(&mut scene, &format!("materials.{name}.vertex_color"), "\"ignore\"").unwrap();
         set(&mut scene, "shading.color_model", "\"spectral\"").unwrap();
-        let e = set(&mut scene, &format!("materials.{name}.vertex_color"), "\"diffuse\"").unwrap_err();
+        let e = fails(&mut scene, &format!("materials.{name}.vertex_color"), "\"diffuse\"");
         assert!(e.contains("has vertex colours"), "{e}");
         assert_eq!(scene.materials[used].vertex_color, crate::shading::material::VertexColor::Ignore);
     }

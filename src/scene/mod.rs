@@ -7,6 +7,7 @@
 
 pub mod check;
 pub mod color;
+pub mod error;
 pub mod in_view;
 pub mod keys;
 pub mod locate;
@@ -26,6 +27,7 @@ use crate::shading::light::{Light, LightKind, LightSpectra};
 use crate::shading::material::{Material, MaterialSpectra, VertexColor};
 use crate::shading::{ColorModel, Shading};
 use crate::spectral::Spectrum;
+use error::ColorModelError;
 
 /// The built-in demo scene: the lecture's three materials side by side.
 pub const DEMO_TOML: &str = include_str!("demo.toml");
@@ -225,7 +227,7 @@ impl Scene {
     /// each RGB value without a spectrum is upsampled ([`MaterialSpectra::from_rgb`],
     /// [`LightSpectra::from_rgb`]); fails where a value cannot be (a negative MTL colour) or
     /// where a mesh's vertex colours would be used ([`Scene::check_spectral`]).
-    pub fn set_color_model(&mut self, model: ColorModel) -> std::result::Result<(), String> {
+    pub fn set_color_model(&mut self, model: ColorModel) -> std::result::Result<(), ColorModelError> {
         match model {
             ColorModel::Rgb => {
                 self.shading.color_model = model;
@@ -238,19 +240,20 @@ impl Scene {
                 let mut next = self.clone();
                 next.shading.color_model = model;
                 if next.ambient_spectrum.is_none() {
-                    let s = Spectrum::emission_from_rgb(next.ambient).map_err(|e| format!("I_La: {e}"))?;
+                    let s = Spectrum::emission_from_rgb(next.ambient).map_err(ColorModelError::Ambient)?;
                     next.ambient_spectrum = Some(Arc::new(s));
                 }
                 for m in next.materials.iter_mut().filter(|m| m.spectra.is_none()) {
-                    let spectra =
-                        MaterialSpectra::from_rgb(m).map_err(|e| format!("material `{}`: {e}", m.name))?;
+                    let spectra = MaterialSpectra::from_rgb(m)
+                        .map_err(|source| ColorModelError::Material { name: m.name.clone(), source })?;
                     m.spectra = Some(Arc::new(spectra));
                 }
                 for (j, l) in next.lights.iter_mut().enumerate().filter(|(_, l)| l.spectra.is_none()) {
-                    let spectra = LightSpectra::from_rgb(l).map_err(|e| format!("lights[{j}]: {e}"))?;
+                    let spectra = LightSpectra::from_rgb(l)
+                        .map_err(|source| ColorModelError::Light { index: j, source })?;
                     l.spectra = Some(Arc::new(spectra));
                 }
-                next.check_spectral().map_err(|(_, m)| m)?;
+                next.check_spectral().map_err(|(_, message)| ColorModelError::VertexColors { message })?;
                 *self = next;
             }
         }

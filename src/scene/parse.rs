@@ -129,17 +129,17 @@ type R<T> = Result<T>;
 
 impl Resolver<'_> {
     /// An error at `path`, located in the text.
-    fn fail(&self, path: &KeyPath, message: impl Into<String>) -> Error {
+    fn fail(&self, path: &KeyPath, message: impl std::fmt::Display) -> Error {
         self.input_error(path, message).into()
     }
 
     /// A warning at `path`, located in the text like an error.
-    fn located(&self, path: &KeyPath, message: impl Into<String>) -> String {
+    fn located(&self, path: &KeyPath, message: impl std::fmt::Display) -> String {
         self.input_error(path, message).to_string()
     }
 
-    fn input_error(&self, path: &KeyPath, message: impl Into<String>) -> InputError {
-        let mut err = InputError::new(message).key(path.to_string());
+    fn input_error(&self, path: &KeyPath, message: impl std::fmt::Display) -> InputError {
+        let mut err = InputError::new(message.to_string()).key(path.to_string());
         if let Some(file) = self.file {
             err = err.in_file(file);
         }

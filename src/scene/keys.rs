@@ -20,7 +20,7 @@ use serde::de::DeserializeOwned;
 use super::check;
 use super::color::{self, Color, Role};
 use super::error::KeyError;
-use super::schema::{RawColor, RawCull, RawSpecular, RawViewer, Rgb, Rgba};
+use super::schema::{RawColor, Rgb, Rgba};
 use super::{LightRig, Scene};
 use crate::mesh::{self, Mesh, builtin};
 use crate::shading::light::{Attenuation, Intensity, LightKind, SpotCone};
@@ -281,25 +281,10 @@ fn set_shading(scene: &mut Scene, key: ShadingKey, value: &toml::Value) -> Resul
     let s = &mut scene.shading;
     match key {
         ShadingKey::Interpolation => s.interpolation = decode::<Interpolation>(value)?,
-        ShadingKey::Specular => {
-            s.specular = match decode(value)? {
-                RawSpecular::BlinnPhong => SpecularModel::BlinnPhong,
-                RawSpecular::Phong => SpecularModel::Phong,
-            }
-        }
-        ShadingKey::Viewer => {
-            s.viewer = match decode(value)? {
-                RawViewer::Local => Viewer::Local,
-                RawViewer::Infinite => Viewer::Infinite,
-            }
-        }
+        ShadingKey::Specular => s.specular = decode::<SpecularModel>(value)?,
+        ShadingKey::Viewer => s.viewer = decode::<Viewer>(value)?,
         ShadingKey::TwoSided => s.two_sided = decode(value)?,
-        ShadingKey::Cull => {
-            s.cull = match decode(value)? {
-                RawCull::None => Cull::None,
-                RawCull::Back => Cull::Back,
-            }
-        }
+        ShadingKey::Cull => s.cull = decode::<Cull>(value)?,
         ShadingKey::ColorModel => unreachable!("set above"),
         ShadingKey::Terms => {
             let mut terms = Terms::NONE;

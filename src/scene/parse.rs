@@ -19,7 +19,7 @@ use crate::error::{Error, InputError, Result};
 use crate::mesh::{self, LoadOptions, Mesh, builtin};
 use crate::shading::light::{Attenuation, Light, LightKind, LightSpectra, SpotCone};
 use crate::shading::material::{Coefficient, Material, MaterialSpectra, Preset};
-use crate::shading::{ColorModel, Cull, Shading, SpecularModel, Terms, Viewer};
+use crate::shading::{ColorModel, Shading, Terms};
 
 /// Image size when a scene gives none.
 pub const DEFAULT_SIZE: (u32, u32) = (800, 600);
@@ -228,16 +228,10 @@ impl Resolver<'_> {
         if let Some(i) = raw.interpolation {
             s.interpolation = i;
         }
-        if let Some(RawSpecular::Phong) = raw.specular {
-            s.specular = SpecularModel::Phong;
-        }
-        if let Some(RawViewer::Infinite) = raw.viewer {
-            s.viewer = Viewer::Infinite;
-        }
+        s.specular = raw.specular.unwrap_or(s.specular);
+        s.viewer = raw.viewer.unwrap_or(s.viewer);
         s.two_sided = raw.two_sided.unwrap_or(false);
-        if let Some(RawCull::Back) = raw.cull {
-            s.cull = Cull::Back;
-        }
+        s.cull = raw.cull.unwrap_or(s.cull);
         s.color_model = raw.color_model.unwrap_or_default();
         if let Some(terms) = raw.terms {
             s.terms = Terms::NONE;

@@ -16,7 +16,52 @@ use serde::de::value::MapAccessDeserializer;
 use serde::de::{self, Deserializer, MapAccess, SeqAccess, Visitor};
 
 use crate::camera::CameraSpec;
-use crate::shading::ColorModel;
+use crate::shading::{ColorModel, Cull, SpecularModel, Viewer};
+
+/// `Deserialize` for a unit-only enum of [`crate::shading`] by its variants' names in a scene
+/// file: the calls serde's derive makes (`deserialize_enum`, then the variant's name as an
+/// identifier, then a unit variant), so that a bad value is refused in the derive's words.
+macro_rules! deserialize_by_name {
+    ($ty:ident { $($name:literal => $variant:ident),+ $(,)? }) => {
+        impl<'de> Deserialize<'de> for $ty {
+            fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+                const NAMES: &[&str] = &[$($name),+];
+                struct Name;
+                impl<'de> Visitor<'de> for Name {
+                    type Value = $ty;
+                    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                        f.write_str("variant identifier")
+                    }
+                    fn visit_str<E: de::Error>(self, name: &str) -> Result<$ty, E> {
+                        match name {
+                            $($name => Ok($ty::$variant),)+
+                            _ => Err(E::unknown_variant(name, NAMES)),
+                        }
+                    }
+                }
+                impl<'de> de::DeserializeSeed<'de> for Name {
+                    type Value = $ty;
+                    fn deserialize<D: Deserializer<'de>>(self, d: D) -> Result<$ty, D::Error> {
+                        d.deserialize_identifier(Name)
+                    }
+                }
+                struct Unit;
+                impl<'de> Visitor<'de> for Unit {
+                    type Value = $ty;
+                    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                        f.write_str(concat!("enum ", stringify!($ty)))
+                    }
+                    fn visit_enum<A: de::EnumAccess<'de>>(self, data: A) -> Result<$ty, A::Error> {
+                        let (value, variant) = data.variant_seed(Name)?;
+                        de::VariantAccess::unit_variant(variant)?;
+                        Ok(value)
+                    }
+                }
+                deserializer.deserialize_enum(stringify!($ty), NAMES, Unit)
+            }
+        }
+    };
+}
 
 /// A whole scene file, one field per top-level table.
 #[derive(Debug, Default, Deserialize)]
@@ -92,13 +137,13 @@ pub struct RawShading {
     /// `interpolation`: `"faceted"`, `"gouraud"` or `"phong"` (default).
     pub interpolation: Option<crate::shading::Interpolation>,
     /// `specular`: `"blinn-phong"` (default) or `"phong"`.
-    pub specular: Option<RawSpecular>,
+    pub specular: Option<SpecularModel>,
     /// `viewer`: `"local"` (default) or `"infinite"`.
-    pub viewer: Option<RawViewer>,
+    pub viewer: Option<Viewer>,
     /// `two_sided`: light back faces with the flipped normal; default `false`.
     pub two_sided: Option<bool>,
     /// `cull`: `"none"` (default) or `"back"`.
-    pub cull: Option<RawCull>,
+    pub cull: Option<Cull>,
     /// `terms`: which of `"emissive"`, `"ambient"`, `"diffuse"`, `"specular"` are summed;
     /// default all four, an unknown name is an error.
     pub terms: Option<Vec<String>>,
@@ -107,36 +152,28 @@ pub struct RawShading {
     pub color_model: Option<ColorModel>,
 }
 
-/// `[shading] specular`: the specular term's model.
-#[derive(Debug, Clone, Copy, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum RawSpecular {
-    /// `"blinn-phong"` (the default): `n·h`, with `h` the half vector of `l` and `v`.
-    BlinnPhong,
-    /// `"phong"`: `r·v`, with `r` the reflection of `l` about `n`.
-    Phong,
-}
-
-/// `[shading] viewer`: where the specular term takes the view direction from.
-#[derive(Debug, Clone, Copy, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum RawViewer {
-    /// `"local"` (the default): `v` points from each surface point to the eye.
-    Local,
-    /// `"infinite"`: one `v` for the whole image, the camera's backward axis (OpenGL's
-    /// default, `GL_LIGHT_MODEL_LOCAL_VIEWER` false).
-    Infinite,
-}
-
-/// `[shading] cull`: which faces are discarded before shading.
-#[derive(Debug, Clone, Copy, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum RawCull {
-    /// `"none"` (the default): both faces are drawn.
-    None,
-    /// `"back"`: clockwise triangles (as seen) are discarded.
-    Back,
-}
+// `[shading] specular`, `viewer` and `cull` take the real enums' variants by name, as
+// `interpolation` and `color_model` do; the names are the kebab-case of the variants, and a bad
+// one is refused with serde's words (`unknown variant `x`, expected `none` or `back``).
+deserialize_by_name!(SpecularModel {
+    // `n·h`, with `h` the half vector of `l` and `v` (the default).
+    "blinn-phong" => BlinnPhong,
+    // `r·v`, with `r` the reflection of `l` about `n`.
+    "phong" => Phong,
+});
+deserialize_by_name!(Viewer {
+    // `v` points from each surface point to the eye (the default).
+    "local" => Local,
+    // One `v` for the whole image, the camera's backward axis (OpenGL's default,
+    // `GL_LIGHT_MODEL_LOCAL_VIEWER` false).
+    "infinite" => Infinite,
+});
+deserialize_by_name!(Cull {
+    // Both faces are drawn (the default).
+    "none" => None,
+    // Clockwise triangles (as seen) are discarded.
+    "back" => Back,
+});
 
 /// `[ambient]`: the light that reaches every surface from no particular direction.
 #[derive(Debug, Default, Deserialize)]

@@ -223,41 +223,9 @@ pub struct RunArgs {
 /// Runs `vkshade render`.
 pub fn run(args: &RenderArgs) -> Result<()> {
     let start = Instant::now();
-    // The instance and device are made while the scene and its meshes load (most of a single
-    // image's time goes to these two; neither needs the other). A bad scene is still the
-    // error reported, whatever the device does.
-    let source = source(args);
-    let renderer = (!args.cpu).then(|| {
-        vkshade::vulkan::instance::keep_drivers_loaded();
-        let desc = args.device.renderer_desc();
-        let stand_in = source.as_ref().ok().and_then(|source| stand_in(args, source));
-        let overrides = (args.mode, args.samples.clone());
-        std::thread::spawn(move || -> Result<Renderer> {
-            let mut renderer = Renderer::new(&desc)?;
-            if let Some(source) = stand_in {
-                warm_up(&mut renderer, &source, overrides);
-            }
-            Ok(renderer)
-        })
-    });
-    let loaded = source.and_then(|source| job::load(&source).map_err(|e| camera_flag(e, &source)));
-    // Joined before anything returns: a process must not exit with a thread inside the driver.
-    let renderer = renderer.map(|r| r.join().expect("making a renderer does not panic"));
+    let (loaded, renderer) = load_beside_renderer(args);
     let mut job = loaded?;
-    for w in &job.scene.warnings {
-        vkshade::terminal::warn(w);
-    }
-    if !job::load::is_batch(&job) {
-        if let Some(why) = vkshade::scene::in_view::nothing_in_view(&job.scene) {
-            let w = format!("the image will be all background: {}", why.describe());
-            vkshade::terminal::warn(&w);
-            job.scene.warnings.push(w);
-        }
-    }
-    if args.strict && !job.scene.warnings.is_empty() {
-        return Err(InputError::new(format!("{} warning(s) with --strict", job.scene.warnings.len())).into());
-    }
-    override_scene(&mut job, args.mode, args.samples.as_deref());
+    check_warnings(&mut job, args)?;
     if args.print_camera {
         if let Some(key) = writes_to_stdout(&job) {
             let message =
@@ -277,7 +245,55 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         return render_cpu(&job, start);
     }
     let mut renderer = renderer.expect("made unless --cpu")?;
-    let batch = job::load::is_batch(&job);
+    render_gpu(&job, &mut renderer, args, start)
+}
+
+/// The job the flags describe, loaded while the instance and device are made on another
+/// thread (most of a single image's time goes to these two; neither needs the other), and the
+/// renderer (`None` with `--cpu`). A bad scene is still the error reported, whatever the
+/// device does.
+fn load_beside_renderer(args: &RenderArgs) -> (Result<Job>, Option<Result<Renderer>>) {
+    let source = source(args);
+    let renderer = (!args.cpu).then(|| {
+        vkshade::vulkan::instance::keep_drivers_loaded();
+        let desc = args.device.renderer_desc();
+        let stand_in = source.as_ref().ok().and_then(|source| stand_in(args, source));
+        std::thread::spawn(move || -> Result<Renderer> {
+            let mut renderer = Renderer::new(&desc)?;
+            if let Some(source) = stand_in {
+                warm_up(&mut renderer, &source);
+            }
+            Ok(renderer)
+        })
+    });
+    let loaded = source.and_then(|source| job::load(&source).map_err(|e| camera_flag(e, &source)));
+    // Joined before anything returns: a process must not exit with a thread inside the driver.
+    let renderer = renderer.map(|r| r.join().expect("making a renderer does not panic"));
+    (loaded, renderer)
+}
+
+/// Prints the scene's warnings (and, for one image, that nothing is in view); with
+/// `--strict`, any is the command's error.
+fn check_warnings(job: &mut Job, args: &RenderArgs) -> Result<()> {
+    for w in &job.scene.warnings {
+        vkshade::terminal::warn(w);
+    }
+    if !job::load::is_batch(job) {
+        if let Some(why) = vkshade::scene::in_view::nothing_in_view(&job.scene) {
+            let w = format!("the image will be all background: {}", why.describe());
+            vkshade::terminal::warn(&w);
+            job.scene.warnings.push(w);
+        }
+    }
+    if args.strict && !job.scene.warnings.is_empty() {
+        return Err(InputError::new(format!("{} warning(s) with --strict", job.scene.warnings.len())).into());
+    }
+    Ok(())
+}
+
+/// Renders the job on the device, with progress, and says what it wrote.
+fn render_gpu(job: &Job, renderer: &mut Renderer, args: &RenderArgs, start: Instant) -> Result<()> {
+    let batch = job::load::is_batch(job);
     if !batch {
         renderer
             .check_image(&job.scene.image, job.pixel_format())
@@ -285,7 +301,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     }
     let options = run_options(args)?;
     let mut progress = Progress::new(args.run.quiet || !batch);
-    let summary = job::run(&mut renderer, &job, &options, &mut |event| {
+    let summary = job::run(renderer, job, &options, &mut |event| {
         // One frame's failure is the run's error, printed once by main.
         if let (Event::Failed { frame, error }, true) = (&event, batch) {
             eprintln!("error: frame {frame}: {}", vkshade::terminal::line(&error.to_string()));
@@ -297,7 +313,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     })
     .map_err(|e| flag_context(e, args))?;
     progress.finish();
-    fail_on_validation(&renderer)?;
+    fail_on_validation(renderer)?;
     let device = renderer.adapter().name.clone();
     let failed = !summary.failed.is_empty();
     let cancelled = summary.cancelled;
@@ -356,16 +372,6 @@ fn writes_to_stdout(job: &Job) -> Option<&'static str> {
     if frames { Some("--output") } else { single.map(|(_, key)| key) }
 }
 
-/// `--mode` and `--samples` over the scene's.
-fn override_scene(job: &mut Job, mode: Option<Interpolation>, samples: Option<&str>) {
-    if let Some(mode) = mode {
-        job.scene.shading.interpolation = mode;
-    }
-    if let Some(samples) = samples {
-        job.scene.image.samples = samples.parse().expect("clap allows only 1 and 4");
-    }
-}
-
 /// For a job of a mesh file: the same job with the built-in cube as its mesh, which the
 /// renderer draws while the mesh loads ([`warm_up`]). `None` for scene files (their meshes and
 /// lights are known only once parsed).
@@ -377,17 +383,11 @@ fn stand_in(args: &RenderArgs, source: &JobSource) -> Option<JobSource> {
     Some(JobSource { input: Some("cube".into()), ..source.clone() })
 }
 
-/// Makes the pipelines of one image of `source` (with the flags' mode and sample count) and
-/// runs them once on a small target ([`Renderer::warm_up`]): lavapipe compiles its shaders at
+/// Makes the pipelines of one image of `source` and runs them once on a small target ([`Renderer::warm_up`]): lavapipe compiles its shaders at
 /// a pipeline's first draw, which thus happens while the real mesh loads, on the other core.
 /// Anything that goes wrong is left for the real frame to meet (and report).
-fn warm_up(
-    renderer: &mut Renderer,
-    source: &JobSource,
-    (mode, samples): (Option<Interpolation>, Option<String>),
-) {
-    let Ok(mut job) = job::load(source) else { return };
-    override_scene(&mut job, mode, samples.as_deref());
+fn warm_up(renderer: &mut Renderer, source: &JobSource) {
+    let Ok(job) = job::load(source) else { return };
     if job::load::is_batch(&job) {
         return; // a job of many frames pays its first frame's compile once
     }
@@ -433,6 +433,8 @@ fn source(args: &RenderArgs) -> Result<JobSource> {
     Ok(JobSource {
         input: args.input.clone(),
         size: args.size,
+        mode: args.mode,
+        samples: args.samples.as_deref().map(|s| s.parse().expect("clap allows only 1 and 4")),
         camera,
         views,
         sweeps,

@@ -182,7 +182,8 @@ impl Scene {
     pub fn load_sized(path: &Path, size: Option<(u32, u32)>) -> Result<Scene> {
         let text =
             std::fs::read_to_string(path).map_err(|e| crate::error::InputError::cannot_read(path, &e))?;
-        parse::parse_with(&text, Some(path), &parse::ParseOptions { base: path.parent(), size, camera: None })
+        let options = parse::ParseOptions { base: path.parent(), size, ..Default::default() };
+        parse::parse_with(&text, Some(path), &options)
     }
 
     /// The built-in demo scene.
@@ -192,7 +193,7 @@ impl Scene {
 
     /// The built-in demo scene at `size` instead of its own, if given.
     pub fn demo_sized(size: Option<(u32, u32)>) -> Scene {
-        parse::parse_with(DEMO_TOML, None, &parse::ParseOptions { base: None, size, camera: None })
+        parse::parse_with(DEMO_TOML, None, &parse::ParseOptions { size, ..Default::default() })
             .expect("the built-in demo scene is valid")
     }
 
@@ -200,12 +201,7 @@ impl Scene {
     /// [`default_lights`], at `width`×`height`.
     pub fn from_mesh(mesh: &str, width: u32, height: u32) -> Result<Scene> {
         // The mesh path is relative to the working directory, like any command-line path.
-        parse::parse_with_base(&Scene::mesh_toml(mesh, width, height), None, None)
-    }
-
-    /// The scene file of [`Scene::from_mesh`].
-    pub fn mesh_toml(mesh: &str, width: u32, height: u32) -> String {
-        format!("[image]\nwidth = {width}\nheight = {height}\n[[objects]]\nmesh = {}\n", toml_string(mesh))
+        parse::mesh_scene(mesh, (width, height), &parse::ParseOptions::default()).map(|p| p.scene)
     }
 
     /// Looks through `camera`; the default light rig, if the scene has it, turns with it.
@@ -323,19 +319,4 @@ pub fn default_lights(camera: &Camera) -> Vec<Light> {
         Light::new(LightKind::Directional { direction: -towards_light }, Vec3::splat(intensity))
     };
     vec![directional(from_camera(-1.0, 1.2, 0.6), 0.9), directional(from_camera(1.0, -0.3, 0.8), 0.25)]
-}
-
-/// `s` as a TOML basic string.
-fn toml_string(s: &str) -> String {
-    let mut out = String::from("\"");
-    for c in s.chars() {
-        match c {
-            '"' => out.push_str("\\\""),
-            '\\' => out.push_str("\\\\"),
-            c if c.is_control() => out.push_str(&format!("\\u{:04X}", c as u32)),
-            c => out.push(c),
-        }
-    }
-    out.push('"');
-    out
 }

@@ -19,7 +19,7 @@ use crate::error::{Error, InputError, Result};
 use crate::mesh::{self, LoadOptions, Mesh, builtin};
 use crate::shading::light::{Attenuation, Light, LightKind, LightSpectra, SpotCone};
 use crate::shading::material::{Coefficient, Material, MaterialSpectra, Preset};
-use crate::shading::{ColorModel, Shading, Terms};
+use crate::shading::{ColorModel, Interpolation, Shading, Terms};
 
 /// Image size when a scene gives none.
 pub const DEFAULT_SIZE: (u32, u32) = (800, 600);
@@ -58,11 +58,49 @@ pub struct ParseOptions<'a> {
     /// resolved. An error in one of its values names `camera.<key>` with no file or line,
     /// for the caller to relabel as its own (a command-line flag).
     pub camera: Option<&'a CameraSpec>,
+    /// Interpolation mode replacing `[shading] interpolation`.
+    pub mode: Option<Interpolation>,
+    /// Samples per pixel replacing `[image] samples` (checked as the file's are).
+    pub samples: Option<u32>,
+}
+
+/// A scene as parsed, with what a job reads beside it.
+#[derive(Debug)]
+pub struct Parsed {
+    /// The checked scene, its camera resolved.
+    pub scene: Scene,
+    /// The camera keys the scene's camera was resolved from: the file's `[camera]` with the
+    /// caller's over it ([`ParseOptions::camera`]); a job's views lay theirs over these.
+    pub camera: CameraSpec,
 }
 
 /// Parses a scene with `options`.
 pub fn parse_with(text: &str, file: Option<&Path>, options: &ParseOptions) -> Result<Scene> {
-    let mut raw = read(text).map_err(|e| syntax_error(&e, text, file))?;
+    parse_parts(text, file, options).map(|parsed| parsed.scene)
+}
+
+/// Parses a scene with `options`, keeping the camera keys it was resolved from.
+pub fn parse_parts(text: &str, file: Option<&Path>, options: &ParseOptions) -> Result<Parsed> {
+    let raw = read(text).map_err(|e| syntax_error(&e, text, file))?;
+    resolve(raw, text, file, options)
+}
+
+/// The scene of one mesh (a path relative to `options.base`, or a built-in name) at `size`,
+/// auto-framed and lit by the default rig: built as a scene file with only that would be, with
+/// no text to read.
+pub fn mesh_scene(mesh: &str, size: (u32, u32), options: &ParseOptions) -> Result<Parsed> {
+    let (width, height) = size;
+    let raw = RawScene {
+        image: Some(RawImage { width: Some(width), height: Some(height), ..RawImage::default() }),
+        objects: vec![RawObject::of_mesh(mesh)],
+        ..RawScene::default()
+    };
+    resolve(raw, "", None, options)
+}
+
+/// `raw` (read from `text`, in `file`) checked into a scene, with the caller's `options` over
+/// it, all before anything is resolved.
+fn resolve(mut raw: RawScene, text: &str, file: Option<&Path>, options: &ParseOptions) -> Result<Parsed> {
     if let Some((width, height)) = options.size {
         let image = raw.image.get_or_insert_with(Default::default);
         (image.width, image.height) = (Some(width), Some(height));
@@ -77,7 +115,7 @@ pub fn parse_with(text: &str, file: Option<&Path>, options: &ParseOptions) -> Re
         files: Vec::new(),
         model: ColorModel::Rgb,
     };
-    resolver.scene(raw, options.camera)
+    resolver.scene(raw, options)
 }
 
 /// The schema of the scene file `text`, read from its [`Sections`] where they can be cut (the
@@ -97,7 +135,7 @@ pub fn read(text: &str) -> std::result::Result<RawScene, toml::de::Error> {
     cut().or_else(|_| toml::from_str(text))
 }
 
-fn syntax_error(e: &toml::de::Error, text: &str, file: Option<&Path>) -> Error {
+pub(crate) fn syntax_error(e: &toml::de::Error, text: &str, file: Option<&Path>) -> Error {
     let mut err = InputError::new(e.message());
     if let Some(span) = e.span() {
         let (line, column) = line_column(text, span.start);
@@ -149,9 +187,15 @@ impl Resolver<'_> {
         err
     }
 
-    fn scene(&mut self, raw: RawScene, camera: Option<&CameraSpec>) -> R<Scene> {
-        let image = self.image(raw.image.unwrap_or_default())?;
-        let shading = self.shading(raw.shading.unwrap_or_default())?;
+    fn scene(&mut self, raw: RawScene, options: &ParseOptions) -> R<Parsed> {
+        let mut image = self.image(raw.image.unwrap_or_default())?;
+        let mut shading = self.shading(raw.shading.unwrap_or_default())?;
+        // The caller's mode and sample count win over the file's, once those are checked.
+        if let Some(n) = options.samples {
+            image.samples =
+                check::samples(n).map_err(|m| InputError::new(m.to_string()).key("image.samples"))?;
+        }
+        shading.interpolation = options.mode.unwrap_or(shading.interpolation);
         self.model = shading.color_model;
         let ambient = match raw.ambient.and_then(|a| a.intensity) {
             Some(c) => self.color(&KeyPath::root("ambient").key("intensity"), &c, Role::Emission)?,
@@ -188,7 +232,9 @@ impl Resolver<'_> {
             let key = if raw.objects[i].material.is_some() { "material" } else { "mesh" };
             return Err(self.fail(&KeyPath::root("objects").index(i).key(key), message));
         }
-        let camera = self.camera(raw.camera.unwrap_or_default(), camera, &scene)?;
+        let file_camera = raw.camera.unwrap_or_default();
+        let camera_spec = options.camera.map_or_else(|| file_camera.clone(), |o| o.over(&file_camera));
+        let camera = self.camera(&camera_spec, options.camera, &scene)?;
         if let Some(lights) = &raw.lights {
             scene.lights = lights
                 .iter()
@@ -198,7 +244,7 @@ impl Resolver<'_> {
         }
         scene.set_camera(camera);
         scene.warnings = std::mem::take(&mut self.warnings);
-        Ok(scene)
+        Ok(Parsed { scene, camera: camera_spec })
     }
 
     fn image(&self, raw: RawImage) -> R<ImageSettings> {
@@ -279,8 +325,9 @@ impl Resolver<'_> {
     }
 
     /// The camera of `[camera]` with `overrides` laid over it, resolved against the scene.
-    fn camera(&self, file: CameraSpec, overrides: Option<&CameraSpec>, scene: &Scene) -> R<Camera> {
-        let spec = overrides.map_or_else(|| file.clone(), |o| o.over(&file));
+    /// The camera `spec` (the file's keys with the caller's `overrides` over them) resolved
+    /// for `scene`.
+    fn camera(&self, spec: &CameraSpec, overrides: Option<&CameraSpec>, scene: &Scene) -> R<Camera> {
         let (width, height) = (scene.image.width, scene.image.height);
         spec.resolve(scene.bounding_sphere(), width, height).map_err(|(key, message)| {
             let key_path = key.split('.').fold(KeyPath::root("camera"), |path, k| path.key(k));

@@ -279,6 +279,21 @@ pub struct RawObject {
     pub weld: Option<bool>,
 }
 
+impl RawObject {
+    /// An object of `mesh` and nothing else: every other key at its default.
+    pub fn of_mesh(mesh: &str) -> RawObject {
+        RawObject {
+            mesh: mesh.to_string(),
+            material: None,
+            translate: None,
+            rotate: None,
+            scale: None,
+            crease_angle: None,
+            weld: None,
+        }
+    }
+}
+
 /// Three numbers, or one number meaning all three (a grey, a uniform scale).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Rgb(pub [f32; 3]);

@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use glam::{Vec3, Vec4};
+use serde::Deserialize;
 
 use super::check;
 use super::color::{self, Color, ColorError, InnerKey, Role};
@@ -100,7 +101,7 @@ pub fn mesh_scene(mesh: &str, size: (u32, u32), options: &ParseOptions) -> Resul
 
 /// `raw` (read from `text`, in `file`) checked into a scene, with the caller's `options` over
 /// it, all before anything is resolved.
-fn resolve(mut raw: RawScene, text: &str, file: Option<&Path>, options: &ParseOptions) -> Result<Parsed> {
+pub fn resolve(mut raw: RawScene, text: &str, file: Option<&Path>, options: &ParseOptions) -> Result<Parsed> {
     if let Some((width, height)) = options.size {
         let image = raw.image.get_or_insert_with(Default::default);
         (image.width, image.height) = (Some(width), Some(height));
@@ -122,17 +123,43 @@ fn resolve(mut raw: RawScene, text: &str, file: Option<&Path>, options: &ParseOp
 /// document tree of at most [`OBJECTS_PER_RUN`] objects exists at a time), else whole. Any
 /// error is the whole file's, as TOML reads it, so the cut changes no message.
 pub fn read(text: &str) -> std::result::Result<RawScene, toml::de::Error> {
-    let Some(sections) = Sections::of(text) else { return toml::from_str(text) };
-    let cut = || -> std::result::Result<RawScene, toml::de::Error> {
-        let mut raw: RawScene = toml::from_str(&sections.head)?;
+    read_with::<serde::de::IgnoredAny>(text).map(|(_, raw)| raw)
+}
+
+/// The scene file `text` read once: the tables `T` a caller reads beside the scene (a job's
+/// `[views]`, `[[sweep]]` and `[output]`, all in the head), then the scene's schema, each from
+/// the one document tree ([`read`]'s). `T` fails first.
+pub fn read_with<T: serde::de::DeserializeOwned>(
+    text: &str,
+) -> std::result::Result<(T, RawScene), toml::de::Error> {
+    let Some(sections) = Sections::of(text) else { return read_tree(text) };
+    let cut = || -> std::result::Result<(T, RawScene), toml::de::Error> {
+        let (tables, mut raw) = read_tree::<T>(&sections.head)?;
         raw.objects.reserve_exact(sections.objects.len() * OBJECTS_PER_RUN);
         for run in &sections.objects {
             raw.objects.extend(toml::from_str::<RawObjects>(&text[run.clone()])?.objects);
         }
         raw.objects.shrink_to_fit();
-        Ok(raw)
+        Ok((tables, raw))
     };
-    cut().or_else(|_| toml::from_str(text))
+    cut().or_else(|_| read_tree(text))
+}
+
+/// `T` and the scene's schema from the document `text`, parsed once; `T` is read from the
+/// tables other than `objects` (which it has no part in), so that only those are copied.
+fn read_tree<T: serde::de::DeserializeOwned>(
+    text: &str,
+) -> std::result::Result<(T, RawScene), toml::de::Error> {
+    let tree = toml::de::DeTable::parse(text)?;
+    let others: toml::de::DeTable = tree
+        .get_ref()
+        .iter()
+        .filter(|(k, _)| k.get_ref() != "objects")
+        .map(|(k, v)| (k.clone(), v.clone()))
+        .collect();
+    let tables = T::deserialize(toml::de::Deserializer::from(toml::Spanned::new(tree.span(), others)))?;
+    let raw = RawScene::deserialize(toml::de::Deserializer::from(tree))?;
+    Ok((tables, raw))
 }
 
 pub(crate) fn syntax_error(e: &toml::de::Error, text: &str, file: Option<&Path>) -> Error {

@@ -28,15 +28,6 @@ pub struct Sections<'a> {
     pub objects: Vec<Range<usize>>,
 }
 
-/// `T` (a job's tables, which are all in the head) read from the head of `text` alone where it
-/// can be cut, else from the whole text; any error is the whole text's, as TOML reads it.
-pub fn read_head<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, toml::de::Error> {
-    match Sections::of(text) {
-        Some(sections) => toml::from_str(&sections.head).or_else(|_| toml::from_str(text)),
-        None => toml::from_str(text),
-    }
-}
-
 /// What a line that starts outside every value is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Line {

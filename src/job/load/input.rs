@@ -8,6 +8,7 @@ use crate::error::{Error, InputError, Result};
 use crate::scene::DEMO_TOML;
 use crate::scene::locate::{KeyPath, locate};
 use crate::scene::parse::{self, DEFAULT_SIZE, ParseOptions, Parsed};
+use crate::scene::schema::RawScene;
 
 /// The text of an input, the file it came from and the directory its paths start at.
 pub(super) struct Input {
@@ -61,21 +62,31 @@ impl Input {
         }
     }
 
-    /// The scene, with the caller's `options` over it.
-    pub(super) fn parse(&self, options: &ParseOptions) -> Result<Parsed> {
+    /// The job's own tables and the scene's schema, read from the one parse of the text (a bare
+    /// mesh has no tables and no text: its scene is built in code).
+    pub(super) fn read_tables(&self) -> Result<(RawJob, Option<RawScene>)> {
+        if self.mesh.is_some() {
+            return Ok((RawJob::default(), None));
+        }
+        let (tables, raw) = parse::read_with(&self.text)
+            .map_err(|e| parse::syntax_error(&e, &self.text, self.file.as_deref()))?;
+        Ok((tables, Some(raw)))
+    }
+
+    /// The scene of `raw` (from [`Self::read_tables`]), with the caller's `options` over it.
+    pub(super) fn scene(&self, raw: Option<RawScene>, options: &ParseOptions) -> Result<Parsed> {
+        match (raw, &self.mesh) {
+            (Some(raw), _) => parse::resolve(raw, &self.text, self.file.as_deref(), options),
+            (None, _) => self.scene_alone(options),
+        }
+    }
+
+    /// The scene alone, its job's tables unread, with the caller's `options` over it.
+    pub(super) fn scene_alone(&self, options: &ParseOptions) -> Result<Parsed> {
         match &self.mesh {
             Some(mesh) => parse::mesh_scene(mesh, options.size.unwrap_or(DEFAULT_SIZE), options),
             None => parse::parse_parts(&self.text, self.file.as_deref(), options),
         }
-    }
-
-    /// The job's own tables, read from the head of the text (a bare mesh has none).
-    pub(super) fn job_tables(&self) -> Result<RawJob> {
-        if self.mesh.is_some() {
-            return Ok(RawJob::default());
-        }
-        crate::scene::sections::read_head(&self.text)
-            .map_err(|e| parse::syntax_error(&e, &self.text, self.file.as_deref()))
     }
 
     /// `message` about the key at `path`, located in the text.

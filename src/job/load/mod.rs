@@ -160,14 +160,17 @@ pub struct OrbitSpec {
 /// Loads the job `source` describes.
 pub fn load(source: &JobSource) -> Result<Job> {
     let input = Input::read(source.input.as_deref())?;
-    let raw = input.job_tables()?;
-    let parsed = input.parse(&ParseOptions {
-        base: Some(&input.base),
-        size: source.size,
-        camera: source.camera.as_ref(),
-        mode: source.mode,
-        samples: source.samples,
-    })?;
+    let (raw, raw_scene) = input.read_tables()?;
+    let parsed = input.scene(
+        raw_scene,
+        &ParseOptions {
+            base: Some(&input.base),
+            size: source.size,
+            camera: source.camera.as_ref(),
+            mode: source.mode,
+            samples: source.samples,
+        },
+    )?;
     let scene = parsed.scene;
     let views = views::of_job(source, &raw, &input, &scene, &parsed.camera)?;
     let sweeps = tables::sweeps(source, &raw, &input, &scene)?;
@@ -282,7 +285,7 @@ impl Job {
 pub fn scene(input: Option<&str>, size: Option<(u32, u32)>) -> Result<Scene> {
     let input = Input::read(input)?;
     let options = ParseOptions { base: Some(&input.base), size, ..ParseOptions::default() };
-    input.parse(&options).map(|parsed| parsed.scene)
+    input.scene_alone(&options).map(|parsed| parsed.scene)
 }
 
 /// Whether `source` makes more than a single image: views, sweeps or job outputs.

@@ -27,7 +27,14 @@ use crate::error::{InputError, Result};
 /// Checks every file `job`'s frames of `shard` and its job-wide outputs will write (see the
 /// module docs).
 pub(super) fn check(job: &Job, shard: &Shard) -> Result<()> {
+    let writes = writes(job, shard);
     let mut resolver = Resolver::default();
+    let ids = distinct_files(job, &writes, &mut resolver)?;
+    check_inputs(job, &writes, &ids, &mut resolver)
+}
+
+/// Every file the frames of `shard` and the job-wide outputs write.
+fn writes(job: &Job, shard: &Shard) -> Vec<Write> {
     let outputs = &job.outputs;
     let mut writes: Vec<Write> = Vec::new();
     if let Some(template) = &outputs.path {
@@ -52,7 +59,12 @@ pub(super) fn check(job: &Job, shard: &Shard) -> Result<()> {
             writes.push(Write { path: path.clone(), owner: Owner::Output(key) });
         }
     }
+    writes
+}
 
+/// Each write checked (its name's length, what is in its place, a scene file's output inside
+/// its folder) and no two of them one file: the index of each file's write, by its identity.
+fn distinct_files(job: &Job, writes: &[Write], resolver: &mut Resolver) -> Result<HashMap<FileId, usize>> {
     let mut ids: HashMap<FileId, usize> = HashMap::new();
     for (i, write) in writes.iter().enumerate() {
         if let Some(why) = too_long(&write.path) {
@@ -61,19 +73,7 @@ pub(super) fn check(job: &Job, shard: &Shard) -> Result<()> {
         // A directory, a socket or a block device in an output's place: before the first frame.
         crate::output::Destination::of(&write.path)?;
         let resolved = resolver.resolve(&write.path);
-        if let Some(origin) = outputs.scene_origin(write.owner.key()).filter(|_| !outputs.anywhere) {
-            if let Some(folder) = resolver.outside(&resolved, origin) {
-                return Err(InputError::new(format!(
-                    "{}: `{}` is outside the scene file's folder `{}` and the working directory: a scene \
-                     file writes only inside them (to write there, {})",
-                    write.owner.describe(job, &write.path),
-                    write.path.display(),
-                    folder.display(),
-                    outputs.names.write_anywhere
-                ))
-                .into());
-            }
-        }
+        check_inside(job, write, &resolved, resolver)?;
         let id = resolver.id(&write.path, resolved);
         if let Some(&first) = ids.get(&id) {
             let (a, b) = (&writes[first], write);
@@ -93,7 +93,37 @@ pub(super) fn check(job: &Job, shard: &Shard) -> Result<()> {
         }
         ids.insert(id, i);
     }
+    Ok(ids)
+}
 
+/// A scene file's output stays inside its folder or the working directory, unless the caller
+/// lets it write anywhere.
+fn check_inside(job: &Job, write: &Write, resolved: &Path, resolver: &mut Resolver) -> Result<()> {
+    let outputs = &job.outputs;
+    let Some(origin) = outputs.scene_origin(write.owner.key()).filter(|_| !outputs.anywhere) else {
+        return Ok(());
+    };
+    match resolver.outside(resolved, origin) {
+        Some(folder) => Err(InputError::new(format!(
+            "{}: `{}` is outside the scene file's folder `{}` and the working directory: a scene \
+             file writes only inside them (to write there, {})",
+            write.owner.describe(job, &write.path),
+            write.path.display(),
+            folder.display(),
+            outputs.names.write_anywhere
+        ))
+        .into()),
+        None => Ok(()),
+    }
+}
+
+/// No write is a file the job reads: its scene file, views file or meshes.
+fn check_inputs(
+    job: &Job,
+    writes: &[Write],
+    ids: &HashMap<FileId, usize>,
+    resolver: &mut Resolver,
+) -> Result<()> {
     let inputs = job
         .inputs
         .iter()

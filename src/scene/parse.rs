@@ -389,9 +389,6 @@ impl Resolver<'_> {
             let message = "has no effect on a directional light (f_att = 1)";
             self.warnings.push(self.located(&path.key("attenuation"), message));
         }
-        let required = |key: &str, v: Option<[f32; 3]>| {
-            v.ok_or_else(|| self.fail(&path.key(key), format!("a {kind_name} light needs a {key}")))
-        };
         let attenuation = match raw.attenuation {
             Some([a, b, c]) => {
                 let att = Attenuation { a, b, c };
@@ -400,7 +397,30 @@ impl Resolver<'_> {
             }
             None => Attenuation::NONE,
         };
-        let kind = match raw.kind {
+        let kind = self.light_kind(path, raw, kind_name)?;
+        let (ambient, diffuse, specular) = self.light_intensities(path, raw)?;
+        let spectra = match (ambient.spectrum, diffuse.spectrum, specular.spectrum) {
+            (Some(ambient), Some(diffuse), Some(specular)) => {
+                Some(Arc::new(LightSpectra { ambient, diffuse, specular }))
+            }
+            _ => None,
+        };
+        Ok(Light {
+            kind,
+            ambient: ambient.rgb,
+            diffuse: diffuse.rgb,
+            specular: specular.rgb,
+            attenuation,
+            spectra,
+        })
+    }
+
+    /// The light's kind, with its position, direction and cone as the kind needs them.
+    fn light_kind(&self, path: &KeyPath, raw: &RawLight, kind_name: &str) -> R<LightKind> {
+        let required = |key: &str, v: Option<[f32; 3]>| {
+            v.ok_or_else(|| self.fail(&path.key(key), format!("a {kind_name} light needs a {key}")))
+        };
+        Ok(match raw.kind {
             RawLightKind::Directional => LightKind::Directional {
                 direction: self.direction(&path.key("direction"), required("direction", raw.direction)?)?,
             },
@@ -422,7 +442,12 @@ impl Resolver<'_> {
                     cone: SpotCone::new(cutoff, exponent),
                 }
             }
-        };
+        })
+    }
+
+    /// The light's ambient, diffuse and specular intensities: `intensity` (default 1) for the
+    /// last two unless they are given, no ambient unless it is.
+    fn light_intensities(&self, path: &KeyPath, raw: &RawLight) -> R<(Color, Color, Color)> {
         let intensity = match &raw.intensity {
             Some(c) => self.color(&path.key("intensity"), c, Role::Emission)?,
             None => self.default_color(Vec3::ONE, Role::Emission),
@@ -434,20 +459,7 @@ impl Resolver<'_> {
         let ambient = or("ambient", &raw.ambient, &self.default_color(Vec3::ZERO, Role::Emission))?;
         let diffuse = or("diffuse", &raw.diffuse, &intensity)?;
         let specular = or("specular", &raw.specular, &intensity)?;
-        let spectra = match (ambient.spectrum, diffuse.spectrum, specular.spectrum) {
-            (Some(ambient), Some(diffuse), Some(specular)) => {
-                Some(Arc::new(LightSpectra { ambient, diffuse, specular }))
-            }
-            _ => None,
-        };
-        Ok(Light {
-            kind,
-            ambient: ambient.rgb,
-            diffuse: diffuse.rgb,
-            specular: specular.rgb,
-            attenuation,
-            spectra,
-        })
+        Ok((ambient, diffuse, specular))
     }
 
     fn material(&self, name: &str, raw: &RawMaterial) -> R<Material> {

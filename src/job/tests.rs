@@ -106,3 +106,30 @@ fn command_line_sweeps_parse_numbers_words_and_vectors() {
     assert_eq!(value_text(&value("{ illuminant = \"A\", scale = 0.8 }")), "illuminant=A scale=0.8");
     assert_eq!(template_value(&value("[1, 0.5]")), TemplateValue::Str("1_0.5".into()));
 }
+
+#[test]
+fn the_library_names_its_callers_values_in_its_own_words() {
+    let sweeps = vec![("nope".to_string(), vec![toml::Value::Integer(1)])];
+    let source = JobSource { input: Some("sphere".into()), sweeps, ..JobSource::default() };
+    let e = load(&source).unwrap_err().to_string();
+    assert!(e.starts_with("sweep: `nope` is not a value a sweep can set"), "{e}");
+    for e in [JobError::ResumeWithoutManifest, JobError::Cancelled { written: 3 }] {
+        assert!(!e.to_string().contains("--"), "{e}");
+    }
+}
+
+#[test]
+fn every_override_goes_in_before_the_scene_is_resolved() {
+    let source = JobSource {
+        input: Some("sphere".into()),
+        size: Some((16, 12)),
+        mode: Some(Interpolation::Faceted),
+        samples: Some(4),
+        ..JobSource::default()
+    };
+    let job = load(&source).unwrap();
+    let (image, shading) = (&job.scene.image, &job.scene.shading);
+    assert_eq!((image.width, image.height, image.samples), (16, 12, 4));
+    assert_eq!(shading.interpolation, Interpolation::Faceted);
+    assert_eq!(job.size_origin, load::SizeOrigin::Caller);
+}

@@ -686,6 +686,16 @@ fn mesh_materials(mesh: &Mesh, materials: &mut Vec<Material>) -> Vec<usize> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_bare_mesh_is_the_scene_its_one_object_scene_file_would_be() {
+        let options = ParseOptions::default();
+        let built = mesh_scene("sphere", (8, 6), &options).unwrap();
+        let text = "[image]\nwidth = 8\nheight = 6\n[[objects]]\nmesh = \"sphere\"\n";
+        let read = parse_parts(text, None, &options).unwrap();
+        assert_eq!(format!("{:?}", built.scene), format!("{:?}", read.scene));
+        assert_eq!(built.camera, read.camera);
+    }
     use crate::camera::{Up, UpAxis, View};
     use crate::scene::default_lights;
 

@@ -102,11 +102,8 @@ pub enum KeyError {
         message: String,
     },
     /// A spectral scene that would use a mesh's vertex colours.
-    #[error("{message}")]
-    VertexColors {
-        /// What is wrong, naming the mesh and the material.
-        message: String,
-    },
+    #[error(transparent)]
+    VertexColors(#[from] VertexColorsError),
     /// A colour model the scene cannot turn to.
     #[error(transparent)]
     ColorModel(#[from] ColorModelError),
@@ -147,11 +144,23 @@ pub enum ColorModelError {
         source: SpectrumError,
     },
     /// A mesh's vertex colours would be used.
-    #[error("{message}")]
-    VertexColors {
-        /// What is wrong, naming the mesh and the material.
-        message: String,
-    },
+    #[error(transparent)]
+    VertexColors(#[from] VertexColorsError),
+}
+
+/// A spectral scene in which a draw would use its mesh's vertex colours
+/// ([`super::Scene::check_spectral`]).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error(
+    "`{mesh}` has vertex colours, which `color_model = \"spectral\"` cannot use (an RGB                          colour per vertex is no spectrum): give material `{material}` vertex_color = \"ignore\", or                          use color_model = \"rgb\""
+)]
+pub struct VertexColorsError {
+    /// The object's index in the scene.
+    pub object: usize,
+    /// Its mesh.
+    pub mesh: String,
+    /// The material that uses the vertex colours.
+    pub material: String,
 }
 
 /// For callers that keep errors as text (the figures, the bench).

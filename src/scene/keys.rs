@@ -267,9 +267,9 @@ fn set_vertex_color(scene: &mut Scene, name: &str, value: &toml::Value) -> Resul
     let use_ = check::vertex_color(&decode::<String>(value)?)?;
     let before: Vec<_> = scene.materials.iter().map(|m| m.vertex_color).collect();
     scene.materials.iter_mut().filter(|m| m.name == name).for_each(|m| m.vertex_color = use_);
-    if let Err((_, why)) = scene.check_spectral() {
+    if let Err(e) = scene.check_spectral() {
         scene.materials.iter_mut().zip(before).for_each(|(m, v)| m.vertex_color = v);
-        return Err(KeyError::VertexColors { message: why });
+        return Err(e.into());
     }
     Ok(())
 }
@@ -385,9 +385,9 @@ fn set_object(
             let object = &mut scene.objects[i];
             let before =
                 std::mem::replace(&mut object.materials, vec![index; object.mesh.groups.len()].into());
-            if let Err((_, why)) = scene.check_spectral() {
+            if let Err(e) = scene.check_spectral() {
                 scene.objects[i].materials = before;
-                return Err(KeyError::VertexColors { message: why });
+                return Err(e.into());
             }
         }
         ObjectKey::CreaseAngle => {

@@ -27,7 +27,7 @@ use crate::shading::light::{Light, LightKind, LightSpectra};
 use crate::shading::material::{Material, MaterialSpectra, VertexColor};
 use crate::shading::{ColorModel, Shading};
 use crate::spectral::Spectrum;
-use error::ColorModelError;
+use error::{ColorModelError, VertexColorsError};
 
 /// The built-in demo scene: the lecture's three materials side by side.
 pub const DEMO_TOML: &str = include_str!("demo.toml");
@@ -249,7 +249,7 @@ impl Scene {
                         .map_err(|source| ColorModelError::Light { index: j, source })?;
                     l.spectra = Some(Arc::new(spectra));
                 }
-                next.check_spectral().map_err(|(_, message)| ColorModelError::VertexColors { message })?;
+                next.check_spectral()?;
                 *self = next;
             }
         }
@@ -259,7 +259,7 @@ impl Scene {
     /// In a spectral scene, that no draw uses its mesh's vertex colours: an RGB colour per
     /// vertex is no spectrum, and upsampling it per fragment would be neither cheap nor the
     /// equation per wavelength. The error names the object (its index) and what to do.
-    pub fn check_spectral(&self) -> std::result::Result<(), (usize, String)> {
+    pub fn check_spectral(&self) -> std::result::Result<(), VertexColorsError> {
         if self.shading.color_model != ColorModel::Spectral {
             return Ok(());
         }
@@ -273,13 +273,11 @@ impl Scene {
                 .map(|&m| &self.materials[m])
                 .find(|m| m.vertex_color != VertexColor::Ignore);
             if let Some(m) = using {
-                return Err((
-                    i,
-                    format!(
-                        "`{}` has vertex colours, which `color_model = \"spectral\"` cannot use (an RGB                          colour per vertex is no spectrum): give material `{}` vertex_color = \"ignore\", or                          use color_model = \"rgb\"",
-                        o.mesh.name, m.name
-                    ),
-                ));
+                return Err(VertexColorsError {
+                    object: i,
+                    mesh: o.mesh.name.clone(),
+                    material: m.name.clone(),
+                });
             }
         }
         Ok(())

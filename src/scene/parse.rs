@@ -255,9 +255,10 @@ impl Resolver<'_> {
             files: std::mem::take(&mut self.files),
         };
         self.check_extent(&scene)?;
-        if let Err((i, message)) = scene.check_spectral() {
+        if let Err(e) = scene.check_spectral() {
+            let i = e.object;
             let key = if raw.objects[i].material.is_some() { "material" } else { "mesh" };
-            return Err(self.fail(&KeyPath::root("objects").index(i).key(key), message));
+            return Err(self.fail(&KeyPath::root("objects").index(i).key(key), e));
         }
         let file_camera = raw.camera.unwrap_or_default();
         let camera_spec = options.camera.map_or_else(|| file_camera.clone(), |o| o.over(&file_camera));

@@ -79,6 +79,9 @@ pub enum Error {
          `apt-get install vulkan-validationlayers`"
     )]
     NoValidationLayer,
+    /// A job failed as a whole (its frames, a cancel, a resume without a manifest).
+    #[error("{0}")]
+    Job(#[from] crate::job::JobError),
     /// A failure the callers outside the typed variants still describe in words (a frame of a
     /// job that failed, read-back depth with samples): to be replaced by variants of their own.
     #[error("{0}")]

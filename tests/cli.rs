@@ -80,7 +80,7 @@ fn lists_devices_and_prints_the_demo_scene() {
     assert!(out.contains("llvmpipe") && out.contains('*'), "{out}");
     let o = vkshade(&["demo-scene"], &dir);
     let text = String::from_utf8_lossy(&o.stdout);
-    assert!(vkshade::scene::parse::parse(&text, None).is_ok());
+    assert!(vkshade::scene::parse(&text, None).is_ok());
     // The annotated scene of docs/scene-files.md, comments and all, is what `demo-scene` prints.
     let readme = include_str!("../docs/scene-files.md");
     let marker = "(`vkshade demo-scene`):\n\n```toml\n";

@@ -91,7 +91,7 @@ fn mesh_scene(mesh: &str, w: u32, h: u32) -> Scene {
 
 /// A scene from TOML with mesh paths in tests/data/meshes.
 fn toml_scene(text: &str) -> Scene {
-    vkshade::scene::parse::parse_with_base(text, None, Some(&common::data("meshes")))
+    vkshade::scene::parse_with_base(text, None, Some(&common::data("meshes")))
         .unwrap_or_else(|e| panic!("{e}\n{text}"))
 }
 

@@ -149,7 +149,7 @@ fn feed(kind: Kind, bytes: &[u8], dir: &Path) -> Result<(), String> {
                 let path = dir.join("input.toml");
                 std::fs::write(&path, bytes).unwrap();
                 if let Ok(text) = std::str::from_utf8(bytes) {
-                    let _ = vkshade::scene::parse::parse_with_base(text, Some(&path), Some(dir));
+                    let _ = vkshade::scene::parse_with_base(text, Some(&path), Some(dir));
                 }
                 let source =
                     vkshade::job::JobSource { input: Some(path.display().to_string()), ..Default::default() };

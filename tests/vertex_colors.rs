@@ -99,7 +99,7 @@ fn an_unlit_emissive_vertex_colour_writes_round_255_c() {
                 [shading]\nterms = [\"emissive\"]\n\
                 [materials.glow]\nvertex_color = \"emissive\"\ndiffuse = 0.7\nambient = 0.5\n\
                 [[objects]]\nmesh = \"square.ply\"\nmaterial = \"glow\"\n";
-    let mut s = vkshade::scene::parse::parse_with_base(toml, None, Some(&dir)).unwrap();
+    let mut s = vkshade::scene::parse_with_base(toml, None, Some(&dir)).unwrap();
     for mode in MODES {
         s.shading.interpolation = mode;
         let frame = render(&s);

@@ -7,7 +7,7 @@ use std::time::Instant;
 use vkshade::camera::{CameraSpec, Intrinsics, ProjectionKind, Up, UpAxis, View};
 use vkshade::error::{Error, InputError, Result};
 use vkshade::frame::Passes;
-use vkshade::job::{self, Event, Job, JobSource, RunOptions, Shard, ViewsSpec};
+use vkshade::job::{self, CallerNames, Event, Job, JobError, JobSource, Note, RunOptions, Shard, ViewsSpec};
 use vkshade::renderer::Renderer;
 use vkshade::shading::Interpolation;
 
@@ -223,41 +223,9 @@ pub struct RunArgs {
 /// Runs `vkshade render`.
 pub fn run(args: &RenderArgs) -> Result<()> {
     let start = Instant::now();
-    // The instance and device are made while the scene and its meshes load (most of a single
-    // image's time goes to these two; neither needs the other). A bad scene is still the
-    // error reported, whatever the device does.
-    let source = source(args);
-    let renderer = (!args.cpu).then(|| {
-        vkshade::vulkan::keep_drivers_loaded();
-        let desc = args.device.renderer_desc();
-        let stand_in = source.as_ref().ok().and_then(|source| stand_in(args, source));
-        let overrides = (args.mode, args.samples.clone());
-        std::thread::spawn(move || -> Result<Renderer> {
-            let mut renderer = Renderer::new(&desc)?;
-            if let Some(source) = stand_in {
-                warm_up(&mut renderer, &source, overrides);
-            }
-            Ok(renderer)
-        })
-    });
-    let loaded = source.and_then(|source| job::load(&source));
-    // Joined before anything returns: a process must not exit with a thread inside the driver.
-    let renderer = renderer.map(|r| r.join().expect("making a renderer does not panic"));
+    let (loaded, renderer) = load_beside_renderer(args);
     let mut job = loaded?;
-    for w in &job.scene.warnings {
-        vkshade::terminal::warn(w);
-    }
-    if !job::load::is_batch(&job) {
-        if let Some(why) = vkshade::scene::in_view::nothing_in_view(&job.scene) {
-            let w = format!("the image will be all background: {}", why.describe());
-            vkshade::terminal::warn(&w);
-            job.scene.warnings.push(w);
-        }
-    }
-    if args.strict && !job.scene.warnings.is_empty() {
-        return Err(InputError::new(format!("{} warning(s) with --strict", job.scene.warnings.len())).into());
-    }
-    override_scene(&mut job, args.mode, args.samples.as_deref());
+    check_warnings(&mut job, args)?;
     if args.print_camera {
         if let Some(key) = writes_to_stdout(&job) {
             let message =
@@ -277,32 +245,81 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         return render_cpu(&job, start);
     }
     let mut renderer = renderer.expect("made unless --cpu")?;
-    let batch = job::load::is_batch(&job);
+    render_gpu(&job, &mut renderer, args, start)
+}
+
+/// The job the flags describe, loaded while the instance and device are made on another
+/// thread (most of a single image's time goes to these two; neither needs the other), and the
+/// renderer (`None` with `--cpu`). A bad scene is still the error reported, whatever the
+/// device does.
+fn load_beside_renderer(args: &RenderArgs) -> (Result<Job>, Option<Result<Renderer>>) {
+    let source = source(args);
+    let renderer = (!args.cpu).then(|| {
+        vkshade::vulkan::keep_drivers_loaded();
+        let desc = args.device.renderer_desc();
+        let stand_in = source.as_ref().ok().and_then(|source| stand_in(args, source));
+        std::thread::spawn(move || -> Result<Renderer> {
+            let mut renderer = Renderer::new(&desc)?;
+            if let Some(source) = stand_in {
+                warm_up(&mut renderer, &source);
+            }
+            Ok(renderer)
+        })
+    });
+    let loaded = source.and_then(|source| job::load(&source).map_err(|e| camera_flag(e, &source)));
+    // Joined before anything returns: a process must not exit with a thread inside the driver.
+    let renderer = renderer.map(|r| r.join().expect("making a renderer does not panic"));
+    (loaded, renderer)
+}
+
+/// Prints the scene's warnings (and, for one image, that nothing is in view); with
+/// `--strict`, any is the command's error.
+fn check_warnings(job: &mut Job, args: &RenderArgs) -> Result<()> {
+    for w in &job.scene.warnings {
+        vkshade::terminal::warn(w);
+    }
+    if !job::load::is_batch(job) {
+        if let Some(why) = vkshade::scene::nothing_in_view(&job.scene) {
+            let w = format!("the image will be all background: {}", why.describe());
+            vkshade::terminal::warn(&w);
+            job.scene.warnings.push(w);
+        }
+    }
+    if args.strict && !job.scene.warnings.is_empty() {
+        return Err(InputError::new(format!("{} warning(s) with --strict", job.scene.warnings.len())).into());
+    }
+    Ok(())
+}
+
+/// Renders the job on the device, with progress, and says what it wrote.
+fn render_gpu(job: &Job, renderer: &mut Renderer, args: &RenderArgs, start: Instant) -> Result<()> {
+    let batch = job::load::is_batch(job);
     if !batch {
         renderer
             .check_image(&job.scene.image, job.pixel_format())
-            .map_err(|e| size_context(job.size_context(e), args))?;
+            .map_err(|e| flag_context(job.size_context(e), args))?;
     }
     let options = run_options(args)?;
     let mut progress = Progress::new(args.run.quiet || !batch);
-    let summary = job::run(&mut renderer, &job, &options, &mut |event| {
+    let summary = job::run(renderer, job, &options, &mut |event| {
         // One frame's failure is the run's error, printed once by main.
         if let (Event::Failed { frame, error }, true) = (&event, batch) {
             eprintln!("error: frame {frame}: {}", vkshade::terminal::line(&error.to_string()));
         }
         if let Event::Note(note) = &event {
-            eprintln!("note: {}", vkshade::terminal::line(note));
+            eprintln!("note: {}", vkshade::terminal::line(&note_text(note)));
         }
         progress.event(&event);
-    })?;
+    })
+    .map_err(|e| flag_context(e, args))?;
     progress.finish();
-    fail_on_validation(&renderer)?;
+    fail_on_validation(renderer)?;
     let device = renderer.adapter().name.clone();
     let failed = !summary.failed.is_empty();
     let cancelled = summary.cancelled;
     if let (false, Some((_, why))) = (batch, summary.failed.first()) {
         // One image: its error is the command's, without "frame 0".
-        return Err(Error::Unsupported(why.clone()));
+        return Err(JobError::ImageFailed { why: why.clone() }.into());
     }
     let summary = summary.into_result();
     if cancelled && !failed {
@@ -320,7 +337,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         );
     } else if let Some(path) = job.path_for(&job.frame(0)) {
         // The frame's own scene: a views file's one view may have a size of its own.
-        let scene = job.scene_for(&job.frame(0), &mut Default::default()).map_err(InputError::new)?;
+        let scene = job.scene_for(&job.frame(0), &mut Default::default())?;
         eprintln!("{}", vkshade::terminal::line(&wrote_line(&path, &scene, &device, seconds)));
     }
     Ok(())
@@ -355,16 +372,6 @@ fn writes_to_stdout(job: &Job) -> Option<&'static str> {
     if frames { Some("--output") } else { single.map(|(_, key)| key) }
 }
 
-/// `--mode` and `--samples` over the scene's.
-fn override_scene(job: &mut Job, mode: Option<Interpolation>, samples: Option<&str>) {
-    if let Some(mode) = mode {
-        job.scene.shading.interpolation = mode;
-    }
-    if let Some(samples) = samples {
-        job.scene.image.samples = samples.parse().expect("clap allows only 1 and 4");
-    }
-}
-
 /// For a job of a mesh file: the same job with the built-in cube as its mesh, which the
 /// renderer draws while the mesh loads ([`warm_up`]). `None` for scene files (their meshes and
 /// lights are known only once parsed).
@@ -376,17 +383,11 @@ fn stand_in(args: &RenderArgs, source: &JobSource) -> Option<JobSource> {
     Some(JobSource { input: Some("cube".into()), ..source.clone() })
 }
 
-/// Makes the pipelines of one image of `source` (with the flags' mode and sample count) and
-/// runs them once on a small target ([`Renderer::warm_up`]): lavapipe compiles its shaders at
+/// Makes the pipelines of one image of `source` and runs them once on a small target ([`Renderer::warm_up`]): lavapipe compiles its shaders at
 /// a pipeline's first draw, which thus happens while the real mesh loads, on the other core.
 /// Anything that goes wrong is left for the real frame to meet (and report).
-fn warm_up(
-    renderer: &mut Renderer,
-    source: &JobSource,
-    (mode, samples): (Option<Interpolation>, Option<String>),
-) {
-    let Ok(mut job) = job::load(source) else { return };
-    override_scene(&mut job, mode, samples.as_deref());
+fn warm_up(renderer: &mut Renderer, source: &JobSource) {
+    let Ok(job) = job::load(source) else { return };
     if job::load::is_batch(&job) {
         return; // a job of many frames pays its first frame's compile once
     }
@@ -427,11 +428,13 @@ fn source(args: &RenderArgs) -> Result<JobSource> {
     let sweeps = args
         .sweeps
         .iter()
-        .map(|s| job::parse_sweep_arg(s).map_err(|m| InputError::new(m).key("--sweep").into()))
+        .map(|s| job::parse_sweep_arg(s).map_err(|m| InputError::new(m.to_string()).key("--sweep").into()))
         .collect::<Result<Vec<_>>>()?;
     Ok(JobSource {
         input: args.input.clone(),
         size: args.size,
+        mode: args.mode,
+        samples: args.samples.as_deref().map(|s| s.parse().expect("clap allows only 1 and 4")),
         camera,
         views,
         sweeps,
@@ -444,6 +447,7 @@ fn source(args: &RenderArgs) -> Result<JobSource> {
         id_preview: args.id_preview,
         default_path: Some("vkshade.png".into()),
         output_anywhere: args.output_anywhere,
+        names: FLAG_NAMES,
     })
 }
 
@@ -451,15 +455,17 @@ fn source(args: &RenderArgs) -> Result<JobSource> {
 fn run_options(args: &RenderArgs) -> Result<RunOptions> {
     let shard = match args.run.shard {
         Some(s) => s,
-        None => match Shard::from_env(|k| std::env::var(k).ok()).map_err(InputError::new)? {
-            Some((shard, from)) => {
-                if !args.run.quiet {
-                    eprintln!("vkshade: shard {shard} from the {from}");
+        None => {
+            match Shard::from_env(|k| std::env::var(k).ok()).map_err(|e| InputError::new(e.to_string()))? {
+                Some((shard, from)) => {
+                    if !args.run.quiet {
+                        eprintln!("vkshade: shard {shard} from the {from}");
+                    }
+                    shard
                 }
-                shard
+                None => Shard::ALL,
             }
-            None => Shard::ALL,
-        },
+        }
     };
     // The first SIGINT or SIGTERM stops the job between frames; a second ends it at once.
     let cancel = super::signals::cancel();
@@ -503,7 +509,7 @@ fn render_cpu(job: &Job, start: Instant) -> Result<()> {
     job.check()?;
     job::run::make_output_dirs(job, &[0])?;
     let frame = job.frame(0);
-    let scene = job.scene_for(&frame, &mut Default::default()).map_err(InputError::new)?;
+    let scene = job.scene_for(&frame, &mut Default::default())?;
     check_host_memory(&scene, job.render_options().passes.len())?;
     let rendered = vkshade::reference::render(&scene, &job.render_options());
     let path = job.path_for(&frame).expect("render always has an output path");
@@ -556,10 +562,58 @@ fn available_memory() -> Option<u64> {
     Some(kib * 1024)
 }
 
-/// Names where an unsupported size came from.
-fn size_context(e: Error, args: &RenderArgs) -> Error {
+/// How the job's messages name what the flags give over the scene file.
+const FLAG_NAMES: CallerNames = CallerNames {
+    views: "--orbit/--views/--views-file",
+    views_file: "--views-file",
+    sweep: "--sweep",
+    path: "--output",
+    manifest: "--manifest",
+    transforms: "--transforms",
+    sheet: "--sheet",
+    animation: "--animation",
+    write_anywhere: "give the path on the command line, or --output-anywhere",
+};
+
+/// A library error named by the flag that caused it: a size the device refuses by `--size`,
+/// a resume without a manifest by `--resume`.
+fn flag_context(e: Error, args: &RenderArgs) -> Error {
     match (&e, args.size) {
-        (Error::Unsupported(m), Some(_)) => InputError::new(m.clone()).key("--size").into(),
+        (Error::ImageTooLarge { .. } | Error::Unsupported(_), Some(_)) => {
+            InputError::new(e.to_string()).key("--size").into()
+        }
+        (Error::Job(JobError::ResumeWithoutManifest), _) => {
+            InputError::new("--resume needs a manifest: set [output] manifest or --manifest").into()
+        }
         _ => e,
+    }
+}
+
+/// An error in a camera key the flags gave (no file, a `camera.KEY` key) named by its flag.
+fn camera_flag(e: Error, source: &JobSource) -> Error {
+    match e {
+        Error::Input(mut e) if e.file.is_none() && source.camera.is_some() => {
+            if let Some(key) = e.key.as_deref().and_then(|k| k.strip_prefix("camera.")) {
+                let key = key.split('.').next().unwrap_or(key);
+                e.key = Some(match key {
+                    "height" => "--ortho-height".to_string(),
+                    "projection" => "--ortho".to_string(),
+                    key => format!("--{}", key.replace('_', "-")),
+                });
+            }
+            Error::Input(e)
+        }
+        e => e,
+    }
+}
+
+/// A run's note in the binary's words: how to resume names `--resume`.
+fn note_text(note: &Note) -> String {
+    match note {
+        Note::ShardedRunSkipsCollectors => "the contact sheet and the animation need every frame: a sharded run \
+                                            skips them (run the whole job with --resume afterwards to make them \
+                                            from the shards' files)"
+            .to_string(),
+        note => note.to_string(),
     }
 }

@@ -77,19 +77,23 @@ pub fn render_options() -> RenderOptions {
 /// Why a sweep of the explain sheet cannot be made.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SweepError {
-    /// `KEY=V1,V2,...` is malformed or names no scene key (the scene reader's words).
+    /// `KEY=V1,V2,...` is malformed.
     #[error("{0}")]
-    Key(String),
+    Arg(#[from] crate::job::SweepArgError),
+    /// The key names nothing in the scene.
+    #[error("{0}")]
+    Key(#[from] crate::scene::KeyError),
     /// The interpolation mode is swept: it is the sheet's columns already.
     #[error("the interpolation mode is the sheet's columns already: sweep another key")]
     Interpolation,
     /// A value the key refuses.
-    #[error("{label}: {message}")]
+    #[error("{label}: {error}")]
     Value {
         /// `KEY=V`, the value as the sheet labels it.
         label: String,
         /// Why the key refuses it.
-        message: String,
+        #[source]
+        error: crate::scene::KeyError,
     },
 }
 
@@ -105,8 +109,8 @@ impl Sweep {
     /// every value by setting it, so a bad key or value fails before anything is rendered.
     /// The interpolation mode cannot be swept: it is the sheet's columns already.
     pub fn parse(text: &str, scene: &Scene) -> std::result::Result<Sweep, SweepError> {
-        let (path, values) = parse_sweep_arg(text).map_err(SweepError::Key)?;
-        let key = SceneKey::parse(&path, scene).map_err(SweepError::Key)?;
+        let (path, values) = parse_sweep_arg(text)?;
+        let key = SceneKey::parse(&path, scene)?;
         if path == "shading.interpolation" {
             return Err(SweepError::Interpolation);
         }
@@ -149,7 +153,7 @@ impl Sweep {
                 let mut s = scene.clone();
                 self.key
                     .set(&mut s, value, &mut meshes)
-                    .map_err(|e| SweepError::Value { label: self.label_of(value), message: e.to_string() })?;
+                    .map_err(|error| SweepError::Value { label: self.label_of(value), error })?;
                 Ok(s)
             })
             .collect()

@@ -99,7 +99,7 @@ where
         let lit = relit(scene, &illuminant);
         for (row, model) in MODELS.into_iter().enumerate() {
             let mut s = lit.clone();
-            s.set_color_model(model).map_err(InputError::new)?;
+            s.set_color_model(model).map_err(|e| InputError::new(e.to_string()))?;
             let frame = render(&s, &RenderOptions::default())?;
             let image = frame.color.as_rgba8().expect("an 8-bit frame");
             let labels = [

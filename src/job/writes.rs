@@ -27,7 +27,14 @@ use crate::error::{InputError, Result};
 /// Checks every file `job`'s frames of `shard` and its job-wide outputs will write (see the
 /// module docs).
 pub(super) fn check(job: &Job, shard: &Shard) -> Result<()> {
+    let writes = writes(job, shard);
     let mut resolver = Resolver::default();
+    let ids = distinct_files(job, &writes, &mut resolver)?;
+    check_inputs(job, &writes, &ids, &mut resolver)
+}
+
+/// Every file the frames of `shard` and the job-wide outputs write.
+fn writes(job: &Job, shard: &Shard) -> Vec<Write> {
     let outputs = &job.outputs;
     let mut writes: Vec<Write> = Vec::new();
     if let Some(template) = &outputs.path {
@@ -52,7 +59,12 @@ pub(super) fn check(job: &Job, shard: &Shard) -> Result<()> {
             writes.push(Write { path: path.clone(), owner: Owner::Output(key) });
         }
     }
+    writes
+}
 
+/// Each write checked (its name's length, what is in its place, a scene file's output inside
+/// its folder) and no two of them one file: the index of each file's write, by its identity.
+fn distinct_files(job: &Job, writes: &[Write], resolver: &mut Resolver) -> Result<HashMap<FileId, usize>> {
     let mut ids: HashMap<FileId, usize> = HashMap::new();
     for (i, write) in writes.iter().enumerate() {
         if let Some(why) = too_long(&write.path) {
@@ -61,11 +73,7 @@ pub(super) fn check(job: &Job, shard: &Shard) -> Result<()> {
         // A directory, a socket or a block device in an output's place: before the first frame.
         crate::output::Destination::of(&write.path)?;
         let resolved = resolver.resolve(&write.path);
-        if let Some(origin) = outputs.scene_origin(write.owner.key()).filter(|_| !outputs.anywhere) {
-            resolver.check_inside(&write.path, &resolved, origin).map_err(|why| {
-                InputError::new(format!("{}: {why}", write.owner.describe(job, &write.path)))
-            })?;
-        }
+        check_inside(job, write, &resolved, resolver)?;
         let id = resolver.id(&write.path, resolved);
         if let Some(&first) = ids.get(&id) {
             let (a, b) = (&writes[first], write);
@@ -85,7 +93,37 @@ pub(super) fn check(job: &Job, shard: &Shard) -> Result<()> {
         }
         ids.insert(id, i);
     }
+    Ok(ids)
+}
 
+/// A scene file's output stays inside its folder or the working directory, unless the caller
+/// lets it write anywhere.
+fn check_inside(job: &Job, write: &Write, resolved: &Path, resolver: &mut Resolver) -> Result<()> {
+    let outputs = &job.outputs;
+    let Some(origin) = outputs.scene_origin(write.owner.key()).filter(|_| !outputs.anywhere) else {
+        return Ok(());
+    };
+    match resolver.outside(resolved, origin) {
+        Some(folder) => Err(InputError::new(format!(
+            "{}: `{}` is outside the scene file's folder `{}` and the working directory: a scene \
+             file writes only inside them (to write there, {})",
+            write.owner.describe(job, &write.path),
+            write.path.display(),
+            folder.display(),
+            outputs.names.write_anywhere
+        ))
+        .into()),
+        None => Ok(()),
+    }
+}
+
+/// No write is a file the job reads: its scene file, views file or meshes.
+fn check_inputs(
+    job: &Job,
+    writes: &[Write],
+    ids: &HashMap<FileId, usize>,
+    resolver: &mut Resolver,
+) -> Result<()> {
     let inputs = job
         .inputs
         .iter()
@@ -217,26 +255,13 @@ impl Resolver {
         FileId::Path(resolved)
     }
 
-    /// Whether `resolved` (what `path` resolves to) stays inside the scene file's folder or
-    /// the working directory; why not in words.
-    fn check_inside(
-        &mut self,
-        path: &Path,
-        resolved: &Path,
-        origin: &SceneOrigin,
-    ) -> std::result::Result<(), String> {
+    /// The scene file's folder, if `resolved` (what an output's path resolves to) is neither
+    /// inside it nor inside the working directory.
+    fn outside(&mut self, resolved: &Path, origin: &SceneOrigin) -> Option<PathBuf> {
         let folder =
             self.resolve(&origin.folder.join("x")).parent().map(Path::to_path_buf).unwrap_or_default();
         let cwd = self.cwd.get_or_insert_with(|| std::fs::canonicalize(".").unwrap_or_default()).clone();
-        if resolved.starts_with(&folder) || resolved.starts_with(&cwd) {
-            return Ok(());
-        }
-        Err(format!(
-            "`{}` is outside the scene file's folder `{}` and the working directory: a scene file writes \
-             only inside them (to write there, give the path on the command line, or --output-anywhere)",
-            path.display(),
-            folder.display()
-        ))
+        (!resolved.starts_with(&folder) && !resolved.starts_with(&cwd)).then_some(folder)
     }
 }
 

@@ -5,14 +5,20 @@
 //! built-in demo ([`Scene::demo`]). Every value has been checked by the time a `Scene`
 //! exists, so renderers never see NaNs, zero-length directions or impossible attenuation.
 
-pub mod check;
-pub mod color;
-pub mod in_view;
-pub mod keys;
-pub mod locate;
-pub mod parse;
-pub mod schema;
-pub mod sections;
+pub(crate) mod check;
+pub(crate) mod color;
+pub(crate) mod error;
+pub(crate) mod in_view;
+pub(crate) mod keys;
+pub(crate) mod locate;
+pub(crate) mod parse;
+pub(crate) mod schema;
+pub(crate) mod sections;
+
+pub use error::{ColorModelError, KeyError, VertexColorsError};
+pub use in_view::{NothingInView, nothing_in_view};
+pub use keys::{MeshCache, SceneKey};
+pub use parse::{DEFAULT_SIZE, parse, parse_with_base};
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -180,7 +186,8 @@ impl Scene {
     pub fn load_sized(path: &Path, size: Option<(u32, u32)>) -> Result<Scene> {
         let text =
             std::fs::read_to_string(path).map_err(|e| crate::error::InputError::cannot_read(path, &e))?;
-        parse::parse_with(&text, Some(path), &parse::ParseOptions { base: path.parent(), size, camera: None })
+        let options = parse::ParseOptions { base: path.parent(), size, ..Default::default() };
+        parse::parse_with(&text, Some(path), &options)
     }
 
     /// The built-in demo scene.
@@ -190,7 +197,7 @@ impl Scene {
 
     /// The built-in demo scene at `size` instead of its own, if given.
     pub fn demo_sized(size: Option<(u32, u32)>) -> Scene {
-        parse::parse_with(DEMO_TOML, None, &parse::ParseOptions { base: None, size, camera: None })
+        parse::parse_with(DEMO_TOML, None, &parse::ParseOptions { size, ..Default::default() })
             .expect("the built-in demo scene is valid")
     }
 
@@ -198,12 +205,7 @@ impl Scene {
     /// [`default_lights`], at `width`×`height`.
     pub fn from_mesh(mesh: &str, width: u32, height: u32) -> Result<Scene> {
         // The mesh path is relative to the working directory, like any command-line path.
-        parse::parse_with_base(&Scene::mesh_toml(mesh, width, height), None, None)
-    }
-
-    /// The scene file of [`Scene::from_mesh`].
-    pub fn mesh_toml(mesh: &str, width: u32, height: u32) -> String {
-        format!("[image]\nwidth = {width}\nheight = {height}\n[[objects]]\nmesh = {}\n", toml_string(mesh))
+        parse::mesh_scene(mesh, (width, height), &parse::ParseOptions::default()).map(|p| p.scene)
     }
 
     /// Looks through `camera`; the default light rig, if the scene has it, turns with it.
@@ -225,7 +227,7 @@ impl Scene {
     /// each RGB value without a spectrum is upsampled ([`MaterialSpectra::from_rgb`],
     /// [`LightSpectra::from_rgb`]); fails where a value cannot be (a negative MTL colour) or
     /// where a mesh's vertex colours would be used ([`Scene::check_spectral`]).
-    pub fn set_color_model(&mut self, model: ColorModel) -> std::result::Result<(), String> {
+    pub fn set_color_model(&mut self, model: ColorModel) -> std::result::Result<(), ColorModelError> {
         match model {
             ColorModel::Rgb => {
                 self.shading.color_model = model;
@@ -238,19 +240,20 @@ impl Scene {
                 let mut next = self.clone();
                 next.shading.color_model = model;
                 if next.ambient_spectrum.is_none() {
-                    let s = Spectrum::emission_from_rgb(next.ambient).map_err(|e| format!("I_La: {e}"))?;
+                    let s = Spectrum::emission_from_rgb(next.ambient).map_err(ColorModelError::Ambient)?;
                     next.ambient_spectrum = Some(Arc::new(s));
                 }
                 for m in next.materials.iter_mut().filter(|m| m.spectra.is_none()) {
-                    let spectra =
-                        MaterialSpectra::from_rgb(m).map_err(|e| format!("material `{}`: {e}", m.name))?;
+                    let spectra = MaterialSpectra::from_rgb(m)
+                        .map_err(|source| ColorModelError::Material { name: m.name.clone(), source })?;
                     m.spectra = Some(Arc::new(spectra));
                 }
                 for (j, l) in next.lights.iter_mut().enumerate().filter(|(_, l)| l.spectra.is_none()) {
-                    let spectra = LightSpectra::from_rgb(l).map_err(|e| format!("lights[{j}]: {e}"))?;
+                    let spectra = LightSpectra::from_rgb(l)
+                        .map_err(|source| ColorModelError::Light { index: j, source })?;
                     l.spectra = Some(Arc::new(spectra));
                 }
-                next.check_spectral().map_err(|(_, m)| m)?;
+                next.check_spectral()?;
                 *self = next;
             }
         }
@@ -260,7 +263,7 @@ impl Scene {
     /// In a spectral scene, that no draw uses its mesh's vertex colours: an RGB colour per
     /// vertex is no spectrum, and upsampling it per fragment would be neither cheap nor the
     /// equation per wavelength. The error names the object (its index) and what to do.
-    pub fn check_spectral(&self) -> std::result::Result<(), (usize, String)> {
+    pub fn check_spectral(&self) -> std::result::Result<(), VertexColorsError> {
         if self.shading.color_model != ColorModel::Spectral {
             return Ok(());
         }
@@ -274,13 +277,11 @@ impl Scene {
                 .map(|&m| &self.materials[m])
                 .find(|m| m.vertex_color != VertexColor::Ignore);
             if let Some(m) = using {
-                return Err((
-                    i,
-                    format!(
-                        "`{}` has vertex colours, which `color_model = \"spectral\"` cannot use (an RGB                          colour per vertex is no spectrum): give material `{}` vertex_color = \"ignore\", or                          use color_model = \"rgb\"",
-                        o.mesh.name, m.name
-                    ),
-                ));
+                return Err(VertexColorsError {
+                    object: i,
+                    mesh: o.mesh.name.clone(),
+                    material: m.name.clone(),
+                });
             }
         }
         Ok(())
@@ -320,19 +321,4 @@ pub fn default_lights(camera: &Camera) -> Vec<Light> {
         Light::new(LightKind::Directional { direction: -towards_light }, Vec3::splat(intensity))
     };
     vec![directional(from_camera(-1.0, 1.2, 0.6), 0.9), directional(from_camera(1.0, -0.3, 0.8), 0.25)]
-}
-
-/// `s` as a TOML basic string.
-fn toml_string(s: &str) -> String {
-    let mut out = String::from("\"");
-    for c in s.chars() {
-        match c {
-            '"' => out.push_str("\\\""),
-            '\\' => out.push_str("\\\\"),
-            c if c.is_control() => out.push_str(&format!("\\u{:04X}", c as u32)),
-            c => out.push(c),
-        }
-    }
-    out.push('"');
-    out
 }

@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use glam::{Vec3, Vec4};
+use serde::Deserialize;
 
 use super::check;
 use super::color::{self, Color, ColorError, InnerKey, Role};
@@ -19,11 +20,10 @@ use crate::error::{Error, InputError, Result};
 use crate::mesh::{self, LoadOptions, Mesh, builtin};
 use crate::shading::light::{Attenuation, Light, LightKind, LightSpectra, SpotCone};
 use crate::shading::material::{Coefficient, Material, MaterialSpectra, Preset};
-use crate::shading::{ColorModel, Cull, Shading, SpecularModel, Terms, Viewer};
+use crate::shading::{ColorModel, Interpolation, Shading, Terms};
 
 /// Image size when a scene gives none.
 pub const DEFAULT_SIZE: (u32, u32) = (800, 600);
-pub use crate::camera::spec::DEFAULT_FOV_Y;
 /// `I_La` when a scene gives none: OpenGL's `GL_LIGHT_MODEL_AMBIENT`.
 pub const DEFAULT_AMBIENT: f32 = 0.2;
 /// Crease angle, degrees, for meshes whose normals are computed.
@@ -58,11 +58,49 @@ pub struct ParseOptions<'a> {
     /// resolved. An error in one of its values names `camera.<key>` with no file or line,
     /// for the caller to relabel as its own (a command-line flag).
     pub camera: Option<&'a CameraSpec>,
+    /// Interpolation mode replacing `[shading] interpolation`.
+    pub mode: Option<Interpolation>,
+    /// Samples per pixel replacing `[image] samples` (checked as the file's are).
+    pub samples: Option<u32>,
+}
+
+/// A scene as parsed, with what a job reads beside it.
+#[derive(Debug)]
+pub struct Parsed {
+    /// The checked scene, its camera resolved.
+    pub scene: Scene,
+    /// The camera keys the scene's camera was resolved from: the file's `[camera]` with the
+    /// caller's over it ([`ParseOptions::camera`]); a job's views lay theirs over these.
+    pub camera: CameraSpec,
 }
 
 /// Parses a scene with `options`.
 pub fn parse_with(text: &str, file: Option<&Path>, options: &ParseOptions) -> Result<Scene> {
-    let mut raw = read(text).map_err(|e| syntax_error(&e, text, file))?;
+    parse_parts(text, file, options).map(|parsed| parsed.scene)
+}
+
+/// Parses a scene with `options`, keeping the camera keys it was resolved from.
+pub fn parse_parts(text: &str, file: Option<&Path>, options: &ParseOptions) -> Result<Parsed> {
+    let raw = read(text).map_err(|e| syntax_error(&e, text, file))?;
+    resolve(raw, text, file, options)
+}
+
+/// The scene of one mesh (a path relative to `options.base`, or a built-in name) at `size`,
+/// auto-framed and lit by the default rig: built as a scene file with only that would be, with
+/// no text to read.
+pub fn mesh_scene(mesh: &str, size: (u32, u32), options: &ParseOptions) -> Result<Parsed> {
+    let (width, height) = size;
+    let raw = RawScene {
+        image: Some(RawImage { width: Some(width), height: Some(height), ..RawImage::default() }),
+        objects: vec![RawObject::of_mesh(mesh)],
+        ..RawScene::default()
+    };
+    resolve(raw, "", None, options)
+}
+
+/// `raw` (read from `text`, in `file`) checked into a scene, with the caller's `options` over
+/// it, all before anything is resolved.
+pub fn resolve(mut raw: RawScene, text: &str, file: Option<&Path>, options: &ParseOptions) -> Result<Parsed> {
     if let Some((width, height)) = options.size {
         let image = raw.image.get_or_insert_with(Default::default);
         (image.width, image.height) = (Some(width), Some(height));
@@ -77,27 +115,53 @@ pub fn parse_with(text: &str, file: Option<&Path>, options: &ParseOptions) -> Re
         files: Vec::new(),
         model: ColorModel::Rgb,
     };
-    resolver.scene(raw, options.camera)
+    resolver.scene(raw, options)
 }
 
 /// The schema of the scene file `text`, read from its [`Sections`] where they can be cut (the
 /// document tree of at most [`OBJECTS_PER_RUN`] objects exists at a time), else whole. Any
 /// error is the whole file's, as TOML reads it, so the cut changes no message.
 pub fn read(text: &str) -> std::result::Result<RawScene, toml::de::Error> {
-    let Some(sections) = Sections::of(text) else { return toml::from_str(text) };
-    let cut = || -> std::result::Result<RawScene, toml::de::Error> {
-        let mut raw: RawScene = toml::from_str(&sections.head)?;
+    read_with::<serde::de::IgnoredAny>(text).map(|(_, raw)| raw)
+}
+
+/// The scene file `text` read once: the tables `T` a caller reads beside the scene (a job's
+/// `[views]`, `[[sweep]]` and `[output]`, all in the head), then the scene's schema, each from
+/// the one document tree ([`read`]'s). `T` fails first.
+pub fn read_with<T: serde::de::DeserializeOwned>(
+    text: &str,
+) -> std::result::Result<(T, RawScene), toml::de::Error> {
+    let Some(sections) = Sections::of(text) else { return read_tree(text) };
+    let cut = || -> std::result::Result<(T, RawScene), toml::de::Error> {
+        let (tables, mut raw) = read_tree::<T>(&sections.head)?;
         raw.objects.reserve_exact(sections.objects.len() * OBJECTS_PER_RUN);
         for run in &sections.objects {
             raw.objects.extend(toml::from_str::<RawObjects>(&text[run.clone()])?.objects);
         }
         raw.objects.shrink_to_fit();
-        Ok(raw)
+        Ok((tables, raw))
     };
-    cut().or_else(|_| toml::from_str(text))
+    cut().or_else(|_| read_tree(text))
 }
 
-fn syntax_error(e: &toml::de::Error, text: &str, file: Option<&Path>) -> Error {
+/// `T` and the scene's schema from the document `text`, parsed once; `T` is read from the
+/// tables other than `objects` (which it has no part in), so that only those are copied.
+fn read_tree<T: serde::de::DeserializeOwned>(
+    text: &str,
+) -> std::result::Result<(T, RawScene), toml::de::Error> {
+    let tree = toml::de::DeTable::parse(text)?;
+    let others: toml::de::DeTable = tree
+        .get_ref()
+        .iter()
+        .filter(|(k, _)| k.get_ref() != "objects")
+        .map(|(k, v)| (k.clone(), v.clone()))
+        .collect();
+    let tables = T::deserialize(toml::de::Deserializer::from(toml::Spanned::new(tree.span(), others)))?;
+    let raw = RawScene::deserialize(toml::de::Deserializer::from(tree))?;
+    Ok((tables, raw))
+}
+
+pub(crate) fn syntax_error(e: &toml::de::Error, text: &str, file: Option<&Path>) -> Error {
     let mut err = InputError::new(e.message());
     if let Some(span) = e.span() {
         let (line, column) = line_column(text, span.start);
@@ -129,17 +193,17 @@ type R<T> = Result<T>;
 
 impl Resolver<'_> {
     /// An error at `path`, located in the text.
-    fn fail(&self, path: &KeyPath, message: impl Into<String>) -> Error {
+    fn fail(&self, path: &KeyPath, message: impl std::fmt::Display) -> Error {
         self.input_error(path, message).into()
     }
 
     /// A warning at `path`, located in the text like an error.
-    fn located(&self, path: &KeyPath, message: impl Into<String>) -> String {
+    fn located(&self, path: &KeyPath, message: impl std::fmt::Display) -> String {
         self.input_error(path, message).to_string()
     }
 
-    fn input_error(&self, path: &KeyPath, message: impl Into<String>) -> InputError {
-        let mut err = InputError::new(message).key(path.to_string());
+    fn input_error(&self, path: &KeyPath, message: impl std::fmt::Display) -> InputError {
+        let mut err = InputError::new(message.to_string()).key(path.to_string());
         if let Some(file) = self.file {
             err = err.in_file(file);
         }
@@ -149,9 +213,15 @@ impl Resolver<'_> {
         err
     }
 
-    fn scene(&mut self, raw: RawScene, camera: Option<&CameraSpec>) -> R<Scene> {
-        let image = self.image(raw.image.unwrap_or_default())?;
-        let shading = self.shading(raw.shading.unwrap_or_default())?;
+    fn scene(&mut self, raw: RawScene, options: &ParseOptions) -> R<Parsed> {
+        let mut image = self.image(raw.image.unwrap_or_default())?;
+        let mut shading = self.shading(raw.shading.unwrap_or_default())?;
+        // The caller's mode and sample count win over the file's, once those are checked.
+        if let Some(n) = options.samples {
+            image.samples =
+                check::samples(n).map_err(|m| InputError::new(m.to_string()).key("image.samples"))?;
+        }
+        shading.interpolation = options.mode.unwrap_or(shading.interpolation);
         self.model = shading.color_model;
         let ambient = match raw.ambient.and_then(|a| a.intensity) {
             Some(c) => self.color(&KeyPath::root("ambient").key("intensity"), &c, Role::Emission)?,
@@ -184,11 +254,14 @@ impl Resolver<'_> {
             files: std::mem::take(&mut self.files),
         };
         self.check_extent(&scene)?;
-        if let Err((i, message)) = scene.check_spectral() {
+        if let Err(e) = scene.check_spectral() {
+            let i = e.object;
             let key = if raw.objects[i].material.is_some() { "material" } else { "mesh" };
-            return Err(self.fail(&KeyPath::root("objects").index(i).key(key), message));
+            return Err(self.fail(&KeyPath::root("objects").index(i).key(key), e));
         }
-        let camera = self.camera(raw.camera.unwrap_or_default(), camera, &scene)?;
+        let file_camera = raw.camera.unwrap_or_default();
+        let camera_spec = options.camera.map_or_else(|| file_camera.clone(), |o| o.over(&file_camera));
+        let camera = self.camera(&camera_spec, options.camera, &scene)?;
         if let Some(lights) = &raw.lights {
             scene.lights = lights
                 .iter()
@@ -198,7 +271,7 @@ impl Resolver<'_> {
         }
         scene.set_camera(camera);
         scene.warnings = std::mem::take(&mut self.warnings);
-        Ok(scene)
+        Ok(Parsed { scene, camera: camera_spec })
     }
 
     fn image(&self, raw: RawImage) -> R<ImageSettings> {
@@ -228,16 +301,10 @@ impl Resolver<'_> {
         if let Some(i) = raw.interpolation {
             s.interpolation = i;
         }
-        if let Some(RawSpecular::Phong) = raw.specular {
-            s.specular = SpecularModel::Phong;
-        }
-        if let Some(RawViewer::Infinite) = raw.viewer {
-            s.viewer = Viewer::Infinite;
-        }
+        s.specular = raw.specular.unwrap_or(s.specular);
+        s.viewer = raw.viewer.unwrap_or(s.viewer);
         s.two_sided = raw.two_sided.unwrap_or(false);
-        if let Some(RawCull::Back) = raw.cull {
-            s.cull = Cull::Back;
-        }
+        s.cull = raw.cull.unwrap_or(s.cull);
         s.color_model = raw.color_model.unwrap_or_default();
         if let Some(terms) = raw.terms {
             s.terms = Terms::NONE;
@@ -285,8 +352,9 @@ impl Resolver<'_> {
     }
 
     /// The camera of `[camera]` with `overrides` laid over it, resolved against the scene.
-    fn camera(&self, file: CameraSpec, overrides: Option<&CameraSpec>, scene: &Scene) -> R<Camera> {
-        let spec = overrides.map_or_else(|| file.clone(), |o| o.over(&file));
+    /// The camera `spec` (the file's keys with the caller's `overrides` over them) resolved
+    /// for `scene`.
+    fn camera(&self, spec: &CameraSpec, overrides: Option<&CameraSpec>, scene: &Scene) -> R<Camera> {
         let (width, height) = (scene.image.width, scene.image.height);
         spec.resolve(scene.bounding_sphere(), width, height).map_err(|(key, message)| {
             let key_path = key.split('.').fold(KeyPath::root("camera"), |path, k| path.key(k));
@@ -321,9 +389,6 @@ impl Resolver<'_> {
             let message = "has no effect on a directional light (f_att = 1)";
             self.warnings.push(self.located(&path.key("attenuation"), message));
         }
-        let required = |key: &str, v: Option<[f32; 3]>| {
-            v.ok_or_else(|| self.fail(&path.key(key), format!("a {kind_name} light needs a {key}")))
-        };
         let attenuation = match raw.attenuation {
             Some([a, b, c]) => {
                 let att = Attenuation { a, b, c };
@@ -332,7 +397,30 @@ impl Resolver<'_> {
             }
             None => Attenuation::NONE,
         };
-        let kind = match raw.kind {
+        let kind = self.light_kind(path, raw, kind_name)?;
+        let (ambient, diffuse, specular) = self.light_intensities(path, raw)?;
+        let spectra = match (ambient.spectrum, diffuse.spectrum, specular.spectrum) {
+            (Some(ambient), Some(diffuse), Some(specular)) => {
+                Some(Arc::new(LightSpectra { ambient, diffuse, specular }))
+            }
+            _ => None,
+        };
+        Ok(Light {
+            kind,
+            ambient: ambient.rgb,
+            diffuse: diffuse.rgb,
+            specular: specular.rgb,
+            attenuation,
+            spectra,
+        })
+    }
+
+    /// The light's kind, with its position, direction and cone as the kind needs them.
+    fn light_kind(&self, path: &KeyPath, raw: &RawLight, kind_name: &str) -> R<LightKind> {
+        let required = |key: &str, v: Option<[f32; 3]>| {
+            v.ok_or_else(|| self.fail(&path.key(key), format!("a {kind_name} light needs a {key}")))
+        };
+        Ok(match raw.kind {
             RawLightKind::Directional => LightKind::Directional {
                 direction: self.direction(&path.key("direction"), required("direction", raw.direction)?)?,
             },
@@ -354,7 +442,12 @@ impl Resolver<'_> {
                     cone: SpotCone::new(cutoff, exponent),
                 }
             }
-        };
+        })
+    }
+
+    /// The light's ambient, diffuse and specular intensities: `intensity` (default 1) for the
+    /// last two unless they are given, no ambient unless it is.
+    fn light_intensities(&self, path: &KeyPath, raw: &RawLight) -> R<(Color, Color, Color)> {
         let intensity = match &raw.intensity {
             Some(c) => self.color(&path.key("intensity"), c, Role::Emission)?,
             None => self.default_color(Vec3::ONE, Role::Emission),
@@ -366,20 +459,7 @@ impl Resolver<'_> {
         let ambient = or("ambient", &raw.ambient, &self.default_color(Vec3::ZERO, Role::Emission))?;
         let diffuse = or("diffuse", &raw.diffuse, &intensity)?;
         let specular = or("specular", &raw.specular, &intensity)?;
-        let spectra = match (ambient.spectrum, diffuse.spectrum, specular.spectrum) {
-            (Some(ambient), Some(diffuse), Some(specular)) => {
-                Some(Arc::new(LightSpectra { ambient, diffuse, specular }))
-            }
-            _ => None,
-        };
-        Ok(Light {
-            kind,
-            ambient: ambient.rgb,
-            diffuse: diffuse.rgb,
-            specular: specular.rgb,
-            attenuation,
-            spectra,
-        })
+        Ok((ambient, diffuse, specular))
     }
 
     fn material(&self, name: &str, raw: &RawMaterial) -> R<Material> {
@@ -606,6 +686,16 @@ fn mesh_materials(mesh: &Mesh, materials: &mut Vec<Material>) -> Vec<usize> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_bare_mesh_is_the_scene_its_one_object_scene_file_would_be() {
+        let options = ParseOptions::default();
+        let built = mesh_scene("sphere", (8, 6), &options).unwrap();
+        let text = "[image]\nwidth = 8\nheight = 6\n[[objects]]\nmesh = \"sphere\"\n";
+        let read = parse_parts(text, None, &options).unwrap();
+        assert_eq!(format!("{:?}", built.scene), format!("{:?}", read.scene));
+        assert_eq!(built.camera, read.camera);
+    }
     use crate::camera::{Up, UpAxis, View};
     use crate::scene::default_lights;
 

@@ -173,13 +173,6 @@ pub enum AttenuationError {
     },
 }
 
-/// The message, for the scene reader's helpers that still carry their errors as text.
-impl From<AttenuationError> for String {
-    fn from(e: AttenuationError) -> String {
-        e.to_string()
-    }
-}
-
 impl SpotCone {
     /// A cone of half angle `cutoff_degrees` (0..=90) and exponent `exponent` (>= 0).
     pub fn new(cutoff_degrees: f32, exponent: f32) -> SpotCone {

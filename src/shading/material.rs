@@ -204,7 +204,7 @@ impl Material {
     ///
     /// # Panics
     /// If `spectrum` is given to an RGB material or missing for a spectral one (the scene's
-    /// colour model decides both; [`crate::scene::color`]).
+    /// colour model decides both; `crate::scene::color`).
     pub fn set(&mut self, c: Coefficient, rgb: Vec3, spectrum: Option<Spectrum>) {
         *match c {
             Coefficient::Emissive => &mut self.emissive,

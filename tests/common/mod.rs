@@ -77,7 +77,7 @@ pub fn data(path: &str) -> PathBuf {
 
 /// A scene from TOML text whose mesh paths resolve in `tests/data/obj`.
 pub fn scene(toml: &str) -> Scene {
-    vkshade::scene::parse::parse_with_base(toml, None, Some(&data("obj")))
+    vkshade::scene::parse_with_base(toml, None, Some(&data("obj")))
         .unwrap_or_else(|e| panic!("test scene does not parse: {e}\n{toml}"))
 }
 

@@ -177,7 +177,9 @@ impl Bench<'_> {
         let (runs, options) = (self.runs, RenderOptions::default());
         let mode = scene.shading.interpolation;
         let mut spectral = scene.clone();
-        spectral.set_color_model(ColorModel::Spectral).map_err(vkshade::InputError::new)?;
+        spectral
+            .set_color_model(ColorModel::Spectral)
+            .map_err(|e| vkshade::InputError::new(e.to_string()))?;
         let upload = median(runs, || renderer.prepare(scene).map(drop))?;
         let gpu = renderer.prepare(scene)?;
         let pipeline =

@@ -752,7 +752,7 @@ fn an_emissive_only_material_round_trips_exactly() {
 
 #[test]
 fn only_the_passes_asked_for_come_back_and_the_colour_does_not_change() {
-    let subset = Passes::from_names(["specular", "object_id", "color", "normal"]).unwrap();
+    let subset = Passes::named(["specular", "object_id", "color", "normal"]).unwrap();
     for mode in MODES {
         for samples in [1, 4] {
             let mut s = Scene::demo_sized(Some((96, 54)));

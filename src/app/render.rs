@@ -168,7 +168,7 @@ fn parse_up(s: &str) -> std::result::Result<Up, String> {
     match s.parse::<UpAxis>() {
         Ok(axis) => Ok(Up::Axis(axis)),
         Err(_) if s.contains(',') => parse_vec3(s).map(Up::Vector),
-        Err(e) => Err(e),
+        Err(e) => Err(e.to_string()),
     }
 }
 

@@ -137,13 +137,12 @@ impl fmt::Display for UpAxis {
     }
 }
 
-/// [`UpAxis::named`], its error in words: the binary's argument parser and the scene reader
-/// still carry messages as text.
+/// [`UpAxis::named`].
 impl FromStr for UpAxis {
-    type Err = String;
+    type Err = UnknownName;
 
-    fn from_str(s: &str) -> Result<Self, String> {
-        UpAxis::named(s).map_err(|e| e.to_string())
+    fn from_str(s: &str) -> Result<Self, UnknownName> {
+        UpAxis::named(s)
     }
 }
 
@@ -229,12 +228,12 @@ impl fmt::Display for View {
     }
 }
 
-/// [`View::named`], its error in words: the job reader still carries messages as text.
+/// [`View::named`].
 impl FromStr for View {
-    type Err = String;
+    type Err = UnknownName;
 
-    fn from_str(s: &str) -> Result<Self, String> {
-        View::named(s).map_err(|e| e.to_string())
+    fn from_str(s: &str) -> Result<Self, UnknownName> {
+        View::named(s)
     }
 }
 

@@ -284,12 +284,6 @@ impl Passes {
         Self::named(list.split(',').map(str::trim))
     }
 
-    /// [`Passes::named`], its error in words: for the scene file's reader, which still carries
-    /// messages as text.
-    pub fn from_names<'a>(names: impl IntoIterator<Item = &'a str>) -> Result<Passes, String> {
-        Self::named(names).map_err(|e| e.to_string())
-    }
-
     /// The set of the passes named; unknown and repeated names are errors.
     pub fn named<'a>(names: impl IntoIterator<Item = &'a str>) -> Result<Passes, PassesError> {
         let mut set = Passes::NONE;

@@ -122,11 +122,8 @@ pub enum ViewsError {
         list: &'static str,
     },
     /// A named view that does not exist.
-    #[error("named: {message}")]
-    UnknownName {
-        /// What is wrong, with the names there are.
-        message: String,
-    },
+    #[error("named: {0}")]
+    UnknownName(crate::error::UnknownName),
     /// A view's camera that cannot be resolved.
     #[error("{view}: {key}: {message}")]
     Camera {

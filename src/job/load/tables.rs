@@ -122,7 +122,7 @@ pub(super) fn outputs(source: &JobSource, out: Option<&RawOutput>, input: &Input
     let passes = match (&source.passes, &out.passes) {
         (Some(p), _) => *p,
         (None, Some(names)) => {
-            Passes::from_names(names.iter().map(String::as_str)).map_err(|m| input.fail(&at("passes"), &m))?
+            Passes::named(names.iter().map(String::as_str)).map_err(|m| input.fail(&at("passes"), &m))?
         }
         (None, None) => Passes::COLOR,
     };

@@ -108,7 +108,7 @@ impl Views<'_> {
         names
             .iter()
             .map(|n| {
-                let view = n.parse().map_err(|message: String| ViewsError::UnknownName { message })?;
+                let view = n.parse().map_err(ViewsError::UnknownName)?;
                 self.resolve(n.clone(), CameraSpec { view: Some(view), ..CameraSpec::default() }, None)
             })
             .collect()

@@ -5,8 +5,9 @@
 //!
 //! The stages, one module each, in pipeline order:
 //!
-//! 1. **vertex** ([`stages`]): `faceted.vert`, `gouraud.vert`, `phong.vert`, mirrored line by
-//!    line, lighting through [`crate::shading`] (the twin of `shading.glsl`);
+//! 1. **vertex** (`program/`, one program per mode, what they share in [`stages`]):
+//!    `faceted.vert`, `gouraud.vert`, `phong.vert`, mirrored line by line, lighting through
+//!    [`crate::shading`] (the twin of `shading.glsl`);
 //! 2. **clipping** ([`clip`]) against `−w ≤ x, y ≤ w`, `0 ≤ z ≤ w`, a port of the draw
 //!    module's clipper;
 //! 3. **viewport transform, triangle setup, rasterisation** ([`raster`]): window coordinates
@@ -16,7 +17,7 @@
 //!    positions;
 //! 4. **interpolation** ([`interp`]): llvmpipe's float plane equations from the unsnapped
 //!    positions, perspective-correct, the first vertex provoking;
-//! 5. **fragment** ([`stages`]): `faceted.frag`, `gouraud.frag`, `phong.frag` (with
+//! 5. **fragment** (the same programs): `faceted.frag`, `gouraud.frag`, `phong.frag` (with
 //!    `gl_FrontFacing` for two-sided lighting), once per pixel at its centre, also with MSAA;
 //! 6. **depth test** D32, LESS, cleared to 1.0, depth clamped to [0, 1];
 //! 7. **output** ([`output`]): UNORM8 or sRGB8 or float, the MSAA resolve.
@@ -48,6 +49,7 @@ pub mod clip;
 pub mod interp;
 pub mod output;
 pub mod profile;
+mod program;
 pub mod raster;
 pub mod stages;
 mod tiles;
@@ -56,19 +58,20 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use rayon::prelude::*;
 
+use crate::draw::DrawList;
 use crate::draw::view;
-use crate::draw::{Draw, DrawList};
 use crate::frame::{Frame, Pixels, RenderOptions};
 use crate::scene::Scene;
+use crate::shading::Environment;
 use crate::shading::material::MaterialSpectra;
-use crate::shading::{Environment, Interpolation};
 
 use crate::frame::attachments::ColorFormat;
 use crate::frame::passes::{Attachments, Viewpoint, all_present};
 use clip::{clip_mask, clip_triangle};
 use profile::Profile;
+use program::{Program, WithProgram};
 use raster::{PostVertex, SetupState, Triangle, Viewport, setup_triangle};
-use stages::{Layout, Uniforms, VertexOut};
+use stages::{Uniforms, VertexOut};
 
 /// A per-pixel yes/no image, row 0 at the top.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -158,53 +161,88 @@ fn render_in_batches(
     batch: usize,
     per_wavelength: bool,
 ) -> Rendered {
-    let image = &scene.image;
-    let target = ColorFormat::new(options.format, image.color);
-    let clamp = target.clamps();
-    let interpolation = scene.shading.interpolation;
-    let list = DrawList::new(scene, interpolation);
-    let materials = view::material_products(scene);
-    let groups = options.passes.groups();
-    let layout = Layout::new(interpolation, groups, view::uses_vertex_colors(scene));
-    let spectra: Option<Vec<&MaterialSpectra>> =
-        (per_wavelength && scene.ambient_spectrum.is_some()).then(|| {
-            scene
-                .materials
-                .iter()
-                .map(|m| m.spectra.as_deref().expect("a spectral scene's materials have spectra"))
-                .collect()
+    let job = Render { scene, options, profile, with_band, batch, per_wavelength };
+    program::with_program(scene.shading.interpolation, job)
+}
+
+/// One render, to be run with its mode's program.
+struct Render<'a> {
+    scene: &'a Scene,
+    options: &'a RenderOptions,
+    profile: &'a Profile,
+    with_band: bool,
+    batch: usize,
+    per_wavelength: bool,
+}
+
+impl WithProgram for Render<'_> {
+    type Output = Rendered;
+
+    fn run<P: Program>(self) -> Rendered {
+        let Render { scene, options, profile, with_band, batch, per_wavelength } = self;
+        let image = &scene.image;
+        let target = ColorFormat::new(options.format, image.color);
+        let list = DrawList::new(scene, P::MODE);
+        debug_assert_eq!(list.interpolation, P::MODE, "the draw list of the program's streams");
+        let materials = view::material_products(scene);
+        let groups = options.passes.groups();
+        let spectra = (per_wavelength && scene.ambient_spectrum.is_some()).then(|| material_spectra(scene));
+        let uniforms = Uniforms {
+            view_proj: glam::Mat4::from_cols_array_2d(&view::frame_uniforms(scene, &[]).view_proj),
+            env: Environment { pow_zero_test: profile.pow_zero_test, ..view::environment(scene) },
+            materials: &materials,
+            per_wavelength: spectra.as_deref(),
+            clamp: target.clamps(),
+            layout: P::layout(groups, view::uses_vertex_colors(scene)),
+            groups,
+        };
+        let state = SetupState {
+            viewport: Viewport::full(image.width, image.height),
+            samples: image.samples,
+            cull: scene.shading.cull,
+            flat: uniforms.layout.flat,
+            varyings: uniforms.layout.total,
+            groups,
+        };
+        let tiles = tiles::Raster::<P> {
+            state: &state,
+            uniforms: &uniforms,
+            list: &list,
+            target,
+            background: image.clear_color(),
+            with_band,
+            // The passes' coverage, single-sample (as on the device).
+            read_depth: (options.read_depth || groups.coverage_from_depth()) && image.samples == 1,
+            program: std::marker::PhantomData,
+        };
+        let mut visibility = tiles.visibility();
+        let clipped = geometry::<P>(&list, &uniforms, &state, batch, &mut |triangles| {
+            tiles.add(&mut visibility, triangles)
         });
-    let uniforms = Uniforms {
-        view_proj: glam::Mat4::from_cols_array_2d(&view::frame_uniforms(scene, &[]).view_proj),
-        env: Environment { pow_zero_test: profile.pow_zero_test, ..view::environment(scene) },
-        materials: &materials,
-        per_wavelength: spectra.as_deref(),
-        clamp,
-        layout,
-        groups,
-    };
-    let state = SetupState {
-        viewport: Viewport::full(image.width, image.height),
-        samples: image.samples,
-        cull: scene.shading.cull,
-        flat: layout.flat,
-        varyings: layout.total,
-        groups,
-    };
-    let tiles = tiles::Raster {
-        state: &state,
-        uniforms: &uniforms,
-        list: &list,
-        target,
-        background: image.clear_color(),
-        with_band,
-        // The passes' coverage, single-sample (as on the device).
-        read_depth: (options.read_depth || groups.coverage_from_depth()) && image.samples == 1,
-    };
-    let mut visibility = tiles.visibility();
-    let clipped =
-        geometry(&list, &uniforms, &state, batch, &mut |triangles| tiles.add(&mut visibility, triangles));
-    let out = tiles.finish(visibility);
+        let out = tiles.finish(visibility);
+        rendered(scene, options, target, out, clipped)
+    }
+}
+
+/// The materials' spectra by row, for the equation evaluated per wavelength.
+fn material_spectra(scene: &Scene) -> Vec<&MaterialSpectra> {
+    scene
+        .materials
+        .iter()
+        .map(|m| m.spectra.as_deref().expect("a spectral scene's materials have spectra"))
+        .collect()
+}
+
+/// The frame of the back end's images `out`: the passes from its attachments, the colour
+/// unpremultiplied where the image is transparent, the depth where asked for.
+fn rendered(
+    scene: &Scene,
+    options: &RenderOptions,
+    target: ColorFormat,
+    out: tiles::Output,
+    clipped: bool,
+) -> Rendered {
+    let image = &scene.image;
     let coverage = std::sync::OnceLock::new();
     let attachments = Attachments {
         coverage: &coverage,
@@ -261,6 +299,7 @@ struct ShadedVertex {
 }
 
 impl ShadedVertex {
+    /// The vertex stage's `out` after the viewport transform and the clip test.
     fn new(out: VertexOut, viewport: &Viewport) -> ShadedVertex {
         ShadedVertex {
             post: PostVertex { clip: out.clip, window: viewport.window(out.clip), varyings: out.varyings },
@@ -277,7 +316,7 @@ const BATCH: usize = 1 << 18;
 /// The vertex stage, primitive assembly, clipping and triangle setup of every draw, in
 /// submission order, handed to `consume` in batches of at least `batch` triangles (the last
 /// one smaller) across draws; whether any triangle was clipped.
-fn geometry(
+fn geometry<P: Program>(
     list: &DrawList,
     u: &Uniforms,
     state: &SetupState,
@@ -289,7 +328,9 @@ fn geometry(
     for (draw_index, d) in list.draws.iter().enumerate() {
         for first in (0..d.count as usize).step_by(3 * batch) {
             let corners_here = first..(first + 3 * batch).min(d.count as usize);
-            let (vertices, corners) = vertex_stage(list, d, corners_here, u, &state.viewport);
+            let geometry = &list.geometries[d.geometry];
+            let range = d.first as usize + corners_here.start..d.first as usize + corners_here.end;
+            let (vertices, corners) = P::vertex_stage(u, geometry, &d.push, range, &state.viewport);
             let assembled = corners.par_chunks_exact(3).flat_map_iter(|t| {
                 let _f = crate::shading::fmath::DenormalsFlushed::new();
                 assemble(state, [&vertices[t[0]], &vertices[t[1]], &vertices[t[2]]], draw_index as u32)
@@ -311,71 +352,6 @@ fn geometry(
         consume(&triangles);
     }
     any_clipped.load(Ordering::Relaxed)
-}
-
-/// The vertex stage of the corners `corners` (a range of triangles, counted from the draw's
-/// first index) of draw `d`, once per vertex they read, and their corners as indices into the
-/// result. A vertex's outputs do not depend on which others are shaded with it, so a draw
-/// shaded in parts gives the same bits as shaded whole.
-fn vertex_stage(
-    list: &DrawList,
-    d: &Draw,
-    corners: std::ops::Range<usize>,
-    u: &Uniforms,
-    viewport: &Viewport,
-) -> (Vec<ShadedVertex>, Vec<usize>) {
-    let geometry = &list.geometries[d.geometry];
-    let range = d.first as usize + corners.start..d.first as usize + corners.end;
-    if list.interpolation == Interpolation::Faceted {
-        // Lit once per triangle: its three vertices carry the same centroid, normal and
-        // colour, so the vertex stage gives each of them the same colours.
-        let first = range.start;
-        let color = |i: usize| glam::Vec3::from_array(geometry.faceted_color(first + i));
-        let count = range.len();
-        let vertices = geometry.faceted[range]
-            .par_chunks_exact(3)
-            .enumerate()
-            .flat_map_iter(|(k, t)| {
-                let c = [0, 1, 2].map(|i| color(3 * k + i));
-                let shared = (0..3).all(|i| {
-                    t[i].centroid == t[0].centroid && t[i].face_normal == t[0].face_normal && c[i] == c[0]
-                });
-                let _f = crate::shading::fmath::DenormalsFlushed::new();
-                let flat = shared.then(|| stages::faceted_flat(u, &d.push, &t[0], c[0]));
-                t.iter().zip(c).map(move |(v, c)| {
-                    let mut varyings = flat.unwrap_or_else(|| stages::faceted_flat(u, &d.push, v, c));
-                    let clip = stages::faceted_position(u, &d.push, v, &mut varyings);
-                    ShadedVertex::new(VertexOut { clip, varyings }, viewport)
-                })
-            })
-            .collect();
-        return (vertices, (0..count).collect());
-    }
-    let indices = &geometry.indices[range];
-    let stage = match list.interpolation {
-        Interpolation::Gouraud => stages::gouraud_vertex,
-        _ => stages::phong_vertex,
-    };
-    let shade = |i: usize| {
-        let _f = crate::shading::fmath::DenormalsFlushed::new();
-        let color = glam::Vec3::from_array(geometry.color(i));
-        ShadedVertex::new(stage(u, &d.push, &geometry.vertices[i], color), viewport)
-    };
-    let lo = *indices.iter().min().expect("draws are not empty") as usize;
-    let hi = *indices.iter().max().expect("draws are not empty") as usize;
-    if hi - lo < 2 * indices.len() {
-        // The corners read a compact range (as meshes' do): shade all of it.
-        let vertices = (lo..=hi).into_par_iter().map(shade).collect();
-        return (vertices, indices.iter().map(|&i| i as usize - lo).collect());
-    }
-    // Scattered: shade the distinct vertices only, so that the work and memory stay those of
-    // the batch.
-    let mut distinct: Vec<u32> = indices.to_vec();
-    distinct.par_sort_unstable();
-    distinct.dedup();
-    let vertices = distinct.par_iter().map(|&i| shade(i as usize)).collect();
-    let slot = |i: &u32| distinct.binary_search(i).expect("every index is among the distinct ones");
-    (vertices, indices.iter().map(slot).collect())
 }
 
 /// The triangles one input triangle becomes, each with whether it is a piece of a clipped

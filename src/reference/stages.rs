@@ -1,4 +1,7 @@
-//! The programmable stages: the CPU twins of `glsl/{faceted,gouraud,phong}.{vert,frag}`.
+//! What the programmable stages share: the varyings, the uniforms, the fragment outputs, the
+//! matrix products and the lit outputs of the colour shaders. The stages themselves, the CPU
+//! twins of `glsl/{faceted,gouraud,phong}.{vert,frag}`, are one program per mode, in
+//! `program/` beside this file.
 //!
 //! Each function mirrors its shader line by line, with the float operations in the order
 //! SPIR-V → NIR → gallivm evaluates them on lavapipe:
@@ -16,7 +19,7 @@
 
 use glam::{Mat3, Mat4, Vec3, Vec4};
 
-use crate::draw::gpu_types::{FacetedVertex, ObjectPush, SmoothVertex};
+use crate::draw::gpu_types::ObjectPush;
 use crate::frame::attachments::PassGroups;
 use crate::shading::material::MaterialSpectra;
 use crate::shading::{
@@ -48,40 +51,7 @@ impl Layout {
     /// The layout of `mode`'s shaders with the outputs of `groups`, and the vertex colour if
     /// the scene uses `colors`.
     pub fn new(mode: Interpolation, groups: PassGroups, colors: bool) -> Layout {
-        let (g, t) = (groups.geometry, groups.terms);
-        match mode {
-            Interpolation::Phong => Layout {
-                flat: 0,
-                total: if colors { 9 } else { 6 },
-                position: Some(0),
-                normal: Some(3),
-                terms: None,
-                color: colors.then_some(6),
-            },
-            Interpolation::Gouraud => {
-                let terms = 8 + if g { 6 } else { 0 };
-                Layout {
-                    flat: 0,
-                    total: terms + if t { 24 } else { 0 },
-                    position: g.then_some(8),
-                    normal: g.then_some(11),
-                    terms: t.then_some(terms),
-                    color: None,
-                }
-            }
-            Interpolation::Faceted => {
-                let terms = 8 + if g { 3 } else { 0 };
-                let flat = terms + if t { 24 } else { 0 };
-                Layout {
-                    flat,
-                    total: flat + if g { 3 } else { 0 },
-                    position: g.then_some(flat),
-                    normal: g.then_some(8),
-                    terms: t.then_some(terms),
-                    color: None,
-                }
-            }
-        }
+        super::program::layout(mode, groups, colors)
     }
 }
 
@@ -148,13 +118,20 @@ pub fn transform3(m: &Mat3, v: Vec3) -> Vec3 {
 
 impl Uniforms<'_> {
     /// `saturate`: the clamp to [0, 1] when `FLAG_CLAMP` is set.
-    fn saturate(&self, color: Vec3) -> Vec3 {
+    pub(super) fn saturate(&self, color: Vec3) -> Vec3 {
         if self.clamp { saturate(color) } else { color }
     }
 
     /// The unclamped colour and terms of the draw `push` at `p`, unit normal `n`, view vector
     /// `v`, with vertex colour `c`: from the products, as the shaders do, or per wavelength.
-    fn shade_terms(&self, push: &ObjectPush, c: Vec3, p: Vec3, n: Vec3, v: Vec3) -> (Vec3, TermSums) {
+    pub(super) fn shade_terms(
+        &self,
+        push: &ObjectPush,
+        c: Vec3,
+        p: Vec3,
+        n: Vec3,
+        v: Vec3,
+    ) -> (Vec3, TermSums) {
         let (m, vertex_color) = (&self.materials[push.material as usize], push.vertex_color());
         match self.per_wavelength {
             None => self.env.shade_terms(m, vertex_color, c, p, n, v),
@@ -167,7 +144,7 @@ impl Uniforms<'_> {
 
     /// The front colour and (two-sided: flipped-normal) back colour of the draw `push` at
     /// `p_world`, `n_world` with vertex colour `c`, with their terms.
-    fn front_and_back(
+    pub(super) fn front_and_back(
         &self,
         push: &ObjectPush,
         c: Vec3,
@@ -187,7 +164,7 @@ impl Uniforms<'_> {
     }
 
     /// The vertex stage's lit outputs: both colours, and the terms if the layout has them.
-    fn lit_varyings(&self, out: &mut Varyings, lit: [(Vec3, TermSums); 2]) {
+    pub(super) fn lit_varyings(&self, out: &mut Varyings, lit: [(Vec3, TermSums); 2]) {
         let [(front, front_terms), (back, back_terms)] = lit;
         out[..8].copy_from_slice(&[front.x, front.y, front.z, 1.0, back.x, back.y, back.z, 1.0]);
         if let Some(at) = self.layout.terms {
@@ -199,12 +176,12 @@ impl Uniforms<'_> {
 }
 
 /// Writes `v` at `out[at..at + 3]`.
-fn put3(out: &mut Varyings, at: usize, v: Vec3) {
+pub(super) fn put3(out: &mut Varyings, at: usize, v: Vec3) {
     out[at..at + 3].copy_from_slice(&v.to_array());
 }
 
 /// Reads the `vec3` at `v[at..at + 3]`.
-fn get3(v: &Varyings, at: usize) -> Vec3 {
+pub(super) fn get3(v: &Varyings, at: usize) -> Vec3 {
     Vec3::new(v[at], v[at + 1], v[at + 2])
 }
 
@@ -213,76 +190,17 @@ pub fn varying_count(interpolation: Interpolation) -> usize {
     Layout::new(interpolation, PassGroups::NONE, false).total
 }
 
-/// `faceted.vert`: the triangle lit once at its centroid with its face normal and the mean
-/// vertex colour `color` (binding 1); `flat` out.
-pub fn faceted_vertex(u: &Uniforms, push: &ObjectPush, vertex: &FacetedVertex, color: Vec3) -> VertexOut {
-    let mut varyings = faceted_flat(u, push, vertex, color);
-    let clip = faceted_position(u, push, vertex, &mut varyings);
-    VertexOut { clip, varyings }
-}
-
-/// The outputs of `faceted.vert` that depend only on the centroid, face normal and colour,
-/// which the three vertices of a triangle share: the same for each of them, bit for bit.
-pub fn faceted_flat(u: &Uniforms, push: &ObjectPush, vertex: &FacetedVertex, color: Vec3) -> Varyings {
-    let p_world = transform_point(&push.model(), Vec3::from_array(vertex.centroid)).truncate();
-    let n_world = normalize(transform3(&push.normal_matrix(), Vec3::from_array(vertex.face_normal)));
-    let mut out = [0.0; VARYINGS];
-    u.lit_varyings(&mut out, u.front_and_back(push, color, p_world, n_world));
-    if let Some(at) = u.layout.normal {
-        put3(&mut out, at, n_world);
-    }
-    out
-}
-
-/// `gl_Position` of `faceted.vert`, and the world position into `varyings` if the layout
-/// has it.
-pub fn faceted_position(
-    u: &Uniforms,
-    push: &ObjectPush,
-    vertex: &FacetedVertex,
-    varyings: &mut Varyings,
-) -> Vec4 {
-    let position = transform_point(&push.model(), Vec3::from_array(vertex.position));
-    if let Some(at) = u.layout.position {
-        put3(varyings, at, position.truncate());
-    }
-    transform(&u.view_proj, position)
-}
-
-/// `gouraud.vert`: lit per vertex with its colour `color` (binding 1); the clamped colours
-/// (and the terms) are interpolated.
-pub fn gouraud_vertex(u: &Uniforms, push: &ObjectPush, vertex: &SmoothVertex, color: Vec3) -> VertexOut {
-    let p_world = transform_point(&push.model(), Vec3::from_array(vertex.position));
-    let n_world = normalize(transform3(&push.normal_matrix(), Vec3::from_array(vertex.normal)));
-    let mut varyings = [0.0; VARYINGS];
-    u.lit_varyings(&mut varyings, u.front_and_back(push, color, p_world.truncate(), n_world));
-    if let (Some(p), Some(n)) = (u.layout.position, u.layout.normal) {
-        put3(&mut varyings, p, p_world.truncate());
-        put3(&mut varyings, n, n_world);
-    }
-    VertexOut { clip: transform(&u.view_proj, p_world), varyings }
-}
-
-/// `phong.vert`: world position, unit world normal and the vertex colour `color` (binding 1)
-/// out, to be interpolated.
-pub fn phong_vertex(u: &Uniforms, push: &ObjectPush, vertex: &SmoothVertex, color: Vec3) -> VertexOut {
-    let p_world = transform_point(&push.model(), Vec3::from_array(vertex.position));
-    let n_world = normalize(transform3(&push.normal_matrix(), Vec3::from_array(vertex.normal)));
-    let mut varyings = [0.0; VARYINGS];
-    put3(&mut varyings, 0, p_world.truncate());
-    put3(&mut varyings, 3, n_world);
-    if let Some(at) = u.layout.color {
-        put3(&mut varyings, at, color);
-    }
-    VertexOut { clip: transform(&u.view_proj, p_world), varyings }
-}
-
 /// `faceted.frag` and `gouraud.frag`: the front or back colour by `gl_FrontFacing`; the
 /// passes from the interpolated position, the normal (Gouraud: renormalised; faceted: the
 /// flat face normal as is), flipped for two-sided back faces, and the front or back terms.
 /// The alpha written as 1.0 is interpolated like the rest (perspective-correct Gouraud
 /// alpha can come out as 0.99999994, which a float target shows).
-pub fn color_fragment(u: &Uniforms, v: &Varyings, front_facing: bool, renormalise: bool) -> FragmentOut {
+pub(super) fn color_fragment(
+    u: &Uniforms,
+    v: &Varyings,
+    front_facing: bool,
+    renormalise: bool,
+) -> FragmentOut {
     let half = if front_facing { 0 } else { 4 };
     let color = Vec4::new(v[half], v[half + 1], v[half + 2], v[half + 3]);
     let mut out = FragmentOut { color, position: Vec3::ZERO, normal: Vec3::ZERO, terms: [Vec3::ZERO; 4] };
@@ -299,32 +217,6 @@ pub fn color_fragment(u: &Uniforms, v: &Varyings, front_facing: bool, renormalis
         out.terms = [0, 1, 2, 3].map(|k| get3(v, side + 3 * k));
     }
     out
-}
-
-/// `phong.frag`: renormalise, flip for two-sided back faces, evaluate the model (and its terms)
-/// for the draw `push`, with the interpolated vertex colour.
-pub fn phong_fragment(
-    u: &Uniforms,
-    push: &ObjectPush,
-    varyings: &Varyings,
-    front_facing: bool,
-) -> FragmentOut {
-    let p_world = get3(varyings, 0);
-    let n_world = get3(varyings, 3);
-    // Without FLAG_VERTEX_COLORS the shader never reads its colour.
-    let c = u.layout.color.map_or(Vec3::ONE, |at| get3(varyings, at));
-    let mut n = normalize(n_world);
-    if u.env.two_sided() && !front_facing {
-        n = -n;
-    }
-    let v = u.env.view_vector(p_world);
-    let (color, terms) = u.shade_terms(push, c, p_world, n, v);
-    FragmentOut {
-        color: u.saturate(color).extend(1.0),
-        position: p_world,
-        normal: n,
-        terms: terms.to_array(),
-    }
 }
 
 #[cfg(test)]

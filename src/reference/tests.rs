@@ -10,7 +10,7 @@ use crate::frame::PixelFormat;
 use crate::mesh::{MaterialGroup, Mesh, NormalSource};
 use crate::scene::{ColorEncoding, ImageSettings, LightRig, Object, Transform};
 use crate::shading::material::Material;
-use crate::shading::{Cull, Shading, Terms};
+use crate::shading::{Cull, Interpolation, Shading, Terms};
 
 /// A mesh of axis-aligned squares at the given depths (z), each `(x0, y0, x1, y1)`.
 fn squares(rects: &[(f32, f32, f32, f32, f32)]) -> Mesh {

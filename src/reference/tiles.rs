@@ -7,17 +7,19 @@
 //! kept (renumbered in order), so that what is held is bounded by the samples plus one batch,
 //! whatever the scene's size. The fragment stage runs once all are in ([`Raster::finish`]).
 
+use std::marker::PhantomData;
+
 use glam::Vec4;
 use image::{Rgba32FImage, RgbaImage};
 use rayon::prelude::*;
 
 use super::output::Texel;
+use super::program::Program;
 use super::raster::{FIXED_ONE, PixelRect, SAMPLE_POSITIONS_4X, SetupState, Triangle, sample_positions};
-use super::stages::{self, FragmentOut, Uniforms};
+use super::stages::{FragmentOut, Uniforms};
 use super::{EDGE_BAND_PX, Mask};
 use crate::draw::DrawList;
 use crate::frame::attachments::{ColorFormat, DEPTH_CLEAR, id_word, term_word};
-use crate::shading::Interpolation;
 use crate::shading::fmath::DenormalsFlushed;
 
 /// Tile edge in pixels (llvmpipe bins into 64×64 tiles too; here it only splits the work).
@@ -26,8 +28,8 @@ const TILE: i32 = 64;
 /// No triangle at this sample.
 const NONE: u32 = u32::MAX;
 
-/// Everything the back end reads.
-pub(super) struct Raster<'a> {
+/// Everything the back end reads, for the fragment stage of the program `P`.
+pub(super) struct Raster<'a, P: Program> {
     pub state: &'a SetupState,
     pub uniforms: &'a Uniforms<'a>,
     pub list: &'a DrawList,
@@ -35,6 +37,7 @@ pub(super) struct Raster<'a> {
     pub background: Vec4,
     pub with_band: bool,
     pub read_depth: bool,
+    pub program: PhantomData<P>,
 }
 
 /// The assembled images.
@@ -88,7 +91,7 @@ struct TileOut {
     passes: Vec<PassTexels>,
 }
 
-impl Raster<'_> {
+impl<P: Program> Raster<'_, P> {
     /// Cleared buffers for every tile, no triangles.
     pub fn visibility(&self) -> Visibility {
         let (width, height) = (self.state.viewport.width as i32, self.state.viewport.height as i32);
@@ -337,14 +340,8 @@ impl Raster<'_> {
     fn fragment(&self, t: &Triangle, px: i32, py: i32) -> FragmentOut {
         let centre = if self.state.samples == 1 { 0.0 } else { 0.5 };
         let varyings = t.interpolants.varyings(px as f32 + centre, py as f32 + centre);
-        match self.list.interpolation {
-            Interpolation::Faceted => stages::color_fragment(self.uniforms, &varyings, t.front_facing, false),
-            Interpolation::Gouraud => stages::color_fragment(self.uniforms, &varyings, t.front_facing, true),
-            Interpolation::Phong => {
-                let push = &self.list.draws[t.draw as usize].push;
-                stages::phong_fragment(self.uniforms, push, &varyings, t.front_facing)
-            }
-        }
+        let push = &self.list.draws[t.draw as usize].push;
+        P::fragment(self.uniforms, push, &varyings, t.front_facing)
     }
 
     /// Pixels of the tile with a sample point (1x: the centre) within [`EDGE_BAND_PX`] of a

@@ -23,10 +23,11 @@ use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
 
 use crate::draw;
+use crate::draw::Piece;
 use crate::draw::gpu_types::FacetedVertex;
 use crate::draw::view::ViewData;
 use crate::error::{Error, Result};
-use crate::frame::attachments::{ColorFormat, DEPTH_CLEAR, PassGroups};
+use crate::frame::attachments::{ColorFormat, DEPTH_CLEAR, PassAttachment, PassGroups};
 use crate::frame::passes::{Pass, Viewpoint};
 use crate::frame::{Frame, PixelFormat, RenderOptions};
 use crate::scene::{ImageSettings, Scene};
@@ -34,15 +35,18 @@ use crate::shading::Interpolation;
 use crate::vulkan::adapter::{self, AdapterInfo};
 use crate::vulkan::commands::CommandBuffer;
 use crate::vulkan::debug::ValidationLog;
+use crate::vulkan::descriptors::ViewDescriptors;
 use crate::vulkan::device::Device;
-use crate::vulkan::encoder::Clear;
+use crate::vulkan::encoder::{Clear, Encoder, PassEncoder};
 use crate::vulkan::instance::{Instance, InstanceDesc};
-use crate::vulkan::memory::writes_in_place;
-use crate::vulkan::pipeline::PipelineDesc;
+use crate::vulkan::memory::{Buffer, writes_in_place};
+use crate::vulkan::pick::PickPipeline;
+use crate::vulkan::pipeline::{PipelineDesc, PipelineLayout};
 use crate::vulkan::pipeline_cache::CacheLocation;
+use crate::vulkan::query::TimestampQueries;
 use crate::vulkan::render_pass::{RenderPassDesc, Role};
 use crate::vulkan::shader::Program;
-use crate::vulkan::target::TargetDesc;
+use crate::vulkan::target::{RenderTarget, TargetDesc};
 use crate::vulkan::upload::UploadPath;
 
 pub use frames::{RenderedFrame, SubmittedFrame};
@@ -50,6 +54,7 @@ pub use scene::GpuScene;
 
 use frames::{FrameShape, FrameSlot, Readback, SlotPool};
 use pipelines::{Bound, Pipelines};
+use scene::{GpuGeometry, SceneGeometry};
 
 /// How to open the renderer.
 #[derive(Debug, Clone, Default)]
@@ -289,7 +294,8 @@ impl Renderer {
         }
     }
 
-    /// Fits `slot` to the frame, writes the view and records the render pass and readback.
+    /// Fits `slot` to the frame, writes the view and records the frame: the render pass (the
+    /// shaded draws, then the pick subpass where there is one), then the readback.
     fn record(
         &mut self,
         slot: &mut FrameSlot,
@@ -304,99 +310,40 @@ impl Renderer {
         let Bound { pipeline, pass, layout, pick } = self.pipelines.get(device, desc)?;
         slot.fit(device, pass, target, pick_layout)?;
         slot.write_view(device, view)?;
-        let faceted = desc.program.faceted_vertices();
-        let shaded = matches!(desc.program, Program::Shaded(_));
-        let colors = desc.reads_vertex_colors();
-        let (geometry, white) = (&gpu.geometry.buffers, &gpu.geometry.white);
-        let (rt, descriptors) = (slot.target.as_ref().expect("fitted"), &slot.descriptors);
-        let (color, depth) = (slot.color.as_ref().expect("fitted"), slot.depth.as_ref());
-        let mut readbacks = std::iter::once(color).chain(slot.pass_readback.iter().map(|(_, r)| r));
-        let any_in_place = readbacks.any(|r| matches!(r, Readback::InPlace { .. }));
-        let pass_readback = &slot.pass_readback;
         let part_ends = slot.part_ends.as_ref();
         let pixels = u64::from(target.width) * u64::from(target.height);
         let parts = part_ends.map_or(1, |_| draw::parts_for(draw::triangles(&view.draws), pixels));
-        let pieces = draw::pieces(&view.draws, parts);
+        let draws = ShadedDraws {
+            layout,
+            descriptors: &slot.descriptors,
+            geometry: &gpu.geometry,
+            view,
+            pieces: draw::pieces(&view.draws, parts),
+            faceted: desc.program.faceted_vertices(),
+            shaded: matches!(desc.program, Program::Shaded(_)),
+            colors: desc.reads_vertex_colors(),
+            part_ends,
+        };
+        let rt = slot.target.as_ref().expect("fitted");
+        let readback = FrameReadback {
+            target: rt,
+            color: slot.color.as_ref().expect("fitted"),
+            passes: &slot.pass_readback,
+            depth: slot.depth.as_ref().filter(|_| desc.pass.keep_depth),
+            color_bytes_per_pixel: desc.pass.color_format.bytes_per_pixel(),
+        };
         slot.commands.record(|encoder| {
             if let Some(queries) = part_ends.filter(|_| parts > 1) {
                 encoder.reset_queries(queries);
             }
             encoder.render_pass(pass, rt, clear, |p| {
                 p.bind_pipeline(pipeline, layout);
-                let (mut bound, mut row, mut pushed, mut ended) = (None, None, None, 0);
-                for piece in &pieces {
-                    let draw = &view.draws[piece.draw];
-                    let g = &geometry[draw.geometry];
-                    if bound != Some(draw.geometry) {
-                        let vertex_colors = if faceted {
-                            let f = g.faceted.as_ref().expect("prepared faceted");
-                            p.bind_vertices(&f.vertices, size_of::<FacetedVertex>() as u64);
-                            &f.colors
-                        } else {
-                            let s = g.smooth.as_ref().expect("prepared smooth");
-                            p.bind_vertices(&s.positions, size_of::<[f32; 3]>() as u64);
-                            p.bind_normals(&s.normals);
-                            p.bind_indices(&s.indices);
-                            &s.colors
-                        };
-                        if colors {
-                            // FLAG_VERTEX_COLORS: some mesh of the scene has colours, so all have.
-                            p.bind_vertex_colors(
-                                vertex_colors.as_ref().expect("prepared with colours"),
-                                true,
-                            );
-                        } else if shaded {
-                            p.bind_vertex_colors(white, false);
-                        }
-                        bound = Some(draw.geometry);
-                    }
-                    if row != Some(draw.push.material) {
-                        p.bind_view(layout, descriptors, draw.push.material);
-                        row = Some(draw.push.material);
-                    }
-                    if pushed != Some(piece.draw) {
-                        p.push_constants(layout, &draw.push);
-                        pushed = Some(piece.draw);
-                    }
-                    if faceted {
-                        p.draw(piece.first, piece.count);
-                    } else {
-                        p.draw_indexed(piece.first, piece.count);
-                    }
-                    if let (true, Some(queries)) = (piece.ends_part, part_ends) {
-                        p.write_timestamp(queries, ended);
-                        ended += 1;
-                    }
-                }
+                draws.record(p);
                 if let Some((pipeline, layout)) = pick {
-                    p.pick(
-                        pipeline,
-                        layout,
-                        rt.pick.as_ref().expect("a target with a pick subpass has its inputs"),
-                    );
+                    record_pick(p, pipeline, layout, rt);
                 }
             });
-            let bytes_per_pixel = desc.pass.color_format.bytes_per_pixel();
-            let color_aspect = ash::vk::ImageAspectFlags::COLOR;
-            if let Readback::Copied(buffer) = color {
-                encoder.read_back(rt.output(Role::Color), buffer, color_aspect, bytes_per_pixel);
-            }
-            for (a, readback) in pass_readback {
-                if let Readback::Copied(buffer) = readback {
-                    encoder.read_back(rt.output(Role::Pass(*a)), buffer, color_aspect, a.bytes_per_pixel());
-                }
-            }
-            if any_in_place {
-                encoder.attachments_to_host();
-            }
-            if let Some(depth) = depth.filter(|_| desc.pass.keep_depth) {
-                encoder.read_back(
-                    rt.image(Role::Depth),
-                    depth,
-                    ash::vk::ImageAspectFlags::DEPTH,
-                    crate::frame::attachments::DEPTH_BYTES,
-                );
-            }
+            readback.record(encoder);
         })
     }
 
@@ -425,6 +372,123 @@ impl Renderer {
         };
         let constants = crate::draw::view::shader_constants(scene, format.clamps());
         PipelineDesc { program, cull: scene.shading.cull, constants, pass }
+    }
+}
+
+/// The shaded draws of a frame, the first subpass: the view's draws, cut into the pieces the
+/// device draws between its part ends, each from its mesh's buffers with its material row and
+/// push constants.
+struct ShadedDraws<'a> {
+    layout: &'a PipelineLayout,
+    descriptors: &'a ViewDescriptors,
+    geometry: &'a SceneGeometry,
+    view: &'a ViewData,
+    pieces: Vec<Piece>,
+    /// The program reads `FacetedVertex` (unindexed), else smooth vertices (indexed).
+    faceted: bool,
+    /// The program is shaded (it declares the vertex colour input), not the unlit baseline.
+    shaded: bool,
+    /// `FLAG_VERTEX_COLORS`: one colour per vertex.
+    colors: bool,
+    part_ends: Option<&'a TimestampQueries>,
+}
+
+impl ShadedDraws<'_> {
+    /// Every piece in order, binding what changes between them.
+    fn record(&self, p: &mut PassEncoder) {
+        let layout = self.layout;
+        let (mut bound, mut row, mut pushed, mut ended) = (None, None, None, 0);
+        for piece in &self.pieces {
+            let draw = &self.view.draws[piece.draw];
+            if bound != Some(draw.geometry) {
+                self.bind_geometry(p, &self.geometry.buffers[draw.geometry]);
+                bound = Some(draw.geometry);
+            }
+            if row != Some(draw.push.material) {
+                p.bind_view(layout, self.descriptors, draw.push.material);
+                row = Some(draw.push.material);
+            }
+            if pushed != Some(piece.draw) {
+                p.push_constants(layout, &draw.push);
+                pushed = Some(piece.draw);
+            }
+            if self.faceted {
+                p.draw(piece.first, piece.count);
+            } else {
+                p.draw_indexed(piece.first, piece.count);
+            }
+            if let (true, Some(queries)) = (piece.ends_part, self.part_ends) {
+                p.write_timestamp(queries, ended);
+                ended += 1;
+            }
+        }
+    }
+
+    /// Binds the vertex (and index) buffers of one mesh, and its vertex colours or the white.
+    fn bind_geometry(&self, p: &mut PassEncoder, g: &GpuGeometry) {
+        let vertex_colors = if self.faceted {
+            let f = g.faceted.as_ref().expect("prepared faceted");
+            p.bind_vertices(&f.vertices, size_of::<FacetedVertex>() as u64);
+            &f.colors
+        } else {
+            let s = g.smooth.as_ref().expect("prepared smooth");
+            p.bind_vertices(&s.positions, size_of::<[f32; 3]>() as u64);
+            p.bind_normals(&s.normals);
+            p.bind_indices(&s.indices);
+            &s.colors
+        };
+        if self.colors {
+            // FLAG_VERTEX_COLORS: some mesh of the scene has colours, so all have.
+            p.bind_vertex_colors(vertex_colors.as_ref().expect("prepared with colours"), true);
+        } else if self.shaded {
+            p.bind_vertex_colors(&self.geometry.white, false);
+        }
+    }
+}
+
+/// The pick subpass of 4-sample renders with geometry passes: each pixel's geometry from its
+/// first covered sample (`glsl/pick.frag`).
+fn record_pick(p: &mut PassEncoder, pipeline: &PickPipeline, layout: &PipelineLayout, rt: &RenderTarget) {
+    p.pick(pipeline, layout, rt.pick.as_ref().expect("a target with a pick subpass has its inputs"));
+}
+
+/// What the host reads of a frame: the colour, the pass attachments and (where kept) the
+/// depth, each copied into its readback buffer or made visible to the host where it is read
+/// in place.
+struct FrameReadback<'a> {
+    target: &'a RenderTarget,
+    color: &'a Readback,
+    passes: &'a [(PassAttachment, Readback)],
+    /// The depth buffer's readback, where the frame keeps its depth.
+    depth: Option<&'a Buffer>,
+    color_bytes_per_pixel: u64,
+}
+
+impl FrameReadback<'_> {
+    /// The copies after the render pass, then the barrier that hands in-place images to the host.
+    fn record(&self, encoder: &mut Encoder) {
+        let rt = self.target;
+        let color_aspect = ash::vk::ImageAspectFlags::COLOR;
+        if let Readback::Copied(buffer) = self.color {
+            encoder.read_back(rt.output(Role::Color), buffer, color_aspect, self.color_bytes_per_pixel);
+        }
+        for (a, readback) in self.passes {
+            if let Readback::Copied(buffer) = readback {
+                encoder.read_back(rt.output(Role::Pass(*a)), buffer, color_aspect, a.bytes_per_pixel());
+            }
+        }
+        let mut readbacks = std::iter::once(self.color).chain(self.passes.iter().map(|(_, r)| r));
+        if readbacks.any(|r| matches!(r, Readback::InPlace { .. })) {
+            encoder.attachments_to_host();
+        }
+        if let Some(depth) = self.depth {
+            encoder.read_back(
+                rt.image(Role::Depth),
+                depth,
+                ash::vk::ImageAspectFlags::DEPTH,
+                crate::frame::attachments::DEPTH_BYTES,
+            );
+        }
     }
 }
 

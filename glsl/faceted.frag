@@ -1,7 +1,7 @@
 #version 450
 // Faceted: the provoking vertex's colour, front or back by the triangle's facing; the passes
 // (when compiled in) from the interpolated position and the flat face normal and terms.
-// Twin: src/reference/stages.rs (color_fragment, faceted_passes).
+// Twin: src/reference/program/faceted.rs (Faceted::fragment, which reads stages.rs color_fragment).
 #include "interface.glsl"
 #include "passes.glsl"
 

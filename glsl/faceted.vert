@@ -5,7 +5,7 @@
 // vertex colour (the mean of the triangle's three: the colour at the centroid, where it is lit).
 // The passes (when compiled in): the face normal and the terms flat too, but the position is
 // the surface point's, interpolated.
-// Twin: src/reference/stages.rs (faceted_vertex).
+// Twin: src/reference/program/faceted.rs (Faceted::vertex_stage: flat_outputs, position).
 #include "interface.glsl"
 #include "shading.glsl"
 

@@ -1,7 +1,7 @@
 #version 450
 // Gouraud: the interpolated vertex colour, front or back by the triangle's facing; the passes
 // (when compiled in) from the interpolated position, renormalised normal and terms.
-// Twin: src/reference/stages.rs (color_fragment, gouraud_passes).
+// Twin: src/reference/program/gouraud.rs (Gouraud::fragment, which reads stages.rs color_fragment).
 #include "interface.glsl"
 #include "passes.glsl"
 

@@ -3,7 +3,7 @@
 // perspective-correctly, with the vertex colour (if any) in the vertex's coefficients. Two-sided
 // lighting computes both colours here. The passes (when
 // compiled in): world position and normal interpolated, each term per vertex, interpolated.
-// Twin: src/reference/stages.rs (gouraud_vertex).
+// Twin: src/reference/program/gouraud.rs (vertex).
 #include "interface.glsl"
 #include "shading.glsl"
 

@@ -2,7 +2,7 @@
 // Phong: the interpolated normal is renormalised and the model evaluated per fragment, with the
 // interpolated vertex colour (perspective-correct, as the normal); the
 // passes (when compiled in) from the same position, normal and evaluation.
-// Twin: src/reference/stages.rs (phong_fragment).
+// Twin: src/reference/program/phong.rs (Phong::fragment).
 #include "interface.glsl"
 #include "shading.glsl"
 #include "passes.glsl"

@@ -1,7 +1,7 @@
 #version 450
 // Phong: world position, unit world normal and the vertex colour go to the fragment stage to be
 // interpolated.
-// Twin: src/reference/stages.rs (phong_vertex).
+// Twin: src/reference/program/phong.rs (vertex).
 #include "interface.glsl"
 
 layout(location = 0) in vec3 in_position;  // object space

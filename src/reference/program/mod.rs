@@ -10,7 +10,9 @@
 //! [`with_program`] is the one place a mode becomes its program; the pipeline is generic over
 //! [`Program`] from there on. A new mode is a file here and a line in that `match` (and its
 //! shaders in `glsl/` and their line in `vulkan::shader`); a new input of the fragment stage
-//! is a field of [`Layout`] and a line of each program that passes it on.
+//! is a field of [`Layout`] and a line of each program that passes it on. (On the device the
+//! same pair of shaders is a `vulkan::shader::Program`, and its table there is the twin of
+//! [`with_program`].)
 
 mod faceted;
 mod gouraud;

@@ -124,3 +124,33 @@ fn indexed_vertex_stage(
     let slot = |i: &u32| distinct.binary_search(i).expect("every index is among the distinct ones");
     (vertices, indices.iter().map(slot).collect())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::reference::stages::VARYINGS;
+
+    #[test]
+    fn every_layout_fits_the_varyings_and_keeps_its_outputs_apart() {
+        for mode in Interpolation::ALL {
+            for (g, t, colors) in (0..8).map(|i| (i & 1 != 0, i & 2 != 0, i & 4 != 0)) {
+                let l = layout(mode, PassGroups { geometry: g, terms: t }, colors);
+                let what = format!("{mode} geometry={g} terms={t} colors={colors}");
+                assert!(l.flat <= l.total && l.total <= VARYINGS, "{what}: {l:?}");
+                // Each output's floats, which must lie inside the total and not overlap.
+                let mut used = vec![false; l.total];
+                let colours = if mode == Interpolation::Phong { None } else { Some(0) };
+                let outputs = [(colours, 8), (l.position, 3), (l.normal, 3), (l.terms, 24), (l.color, 3)];
+                for (at, len) in outputs {
+                    for i in at.into_iter().flat_map(|at| at..at + len) {
+                        assert!(i < l.total && !used[i], "{what}: float {i} of {l:?}");
+                        used[i] = true;
+                    }
+                }
+                assert_eq!(l.position.is_some(), g || mode == Interpolation::Phong, "{what}");
+                assert_eq!(l.terms.is_some(), t && mode != Interpolation::Phong, "{what}");
+                assert_eq!(l.color.is_some(), colors && mode == Interpolation::Phong, "{what}");
+            }
+        }
+    }
+}

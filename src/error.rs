@@ -82,10 +82,6 @@ pub enum Error {
     /// A job failed as a whole (its frames, a cancel, a resume without a manifest).
     #[error("{0}")]
     Job(#[from] crate::job::JobError),
-    /// A failure the callers outside the typed variants still describe in words (a frame of a
-    /// job that failed, read-back depth with samples): to be replaced by variants of their own.
-    #[error("{0}")]
-    Unsupported(String),
     /// The image is wider or taller than the device's largest 2D image.
     #[error(
         "image {width}x{height} is larger than {device}'s limit of {max} pixels per side (maxImageDimension2D)"

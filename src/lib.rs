@@ -60,7 +60,7 @@
 //!   call that failed. Bugs panic; inputs never do.
 //! - **Outputs are written atomically** ([`output`]).
 
-#![deny(unsafe_op_in_unsafe_fn)]
+#![deny(unsafe_code, unsafe_op_in_unsafe_fn)]
 #![warn(missing_docs)]
 
 pub mod camera;
@@ -79,6 +79,7 @@ pub mod scene;
 pub mod shading;
 pub mod spectral;
 pub mod terminal;
+#[allow(unsafe_code)] // the Vulkan calls: every wrapper's `unsafe` is here
 pub mod vulkan;
 
 pub use error::{Error, InputError, Result};

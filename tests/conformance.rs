@@ -557,7 +557,7 @@ fn with_vertex_colors(mut scene: Scene, i: usize) -> Scene {
 /// and ID passes; unlit; both uses in one scene; a coloured PLY file.
 #[test]
 fn vertex_colors() {
-    use vkshade::shading::material::VertexColor;
+    use vkshade::shading::VertexColor;
     let lit = || {
         let s = lit_scene(&light(
             "point",

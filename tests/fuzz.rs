@@ -153,7 +153,7 @@ fn feed(kind: Kind, bytes: &[u8], dir: &Path) -> Result<(), String> {
                 }
                 let source =
                     vkshade::job::JobSource { input: Some(path.display().to_string()), ..Default::default() };
-                let _ = vkshade::job::load::load(&source);
+                let _ = vkshade::job::load(&source);
                 Ok(())
             }
             Kind::Mtl => {
@@ -410,7 +410,7 @@ fn mutated_job_outputs_and_manifests_are_kept_in_bounds_or_refused() {
             catch_unwind(AssertUnwindSafe(|| -> Result<(), String> {
                 let (accepted, resumed) = (&mut accepted, &mut resumed);
                 let source = JobSource { input: Some(scene.display().to_string()), ..Default::default() };
-                let Ok(job) = vkshade::job::load::load(&source) else { return Ok(()) };
+                let Ok(job) = vkshade::job::load(&source) else { return Ok(()) };
                 if job.check().is_err() {
                     return Ok(());
                 }
@@ -431,7 +431,7 @@ fn mutated_job_outputs_and_manifests_are_kept_in_bounds_or_refused() {
                         return Err(format!("accepted `{path}`, a second write of {}", land.display()));
                     }
                 }
-                let Ok((done, _)) = vkshade::job::run::resumed_frames(&job, &Shard::ALL) else {
+                let Ok((done, _)) = vkshade::job::resumed_frames(&job, &Shard::ALL) else {
                     return Ok(());
                 };
                 for k in done {

@@ -6,7 +6,7 @@
 
 mod common;
 
-use vkshade::job::load::OrbitSpec;
+use vkshade::job::OrbitSpec;
 use vkshade::job::{self, Event, JobSource, RunOptions, ViewsSpec};
 
 const FRAMES: usize = 1000;

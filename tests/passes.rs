@@ -14,7 +14,7 @@ use glam::Vec3;
 use vkshade::camera::{Camera, Projection};
 use vkshade::frame::{Frame, PixelFormat, RenderOptions};
 use vkshade::frame::{Pass, Passes};
-use vkshade::reference::raster::SAMPLE_POSITIONS_4X;
+use vkshade::reference::SAMPLE_POSITIONS_4X;
 use vkshade::scene::{Object, Scene, Transform};
 use vkshade::shading::Interpolation;
 

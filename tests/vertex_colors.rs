@@ -12,7 +12,7 @@ use vkshade::frame::{Frame, PixelFormat, Pixels, RenderOptions};
 use vkshade::frame::{Pass, Passes};
 use vkshade::scene::Scene;
 use vkshade::shading::Interpolation;
-use vkshade::shading::material::VertexColor;
+use vkshade::shading::VertexColor;
 
 use common::{render, render_with, scratch, with_renderer};
 

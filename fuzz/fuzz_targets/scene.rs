@@ -7,5 +7,5 @@ libfuzzer_sys::fuzz_target!(|data: &[u8]| {
     let path = std::env::temp_dir().join(format!("vkshade-fuzz-{}.toml", std::process::id()));
     std::fs::write(&path, data).unwrap();
     let source = vkshade::job::JobSource { input: Some(path.display().to_string()), ..Default::default() };
-    let _ = vkshade::job::load::load(&source);
+    let _ = vkshade::job::load(&source);
 });

@@ -49,7 +49,7 @@ const PANEL: (u32, u32) = (256, 256);
 /// `vkshade explain --metamers`: the sheet of [`vkshade::figures::metamers`].
 fn metamers(args: &ExplainArgs, output: &std::path::Path, start: Instant) -> Result<()> {
     let scene = match &args.input {
-        Some(_) => vkshade::job::load::scene(args.input.as_deref(), args.size)?,
+        Some(_) => vkshade::job::scene(args.input.as_deref(), args.size)?,
         None => vkshade::figures::metamers::scene(args.size),
     };
     for w in &scene.warnings {
@@ -93,7 +93,7 @@ pub fn run(args: &ExplainArgs) -> Result<()> {
         return metamers(args, &output, start);
     }
     let size = args.size.unwrap_or(PANEL);
-    let scene = vkshade::job::load::scene(args.input.as_deref(), Some(size))?;
+    let scene = vkshade::job::scene(args.input.as_deref(), Some(size))?;
     for w in &scene.warnings {
         vkshade::terminal::warn(w);
     }

@@ -276,7 +276,7 @@ fn compare(args: &CompareArgs) -> errors::Result<()> {
 
 fn check(args: &CheckArgs) -> errors::Result<()> {
     use vkshade::check as conformance;
-    let mut scene = vkshade::job::load::scene(args.input.as_deref(), args.size)?;
+    let mut scene = vkshade::job::scene(args.input.as_deref(), args.size)?;
     for w in &scene.warnings {
         vkshade::terminal::warn(w);
     }

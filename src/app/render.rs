@@ -278,7 +278,7 @@ fn check_warnings(job: &mut Job, args: &RenderArgs) -> Result<()> {
     for w in &job.scene.warnings {
         vkshade::terminal::warn(w);
     }
-    if !job::load::is_batch(job) {
+    if !job::is_batch(job) {
         if let Some(why) = vkshade::scene::nothing_in_view(&job.scene) {
             let w = format!("the image will be all background: {}", why.describe());
             vkshade::terminal::warn(&w);
@@ -293,7 +293,7 @@ fn check_warnings(job: &mut Job, args: &RenderArgs) -> Result<()> {
 
 /// Renders the job on the device, with progress, and says what it wrote.
 fn render_gpu(job: &Job, renderer: &mut Renderer, args: &RenderArgs, start: Instant) -> Result<()> {
-    let batch = job::load::is_batch(job);
+    let batch = job::is_batch(job);
     if !batch {
         renderer
             .check_image(&job.scene.image, job.pixel_format())
@@ -388,7 +388,7 @@ fn stand_in(args: &RenderArgs, source: &JobSource) -> Option<JobSource> {
 /// Anything that goes wrong is left for the real frame to meet (and report).
 fn warm_up(renderer: &mut Renderer, source: &JobSource) {
     let Ok(job) = job::load(source) else { return };
-    if job::load::is_batch(&job) {
+    if job::is_batch(&job) {
         return; // a job of many frames pays its first frame's compile once
     }
     if let Ok(scene) = job.scene_for(&job.frame(0), &mut Default::default()) {
@@ -407,8 +407,7 @@ fn source(args: &RenderArgs) -> Result<JobSource> {
                 .key("--view")
                 .into());
         }
-        let orbit =
-            job::load::OrbitSpec { count, elevation: c.elevation, start: c.azimuth, distance: c.distance };
+        let orbit = job::OrbitSpec { count, elevation: c.elevation, start: c.azimuth, distance: c.distance };
         camera.distance = None;
         Some(ViewsSpec { orbit: Some(orbit), ..Default::default() })
     } else {
@@ -501,20 +500,20 @@ fn print_cameras(job: &Job) {
 
 /// `--cpu`: the CPU reference renders the one frame.
 fn render_cpu(job: &Job, start: Instant) -> Result<()> {
-    if job::load::is_batch(job) {
+    if job::is_batch(job) {
         return Err(InputError::new("--cpu renders one image: drop the views, sweeps and job outputs")
             .key("--cpu")
             .into());
     }
     job.check()?;
-    job::run::make_output_dirs(job, &[0])?;
+    job::make_output_dirs(job, &[0])?;
     let frame = job.frame(0);
     let scene = job.scene_for(&frame, &mut Default::default())?;
     check_host_memory(&scene, job.render_options().passes.len())?;
     let rendered = vkshade::reference::render(&scene, &job.render_options());
     let path = job.path_for(&frame).expect("render always has an output path");
     let files = job.files_for(&frame);
-    job::run::write_files(&files, rendered.color.view(), &|p| rendered.pass(p).cloned(), scene.image.color)?;
+    job::write_files(&files, rendered.color.view(), &|p| rendered.pass(p).cloned(), scene.image.color)?;
     let seconds = start.elapsed().as_secs_f64();
     eprintln!("{}", vkshade::terminal::line(&wrote_line(&path, &scene, "the CPU reference", seconds)));
     Ok(())
@@ -579,9 +578,7 @@ const FLAG_NAMES: CallerNames = CallerNames {
 /// a resume without a manifest by `--resume`.
 fn flag_context(e: Error, args: &RenderArgs) -> Error {
     match (&e, args.size) {
-        (Error::ImageTooLarge { .. } | Error::Unsupported(_), Some(_)) => {
-            InputError::new(e.to_string()).key("--size").into()
-        }
+        (Error::ImageTooLarge { .. }, Some(_)) => InputError::new(e.to_string()).key("--size").into(),
         (Error::Job(JobError::ResumeWithoutManifest), _) => {
             InputError::new("--resume needs a manifest: set [output] manifest or --manifest").into()
         }

@@ -15,7 +15,7 @@
 //! over the background where a pixel is not (fully) covered — the `mask` pass weights the
 //! two, which is exactly how a 4-sample resolve averages covered and uncovered samples —
 //! clamped to [0, 1], then `round(255·x)` for `color = "linear"` or the sRGB curve (Mesa's
-//! table encoder, [`srgb8_encode_table`], within 0.6 of a step of the exact curve) for
+//! table encoder, `srgb8_encode_table`, within 0.6 of a step of the exact curve) for
 //! `color = "srgb"`. So the `+ specular (= the image)` row is the rendered 8-bit image,
 //! except where something clamps: faceted and Gouraud clamp the colour per vertex (per
 //! triangle) before it is interpolated, and a 4-sample render clamps each sample before the

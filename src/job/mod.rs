@@ -6,12 +6,12 @@
 //! `k` with `k mod N` its index ([`Shard`]).
 
 mod error;
-pub mod load;
-pub mod manifest;
-pub mod run;
-pub mod shard;
-pub mod template;
-pub mod transforms;
+pub(crate) mod load;
+pub(crate) mod manifest;
+pub(crate) mod run;
+pub(crate) mod shard;
+pub(crate) mod template;
+pub(crate) mod transforms;
 mod writes;
 
 use std::path::PathBuf;
@@ -26,8 +26,9 @@ use crate::scene::keys::{MeshCache, SceneKey};
 use crate::shading::Interpolation;
 
 pub use error::{JobError, OutputPathError, RangeError, SweepArgError, SweepError, ViewsError};
-pub use load::{CallerNames, JobSource, ViewsSpec, load};
-pub use run::{Event, Note, RunOptions, Summary, run};
+pub use load::{CallerNames, JobSource, OrbitSpec, ViewsSpec, is_batch, load, scene};
+pub use manifest::ManifestLine;
+pub use run::{Event, Note, RunOptions, Summary, make_output_dirs, resumed_frames, run, write_files};
 pub use shard::Shard;
 pub use template::{Template, TemplateValue};
 
@@ -70,7 +71,7 @@ pub struct View {
     /// An image size of its own (a transforms.json frame's `w`×`h`), else the scene's.
     pub size: Option<(u32, u32)>,
     /// A transforms.json frame's `file_path`, which `{name}` gives with its folders
-    /// ([`template::path_value`]); `None` for other views.
+    /// (`template::path_value`); `None` for other views.
     pub file_path: Option<String>,
 }
 

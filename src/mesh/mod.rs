@@ -275,7 +275,9 @@ const RETURN_FREED_FROM: usize = 1 << 20;
 /// Gives the heap's free pages back to the system. A large parse (tobj's vectors, the
 /// loaders' own) leaves tens to hundreds of MB free but resident in glibc's heap, which the
 /// driver's large allocations (lavapipe's device memory, mapped afresh) cannot reuse: on a
-/// 1 M-triangle OBJ drawn faceted that was about 47 MB of the peak (345 to 298 MB).
+/// 1 M-triangle OBJ drawn faceted that was about 47 MB of the peak (345 to 298 MB). The one
+/// foreign call of the crate outside Vulkan and the float model's intrinsics.
+#[allow(unsafe_code)]
 fn return_freed_memory() {
     #[cfg(all(target_os = "linux", target_env = "gnu"))]
     {

@@ -1,26 +1,26 @@
 //! The CPU reference renderer: the same pipeline as the Vulkan path, from the same
 //! [`Scene`] to the same [`Frame`], written to be read as a specification of what lavapipe
 //! (llvmpipe of Mesa 22.3 and 25.0) computes, and held to its output bit for bit where that is
-//! possible. Where the two builds differ, the stage reads its [`Profile`] ([`profile`]).
+//! possible. Where the two builds differ, the stage reads its [`Profile`] (`profile`).
 //!
 //! The stages, one module each, in pipeline order:
 //!
-//! 1. **vertex** (`program/`, one program per mode, what they share in [`stages`]):
+//! 1. **vertex** (`program/`, one program per mode, what they share in `stages`):
 //!    `faceted.vert`, `gouraud.vert`, `phong.vert`, mirrored line by line, lighting through
 //!    [`crate::shading`] (the twin of `shading.glsl`);
-//! 2. **clipping** ([`clip`]) against `−w ≤ x, y ≤ w`, `0 ≤ z ≤ w`, a port of the draw
+//! 2. **clipping** (`clip`) against `−w ≤ x, y ≤ w`, `0 ≤ z ≤ w`, a port of the draw
 //!    module's clipper;
-//! 3. **viewport transform, triangle setup, rasterisation** ([`raster`]): window coordinates
+//! 3. **viewport transform, triangle setup, rasterisation** (`raster`): window coordinates
 //!    snapped to 1/256 pixel (round-half-even), int64 edge functions with the top-left rule in
 //!    Vulkan's y-down framebuffer, zero-area triangles dropped after snapping, facing and
 //!    culling from the snapped area's sign, pixel centres at +0.5, the standard 4x sample
 //!    positions;
-//! 4. **interpolation** ([`interp`]): llvmpipe's float plane equations from the unsnapped
+//! 4. **interpolation** (`interp`): llvmpipe's float plane equations from the unsnapped
 //!    positions, perspective-correct, the first vertex provoking;
 //! 5. **fragment** (the same programs): `faceted.frag`, `gouraud.frag`, `phong.frag` (with
 //!    `gl_FrontFacing` for two-sided lighting), once per pixel at its centre, also with MSAA;
 //! 6. **depth test** D32, LESS, cleared to 1.0, depth clamped to [0, 1];
-//! 7. **output** ([`output`]): UNORM8 or sRGB8 or float, the MSAA resolve.
+//! 7. **output** (`output`): UNORM8 or sRGB8 or float, the MSAA resolve.
 //!
 //! The rules it follows to match lavapipe (`shared/research/lavapipe-conformance.md`):
 //! every float operation in the order and rounding llvmpipe uses (vtn-order `M·v`,
@@ -45,14 +45,17 @@
 //! runs once per visible (pixel, triangle), which gives the same colours as shading every
 //! fragment that passes the test, because the shaders have no side effects.
 
-pub mod clip;
-pub mod interp;
-pub mod output;
-pub mod profile;
+pub(crate) mod clip;
+pub(crate) mod interp;
+pub(crate) mod output;
+pub(crate) mod profile;
 mod program;
-pub mod raster;
-pub mod stages;
+pub(crate) mod raster;
+pub(crate) mod stages;
 mod tiles;
+
+pub use profile::{LavapipeVersion, MESA_22_3, MESA_25_0, PROFILES, Profile};
+pub use raster::SAMPLE_POSITIONS_4X;
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -68,7 +71,6 @@ use crate::shading::material::MaterialSpectra;
 use crate::frame::attachments::ColorFormat;
 use crate::frame::passes::{Attachments, Viewpoint, all_present};
 use clip::{clip_mask, clip_triangle};
-use profile::Profile;
 use program::{Program, WithProgram};
 use raster::{PostVertex, SetupState, Triangle, Viewport, setup_triangle};
 use stages::{Uniforms, VertexOut};
@@ -194,7 +196,6 @@ impl WithProgram for Render<'_> {
             per_wavelength: spectra.as_deref(),
             clamp: target.clamps(),
             layout: P::layout(groups, view::uses_vertex_colors(scene)),
-            groups,
         };
         let state = SetupState {
             viewport: Viewport::full(image.width, image.height),

@@ -20,11 +20,8 @@
 use glam::{Mat3, Mat4, Vec3, Vec4};
 
 use crate::draw::gpu_types::ObjectPush;
-use crate::frame::attachments::PassGroups;
 use crate::shading::material::MaterialSpectra;
-use crate::shading::{
-    Environment, Interpolation, MaterialProducts, TermSums, VertexColorUse, normalize, saturate,
-};
+use crate::shading::{Environment, MaterialProducts, TermSums, VertexColorUse, normalize, saturate};
 
 /// Room for the float varyings of every pipeline: two colours, position, normal, and the four
 /// terms front and back.
@@ -45,14 +42,6 @@ pub struct Layout {
     pub terms: Option<usize>,
     /// The vertex colour (`vec3`), when lit per fragment (Phong) with `FLAG_VERTEX_COLORS`.
     pub color: Option<usize>,
-}
-
-impl Layout {
-    /// The layout of `mode`'s shaders with the outputs of `groups`, and the vertex colour if
-    /// the scene uses `colors`.
-    pub fn new(mode: Interpolation, groups: PassGroups, colors: bool) -> Layout {
-        super::program::layout(mode, groups, colors)
-    }
 }
 
 /// The varyings of one vertex or fragment.
@@ -82,10 +71,9 @@ pub struct Uniforms<'a> {
     pub per_wavelength: Option<&'a [&'a MaterialSpectra]>,
     /// `FLAG_CLAMP`: `saturate` clamps (every target but unclamped float).
     pub clamp: bool,
-    /// Where the vertex stage puts what.
+    /// Where the vertex stage puts what (the pass attachments the fragment stage writes
+    /// among it).
     pub layout: Layout,
-    /// The pass attachments the fragment stage writes.
-    pub groups: PassGroups,
 }
 
 /// What the fragment stage writes: the colour and, in the pass variants, the pass attachments.
@@ -183,11 +171,6 @@ pub(super) fn put3(out: &mut Varyings, at: usize, v: Vec3) {
 /// Reads the `vec3` at `v[at..at + 3]`.
 pub(super) fn get3(v: &Varyings, at: usize) -> Vec3 {
     Vec3::new(v[at], v[at + 1], v[at + 2])
-}
-
-/// How many varyings a pipeline's fragment stage reads.
-pub fn varying_count(interpolation: Interpolation) -> usize {
-    Layout::new(interpolation, PassGroups::NONE, false).total
 }
 
 /// `faceted.frag` and `gouraud.frag`: the front or back colour by `gl_FrontFacing`; the

@@ -236,11 +236,7 @@ impl Renderer {
         );
         let image = &scene.image;
         if options.read_depth && image.samples > 1 {
-            return Err(Error::Unsupported(format!(
-                "read_depth reads the D32 depth buffer, which is not resolved with {} samples: \
-                 render with samples = 1, or ask for the `depth` pass (RenderOptions::passes)",
-                image.samples
-            )));
+            return Err(Error::DepthNotResolved { samples: image.samples });
         }
         let format = ColorFormat::new(options.format, image.color);
         capabilities::check_image(&self.device.info, image, format)?;

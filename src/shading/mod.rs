@@ -29,9 +29,10 @@
 //! beside this file, re-exported here; this file is the equation.
 
 pub(crate) mod defines;
+#[allow(unsafe_code)] // two x86 intrinsics of llvmpipe's float model, and the MXCSR read
 pub(crate) mod fmath;
-pub mod light;
-pub mod material;
+pub(crate) mod light;
+pub(crate) mod material;
 
 mod literal;
 mod options;
@@ -44,12 +45,12 @@ use crate::shading::defines::{
     FLAG_SPECULAR_PHONG, FLAG_TWO_SIDED, FLAG_VIEWER_INFINITE, TERM_AMBIENT, TERM_DIFFUSE, TERM_EMISSIVE,
     TERM_SPECULAR,
 };
-use crate::shading::light::{Attenuation, Light, LightKind};
-use crate::shading::material::{Material, MaterialSpectra};
 use crate::spectral::{self, Spectrum};
 
 /// How the driver's `pow` tests for a zero base ([`Environment::pow_zero_test`]).
 pub use crate::shading::fmath::ZeroTest;
+pub use light::{Attenuation, AttenuationError, Intensity, Light, LightKind, LightSpectra, SpotCone};
+pub use material::{Coefficient, Material, MaterialSpectra, Preset, VertexColor};
 pub use options::{ColorModel, Cull, Interpolation, Shading, SpecularModel, Terms, VertexColorUse, Viewer};
 
 /// A material with the light intensities multiplied in: what the equation reads of a surface.

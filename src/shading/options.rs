@@ -100,12 +100,14 @@ impl std::fmt::Display for Interpolation {
 }
 
 impl std::str::FromStr for Interpolation {
-    type Err = String;
+    type Err = crate::error::UnknownName;
 
-    fn from_str(s: &str) -> Result<Self, String> {
-        Interpolation::ALL.into_iter().find(|m| m.name() == s).ok_or_else(|| {
-            let known: Vec<&str> = Interpolation::ALL.iter().map(|m| m.name()).collect();
-            format!("unknown interpolation `{s}` (known: {})", known.join(", "))
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Interpolation::ALL.into_iter().find(|m| m.name() == s).ok_or_else(|| crate::error::UnknownName {
+            what: "interpolation",
+            name: s.to_string(),
+            known_as: "known",
+            known: Interpolation::ALL.iter().map(|m| m.name()).collect(),
         })
     }
 }

@@ -22,7 +22,7 @@ use std::time::{Duration, Instant};
 use super::super::errors::{BenchError, Result};
 use vkshade::error::Error;
 use vkshade::frame::RenderOptions;
-use vkshade::job::load::OrbitSpec;
+use vkshade::job::OrbitSpec;
 use vkshade::job::{self, JobSource, RunOptions, ViewsSpec};
 use vkshade::renderer::{GpuScene, Renderer, RendererDesc};
 use vkshade::scene::Scene;

@@ -332,9 +332,9 @@ fn interleaved(
 /// RGB colour (at load, once per value). Sixteen coloured lights and a coloured material, so
 /// that no product is a constant's.
 fn spectral_costs(scene: &Scene, runs: usize) {
-    use vkshade::shading::light::{Light, LightKind};
-    use vkshade::shading::material::Material;
+    use vkshade::shading::Material;
     use vkshade::shading::{Environment, ZeroTest};
+    use vkshade::shading::{Light, LightKind};
     const LIGHTS: usize = 16;
     let colour = |i: usize| glam::Vec3::new(0.2 + 0.05 * i as f32, 0.7 - 0.03 * i as f32, 0.4);
     let mut rgb = scene.clone();

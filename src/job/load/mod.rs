@@ -259,7 +259,7 @@ pub enum SizeOrigin {
 impl Job {
     /// `e` named where the size came from when it is the device refusing the image's size
     /// ([`Error::ImageTooLarge`]): `scene.toml:2:9: image.width: ...`. A size the caller gave
-    /// ([`SizeOrigin::Caller`]) is left for the caller to name.
+    /// (`SizeOrigin::Caller`) is left for the caller to name.
     pub fn size_context(&self, e: Error) -> Error {
         let Error::ImageTooLarge { width, max, .. } = e else { return e };
         let error = InputError::new(e.to_string());

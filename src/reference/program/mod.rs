@@ -81,6 +81,7 @@ pub(super) fn with_program<W: WithProgram>(mode: Interpolation, job: W) -> W::Ou
 }
 
 /// The layout of `mode`'s program (see [`Program::layout`]).
+#[cfg(test)]
 pub(super) fn layout(mode: Interpolation, groups: PassGroups, colors: bool) -> Layout {
     struct Of(PassGroups, bool);
     impl WithProgram for Of {

@@ -81,7 +81,7 @@ pub enum Error {
     NoValidationLayer,
     /// A job failed as a whole (its frames, a cancel, a resume without a manifest).
     #[error("{0}")]
-    Job(#[from] crate::job::JobError),
+    Job(#[from] JobError),
     /// The image is wider or taller than the device's largest 2D image.
     #[error(
         "image {width}x{height} is larger than {device}'s limit of {max} pixels per side (maxImageDimension2D)"
@@ -178,9 +178,6 @@ pub enum Error {
         /// How many messages the layer reported.
         messages: usize,
     },
-    /// A swept scene key of the explain sheet, or one of its values, is wrong.
-    #[error("{0}")]
-    Sweep(#[from] crate::figures::explain::SweepError),
     /// A Vulkan call failed.
     #[error("{call} failed: {result}")]
     Vulkan {
@@ -324,6 +321,43 @@ impl fmt::Display for InputError {
 }
 
 impl std::error::Error for InputError {}
+
+/// A job that failed as a whole.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum JobError {
+    /// Frames failed: the first, with why, and how many more.
+    #[error("frame {frame} failed: {why}{}", more_text(*more))]
+    FramesFailed {
+        /// The first failed frame's index.
+        frame: usize,
+        /// Why it failed.
+        why: String,
+        /// How many other frames failed.
+        more: usize,
+    },
+    /// A job of one image failed: its error is the job's.
+    #[error("{why}")]
+    ImageFailed {
+        /// Why.
+        why: String,
+    },
+    /// The run was cancelled before every frame was started.
+    #[error("cancelled after {written} frame(s); a resumed run goes on")]
+    Cancelled {
+        /// Frames written before it stopped.
+        written: usize,
+    },
+    /// The encoder threads stopped taking frames.
+    #[error("the encoders stopped")]
+    EncodersStopped,
+    /// A resumed run of a job without a manifest.
+    #[error("resuming needs a manifest: set [output] manifest or give the job one")]
+    ResumeWithoutManifest,
+}
+
+fn more_text(more: usize) -> String {
+    if more > 0 { format!(" (and {more} more)") } else { String::new() }
+}
 
 #[cfg(test)]
 mod tests {

@@ -198,7 +198,6 @@ fn library_line(e: &Error, flags: Flags) -> String {
         }
         Error::DeviceNotFound { .. } if flags.device => format!("{e} (--device, or VKSHADE_DEVICE)"),
         Error::DeviceNotFound { .. } => format!("{e} (VKSHADE_DEVICE)"),
-        Error::Sweep(e) => InputError::new(e.to_string()).key("--sweep").to_string(),
         e => e.to_string(),
     }
 }

@@ -196,7 +196,8 @@ where
     F: FnMut(&Scene, &RenderOptions) -> Result<Frame>,
 {
     let scenes = match sweep {
-        Some(sweep) => sweep.scenes(scene)?,
+        // Every value was set once by `Sweep::parse`; a failure now is still the input's.
+        Some(sweep) => sweep.scenes(scene).map_err(|e| crate::error::InputError::new(e.to_string()))?,
         None => vec![scene.clone()],
     };
     let layout = layout(scenes.len(), sweep.is_some(), panel);

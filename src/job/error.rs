@@ -5,43 +5,6 @@
 use crate::error::InputError;
 use crate::scene::error::KeyError;
 
-/// A job that failed as a whole.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum JobError {
-    /// Frames failed: the first, with why, and how many more.
-    #[error("frame {frame} failed: {why}{}", more_text(*more))]
-    FramesFailed {
-        /// The first failed frame's index.
-        frame: usize,
-        /// Why it failed.
-        why: String,
-        /// How many other frames failed.
-        more: usize,
-    },
-    /// A job of one image failed: its error is the job's.
-    #[error("{why}")]
-    ImageFailed {
-        /// Why.
-        why: String,
-    },
-    /// The run was cancelled before every frame was started.
-    #[error("cancelled after {written} frame(s); a resumed run goes on")]
-    Cancelled {
-        /// Frames written before it stopped.
-        written: usize,
-    },
-    /// The encoder threads stopped taking frames.
-    #[error("the encoders stopped")]
-    EncodersStopped,
-    /// A resumed run of a job without a manifest.
-    #[error("resuming needs a manifest: set [output] manifest or give the job one")]
-    ResumeWithoutManifest,
-}
-
-fn more_text(more: usize) -> String {
-    if more > 0 { format!(" (and {more} more)") } else { String::new() }
-}
-
 /// A swept value that cannot be set: where the sweep came from, which value, and why.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{origin}: values[{index}] = {value}: {key}: {source}")]

@@ -25,7 +25,8 @@ use crate::scene::Scene;
 use crate::scene::keys::{MeshCache, SceneKey};
 use crate::shading::Interpolation;
 
-pub use error::{JobError, OutputPathError, RangeError, SweepArgError, SweepError, ViewsError};
+pub use crate::error::JobError;
+pub use error::{OutputPathError, RangeError, SweepArgError, SweepError, ViewsError};
 pub use load::{CallerNames, JobSource, OrbitSpec, ViewsSpec, is_batch, load, scene};
 pub use manifest::ManifestLine;
 pub use run::{Event, Note, RunOptions, Summary, make_output_dirs, resumed_frames, run, write_files};

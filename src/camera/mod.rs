@@ -13,6 +13,7 @@
 //! - `spec`: [`CameraSpec`], the camera as a user describes it, resolved against a scene.
 //! - `mod@print`: a camera as a `[camera]` TOML block, and as K and [R|t].
 
+pub(crate) mod error;
 pub(crate) mod opencv;
 pub(crate) mod print;
 pub(crate) mod spec;
@@ -20,6 +21,7 @@ pub(crate) mod views;
 
 use glam::{Mat3, Mat4, Vec3, Vec4};
 
+pub use error::CameraError;
 pub use opencv::Intrinsics;
 pub use spec::{CameraSpec, DEFAULT_FOV_Y, ProjectionKind, Up};
 pub use views::{Orbit, UpAxis, View};
@@ -256,45 +258,45 @@ impl Camera {
         )
     }
 
-    /// Checks the camera's geometry; returns the offending key and what is wrong.
-    pub fn check(&self) -> Result<(), (&'static str, String)> {
+    /// Checks the camera's geometry ([`CameraError::key`] names the key at fault).
+    pub fn check(&self) -> Result<(), CameraError> {
         match self.pose {
             Pose::LookAt { eye, target, up } => {
                 let forward = target - eye;
                 if forward.length_squared() == 0.0 {
-                    return Err(("eye", "eye and target are the same point".into()));
+                    return Err(CameraError::SamePoint);
                 }
                 if !forward.length_squared().is_finite() {
                     // Not a fault of `up`: the direction cannot be normalised in f32.
-                    return Err(("eye", "eye and target are too far apart for f32 arithmetic".into()));
+                    return Err(CameraError::TooFarApart);
                 }
                 if up.length_squared() == 0.0 {
-                    return Err(("up", "up must not be a zero vector".into()));
+                    return Err(CameraError::ZeroUp);
                 }
                 if forward.normalize().cross(up.normalize()).length() < 1e-6 {
-                    return Err(("up", "up is parallel to the viewing direction (target - eye)".into()));
+                    return Err(CameraError::UpParallel);
                 }
             }
-            Pose::WorldToCamera(m) => {
-                opencv::check_world_to_camera(m).map_err(|e| ("world_to_camera", e.to_string()))?
-            }
+            Pose::WorldToCamera(m) => opencv::check_world_to_camera(m)
+                .map_err(|source| CameraError::Pose { key: "world_to_camera", source })?,
             Pose::CameraToWorld { .. } => {
                 let m = self.world_to_camera_opencv();
-                opencv::check_world_to_camera(m).map_err(|e| ("camera_to_world", e.to_string()))?;
+                opencv::check_world_to_camera(m)
+                    .map_err(|source| CameraError::Pose { key: "camera_to_world", source })?;
             }
         }
         if !self.near.is_finite() || self.near <= 0.0 {
-            return Err(("near", format!("near must be positive (got {})", self.near)));
+            return Err(CameraError::Near { near: self.near });
         }
         if !self.far.is_finite() || self.far <= self.near {
-            return Err(("far", format!("far ({}) must be beyond near ({})", self.far, self.near)));
+            return Err(CameraError::Far { far: self.far, near: self.near });
         }
         match self.projection {
             Projection::Perspective { fov_y_degrees: fov } if fov.is_nan() || fov <= 0.0 || fov >= 180.0 => {
-                Err(("fov_y", format!("fov_y must be in (0, 180) degrees (got {fov})")))
+                Err(CameraError::FovY { fov_y: fov })
             }
             Projection::Orthographic { height } if !height.is_finite() || height <= 0.0 => {
-                Err(("height", format!("height must be positive (got {height})")))
+                Err(CameraError::Height { height })
             }
             Projection::Pinhole(k) => k.check(),
             _ => Ok(()),

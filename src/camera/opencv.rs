@@ -6,6 +6,7 @@
 //! pixel (0, 0) is the *centre* of the top-left pixel. Vulkan's framebuffer coordinates put
 //! that centre at (0.5, 0.5), so the point lands at framebuffer `(u + 0.5, v + 0.5)`.
 
+use super::error::CameraError;
 use glam::{Mat3, Mat4, Vec3, Vec4};
 use serde::Deserialize;
 
@@ -65,16 +66,16 @@ impl Intrinsics {
         edges.iter().map(|t| t.atan()).fold(f32::INFINITY, f32::min)
     }
 
-    /// Checks the values; returns the offending key and what is wrong.
-    pub fn check(&self) -> Result<(), (&'static str, String)> {
+    /// Checks the values ([`CameraError::key`] names the key at fault).
+    pub fn check(&self) -> Result<(), CameraError> {
         for (key, v) in [("intrinsics.fx", self.fx), ("intrinsics.fy", self.fy)] {
             if !v.is_finite() || v <= 0.0 {
-                return Err((key, format!("a focal length in pixels must be a finite number > 0 (got {v})")));
+                return Err(CameraError::FocalLength { key, value: v });
             }
         }
         for (key, v) in [("intrinsics.cx", self.cx), ("intrinsics.cy", self.cy)] {
             if !v.is_finite() {
-                return Err((key, format!("must be a finite number (got {v})")));
+                return Err(CameraError::PrincipalPoint { key, value: v });
             }
         }
         Ok(())

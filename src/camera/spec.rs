@@ -21,6 +21,7 @@
 //! Any placement goes with any projection; `near` and `far` go with all. Keys of two
 //! placements, or of two projections, are an error naming the second key.
 
+use super::error::CameraError;
 use std::fmt;
 
 use glam::Vec3;
@@ -37,9 +38,6 @@ pub const DEFAULT_FOV_Y: f32 = 30.0;
 /// distance is just inside f32's range (3.4e38): farther, normalising the viewing direction
 /// gives zero, and the camera would fail a check that blames another key (`up`).
 pub const MAX_EYE_DISTANCE: f32 = 1e19;
-
-/// A key of `[camera]` (`"intrinsics.fx"` for a nested one) and what is wrong with it.
-pub type KeyError = (&'static str, String);
 
 /// The keys of a `[camera]` table. `Deserialize` reads one (unknown keys are errors), so a
 /// list of them deserialises too.
@@ -84,13 +82,12 @@ pub struct CameraSpec {
 
 /// The pose of a camera → world matrix (rows; OpenGL axes), checked: finite, last row
 /// `[0, 0, 0, 1]`, the rotation orthonormal with det +1.
-fn camera_to_world(m: [[f32; 4]; 4]) -> Result<Pose, KeyError> {
-    let key = "camera_to_world";
+fn camera_to_world(m: [[f32; 4]; 4]) -> Result<Pose, CameraError> {
     if m.iter().flatten().any(|v| !v.is_finite()) {
-        return Err((key, format!("entries must be finite numbers (got {m:?})")));
+        return Err(CameraError::CameraToWorldNotFinite { matrix: m });
     }
     if m[3] != [0.0, 0.0, 0.0, 1.0] {
-        return Err((key, format!("the last row must be [0, 0, 0, 1] (got {:?})", m[3])));
+        return Err(CameraError::CameraToWorldLastRow { row: m[3] });
     }
     let column = |j: usize| Vec3::new(m[0][j], m[1][j], m[2][j]);
     let orientation = glam::Mat3::from_cols(column(0), column(1), column(2));
@@ -190,7 +187,7 @@ impl CameraSpec {
         (center, radius): (Vec3, f32),
         width: u32,
         height: u32,
-    ) -> Result<Camera, KeyError> {
+    ) -> Result<Camera, CameraError> {
         let aspect = width as f32 / height as f32;
         let projection = self.projection_of(radius, aspect)?;
         let placement = self.placement()?;
@@ -208,7 +205,7 @@ impl CameraSpec {
             [("fov_y", self.fov_y), ("height", self.height), ("near", self.near), ("far", self.far)]
         {
             if v.is_some_and(|v| !v.is_finite()) {
-                return Err((key, "must be a finite number".into()));
+                return Err(CameraError::NotFinite { key });
             }
         }
         camera.check()?;
@@ -224,10 +221,10 @@ impl CameraSpec {
         projection: &Projection,
         width: u32,
         height: u32,
-    ) -> Result<Pose, KeyError> {
+    ) -> Result<Pose, CameraError> {
         let point = |key: &'static str, c: Option<[f32; 3]>| match c {
             Some(c) if !Vec3::from_array(c).is_finite() => {
-                Err((key, format!("components must be finite (got {c:?})")))
+                Err(CameraError::ComponentsNotFinite { key, value: c })
             }
             _ => Ok(c.map(Vec3::from_array)),
         };
@@ -274,7 +271,7 @@ impl CameraSpec {
 
     /// That a look-at eye is within [`MAX_EYE_DISTANCE`] of its target, naming the key that put
     /// it there: `eye` (or `target`) as given, or the `distance` that scaled the framing.
-    fn check_eye_distance(&self, placement: Option<Placement>, pose: &Pose) -> Result<(), KeyError> {
+    fn check_eye_distance(&self, placement: Option<Placement>, pose: &Pose) -> Result<(), CameraError> {
         let Pose::LookAt { eye, target, .. } = *pose else { return Ok(()) };
         // In f64: squared in f32, a distance past 1.8e19 is already infinite.
         let distance = eye.as_dvec3().distance(target.as_dvec3());
@@ -282,42 +279,28 @@ impl CameraSpec {
             return Ok(());
         }
         // Infinite only where the eye itself overflowed f32 (a `distance` of 1e38).
-        let far = if distance.is_finite() { format!("{distance:.1e}") } else { "more than 3.4e38".into() };
-        let limit = format!("too far for f32 arithmetic (at most {MAX_EYE_DISTANCE:.0e})");
         let given = matches!(placement, None | Some(Placement::LookAt)) && self.eye.is_some();
-        Err(match (given, self.target) {
-            (true, Some(t)) if Vec3::from_array(t).length() > eye.length() => {
-                ("target", format!("the target is {far} units from the eye: {limit}"))
-            }
-            (true, _) => ("eye", format!("the eye is {far} units from the target: {limit}")),
-            (false, Some(_)) if self.distance.is_none() => {
-                ("target", format!("the target is {far} units from the eye: {limit}"))
-            }
-            (false, _) => ("distance", format!("puts the eye {far} units from the target: {limit}")),
-        })
+        let key = match (given, self.target) {
+            (true, Some(t)) if Vec3::from_array(t).length() > eye.length() => "target",
+            (true, _) => "eye",
+            (false, Some(_)) if self.distance.is_none() => "target",
+            (false, _) => "distance",
+        };
+        Err(CameraError::EyeTooFar { key, distance })
     }
 
     /// The projection, its defaults fitted to a sphere of `radius` on an image of `aspect`.
-    fn projection_of(&self, radius: f32, aspect: f32) -> Result<Projection, KeyError> {
+    fn projection_of(&self, radius: f32, aspect: f32) -> Result<Projection, CameraError> {
         let orthographic = self.projection == Some(ProjectionKind::Orthographic);
         if orthographic && self.fov_y.is_some() {
-            return Err(("fov_y", "fov_y is for perspective cameras; use height".into()));
+            return Err(CameraError::WrongProjection { key: "fov_y" });
         }
         if !orthographic && self.height.is_some() {
-            return Err(("height", "height is for orthographic cameras; use fov_y".into()));
+            return Err(CameraError::WrongProjection { key: "height" });
         }
         Ok(match self.intrinsics {
-            Some(_) if orthographic => {
-                let message =
-                    "intrinsics are for pinhole (perspective) cameras; an orthographic camera takes height";
-                return Err(("intrinsics", message.into()));
-            }
-            Some(_) if self.fov_y.is_some() => {
-                return Err((
-                    "fov_y",
-                    "conflicts with intrinsics, which give the field of view; give one".into(),
-                ));
-            }
+            Some(_) if orthographic => return Err(CameraError::IntrinsicsOrthographic),
+            Some(_) if self.fov_y.is_some() => return Err(CameraError::IntrinsicsAndFovY),
             Some(k) => Projection::Pinhole(k),
             None if orthographic => {
                 let height = self.height.unwrap_or(2.2 * radius.max(1e-3) / aspect.min(1.0));
@@ -344,36 +327,26 @@ impl CameraSpec {
     }
 
     /// The one placement the keys choose (`None`: the default look-at).
-    fn placement(&self) -> Result<Option<Placement>, KeyError> {
+    fn placement(&self) -> Result<Option<Placement>, CameraError> {
         let mut keys = self.placements();
         let Some((first, first_key)) = keys.next() else { return Ok(None) };
         match keys.find(|(p, _)| *p != first) {
-            Some((_, key)) => Err((
-                key,
-                format!(
-                    "conflicts with `{first_key}`: place the camera by one of eye/target, view, \
-                     azimuth/elevation, world_to_camera or camera_to_world"
-                ),
-            )),
+            Some((_, key)) => Err(CameraError::PlacementConflict { key, first: first_key }),
             None => Ok(Some(first)),
         }
     }
 
     /// `up`, `distance` and the orbit angles, as far as `placement` takes them.
-    fn check_placement_keys(&self, placement: Option<Placement>) -> Result<(), KeyError> {
+    fn check_placement_keys(&self, placement: Option<Placement>) -> Result<(), CameraError> {
         let around_sphere = matches!(placement, Some(Placement::View | Placement::Orbit));
         match (placement, self.up) {
             (Some(Placement::WorldToCamera), Some(_)) => {
-                return Err(("up", "world_to_camera gives the camera's orientation; remove up".into()));
+                return Err(CameraError::UpWithMatrix { matrix: "world_to_camera" });
             }
             (Some(Placement::CameraToWorld), Some(_)) => {
-                return Err(("up", "camera_to_world gives the camera's orientation; remove up".into()));
+                return Err(CameraError::UpWithMatrix { matrix: "camera_to_world" });
             }
-            (_, Some(Up::Vector(_))) if around_sphere => {
-                let message = "a named view or an orbit turns about a world axis: give up as \
-                               \"+y\", \"-y\", \"+z\", \"-z\", \"+x\" or \"-x\"";
-                return Err(("up", message.into()));
-            }
+            (_, Some(Up::Vector(_))) if around_sphere => return Err(CameraError::UpVectorAroundSphere),
             _ => {}
         }
         if let Some(d) = self.distance {
@@ -381,22 +354,17 @@ impl CameraSpec {
                 placement,
                 Some(Placement::LookAt | Placement::WorldToCamera | Placement::CameraToWorld)
             ) {
-                let message =
-                    "distance places a named view, an orbit or the default camera; here the eye is given";
-                return Err(("distance", message.into()));
+                return Err(CameraError::DistanceWithEye);
             }
             if !(d.is_finite() && d > 0.0) {
-                return Err((
-                    "distance",
-                    format!("must be a positive factor of the framing distance (got {d})"),
-                ));
+                return Err(CameraError::Distance { distance: d });
             }
         }
         if let Some(a) = self.azimuth.filter(|a| !a.is_finite()) {
-            return Err(("azimuth", format!("must be a finite number of degrees (got {a})")));
+            return Err(CameraError::Azimuth { azimuth: a });
         }
         if let Some(e) = self.elevation.filter(|e| !(-90.0..=90.0).contains(e)) {
-            return Err(("elevation", format!("must be in -90..=90 degrees (got {e})")));
+            return Err(CameraError::Elevation { elevation: e });
         }
         Ok(())
     }

@@ -309,15 +309,15 @@ fn rotations_are_checked() {
 fn bad_geometry_names_the_key() {
     let mut c = look_at(PERSPECTIVE);
     c.pose = Pose::LookAt { eye: Vec3::ONE, target: Vec3::ONE, up: Vec3::Y };
-    assert_eq!(c.check().unwrap_err().0, "eye");
+    assert_eq!(c.check().unwrap_err().key(), "eye");
     c.pose = Pose::LookAt { eye: Vec3::Z, target: Vec3::ZERO, up: Vec3::Z };
-    assert_eq!(c.check().unwrap_err().0, "up");
+    assert_eq!(c.check().unwrap_err().key(), "up");
     c.pose = Pose::LookAt { eye: Vec3::Z, target: Vec3::ZERO, up: Vec3::Y };
     c.far = 0.5;
-    assert_eq!(c.check().unwrap_err().0, "far");
+    assert_eq!(c.check().unwrap_err().key(), "far");
     let k = Intrinsics { fx: 100.0, fy: 0.0, cx: 1.0, cy: 1.0 };
     let c = Camera::from_opencv(k, extrinsics(Vec3::X, 10.0, Vec3::Z), 1.0, 2.0);
-    assert_eq!(c.check().unwrap_err().0, "intrinsics.fy");
+    assert_eq!(c.check().unwrap_err().key(), "intrinsics.fy");
 }
 
 #[test]
@@ -656,7 +656,8 @@ fn bad_specs_name_the_key() {
         (CameraSpec { view: Some(View::Iso), near: Some(5.0), far: Some(4.0), ..none() }, "far", "beyond"),
     ];
     for (spec, key, needle) in cases {
-        let (k, message) = spec.resolve(BOUNDS, 100, 100).unwrap_err();
+        let e = spec.resolve(BOUNDS, 100, 100).unwrap_err();
+        let (k, message) = (e.key(), e.to_string());
         assert_eq!(k, key, "{spec:?}: {message}");
         assert!(message.contains(needle), "{spec:?}: `{needle}` missing from {message}");
     }
@@ -720,10 +721,11 @@ fn a_camera_to_world_matrix_gives_back_the_look_at_camera_it_came_from() {
         .to_cols_array_2d();
     let spec = |rows| CameraSpec { camera_to_world: Some(rows), ..CameraSpec::default() };
     rows[3] = [0.0, 0.0, 1.0, 1.0];
-    assert!(spec(rows).resolve((Vec3::ZERO, 1.0), 8, 8).unwrap_err().1.contains("last row"));
+    assert!(spec(rows).resolve((Vec3::ZERO, 1.0), 8, 8).unwrap_err().to_string().contains("last row"));
     rows[3] = [0.0, 0.0, 0.0, 1.0];
     rows[0][0] *= 1.5;
-    let (key, message) = spec(rows).resolve((Vec3::ZERO, 1.0), 8, 8).unwrap_err();
+    let e = spec(rows).resolve((Vec3::ZERO, 1.0), 8, 8).unwrap_err();
+    let (key, message) = (e.key(), e.to_string());
     assert_eq!(key, "camera_to_world");
     assert!(message.contains("orthonormal"), "{message}");
     let conflict = CameraSpec { eye: Some([0.0, 0.0, 5.0]), ..spec(rows) };

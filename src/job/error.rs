@@ -88,14 +88,12 @@ pub enum ViewsError {
     #[error("named: {0}")]
     UnknownName(crate::error::UnknownName),
     /// A view's camera that cannot be resolved.
-    #[error("{view}: {key}: {message}")]
+    #[error("{view}: {}: {source}", source.key())]
     Camera {
         /// The view's name.
         view: String,
-        /// The camera key at fault.
-        key: &'static str,
-        /// What is wrong.
-        message: String,
+        /// What is wrong, and with which key.
+        source: crate::camera::CameraError,
     },
     /// A views file that cannot be read.
     #[error("{message}")]

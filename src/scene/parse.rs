@@ -356,7 +356,8 @@ impl Resolver<'_> {
     /// for `scene`.
     fn camera(&self, spec: &CameraSpec, overrides: Option<&CameraSpec>, scene: &Scene) -> R<Camera> {
         let (width, height) = (scene.image.width, scene.image.height);
-        spec.resolve(scene.bounding_sphere(), width, height).map_err(|(key, message)| {
+        spec.resolve(scene.bounding_sphere(), width, height).map_err(|e| {
+            let (key, message) = (e.key(), e.to_string());
             let key_path = key.split('.').fold(KeyPath::root("camera"), |path, k| path.key(k));
             match overrides {
                 Some(o) if o.gives(key) => InputError::new(message).key(key_path.to_string()).into(),

@@ -75,7 +75,7 @@ impl Views<'_> {
         let camera = spec
             .over(self.camera)
             .resolve(self.bounds, w, h)
-            .map_err(|(key, message)| ViewsError::Camera { view: name.clone(), key, message })?;
+            .map_err(|source| ViewsError::Camera { view: name.clone(), source })?;
         Ok(View { name, camera, size, file_path: None })
     }
 

@@ -211,7 +211,7 @@ fn list(values: &[u32]) -> String {
 }
 
 /// Maps a failed Vulkan call to [`Error::Vulkan`]: `.map_err(vk_err("vkCreateImage"))`.
-pub fn vk_err(call: &'static str) -> impl Fn(vk::Result) -> Error {
+pub(crate) fn vk_err(call: &'static str) -> impl Fn(vk::Result) -> Error {
     move |result| Error::Vulkan { call, result }
 }
 

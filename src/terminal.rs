@@ -12,15 +12,15 @@ use std::borrow::Cow;
 /// The most characters one echoed value keeps: a quoted span (`` `...` ``, `"..."`) or a
 /// stretch without whitespace. Far above any real name, key or token; a longer one keeps its
 /// first and last characters around `…`, and says its length.
-pub const MAX_ECHO_CHARS: usize = 200;
+pub(crate) const MAX_ECHO_CHARS: usize = 200;
 
 /// The most characters one printed line keeps, whatever it holds (an echoed value with spaces
 /// in it, not quoted).
-pub const MAX_LINE_CHARS: usize = 2000;
+pub(crate) const MAX_LINE_CHARS: usize = 2000;
 
-/// `text` as one line safe for a terminal: control characters escaped ([`escape_controls`]),
-/// each echoed value longer than [`MAX_ECHO_CHARS`] cut, and the whole kept within
-/// [`MAX_LINE_CHARS`]. A line that is already safe comes back as it is: applying it twice is
+/// `text` as one line safe for a terminal: control characters escaped (`escape_controls`),
+/// each echoed value longer than `MAX_ECHO_CHARS` cut, and the whole kept within
+/// `MAX_LINE_CHARS`. A line that is already safe comes back as it is: applying it twice is
 /// applying it once.
 pub fn line(text: &str) -> String {
     let escaped = escape_controls(text);
@@ -43,7 +43,7 @@ pub fn warn(message: &str) {
 /// `text` with every control character (C0, DEL, C1), the bidirectional-text controls and the
 /// Unicode line and paragraph separators written as visible escapes: `\n`, `\r`, `\t`,
 /// `\u{1b}`. Everything else, any script or symbol, is kept.
-pub fn escape_controls(text: &str) -> Cow<'_, str> {
+pub(crate) fn escape_controls(text: &str) -> Cow<'_, str> {
     if !text.chars().any(needs_escape) {
         return Cow::Borrowed(text);
     }

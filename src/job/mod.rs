@@ -204,7 +204,7 @@ pub struct FrameSpec {
 }
 
 /// Names a template may use besides the sweeps' names.
-pub const TEMPLATE_NAMES: [&str; 5] = ["view", "frame", "mesh", "name", "pass"];
+pub(crate) const TEMPLATE_NAMES: [&str; 5] = ["view", "frame", "mesh", "name", "pass"];
 
 impl Job {
     /// Number of frames: views × the product of the sweeps' lengths.
@@ -456,7 +456,7 @@ fn output_kind(template: &Template) -> std::result::Result<OutputKind, InputErro
 
 /// A swept value in a file name: numbers in shortest form, strings as written, arrays joined
 /// by `_`.
-pub fn template_value(value: &toml::Value) -> TemplateValue {
+pub(crate) fn template_value(value: &toml::Value) -> TemplateValue {
     match value {
         toml::Value::Integer(i) => TemplateValue::Int(*i),
         toml::Value::Float(f) => TemplateValue::Float(*f),
@@ -466,7 +466,7 @@ pub fn template_value(value: &toml::Value) -> TemplateValue {
 }
 
 /// A swept value as a person reads it: `10`, `phong`, `0.8, 0.2, 0.2`.
-pub fn value_text(value: &toml::Value) -> String {
+pub(crate) fn value_text(value: &toml::Value) -> String {
     match value {
         toml::Value::Integer(i) => i.to_string(),
         toml::Value::Float(f) => template::format_float(*f),

@@ -9,7 +9,7 @@
 //! - **anything else** (a directory, a block device, a socket): refused, naming what it is.
 
 use std::fs::File;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use super::TempFile;
 use crate::error::{Error, Result};
@@ -95,8 +95,6 @@ pub enum OutputFile {
     Stream {
         /// The open stream (standard output's descriptor duplicated).
         file: File,
-        /// Where it goes, for messages.
-        path: PathBuf,
     },
 }
 
@@ -105,8 +103,7 @@ impl OutputFile {
     /// reader, as a shell's `>` does.
     pub fn create(path: &Path) -> Result<OutputFile> {
         let stream = |file: std::io::Result<File>| {
-            file.map(|file| OutputFile::Stream { file, path: path.to_path_buf() })
-                .map_err(|e| Error::io(path, e))
+            file.map(|file| OutputFile::Stream { file }).map_err(|e| Error::io(path, e))
         };
         match Destination::of(path)? {
             Destination::Replace => TempFile::create(path).map(OutputFile::Replace),
@@ -119,7 +116,7 @@ impl OutputFile {
     pub fn file(&mut self) -> &mut File {
         match self {
             OutputFile::Replace(temp) => temp.file(),
-            OutputFile::Stream { file, .. } => file,
+            OutputFile::Stream { file } => file,
         }
     }
 
@@ -150,6 +147,7 @@ fn stdout() -> std::io::Result<File> {
 mod tests {
     use super::*;
     use std::io::Write;
+    use std::path::PathBuf;
 
     fn scratch(name: &str) -> PathBuf {
         let dir = std::env::temp_dir().join(format!("vkshade-outfile-{name}-{}", std::process::id()));

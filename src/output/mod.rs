@@ -26,14 +26,15 @@ use crate::frame::attachments::srgb_encode;
 use crate::frame::passes::{Pass, PassData, PassImage, Passes};
 use crate::frame::{PixelFormat, PixelView, Pixels};
 use crate::scene::ColorEncoding;
-pub use animation::ApngWriter;
 pub use exr::encode_layers as encode_exr;
-pub use file::{Destination, OutputFile, STDOUT};
+pub use file::STDOUT;
+pub(crate) use file::{Destination, OutputFile};
 pub use npy::encode_npy;
 pub use png16::encode_png16;
-pub use sheet::{ContactSheet, GAP as SHEET_GAP, SheetLayout};
+pub use sheet::{GAP as SHEET_GAP, SheetLayout};
 pub use synthetic::synthetic_passes;
-pub use temp::{TempFile, remove_live as remove_temp_files};
+pub(crate) use temp::TempFile;
+pub use temp::remove_live as remove_temp_files;
 
 /// The kinds of file vkshade writes, by extension.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

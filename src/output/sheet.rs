@@ -127,6 +127,7 @@ impl ContactSheet {
     }
 
     /// The grid it was made with.
+    #[cfg(test)]
     pub fn layout(&self) -> SheetLayout {
         self.layout
     }

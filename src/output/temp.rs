@@ -37,6 +37,12 @@ pub struct TempFile {
 }
 
 impl TempFile {
+    /// The file's path.
+    #[cfg(test)]
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
     /// A new, empty temporary file for writing `target` atomically.
     pub fn create(target: &Path) -> Result<TempFile> {
         use std::hash::{BuildHasher, Hasher};
@@ -74,11 +80,6 @@ impl TempFile {
     /// The open file.
     pub fn file(&mut self) -> &mut File {
         self.file.as_mut().expect("open until persisted")
-    }
-
-    /// The file's path.
-    pub fn path(&self) -> &Path {
-        &self.path
     }
 
     /// Syncs the file and renames it over the target, which keeps an existing target's

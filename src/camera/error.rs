@@ -2,9 +2,6 @@
 //! naming the `[camera]` key at fault ([`CameraError::key`]); the text (`Display`) says what is
 //! wrong, for a caller to put after the file, line and key.
 
-use super::opencv::PoseError;
-use super::spec::MAX_EYE_DISTANCE;
-
 /// Why a camera (as given, or as resolved against a scene) cannot be used.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum CameraError {
@@ -96,13 +93,15 @@ pub enum CameraError {
         /// The value given.
         value: [f32; 3],
     },
-    /// The eye ends up further than `MAX_EYE_DISTANCE` from its target.
-    #[error("{}", eye_too_far(key, *distance))]
+    /// The eye ends up further than `limit` from its target.
+    #[error("{}", eye_too_far(key, *distance, *limit))]
     EyeTooFar {
         /// The key that put it there: `eye`, `target` or `distance`.
         key: &'static str,
         /// How far, world units (infinite where the eye itself overflowed f32).
         distance: f64,
+        /// The farthest allowed ([`crate::camera::MAX_EYE_DISTANCE`]).
+        limit: f32,
     },
     /// A key of one projection given for the other (`fov_y` of an orthographic camera,
     /// `height` of a perspective one).
@@ -196,12 +195,40 @@ impl CameraError {
 }
 
 /// [`CameraError::EyeTooFar`] in words, by the key at fault.
-fn eye_too_far(key: &str, distance: f64) -> String {
+fn eye_too_far(key: &str, distance: f64, limit: f32) -> String {
     let far = if distance.is_finite() { format!("{distance:.1e}") } else { "more than 3.4e38".into() };
-    let limit = format!("too far for f32 arithmetic (at most {MAX_EYE_DISTANCE:.0e})");
+    let limit = format!("too far for f32 arithmetic (at most {limit:.0e})");
     match key {
         "target" => format!("the target is {far} units from the eye: {limit}"),
         "eye" => format!("the eye is {far} units from the target: {limit}"),
         _ => format!("puts the eye {far} units from the target: {limit}"),
     }
+}
+
+/// Why a `[R|t]` is no camera pose (`opencv::check_world_to_camera`).
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum PoseError {
+    /// An entry is infinite or NaN.
+    #[error("entries must be finite numbers (got {m:?})")]
+    NotFinite {
+        /// The matrix, row by row.
+        m: [[f32; 4]; 3],
+    },
+    /// R is not orthonormal within the tolerance.
+    #[error(
+        "the rotation (first three columns) is not orthonormal: max |RᵀR − I| = {worst:.1e}, \
+         over the {tolerance:e} allowed"
+    )]
+    NotOrthonormal {
+        /// The largest entry of `|RᵀR − I|`.
+        worst: f64,
+        /// The largest allowed (`opencv::ORTHONORMAL_TOLERANCE`).
+        tolerance: f64,
+    },
+    /// R mirrors.
+    #[error("the rotation is a reflection (det R = {det:.4}); a camera rotation has det +1")]
+    Reflection {
+        /// `det R` (negative).
+        det: f64,
+    },
 }

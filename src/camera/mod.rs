@@ -21,8 +21,9 @@ pub(crate) mod views;
 
 use glam::{Mat3, Mat4, Vec3, Vec4};
 
-pub use error::CameraError;
+pub use error::{CameraError, PoseError};
 pub use opencv::Intrinsics;
+pub use spec::MAX_EYE_DISTANCE;
 pub use spec::{CameraSpec, DEFAULT_FOV_Y, ProjectionKind, Up};
 pub use views::{Orbit, UpAxis, View};
 

@@ -6,7 +6,7 @@
 //! pixel (0, 0) is the *centre* of the top-left pixel. Vulkan's framebuffer coordinates put
 //! that centre at (0.5, 0.5), so the point lands at framebuffer `(u + 0.5, v + 0.5)`.
 
-use super::error::CameraError;
+use super::error::{CameraError, PoseError};
 use glam::{Mat3, Mat4, Vec3, Vec4};
 use serde::Deserialize;
 
@@ -107,7 +107,7 @@ pub fn check_world_to_camera(m: [[f32; 4]; 3]) -> Result<(), PoseError> {
         }
     }
     if worst > ORTHONORMAL_TOLERANCE {
-        return Err(PoseError::NotOrthonormal { worst });
+        return Err(PoseError::NotOrthonormal { worst, tolerance: ORTHONORMAL_TOLERANCE });
     }
     let det = r[0][0] * (r[1][1] * r[2][2] - r[1][2] * r[2][1])
         - r[0][1] * (r[1][0] * r[2][2] - r[1][2] * r[2][0])
@@ -116,30 +116,4 @@ pub fn check_world_to_camera(m: [[f32; 4]; 3]) -> Result<(), PoseError> {
         return Err(PoseError::Reflection { det });
     }
     Ok(())
-}
-
-/// Why a `[R|t]` is no camera pose ([`check_world_to_camera`]).
-#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
-pub enum PoseError {
-    /// An entry is infinite or NaN.
-    #[error("entries must be finite numbers (got {m:?})")]
-    NotFinite {
-        /// The matrix, row by row.
-        m: [[f32; 4]; 3],
-    },
-    /// R is not orthonormal within [`ORTHONORMAL_TOLERANCE`].
-    #[error(
-        "the rotation (first three columns) is not orthonormal: max |RᵀR − I| = {worst:.1e}, \
-         over the {ORTHONORMAL_TOLERANCE:e} allowed"
-    )]
-    NotOrthonormal {
-        /// The largest entry of `|RᵀR − I|`.
-        worst: f64,
-    },
-    /// R mirrors.
-    #[error("the rotation is a reflection (det R = {det:.4}); a camera rotation has det +1")]
-    Reflection {
-        /// `det R` (negative).
-        det: f64,
-    },
 }

@@ -286,7 +286,7 @@ impl CameraSpec {
             (false, Some(_)) if self.distance.is_none() => "target",
             (false, _) => "distance",
         };
-        Err(CameraError::EyeTooFar { key, distance })
+        Err(CameraError::EyeTooFar { key, distance, limit: MAX_EYE_DISTANCE })
     }
 
     /// The projection, its defaults fitted to a sphere of `radius` on an image of `aspect`.

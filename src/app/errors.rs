@@ -156,9 +156,12 @@ pub struct Flags {
 }
 
 impl Flags {
+    /// The flags of `vkshade render`: every one.
+    pub const RENDER: Flags = Flags { size: true, samples: true, cpu: true, device: true };
+
     /// The flags of `command`.
     pub fn of(command: &Command) -> Flags {
-        let all = Flags { size: true, samples: true, cpu: true, device: true };
+        let all = Flags::RENDER;
         match command {
             Command::Render(_) => all,
             Command::Explain(_) => Flags { samples: false, ..all },
@@ -178,7 +181,8 @@ pub fn line(e: &AppError, flags: Flags) -> String {
     }
 }
 
-fn library_line(e: &Error, flags: Flags) -> String {
+/// [`line`] of a library error (a frame's, reported as it happens).
+pub fn library_line(e: &Error, flags: Flags) -> String {
     match e {
         Error::OutOfDeviceMemory { .. } => {
             let smaller = [(flags.size, "a smaller --size"), (flags.samples, "--samples 1")];

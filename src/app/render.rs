@@ -301,10 +301,17 @@ fn render_gpu(job: &Job, renderer: &mut Renderer, args: &RenderArgs, start: Inst
     }
     let options = run_options(args)?;
     let mut progress = Progress::new(args.run.quiet || !batch);
+    // A frame's failure in the user's words (with the flags that change it): printed as it
+    // happens in a batch; one image's is the command's error, printed once by main.
+    let mut image_failure = None;
     let summary = job::run(renderer, job, &options, &mut |event| {
-        // One frame's failure is the run's error, printed once by main.
-        if let (Event::Failed { frame, error }, true) = (&event, batch) {
-            eprintln!("error: frame {frame}: {}", vkshade::terminal::line(&error.to_string()));
+        if let Event::Failed { frame, error } = &event {
+            let text = super::errors::library_line(error, super::errors::Flags::RENDER);
+            if batch {
+                eprintln!("error: frame {frame}: {}", vkshade::terminal::line(&text));
+            } else {
+                image_failure.get_or_insert(text);
+            }
         }
         if let Event::Note(note) = &event {
             eprintln!("note: {}", vkshade::terminal::line(&note_text(note)));
@@ -319,7 +326,8 @@ fn render_gpu(job: &Job, renderer: &mut Renderer, args: &RenderArgs, start: Inst
     let cancelled = summary.cancelled;
     if let (false, Some((_, why))) = (batch, summary.failed.first()) {
         // One image: its error is the command's, without "frame 0".
-        return Err(JobError::ImageFailed { why: why.clone() }.into());
+        let why = image_failure.unwrap_or_else(|| why.clone());
+        return Err(JobError::ImageFailed { why }.into());
     }
     let summary = summary.into_result();
     if cancelled && !failed {

@@ -1,6 +1,6 @@
 //! A scene: image settings, camera, shading options, lights, materials and objects.
 //!
-//! Scenes come from TOML files ([`Scene::load`], format in the README and [`parse`]), from a
+//! Scenes come from TOML files ([`Scene::load`], format in docs/scene-files.md and [`parse`]), from a
 //! bare mesh ([`Scene::from_mesh`]: auto-framed and lit by [`default_lights`]), or from the
 //! built-in demo ([`Scene::demo`]). Every value has been checked by the time a `Scene`
 //! exists, so renderers never see NaNs, zero-length directions or impossible attenuation.

@@ -3,8 +3,8 @@
 //! [`super::parse`] turns this into a checked [`super::Scene`].
 //!
 //! Each field is one TOML key of the same name; `None` means the key is absent and
-//! [`super::parse`] supplies the default stated here (the README's "Scene files" section is
-//! the annotated version). Colours and intensities ([`RawColor`]) are linear, per channel,
+//! [`super::parse`] supplies the default stated here (docs/scene-files.md is the annotated
+//! version). Colours and intensities ([`RawColor`]) are linear, per channel,
 //! `>= 0`, or (with `[shading] color_model = "spectral"`) spectra; positions and directions are
 //! in world space, in scene units; angles are in degrees.
 
@@ -236,7 +236,7 @@ pub enum RawLightKind {
 #[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawMaterial {
-    /// `preset`: `"metal"`, `"plastic"` or `"planet"` (the README's table of `k_a`, `k_d`,
+    /// `preset`: `"metal"`, `"plastic"` or `"planet"` (docs/scene-files.md's table of `k_a`, `k_d`,
     /// `k_s`, `n_s`); absent: the default 0.8 grey plastic.
     pub preset: Option<String>,
     /// `color`, the preset's base colour `c`; default 0.8 grey. Only with `preset`: without

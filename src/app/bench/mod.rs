@@ -32,7 +32,7 @@ use vkshade::shading::{ColorModel, Interpolation};
 use vkshade::vulkan::CacheLocation;
 use vkshade::vulkan::Program;
 
-/// The bench's mesh: the bunny the README's numbers are measured on, where the repository
+/// The bench's mesh: the bunny docs/performance.md's numbers are measured on, where the repository
 /// this binary was built from still has it, else a built-in mesh, so that the bench runs
 /// anywhere.
 fn default_mesh() -> String {

@@ -238,6 +238,25 @@ impl fmt::Display for UnknownName {
 
 impl std::error::Error for UnknownName {}
 
+impl UnknownName {
+    /// The one of `all` whose `name` is `s`, or the error listing every name there is:
+    /// ``unknown {what} `s` ({known_as}: ...)``.
+    pub(crate) fn lookup<T: Copy>(
+        s: &str,
+        all: &[T],
+        name: impl Fn(T) -> &'static str,
+        what: &'static str,
+        known_as: &'static str,
+    ) -> Result<T, UnknownName> {
+        all.iter().copied().find(|&t| name(t) == s).ok_or_else(|| UnknownName {
+            what,
+            name: s.to_string(),
+            known_as,
+            known: all.iter().map(|&t| name(t)).collect(),
+        })
+    }
+}
+
 /// Bad input, with where it came from: `file:line:column: key: message`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct InputError {

@@ -115,12 +115,7 @@ impl UpAxis {
 
     /// The axis named `s` (`+y`).
     pub fn named(s: &str) -> Result<UpAxis, UnknownName> {
-        UpAxis::ALL.into_iter().find(|a| a.name() == s).ok_or_else(|| UnknownName {
-            what: "up axis",
-            name: s.to_string(),
-            known_as: "axes",
-            known: UpAxis::ALL.iter().map(|a| a.name()).collect(),
-        })
+        UnknownName::lookup(s, &UpAxis::ALL, UpAxis::name, "up axis", "axes")
     }
 }
 
@@ -213,12 +208,7 @@ impl View {
 
     /// The view named `s` (`front`).
     pub fn named(s: &str) -> Result<View, UnknownName> {
-        View::ALL.into_iter().find(|v| v.name() == s).ok_or_else(|| UnknownName {
-            what: "view",
-            name: s.to_string(),
-            known_as: "views",
-            known: View::ALL.iter().map(|v| v.name()).collect(),
-        })
+        UnknownName::lookup(s, &View::ALL, View::name, "view", "views")
     }
 }
 

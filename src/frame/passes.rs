@@ -183,12 +183,7 @@ impl std::str::FromStr for Pass {
     type Err = UnknownName;
 
     fn from_str(s: &str) -> Result<Pass, UnknownName> {
-        Pass::ALL.into_iter().find(|p| p.name() == s).ok_or_else(|| UnknownName {
-            what: "pass",
-            name: s.to_string(),
-            known_as: "known",
-            known: Pass::ALL.iter().map(|p| p.name()).collect(),
-        })
+        UnknownName::lookup(s, &Pass::ALL, Pass::name, "pass", "known")
     }
 }
 

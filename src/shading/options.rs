@@ -103,12 +103,13 @@ impl std::str::FromStr for Interpolation {
     type Err = crate::error::UnknownName;
 
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        Interpolation::ALL.into_iter().find(|m| m.name() == s).ok_or_else(|| crate::error::UnknownName {
-            what: "interpolation",
-            name: s.to_string(),
-            known_as: "known",
-            known: Interpolation::ALL.iter().map(|m| m.name()).collect(),
-        })
+        crate::error::UnknownName::lookup(
+            s,
+            &Interpolation::ALL,
+            Interpolation::name,
+            "interpolation",
+            "known",
+        )
     }
 }
 
